@@ -1,0 +1,111 @@
+//! `stow check` and `stow emit`.
+
+use std::path::{Path, PathBuf};
+
+use super::fs::FsLoader;
+use super::render::print_diagnostics;
+use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
+use crate::diag::{Diagnostics, Severity, SourceMap};
+use crate::sema::{self, Checked, Purpose};
+use crate::syntax;
+
+/// `stow check FILE...`: exit 0 when every file is clean, 1 when any has errors.
+pub fn check(cx: &Context, files: &[PathBuf]) -> u8 {
+    let mut status = 0;
+    for file in files {
+        if let Err(message) = readable(file) {
+            eprintln!("error: {message}");
+            status = status.max(EXIT_USAGE);
+            continue;
+        }
+        let mut loader = FsLoader::new(cx.stdlib.clone());
+        let mut sources = SourceMap::new();
+        let (checked, diags) = sema::check(file, &mut loader, &mut sources, Purpose::Check, &[]);
+        let diags = diags.into_vec();
+        print_diagnostics(&sources, &diags, cx.short);
+        let errors = diags.iter().filter(|d| d.severity() == Severity::Error).count();
+        let warnings = diags.len() - errors;
+        match checked {
+            Some(Checked::Scenario(s)) => {
+                let particles: usize = s.cargos.iter().map(|c| c.particles.len()).sum();
+                eprintln!(
+                    "{}: ok: scenario `{}` ({} cargo{}, {} particle{}, {} output{}){}",
+                    file.display(),
+                    s.name,
+                    s.cargos.len(),
+                    plural(s.cargos.len()),
+                    particles,
+                    plural(particles),
+                    s.outputs.len(),
+                    plural(s.outputs.len()),
+                    warning_note(warnings)
+                );
+            }
+            Some(Checked::Library) => eprintln!("{}: ok: library{}", file.display(), warning_note(warnings)),
+            None => {
+                eprintln!("{}: {errors} error{}{}", file.display(), plural(errors), warning_note(warnings));
+                status = status.max(EXIT_MODEL_ERROR);
+            }
+        }
+    }
+    status
+}
+
+/// `stow emit --ast FILE`.
+pub fn emit(cx: &Context, file: &Path, ast: bool) -> u8 {
+    if let Err(message) = readable(file) {
+        eprintln!("error: {message}");
+        return EXIT_USAGE;
+    }
+    if !ast {
+        eprintln!("error: say which stage to emit: --ast");
+        return EXIT_USAGE;
+    }
+    let bytes = match super::fs::read_file(file) {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("error: cannot read `{}`: {e:?}", file.display());
+            return EXIT_USAGE;
+        }
+    };
+    let mut sources = SourceMap::new();
+    let mut diags = Diagnostics::new();
+    let text = String::from_utf8_lossy(&bytes).into_owned();
+    let id = sources.add(file.display().to_string(), text.clone());
+    let tree = syntax::parse_file(id, &text, &mut diags);
+    let diags = diags.into_vec();
+    print_diagnostics(&sources, &diags, cx.short);
+    if diags.iter().any(|d| d.severity() == Severity::Error) {
+        return EXIT_MODEL_ERROR;
+    }
+    match serde_json::to_string_pretty(&tree) {
+        Ok(json) => {
+            println!("{json}");
+            0
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            EXIT_USAGE
+        }
+    }
+}
+
+/// Checks that a path names a readable file, for a usage error before any compiling.
+pub fn readable(path: &Path) -> Result<(), String> {
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_file() => Ok(()),
+        Ok(_) => Err(format!("`{}` is not a file", path.display())),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            Err(format!("`{}` does not exist", path.display()))
+        }
+        Err(e) => Err(format!("cannot read `{}`: {e}", path.display())),
+    }
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
+}
+
+fn warning_note(n: usize) -> String {
+    if n == 0 { String::new() } else { format!(", {n} warning{}", plural(n)) }
+}

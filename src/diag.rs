@@ -1,0 +1,799 @@
+//! Spans, source files and diagnostics: the one place where the text of every message lives.
+//!
+//! Every problem `stow` reports about a model is a [`Diagnostic`]: a [`Problem`] (an enum
+//! variant named for the problem, with a stable code such as `E0301`), a primary [`Span`],
+//! optional secondary labels, and a severity. The wording of every message, label and hint is
+//! written in the `impl Problem` below and nowhere else, so it can be reviewed in one place.
+//! Rendering (caret-underlined source excerpts) is delegated to `codespan-reporting`.
+//!
+//! This module does no IO: files reach it as text through [`SourceMap`].
+
+use std::fmt::{self, Write as _};
+use std::ops::Range;
+
+use codespan_reporting::diagnostic::{Diagnostic as CsDiagnostic, Label, LabelStyle, Severity as CsSeverity};
+use codespan_reporting::files::{self, Files};
+use codespan_reporting::term;
+
+/// Identifies a file in a [`SourceMap`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FileId(pub u32);
+
+/// A byte range in one source file. Small and `Copy`, so every AST and IR node can keep one.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Span {
+    /// The file the range is in.
+    pub file: FileId,
+    /// Byte offset of the first character.
+    pub start: u32,
+    /// Byte offset one past the last character.
+    pub end: u32,
+}
+
+impl Span {
+    /// A span of `range` in `file`.
+    pub fn new(file: FileId, range: Range<usize>) -> Span {
+        Span { file, start: range.start as u32, end: range.end as u32 }
+    }
+
+    /// The smallest span covering both (which must be in the same file).
+    pub fn to(self, other: Span) -> Span {
+        Span { file: self.file, start: self.start.min(other.start), end: self.end.max(other.end) }
+    }
+
+    /// The byte range.
+    pub fn range(self) -> Range<usize> {
+        self.start as usize..self.end as usize
+    }
+}
+
+/// One source file: its display name (as the author would type it) and its text.
+#[derive(Debug, Clone)]
+pub struct SourceFile {
+    /// The name shown in diagnostics, e.g. `models/drop_test.stow` or `<stdlib>/cargo/sand_bag.stow`.
+    pub name: String,
+    /// The whole text.
+    pub text: String,
+    line_starts: Vec<usize>,
+}
+
+/// All source files of one compilation, so spans can be turned into `file:line:col`.
+#[derive(Debug, Default, Clone)]
+pub struct SourceMap {
+    files: Vec<SourceFile>,
+}
+
+impl SourceMap {
+    /// An empty map.
+    pub fn new() -> SourceMap {
+        SourceMap::default()
+    }
+
+    /// Adds a file and returns its id.
+    pub fn add(&mut self, name: impl Into<String>, text: impl Into<String>) -> FileId {
+        let text = text.into();
+        let line_starts = files::line_starts(&text).collect();
+        self.files.push(SourceFile { name: name.into(), text, line_starts });
+        FileId((self.files.len() - 1) as u32)
+    }
+
+    /// The file with this id.
+    pub fn file(&self, id: FileId) -> &SourceFile {
+        &self.files[id.0 as usize]
+    }
+
+    /// The id of the file with this display name, if it was added.
+    pub fn find(&self, name: &str) -> Option<FileId> {
+        self.files.iter().position(|f| f.name == name).map(|i| FileId(i as u32))
+    }
+
+    /// The text a span covers.
+    pub fn snippet(&self, span: Span) -> &str {
+        self.file(span.file).text.get(span.range()).unwrap_or("")
+    }
+
+    /// 1-based line and column of a byte offset.
+    pub fn line_col(&self, file: FileId, offset: usize) -> (usize, usize) {
+        let f = self.file(file);
+        let line = f.line_starts.partition_point(|&s| s <= offset).saturating_sub(1);
+        let start = f.line_starts[line];
+        let col = f.text.get(start..offset.min(f.text.len())).map_or(1, |s| s.chars().count() + 1);
+        (line + 1, col)
+    }
+}
+
+impl<'a> Files<'a> for SourceMap {
+    type FileId = FileId;
+    type Name = &'a str;
+    type Source = &'a str;
+
+    fn name(&'a self, id: FileId) -> Result<&'a str, files::Error> {
+        self.files.get(id.0 as usize).map(|f| f.name.as_str()).ok_or(files::Error::FileMissing)
+    }
+
+    fn source(&'a self, id: FileId) -> Result<&'a str, files::Error> {
+        self.files.get(id.0 as usize).map(|f| f.text.as_str()).ok_or(files::Error::FileMissing)
+    }
+
+    fn line_index(&'a self, id: FileId, byte_index: usize) -> Result<usize, files::Error> {
+        let f = self.files.get(id.0 as usize).ok_or(files::Error::FileMissing)?;
+        Ok(f.line_starts.partition_point(|&s| s <= byte_index).saturating_sub(1))
+    }
+
+    fn line_range(&'a self, id: FileId, line_index: usize) -> Result<Range<usize>, files::Error> {
+        let f = self.files.get(id.0 as usize).ok_or(files::Error::FileMissing)?;
+        let start = *f.line_starts.get(line_index).ok_or(files::Error::LineTooLarge {
+            given: line_index,
+            max: f.line_starts.len().saturating_sub(1),
+        })?;
+        let end = f.line_starts.get(line_index + 1).copied().unwrap_or(f.text.len());
+        Ok(start..end)
+    }
+}
+
+/// How bad a diagnostic is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Severity {
+    /// Worth knowing; the model still compiles.
+    Warning,
+    /// The model cannot be compiled or run.
+    Error,
+}
+
+/// Every problem `stow` can report about a model, each with a stable code.
+///
+/// Variants carry what the message needs; text is produced by [`Problem::message`],
+/// [`Problem::label`] and [`Problem::hint`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum Problem {
+    // ---- reading and parsing: E01xx ----
+    /// The parser met something it did not expect.
+    Syntax { expected: String, found: String },
+    /// A number is followed by a word that is not a unit.
+    UnknownUnit { name: String, suggestion: Option<String> },
+    /// Parentheses, braces or operators nest deeper than the parser allows.
+    NestingTooDeep { limit: usize },
+    /// A number literal is too large (or too small) for a 64-bit float.
+    NumberOutOfRange { text: String },
+    /// The file is not UTF-8 text.
+    NotUtf8,
+    /// The file is larger than a model file may be.
+    FileTooLarge { bytes: usize, limit: usize },
+    /// The file holds no items at all.
+    EmptyFile,
+    /// A string has an escape other than `\"`, `\\`, `\n`, `\t`.
+    InvalidEscape { escape: String },
+    /// An opening delimiter is never closed.
+    Unclosed { delimiter: char },
+
+    // ---- names, imports, properties: E02xx ----
+    /// A name that is defined nowhere in scope.
+    UnknownName { name: String, suggestion: Option<String> },
+    /// A name defined twice in the same scope.
+    Duplicate { kind: &'static str, name: String },
+    /// A property the element does not have.
+    UnknownProperty { element: &'static str, name: String, suggestion: Option<String> },
+    /// A property the element requires.
+    MissingProperty { element: &'static str, name: &'static str },
+    /// An import that matches no stdlib module or file.
+    UnknownImport { path: String, searched: Vec<String> },
+    /// Files that import each other in a circle.
+    ImportCycle { chain: Vec<String> },
+    /// Imports nested deeper than allowed.
+    ImportTooDeep { limit: usize },
+    /// A call of a function or model that does not exist.
+    UnknownFunction { name: String, suggestion: Option<String> },
+    /// A call with the wrong number of positional arguments.
+    ArgumentCount { callee: String, expected: String, found: usize },
+    /// A named argument the callee does not take.
+    UnknownArgument { callee: String, name: String, suggestion: Option<String> },
+    /// An argument without a default that was not given.
+    MissingArgument { callee: String, name: String },
+    /// An argument given twice (by position and by name, or twice by name).
+    DuplicateArgument { callee: String, name: String },
+    /// A positional argument after a named one.
+    PositionalAfterNamed,
+    /// A symbolic value that is not one of the choices of its property.
+    UnknownChoice { property: String, found: String, choices: Vec<&'static str> },
+    /// `a.b` where `a` has no field `b`.
+    UnknownField { base: String, field: String, choices: Vec<String>, suggestion: Option<String> },
+    /// A particle name an element refers to that its model does not declare.
+    UnknownParticle { name: String, suggestion: Option<String> },
+    /// A name used as something it is not (a model as a material, a number as a particle...).
+    WrongKind { name: String, expected: &'static str, found: &'static str },
+    /// A construct in a place where it has no meaning.
+    NotAllowedHere { what: String, place: &'static str },
+    /// A second `simulate` block.
+    SecondSimulate,
+
+    // ---- types, units, constants: E03xx ----
+    /// A value of the wrong physical dimension.
+    DimensionMismatch { context: String, expected: String, found: String },
+    /// `a + b` or `a < b` with operands of different dimensions.
+    IncompatibleOperands { op: &'static str, left: String, right: String },
+    /// A value of the wrong kind (a vector where a number is needed, ...).
+    TypeMismatch { context: String, expected: &'static str, found: &'static str },
+    /// `x ^ y` with a non-dimensionless or non-constant exponent on a dimensioned base.
+    BadPower { reason: &'static str },
+    /// A function of a dimensionless argument (exp, ln, sin, ...) given a dimensioned one.
+    NotDimensionless { function: String, found: String },
+    /// `sqrt` of a dimension with an odd exponent.
+    OddSqrt { found: String },
+    /// A value that must be known when the model is compiled is not (an array size...).
+    NotConstant { what: &'static str },
+    /// A constant that must be an integer is not.
+    NotInteger { what: &'static str, value: f64 },
+    /// Evaluating a constant gave infinity or NaN.
+    NonFinite { what: String },
+    /// An array index outside the array.
+    IndexOutOfRange { name: String, index: i64, len: usize },
+    /// A constant division by zero.
+    DivisionByZero,
+    /// More particles in one cargo than the limit allows.
+    TooManyParticles { count: usize, limit: usize },
+    /// Loops that unroll into more iterations than the limit allows.
+    TooManyIterations { count: usize, limit: usize },
+    /// A property that must be known before the run refers to the simulation state.
+    DependsOnState { what: String },
+
+    // ---- physics checks: E04xx / W04xx ----
+    /// A mass, stiffness or other quantity that must be positive is not.
+    NotPositive { what: String, value: String },
+    /// A quantity that must not be negative is.
+    Negative { what: String, value: String },
+    /// A spring or damper from a particle to itself.
+    SelfConnection { element: &'static str, particle: String },
+    /// A contact naming a particle of another cargo.
+    ForeignParticle { particle: String, cargo: String },
+    /// A restitution outside [0, 1].
+    RestitutionRange { value: f64 },
+    /// An output name that no element provides.
+    UnknownOutput { name: String, choices: Vec<String>, suggestion: Option<String> },
+    /// A particle with no path through springs and dampers to any contact (warning).
+    Unsupported { particle: String },
+    /// A mount normal of zero length.
+    ZeroNormal,
+    /// `until = end` without a motion table to end with.
+    EndWithoutTable,
+    /// An explicit start that leaves a particle out.
+    MissingStartValue { particle: String },
+    /// A strain-life exponent that is not negative.
+    NotNegativeExponent { what: String, value: f64 },
+    /// The scenario has no `simulate` block, cargo or vehicle it needs.
+    MissingItem { what: &'static str },
+    /// A data file a model refers to does not exist (a warning for `check`).
+    MissingDataFile { path: String, reason: String },
+    /// A data file could not be read or parsed.
+    DataFile { path: String, message: String },
+    /// A scenario parameter no `--set` target matches.
+    UnknownSetTarget { name: String, suggestion: Option<String> },
+    /// A `--set` value that is not a valid expression.
+    BadSetValue { name: String, message: String },
+    /// A parameter declared but never used (warning).
+    UnusedParameter { name: String },
+}
+
+impl Problem {
+    /// The stable code of this kind of problem, such as `E0301`.
+    pub fn code(&self) -> &'static str {
+        use Problem::*;
+        match self {
+            Syntax { .. } => "E0101",
+            UnknownUnit { .. } => "E0102",
+            NestingTooDeep { .. } => "E0103",
+            NumberOutOfRange { .. } => "E0104",
+            NotUtf8 => "E0105",
+            FileTooLarge { .. } => "E0106",
+            EmptyFile => "E0107",
+            InvalidEscape { .. } => "E0108",
+            Unclosed { .. } => "E0109",
+            UnknownName { .. } => "E0201",
+            Duplicate { .. } => "E0202",
+            UnknownProperty { .. } => "E0203",
+            MissingProperty { .. } => "E0204",
+            UnknownImport { .. } => "E0205",
+            ImportCycle { .. } => "E0206",
+            ImportTooDeep { .. } => "E0207",
+            UnknownFunction { .. } => "E0208",
+            ArgumentCount { .. } => "E0209",
+            UnknownArgument { .. } => "E0210",
+            MissingArgument { .. } => "E0211",
+            DuplicateArgument { .. } => "E0212",
+            PositionalAfterNamed => "E0213",
+            UnknownChoice { .. } => "E0214",
+            UnknownField { .. } => "E0215",
+            UnknownParticle { .. } => "E0216",
+            WrongKind { .. } => "E0217",
+            NotAllowedHere { .. } => "E0218",
+            SecondSimulate => "E0219",
+            DimensionMismatch { .. } => "E0301",
+            IncompatibleOperands { .. } => "E0302",
+            TypeMismatch { .. } => "E0303",
+            BadPower { .. } => "E0304",
+            NotDimensionless { .. } => "E0305",
+            OddSqrt { .. } => "E0306",
+            NotConstant { .. } => "E0307",
+            NotInteger { .. } => "E0308",
+            NonFinite { .. } => "E0309",
+            IndexOutOfRange { .. } => "E0310",
+            DivisionByZero => "E0311",
+            TooManyParticles { .. } => "E0312",
+            TooManyIterations { .. } => "E0313",
+            DependsOnState { .. } => "E0314",
+            NotPositive { .. } => "E0401",
+            Negative { .. } => "E0402",
+            SelfConnection { .. } => "E0403",
+            ForeignParticle { .. } => "E0404",
+            RestitutionRange { .. } => "E0405",
+            UnknownOutput { .. } => "E0406",
+            Unsupported { .. } => "W0407",
+            ZeroNormal => "E0408",
+            EndWithoutTable => "E0410",
+            MissingStartValue { .. } => "E0411",
+            NotNegativeExponent { .. } => "E0412",
+            MissingItem { .. } => "E0409",
+            MissingDataFile { .. } => "W0501",
+            DataFile { .. } => "E0502",
+            UnknownSetTarget { .. } => "E0601",
+            BadSetValue { .. } => "E0602",
+            UnusedParameter { .. } => "W0603",
+        }
+    }
+
+    /// How bad this problem is.
+    pub fn severity(&self) -> Severity {
+        if self.code().starts_with('W') { Severity::Warning } else { Severity::Error }
+    }
+
+    /// The one-line message.
+    pub fn message(&self) -> String {
+        use Problem::*;
+        match self {
+            Syntax { expected, found } => format!("expected {expected}, found {found}"),
+            UnknownUnit { name, .. } => format!("unknown unit `{name}`"),
+            NestingTooDeep { limit } => format!("nesting deeper than {limit} levels"),
+            NumberOutOfRange { text } => format!("the number `{text}` is out of range"),
+            NotUtf8 => "the file is not UTF-8 text".into(),
+            FileTooLarge { bytes, limit } => {
+                format!(
+                    "the file is {} large; a model file may be at most {}",
+                    human_bytes(*bytes),
+                    human_bytes(*limit)
+                )
+            }
+            EmptyFile => "the file defines nothing".into(),
+            InvalidEscape { escape } => format!("unknown escape `{escape}` in a string"),
+            Unclosed { delimiter } => format!("this `{delimiter}` is never closed"),
+            UnknownName { name, .. } => format!("cannot find `{name}` in this scope"),
+            Duplicate { kind, name } => format!("the {kind} `{name}` is defined twice"),
+            UnknownProperty { element, name, .. } => format!("a {element} has no property `{name}`"),
+            MissingProperty { element, name } => format!("this {element} needs a `{name}`"),
+            UnknownImport { path, .. } => format!("cannot find the module `{path}`"),
+            ImportCycle { chain } => format!("import cycle: {}", chain.join(" -> ")),
+            ImportTooDeep { limit } => format!("imports nest deeper than {limit} files"),
+            UnknownFunction { name, .. } => format!("there is no function or model `{name}`"),
+            ArgumentCount { callee, expected, found } => {
+                format!(
+                    "`{callee}` takes {expected}, but {found} {} given",
+                    if *found == 1 { "was" } else { "were" }
+                )
+            }
+            UnknownArgument { callee, name, .. } => format!("`{callee}` has no argument `{name}`"),
+            MissingArgument { callee, name } => format!("`{callee}` needs the argument `{name}`"),
+            DuplicateArgument { callee, name } => {
+                format!("the argument `{name}` of `{callee}` is given twice")
+            }
+            PositionalAfterNamed => "a positional argument cannot follow a named one".into(),
+            UnknownChoice { property, found, .. } => format!("`{found}` is not a valid {property}"),
+            UnknownField { base, field, .. } => format!("`{base}` has no `{field}`"),
+            UnknownParticle { name, .. } => format!("no particle `{name}` in this model"),
+            WrongKind { name, expected, found } => format!("`{name}` is {found}, not {expected}"),
+            NotAllowedHere { what, place } => format!("{what} is not allowed in {place}"),
+            SecondSimulate => "a scenario has only one `simulate` block".into(),
+            DimensionMismatch { context, expected, found } => {
+                format!("{context} must be {expected}, but this is {found}")
+            }
+            IncompatibleOperands { op, left, right } => format!("cannot {op} {left} and {right}"),
+            TypeMismatch { context, expected, found } => {
+                format!("{context} must be {expected}, but this is {found}")
+            }
+            BadPower { reason } => format!("invalid power: {reason}"),
+            NotDimensionless { function, found } => {
+                format!("`{function}` needs a dimensionless argument, but this is {found}")
+            }
+            OddSqrt { found } => format!("the square root of {found} has no physical unit"),
+            NotConstant { what } => format!("{what} must be known when the model is compiled"),
+            NotInteger { what, value } => format!("{what} must be a whole number, but this is {value}"),
+            NonFinite { what } => format!("{what} is not a finite number"),
+            IndexOutOfRange { name, index, len } => {
+                format!("index {index} is outside `{name}`, which has {len} element{}", plural(*len))
+            }
+            DivisionByZero => "division by zero".into(),
+            TooManyParticles { count, limit } => {
+                format!("this cargo has {count} particles; the limit is {limit}")
+            }
+            TooManyIterations { count, limit } => {
+                format!("the loops of this model run {count} times; the limit is {limit}")
+            }
+            DependsOnState { what } => format!("{what} must be known before the run starts"),
+            EndWithoutTable => "`until = end` needs a vehicle whose motion is a table or a course".into(),
+            MissingStartValue { particle } => format!("the start gives no height for `{particle}`"),
+            NotNegativeExponent { what, value } => format!("{what} must be negative, but it is {value}"),
+            NotPositive { what, value } => format!("{what} must be positive, but it is {value}"),
+            Negative { what, value } => format!("{what} must not be negative, but it is {value}"),
+            SelfConnection { element, particle } => format!("this {element} joins `{particle}` to itself"),
+            ForeignParticle { particle, cargo } => {
+                format!("`{particle}` belongs to the cargo `{cargo}`, not to this one")
+            }
+            RestitutionRange { value } => format!("a restitution must lie in [0, 1], but it is {value}"),
+            UnknownOutput { name, .. } => format!("there is no output `{name}`"),
+            Unsupported { particle } => format!("the particle `{particle}` rests on nothing"),
+            ZeroNormal => "the shelf normal has zero length".into(),
+            MissingItem { what } => format!("the scenario has no {what}"),
+            MissingDataFile { path, reason } => format!("cannot read the data file `{path}`: {reason}"),
+            DataFile { path, message } => format!("in the data file `{path}`: {message}"),
+            UnknownSetTarget { name, .. } => format!("`--set {name}=...` matches no parameter"),
+            BadSetValue { name, message } => {
+                format!("the value given to `--set {name}` is invalid: {message}")
+            }
+            UnusedParameter { name } => format!("the parameter `{name}` is never used"),
+        }
+    }
+
+    /// The text under the primary caret.
+    pub fn label(&self) -> String {
+        use Problem::*;
+        match self {
+            Syntax { .. } => "unexpected here".into(),
+            UnknownUnit { .. } => "not a unit".into(),
+            NestingTooDeep { .. } => "too deep".into(),
+            NumberOutOfRange { .. } => "does not fit in a 64-bit float".into(),
+            NotUtf8 | FileTooLarge { .. } | EmptyFile => String::new(),
+            InvalidEscape { .. } => "unknown escape".into(),
+            Unclosed { .. } => "opened here".into(),
+            UnknownName { .. } => "not found".into(),
+            Duplicate { .. } => "defined again here".into(),
+            UnknownProperty { .. } => "unknown property".into(),
+            MissingProperty { name, .. } => format!("missing `{name}`"),
+            UnknownImport { .. } => "not found".into(),
+            ImportCycle { .. } => "imported again here".into(),
+            ImportTooDeep { .. } => "too deep".into(),
+            UnknownFunction { .. } => "not found".into(),
+            ArgumentCount { .. } => "wrong number of arguments".into(),
+            UnknownArgument { .. } => "unknown argument".into(),
+            MissingArgument { .. } => "missing argument".into(),
+            DuplicateArgument { .. } => "given again here".into(),
+            PositionalAfterNamed => "positional argument".into(),
+            UnknownChoice { .. } => "not a valid choice".into(),
+            UnknownField { .. } => "no such field".into(),
+            UnknownParticle { .. } => "not a particle of this model".into(),
+            WrongKind { found, .. } => format!("this is {found}"),
+            NotAllowedHere { .. } => "not allowed here".into(),
+            SecondSimulate => "second `simulate`".into(),
+            DimensionMismatch { found, .. } => format!("this is {found}"),
+            IncompatibleOperands { .. } => "incompatible units".into(),
+            TypeMismatch { found, .. } => format!("this is {found}"),
+            BadPower { .. } => "invalid power".into(),
+            NotDimensionless { found, .. } => format!("this is {found}"),
+            OddSqrt { .. } => "odd power".into(),
+            NotConstant { .. } => "depends on a run-time value".into(),
+            NotInteger { .. } => "not a whole number".into(),
+            NonFinite { .. } => "infinite or NaN".into(),
+            IndexOutOfRange { .. } => "out of range".into(),
+            DivisionByZero => "this is zero".into(),
+            TooManyParticles { .. } => "too many particles".into(),
+            TooManyIterations { .. } => "too many iterations".into(),
+            DependsOnState { .. } => "depends on the simulation state".into(),
+            EndWithoutTable => "needs a motion table".into(),
+            MissingStartValue { .. } => "incomplete start".into(),
+            NotNegativeExponent { .. } => "not negative".into(),
+            NotPositive { .. } => "not positive".into(),
+            Negative { .. } => "negative".into(),
+            SelfConnection { .. } => "same particle at both ends".into(),
+            ForeignParticle { .. } => "particle of another cargo".into(),
+            RestitutionRange { .. } => "outside [0, 1]".into(),
+            UnknownOutput { .. } => "unknown output".into(),
+            Unsupported { .. } => "no spring or damper path to a contact".into(),
+            ZeroNormal => "zero vector".into(),
+            MissingItem { .. } => String::new(),
+            MissingDataFile { .. } | DataFile { .. } => "referred to here".into(),
+            UnknownSetTarget { .. } | BadSetValue { .. } => String::new(),
+            UnusedParameter { .. } => "declared here".into(),
+        }
+    }
+
+    /// A hint that helps fix the problem, where one does.
+    pub fn hint(&self) -> Option<String> {
+        use Problem::*;
+        let did_you_mean = |s: &Option<String>| s.as_ref().map(|s| format!("did you mean `{s}`?"));
+        match self {
+            UnknownUnit { suggestion, .. } => did_you_mean(suggestion).or_else(|| {
+                Some(
+                    "units are SI names such as `m`, `mm`, `kg`, `N/m`, `m/s^2`; see docs/language.md".into(),
+                )
+            }),
+            NestingTooDeep { .. } => Some("split the expression with `let` or `param` definitions".into()),
+            NumberOutOfRange { .. } => Some("the largest finite number is about 1.8e308".into()),
+            FileTooLarge { .. } => {
+                Some("generate repeated structure with `for` loops and particle arrays".into())
+            }
+            EmptyFile => Some(
+                "a scenario needs at least a `vehicle`, a `mount`, a `cargo` and a `simulate` block".into(),
+            ),
+            InvalidEscape { .. } => Some(r#"the escapes are `\"`, `\\`, `\n` and `\t`"#.into()),
+            UnknownName { suggestion, .. }
+            | UnknownProperty { suggestion, .. }
+            | UnknownFunction { suggestion, .. }
+            | UnknownArgument { suggestion, .. }
+            | UnknownParticle { suggestion, .. }
+            | UnknownSetTarget { suggestion, .. } => did_you_mean(suggestion),
+            UnknownField { suggestion, choices, .. } | UnknownOutput { suggestion, choices, .. } => {
+                did_you_mean(suggestion).or_else(|| {
+                    (!choices.is_empty()).then(|| format!("the choices are {}", list_choices(choices)))
+                })
+            }
+            UnknownImport { searched, .. } => Some(format!("looked for {}", searched.join(", "))),
+            UnknownChoice { choices, .. } => Some(format!("the choices are {}", list_choices(choices))),
+            PositionalAfterNamed => Some("give this argument by name too".into()),
+            IncompatibleOperands { .. } => Some("both sides must have the same physical dimension".into()),
+            BadPower { .. } => Some("a dimensioned base needs a constant, whole-number exponent".into()),
+            NotConstant { .. } => {
+                Some("use numbers, `param`s or model arguments with constant values".into())
+            }
+            Unsupported { .. } => Some("connect it to a contact, or it falls forever".into()),
+            ZeroNormal => Some("give the direction the shelf faces, e.g. `(0, 0, 1)`".into()),
+            DependsOnState { .. } => Some(
+                "masses, stiffnesses and start values may use parameters, not outputs such as forces".into(),
+            ),
+            EndWithoutTable => Some("give a time, e.g. `until = 1.5 s`".into()),
+            MissingStartValue { .. } => {
+                Some("give every particle a height, or use `drop(h)` or `settled`".into())
+            }
+            MissingDataFile { .. } => Some("`check` goes on without it, but `run` needs it".into()),
+            RestitutionRange { .. } => {
+                Some("0 is perfectly inelastic (the paper), 1 perfectly elastic".into())
+            }
+            _ => None,
+        }
+    }
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
+}
+
+fn list_choices<S: AsRef<str>>(choices: &[S]) -> String {
+    let mut out = String::new();
+    for (i, c) in choices.iter().enumerate() {
+        if i > 0 {
+            out.push_str(if i + 1 == choices.len() { " and " } else { ", " });
+        }
+        let _ = write!(out, "`{}`", c.as_ref());
+    }
+    out
+}
+
+fn human_bytes(n: usize) -> String {
+    if n >= 1 << 20 {
+        format!("{:.1} MiB", n as f64 / (1u64 << 20) as f64)
+    } else if n >= 1 << 10 {
+        format!("{:.1} KiB", n as f64 / 1024.0)
+    } else {
+        format!("{n} bytes")
+    }
+}
+
+/// A problem at a place in a model file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diagnostic {
+    /// What is wrong.
+    pub problem: Problem,
+    /// Where (`None` for problems of a whole file, such as `NotUtf8`, when no text is loaded).
+    pub span: Span,
+    /// Further places that explain the problem, with their label text.
+    pub related: Vec<(Span, String)>,
+}
+
+impl Diagnostic {
+    /// A diagnostic of `problem` at `span`.
+    pub fn new(problem: Problem, span: Span) -> Diagnostic {
+        Diagnostic { problem, span, related: Vec::new() }
+    }
+
+    /// Adds a related place with a label.
+    pub fn with_related(mut self, span: Span, label: impl Into<String>) -> Diagnostic {
+        self.related.push((span, label.into()));
+        self
+    }
+
+    /// The severity of the problem.
+    pub fn severity(&self) -> Severity {
+        self.problem.severity()
+    }
+
+    fn to_codespan(&self) -> CsDiagnostic<FileId> {
+        let severity = match self.severity() {
+            Severity::Error => CsSeverity::Error,
+            Severity::Warning => CsSeverity::Warning,
+        };
+        let mut labels = vec![
+            Label::new(LabelStyle::Primary, self.span.file, self.span.range())
+                .with_message(self.problem.label()),
+        ];
+        for (span, text) in &self.related {
+            labels
+                .push(Label::new(LabelStyle::Secondary, span.file, span.range()).with_message(text.clone()));
+        }
+        let mut notes = Vec::new();
+        if let Some(hint) = self.problem.hint() {
+            notes.push(format!("hint: {hint}"));
+        }
+        CsDiagnostic::new(severity)
+            .with_code(self.problem.code())
+            .with_message(self.problem.message())
+            .with_labels(labels)
+            .with_notes(notes)
+    }
+}
+
+/// How diagnostics are rendered.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Style {
+    /// Source excerpts with carets, no colour (tests, pipes, `NO_COLOR`).
+    Plain,
+    /// One line each: `file:line:col: error[E0101]: message`.
+    Short,
+}
+
+/// Renders diagnostics as text (no colour), in the given style.
+pub fn render(sources: &SourceMap, diagnostics: &[Diagnostic], style: Style) -> String {
+    let mut out = String::new();
+    for d in diagnostics {
+        match style {
+            Style::Short => {
+                let (line, col) = sources.line_col(d.span.file, d.span.start as usize);
+                let sev = match d.severity() {
+                    Severity::Error => "error",
+                    Severity::Warning => "warning",
+                };
+                let _ = writeln!(
+                    out,
+                    "{}:{line}:{col}: {sev}[{}]: {}",
+                    sources.file(d.span.file).name,
+                    d.problem.code(),
+                    d.problem.message()
+                );
+            }
+            Style::Plain => {
+                let config = term::Config::default();
+                if term::emit_to_string(&mut out, &config, sources, &d.to_codespan()).is_err() {
+                    // The span does not fit the file (a bug, never user input): still say what is wrong.
+                    let _ = writeln!(out, "error[{}]: {}", d.problem.code(), d.problem.message());
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Renders diagnostics in colour to a terminal stream.
+pub fn emit_colored(
+    sources: &SourceMap,
+    diagnostics: &[Diagnostic],
+    stream: &mut dyn term::WriteStyle,
+) -> Result<(), files::Error> {
+    let config = term::Config::default();
+    for d in diagnostics {
+        term::emit_to_write_style(stream, &config, sources, &d.to_codespan())?;
+    }
+    Ok(())
+}
+
+/// Collects diagnostics while a phase runs, so every error is reported, not just the first.
+#[derive(Debug, Default)]
+pub struct Diagnostics {
+    list: Vec<Diagnostic>,
+}
+
+impl Diagnostics {
+    /// An empty collection.
+    pub fn new() -> Diagnostics {
+        Diagnostics::default()
+    }
+
+    /// Records a problem at a span.
+    pub fn report(&mut self, problem: Problem, span: Span) {
+        self.list.push(Diagnostic::new(problem, span));
+    }
+
+    /// Records a prepared diagnostic.
+    pub fn push(&mut self, diagnostic: Diagnostic) {
+        self.list.push(diagnostic);
+    }
+
+    /// True when at least one error (not only warnings) was reported.
+    pub fn has_errors(&self) -> bool {
+        self.list.iter().any(|d| d.severity() == Severity::Error)
+    }
+
+    /// The number of errors.
+    pub fn error_count(&self) -> usize {
+        self.list.iter().filter(|d| d.severity() == Severity::Error).count()
+    }
+
+    /// Everything reported, in source order within each file.
+    pub fn into_vec(mut self) -> Vec<Diagnostic> {
+        self.list.sort_by_key(|d| (d.span.file, d.span.start, d.severity() == Severity::Warning));
+        self.list.dedup();
+        self.list
+    }
+
+    /// Everything reported so far.
+    pub fn as_slice(&self) -> &[Diagnostic] {
+        &self.list
+    }
+
+    /// Moves everything from `other` in.
+    pub fn extend(&mut self, other: Diagnostics) {
+        self.list.extend(other.list);
+    }
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "error[{}]: {}", self.code(), self.message())
+    }
+}
+
+/// The closest candidate to `name` by edit distance, if it is close enough to be a likely typo.
+pub fn suggest<'a, I: IntoIterator<Item = &'a str>>(name: &str, candidates: I) -> Option<String> {
+    let mut best: Option<(usize, &str)> = None;
+    for c in candidates {
+        if c == name {
+            continue;
+        }
+        let d = edit_distance(name, c);
+        let limit = (name.chars().count().max(c.chars().count()) / 3).max(1);
+        if d <= limit && best.is_none_or(|(bd, bc)| d < bd || (d == bd && c < bc)) {
+            best = Some((d, c));
+        }
+    }
+    best.map(|(_, c)| c.to_string())
+}
+
+/// Levenshtein distance over characters.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    let mut cur = vec![0; b.len() + 1];
+    for (i, ca) in a.chars().enumerate() {
+        cur[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let cost = usize::from(ca != cb);
+            cur[j + 1] = (prev[j] + cost).min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        std::mem::swap(&mut prev, &mut cur);
+    }
+    prev[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions_pick_the_closest_name() {
+        assert_eq!(suggest("stifness", ["stiffness", "damping", "mass"]), Some("stiffness".into()));
+        assert_eq!(suggest("zzz", ["stiffness", "damping"]), None);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+    }
+
+    #[test]
+    fn line_and_column_are_one_based() {
+        let mut map = SourceMap::new();
+        let f = map.add("a.stow", "ab\ncd\n");
+        assert_eq!(map.line_col(f, 0), (1, 1));
+        assert_eq!(map.line_col(f, 4), (2, 2));
+        assert_eq!(map.line_col(f, 6), (3, 1));
+    }
+}

@@ -1,0 +1,16 @@
+//! `stow`: a model compiler for the durability of off-road vehicle stowage.
+//!
+//! A `.stow` scenario (cargo particles, springs, dampers, contacts with a shelf, the mount pose
+//! on a moving hull, fatigue blocks) goes through the phases below, each its own module:
+//!
+//! `syntax` (text to AST) → `sema` (names, imports, units: a checked scenario) → `ir` (the
+//! hybrid system: states, modes, guards, resets, outputs; and its interpreter) → `codegen`
+//! (native code with cranelift) → `solve` (the event-locating integrator) → `fatigue`
+//! (rainflow, strain-life, damage). `motion` supplies the hull inputs; `cli` is the only
+//! module that touches files or the terminal.
+
+pub mod cli;
+pub mod diag;
+pub mod ir;
+pub mod sema;
+pub mod syntax;

@@ -1,0 +1,1206 @@
+//! The top-level items of a scenario: parameters, vehicles and their motions, mounts,
+//! cargos and their start conditions, outputs, `simulate` and `fatigue` blocks, materials.
+//!
+//! Items are checked by kind, in the order their references need (parameters, vehicles,
+//! mounts, cargos, outputs, simulate, fatigue), so an item may refer to one written later.
+
+use std::path::Path;
+
+use super::eval::{Scope, found_text};
+use super::model::Props;
+use super::scenario::*;
+use super::units::{Dim, STANDARD_GRAVITY};
+use super::value::{CallArg, Ref, Value};
+use super::{Checker, Loaded, Purpose};
+use crate::diag::{Diagnostic, Problem, Span, suggest};
+use crate::ir::expr::{ExprId, Func1, Node};
+use crate::syntax::ast::{self, ItemKind};
+
+impl Checker<'_> {
+    /// Checks each model and material of the root file on its own, with its defaults.
+    pub(super) fn check_definitions(&mut self, root: &Loaded) {
+        let params_before = self.params.len();
+        let signals_before = self.signals.len();
+        for item in &root.ast.items {
+            match &item.kind {
+                ItemKind::Model(m) => {
+                    let c = self.new_cargo(&m.name.name, &m.name.name, usize::MAX, item.span);
+                    self.instantiate_model(c, m, Vec::new(), m.name.span, true);
+                    self.check_supported(c);
+                    self.cargos.truncate(c);
+                }
+                ItemKind::Material(m) => {
+                    let scope = Scope::new();
+                    let _ = self.instantiate_material(&scope, m, Vec::new(), m.name.span, true, &m.name.name);
+                }
+                _ => {}
+            }
+        }
+        // The stand-alone checks leave nothing behind in the scenario.
+        self.params.truncate(params_before);
+        for s in self.signals.drain(signals_before..) {
+            self.signal_ids.remove(&s);
+        }
+    }
+
+    pub(super) fn check_scenario(&mut self, root: &Loaded, name: String) -> Option<Scenario> {
+        let mut scope = Scope::new();
+        let items = &root.ast.items;
+        // Parameters, in order: each may use the ones before it.
+        for item in items {
+            if let ItemKind::Param { name, value } = &item.kind {
+                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
+                let mut v = self.eval(&scope, value);
+                if let Some(o) = self.take_override(&name.name) {
+                    v = self.checked_override(&o, v, value.span);
+                }
+                let v = self.bind_param_value(name.name.clone(), v, value.span);
+                if !scope.bind(&name.name, v) {
+                    self.report(Problem::Duplicate { kind: "parameter", name: name.name.clone() }, name.span);
+                }
+            }
+        }
+        for item in items {
+            if let ItemKind::Vehicle { name, body } = &item.kind {
+                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
+                let motion = self.motion(&scope, body);
+                let index = self.vehicles.len();
+                self.vehicles.push(Vehicle {
+                    name: name.name.clone(),
+                    motion: motion.unwrap_or(MotionSpec::Stationary { g: STANDARD_GRAVITY }),
+                    span: item.span,
+                });
+                self.bind_top(&mut scope, name, Value::Ref(Ref::Vehicle(index)));
+            }
+        }
+        for item in items {
+            if let ItemKind::Mount { name, vehicle, body } = &item.kind {
+                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
+                let v = match scope.get(&vehicle.name) {
+                    Some(Value::Ref(Ref::Vehicle(v))) => Some(*v),
+                    Some(other) => {
+                        let found = other.kind_name();
+                        self.report(
+                            Problem::WrongKind { name: vehicle.name.clone(), expected: "a vehicle", found },
+                            vehicle.span,
+                        );
+                        None
+                    }
+                    None => {
+                        let names: Vec<&str> = self.vehicles.iter().map(|v| v.name.as_str()).collect();
+                        let suggestion = suggest(&vehicle.name, names);
+                        self.report(
+                            Problem::UnknownName { name: vehicle.name.clone(), suggestion },
+                            vehicle.span,
+                        );
+                        None
+                    }
+                };
+                let mount = self.mount(&scope, name, v.unwrap_or(usize::MAX), body, item.span);
+                let index = self.mounts.len();
+                self.mounts.push(mount);
+                self.bind_top(&mut scope, name, Value::Ref(Ref::Mount(index)));
+            }
+        }
+        for item in items {
+            if let ItemKind::Cargo { name, model, args, mount, body } = &item.kind {
+                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
+                self.cargo(&mut scope, name, model, args, mount, body, item.span);
+            }
+        }
+        let mut outputs: Vec<Output> = Vec::new();
+        for item in items {
+            if let ItemKind::Output { name, value } = &item.kind {
+                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
+                let v = self.eval(&scope, value);
+                let unit = match &v {
+                    Value::Num { unit: Some(u), .. } => Some(u.clone()),
+                    _ => None,
+                };
+                let Some((e, dim)) = self.expect_num(v, value.span, "an output", None) else { continue };
+                if let Some(prev) = outputs.iter().find(|o| o.name == name.name) {
+                    let d = Diagnostic::new(
+                        Problem::Duplicate { kind: "output", name: name.name.clone() },
+                        name.span,
+                    )
+                    .with_related(prev.span, "first defined here");
+                    self.diags.push(d);
+                    continue;
+                }
+                let dim = dim.unwrap_or(Dim::NONE);
+                let _ = unit;
+                outputs.push(Output {
+                    name: name.name.clone(),
+                    value: e,
+                    dim,
+                    unit: dim.si_unit(),
+                    span: name.span,
+                });
+            }
+        }
+        let simulate = self.simulate(&scope, items, root);
+        let mut fatigue = Vec::new();
+        for item in items {
+            if let ItemKind::Fatigue { name, body } = &item.kind {
+                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
+                if fatigue.iter().any(|f: &FatigueBlock| f.name == name.name) {
+                    self.report(
+                        Problem::Duplicate { kind: "fatigue block", name: name.name.clone() },
+                        name.span,
+                    );
+                    continue;
+                }
+                if let Some(block) = self.fatigue_block(&scope, name, body, item.span) {
+                    fatigue.push(block);
+                }
+            }
+        }
+        self.check_scenario_completeness(root, &simulate);
+        let simulate = simulate?;
+        Some(Scenario {
+            name,
+            pool: std::mem::take(&mut self.pool),
+            params: std::mem::take(&mut self.params),
+            vehicles: std::mem::take(&mut self.vehicles),
+            mounts: std::mem::take(&mut self.mounts),
+            cargos: std::mem::take(&mut self.cargos),
+            signals: std::mem::take(&mut self.signals),
+            outputs,
+            simulate,
+            fatigue,
+        })
+    }
+
+    fn bind_top(&mut self, scope: &mut Scope, name: &ast::Ident, value: Value) {
+        if !scope.bind(&name.name, value) {
+            self.report(Problem::Duplicate { kind: "name", name: name.name.clone() }, name.span);
+        }
+    }
+
+    fn check_scenario_completeness(&mut self, root: &Loaded, simulate: &Option<Simulate>) {
+        let at_start = Span::new(root.file, 0..0);
+        if self.vehicles.is_empty() {
+            self.report(Problem::MissingItem { what: "`vehicle`" }, at_start);
+        }
+        if self.mounts.is_empty() {
+            self.report(Problem::MissingItem { what: "`mount`" }, at_start);
+        }
+        if self.cargos.is_empty() {
+            self.report(Problem::MissingItem { what: "`cargo`" }, at_start);
+        }
+        if let Some(s) = simulate
+            && s.until == Until::End
+            && !self.vehicles.iter().any(|v| matches!(v.motion, MotionSpec::Table(_) | MotionSpec::Course(_)))
+        {
+            self.report(Problem::EndWithoutTable, s.span);
+        }
+    }
+
+    /// `motion = stationary(...) | table(...) | course(...)`.
+    fn motion(&mut self, scope: &Scope, body: &ast::Block) -> Option<MotionSpec> {
+        let mut props = self.props(scope, body, "vehicle", &["motion"]);
+        let Some((value, span)) = props.take("motion") else {
+            return Some(MotionSpec::Stationary { g: STANDARD_GRAVITY });
+        };
+        let (name, args) = match value {
+            Value::Symbol(s) => (s, Vec::new()),
+            Value::Call { name, args } => (name, args),
+            Value::Error => return None,
+            other => {
+                let found = other.kind_name();
+                self.report(
+                    Problem::TypeMismatch {
+                        context: "a motion".into(),
+                        expected: "`stationary`, `table(...)` or `course(...)`",
+                        found,
+                    },
+                    span,
+                );
+                return None;
+            }
+        };
+        match name.as_str() {
+            "stationary" => {
+                let mut a = self.call_props("stationary", &["g"], args, span);
+                let g = match a.take("g") {
+                    Some((v, s)) => {
+                        self.const_number(&v, s, "the gravity of `stationary`", Some(Dim::ACCELERATION))?
+                    }
+                    None => STANDARD_GRAVITY,
+                };
+                if g.is_nan() || g < 0.0 {
+                    self.report(Problem::Negative { what: "the gravity".into(), value: g.to_string() }, span);
+                }
+                Some(MotionSpec::Stationary { g })
+            }
+            "table" => self.table(args, span).map(MotionSpec::Table),
+            "course" => self.course(args, span).map(MotionSpec::Course),
+            other => {
+                let suggestion = suggest(other, ["stationary", "table", "course"]);
+                self.report(Problem::UnknownFunction { name: other.to_string(), suggestion }, span);
+                None
+            }
+        }
+    }
+
+    /// A call's arguments as properties (positional ones take the parameters in order).
+    fn call_props(&mut self, callee: &str, params: &[&str], args: Vec<CallArg>, span: Span) -> Props {
+        let slots = self.match_args(callee, params, args, span);
+        let mut props = Props::empty(span);
+        for (name, arg) in params.iter().zip(slots) {
+            if let Some(arg) = arg {
+                props.insert(name, arg.value, arg.span);
+            }
+        }
+        props
+    }
+
+    fn table(&mut self, args: Vec<CallArg>, span: Span) -> Option<TableSpec> {
+        let params = ["path", "format", "columns", "units", "offset", "repeat", "from", "to", "scale"];
+        let mut a = self.call_props("table", &params, args, span);
+        let written = match a.take("path") {
+            Some((Value::Str(s), _)) => s,
+            Some((Value::Error, _)) => return None,
+            Some((other, s)) => {
+                let found = other.kind_name();
+                self.report(
+                    Problem::TypeMismatch {
+                        context: "the file of `table`".into(),
+                        expected: "a string",
+                        found,
+                    },
+                    s,
+                );
+                return None;
+            }
+            None => {
+                self.report(Problem::MissingArgument { callee: "table".into(), name: "path".into() }, span);
+                return None;
+            }
+        };
+        let format = match a.take("format") {
+            None => TableFormat::Canonical,
+            Some((v, s)) => {
+                match self.expect_choice(&v, s, "table format", &["canonical", "imu", "kinematics"])? {
+                    "imu" => TableFormat::Imu,
+                    "kinematics" => TableFormat::Kinematics,
+                    _ => TableFormat::Canonical,
+                }
+            }
+        };
+        let mut columns = Vec::new();
+        if let Some((v, s)) = a.take("columns") {
+            match v {
+                Value::Record(entries) => {
+                    for (channel, value, _) in entries {
+                        match value {
+                            Value::Str(col) => columns.push((channel, col)),
+                            Value::Symbol(col) => columns.push((channel, col)),
+                            other => {
+                                let found = other.kind_name();
+                                self.report(
+                                    Problem::TypeMismatch {
+                                        context: "a column name".into(),
+                                        expected: "a string",
+                                        found,
+                                    },
+                                    s,
+                                );
+                            }
+                        }
+                    }
+                }
+                Value::Error => {}
+                other => {
+                    let found = other.kind_name();
+                    self.report(
+                        Problem::TypeMismatch {
+                            context: "`columns`".into(),
+                            expected: "a record `{ wx = \"gyro_x\", ... }`",
+                            found,
+                        },
+                        s,
+                    );
+                }
+            }
+        }
+        let mut units = Vec::new();
+        if let Some((v, s)) = a.take("units") {
+            match v {
+                Value::Record(entries) => {
+                    for (channel, value, vspan) in entries {
+                        // A unit is written as a quantity of one: `1 gn`, `1 deg/s`, or a bare
+                        // unit name, which the grammar reads as a name: `gn`.
+                        let factor = match &value {
+                            Value::Symbol(word) => super::units::unit(word).map(|u| u.factor),
+                            Value::Num { .. } => self.const_number(&value, vspan, "a unit factor", None),
+                            _ => None,
+                        };
+                        match factor {
+                            Some(f) => units.push((channel, f)),
+                            None => {
+                                let found = value.kind_name();
+                                self.report(
+                                    Problem::TypeMismatch {
+                                        context: "a column unit".into(),
+                                        expected: "a unit such as `1 gn` or `1 deg/s`",
+                                        found,
+                                    },
+                                    vspan,
+                                );
+                            }
+                        }
+                    }
+                }
+                Value::Error => {}
+                other => {
+                    let found = other.kind_name();
+                    self.report(
+                        Problem::TypeMismatch {
+                            context: "`units`".into(),
+                            expected: "a record `{ ax = 1 gn, ... }`",
+                            found,
+                        },
+                        s,
+                    );
+                }
+            }
+        }
+        let offset = match a.take("offset") {
+            None => [0.0; 3],
+            Some((v, s)) => self.const_vector3(&v, s, "the offset of the IMU", Dim::LENGTH)?,
+        };
+        let repeat = match a.take("repeat") {
+            None => 1,
+            Some((v, s)) => {
+                let n = self.const_integer(&v, s, "`repeat`")?;
+                if n < 1 {
+                    self.report(Problem::NotPositive { what: "`repeat`".into(), value: n.to_string() }, s);
+                    return None;
+                }
+                u32::try_from(n).unwrap_or(u32::MAX)
+            }
+        };
+        let from = match a.take("from") {
+            None => None,
+            Some((v, s)) => Some(self.const_number(&v, s, "the start of the window", Some(Dim::TIME))?),
+        };
+        let to = match a.take("to") {
+            None => None,
+            Some((v, s)) => Some(self.const_number(&v, s, "the end of the window", Some(Dim::TIME))?),
+        };
+        let scale = match a.take("scale") {
+            None => 1.0,
+            Some((v, s)) => self.const_number(&v, s, "`scale`", Some(Dim::NONE))?,
+        };
+        let base = self.base_dirs.last().cloned().unwrap_or_default();
+        let path = base.join(&written);
+        self.check_data_file(&path, &written, span);
+        Some(TableSpec { path, written, format, columns, units, offset, repeat, from, to, scale, span })
+    }
+
+    fn check_data_file(&mut self, path: &Path, written: &str, span: Span) {
+        if let Err(e) = self.loader.data_file_exists(path) {
+            let reason = match e {
+                super::LoadError::NotFound => "no such file".to_string(),
+                super::LoadError::Unreadable(r) => r,
+            };
+            let problem = Problem::MissingDataFile { path: written.to_string(), reason: reason.clone() };
+            match self.purpose {
+                Purpose::Check => self.report(problem, span),
+                Purpose::Run => {
+                    self.report(Problem::DataFile { path: written.to_string(), message: reason }, span)
+                }
+            }
+        }
+    }
+
+    fn course(&mut self, args: Vec<CallArg>, span: Span) -> Option<CourseSpec> {
+        let mut a = self.call_props("course", &["class", "speed", "length", "seed", "sample"], args, span);
+        let class = match a.take("class") {
+            Some((v, s)) => {
+                let choice =
+                    self.expect_choice(&v, s, "road class", &["A", "B", "C", "D", "E", "F", "G", "H"])?;
+                choice.chars().next()?
+            }
+            None => {
+                self.report(Problem::MissingArgument { callee: "course".into(), name: "class".into() }, span);
+                return None;
+            }
+        };
+        let mut required = |this: &mut Self, name: &'static str, what: &'static str, dim: Dim| match a
+            .take(name)
+        {
+            Some((v, s)) => {
+                let x = this.const_number(&v, s, what, Some(dim))?;
+                if x <= 0.0 {
+                    this.report(Problem::NotPositive { what: what.into(), value: x.to_string() }, s);
+                    return None;
+                }
+                Some(x)
+            }
+            None => {
+                this.report(Problem::MissingArgument { callee: "course".into(), name: name.into() }, span);
+                None
+            }
+        };
+        let speed = required(self, "speed", "the speed of a course", Dim::VELOCITY);
+        let length = required(self, "length", "the length of a course", Dim::LENGTH);
+        let seed = match a.take("seed") {
+            None => 1,
+            Some((v, s)) => {
+                let n = self.const_integer(&v, s, "a seed")?;
+                u64::try_from(n).unwrap_or(0)
+            }
+        };
+        let sample_rate = match a.take("sample") {
+            None => 1000.0,
+            Some((v, s)) => self.const_number(&v, s, "the sample rate of a course", Some(Dim::FREQUENCY))?,
+        };
+        Some(CourseSpec { class, speed: speed?, length: length?, seed, sample_rate, span })
+    }
+
+    fn mount(
+        &mut self,
+        scope: &Scope,
+        name: &ast::Ident,
+        vehicle: usize,
+        body: &ast::Block,
+        span: Span,
+    ) -> Mount {
+        let mut props = self.props(scope, body, "mount", &["at", "normal", "shelf"]);
+        let zero = self.pool.constant(0.0, body.span);
+        let one = self.pool.constant(1.0, body.span);
+        let at = match props.take("at") {
+            Some((v, s)) => {
+                self.param_vector3(v, s, "the position of a mount", Dim::LENGTH).unwrap_or([zero; 3])
+            }
+            None => {
+                self.report(Problem::MissingProperty { element: "mount", name: "at" }, body.span);
+                [zero; 3]
+            }
+        };
+        let normal = match props.take("normal") {
+            Some((v, s)) => match self.param_vector3(v, s, "the normal of a mount", Dim::NONE) {
+                Some(n) => self.normalised(n, s),
+                None => [zero, zero, one],
+            },
+            None => [zero, zero, one],
+        };
+        let shelf = match props.take("shelf") {
+            None => Shelf::Rigid,
+            Some((v, s)) => self.shelf(v, s),
+        };
+        Mount { name: name.name.clone(), vehicle, at, normal, shelf, span }
+    }
+
+    /// The normal divided by its length; reports a zero vector.
+    fn normalised(&mut self, n: [ExprId; 3], span: Span) -> [ExprId; 3] {
+        let squares: Vec<ExprId> = n.iter().map(|&c| self.pool.mul(c, c, span)).collect();
+        let sum = self.pool.add(squares[0], squares[1], span);
+        let sum = self.pool.add(sum, squares[2], span);
+        if let Some(v) = self.eval_now(sum)
+            && v == 0.0
+        {
+            self.report(Problem::ZeroNormal, span);
+            let zero = self.pool.constant(0.0, span);
+            let one = self.pool.constant(1.0, span);
+            return [zero, zero, one];
+        }
+        let norm = self.pool.unary(Func1::Sqrt, sum, span);
+        n.map(|c| self.pool.div(c, norm, span))
+    }
+
+    fn shelf(&mut self, v: Value, span: Span) -> Shelf {
+        let (name, args) = match v {
+            Value::Symbol(s) => (s, Vec::new()),
+            Value::Call { name, args } => (name, args),
+            Value::Error => return Shelf::Rigid,
+            other => {
+                let found = other.kind_name();
+                self.report(
+                    Problem::TypeMismatch {
+                        context: "a shelf".into(),
+                        expected: "`rigid` or `flexible(...)`",
+                        found,
+                    },
+                    span,
+                );
+                return Shelf::Rigid;
+            }
+        };
+        match name.as_str() {
+            "rigid" => Shelf::Rigid,
+            "flexible" => {
+                let mut a = self.call_props("flexible", &["mass", "stiffness", "damping"], args, span);
+                let mass = self.num_prop(&mut a, "mass", "flexible shelf", Dim::MASS, None);
+                let stiffness = self.num_prop(&mut a, "stiffness", "flexible shelf", Dim::STIFFNESS, None);
+                let damping = self.num_prop(&mut a, "damping", "flexible shelf", Dim::DAMPING, Some(0.0));
+                match (mass, stiffness, damping) {
+                    (Some(mass), Some(stiffness), Some(damping)) => {
+                        self.check_positive(mass, "the mass of a flexible shelf", span, true);
+                        self.check_positive(stiffness, "the stiffness of a flexible shelf", span, true);
+                        self.check_positive(damping, "the damping of a flexible shelf", span, false);
+                        Shelf::Flexible { mass, stiffness, damping, span }
+                    }
+                    _ => Shelf::Rigid,
+                }
+            }
+            other => {
+                self.report(
+                    Problem::UnknownChoice {
+                        property: "shelf".into(),
+                        found: other.to_string(),
+                        choices: vec!["rigid", "flexible"],
+                    },
+                    span,
+                );
+                Shelf::Rigid
+            }
+        }
+    }
+
+    /// A 3-vector of parameter expressions with a dimension.
+    fn param_vector3(&mut self, v: Value, span: Span, what: &str, dim: Dim) -> Option<[ExprId; 3]> {
+        match v {
+            Value::Vector { e, dim: d } if e.len() == 3 => {
+                if let Some(d) = d
+                    && d != dim
+                {
+                    let found = found_text(&Value::Vector { e: e.clone(), dim: Some(d) });
+                    self.report(
+                        Problem::DimensionMismatch {
+                            context: what.to_string(),
+                            expected: format!("a vector of {}", dim.describe()),
+                            found,
+                        },
+                        span,
+                    );
+                    return None;
+                }
+                if e.iter().any(|&c| !self.pool.depends_only_on(c, |n| matches!(n, Node::Param(_)))) {
+                    self.report(Problem::DependsOnState { what: what.to_string() }, span);
+                    return None;
+                }
+                Some([e[0], e[1], e[2]])
+            }
+            Value::Error => None,
+            other => {
+                let found = match &other {
+                    Value::Vector { .. } => "a vector without three components",
+                    o => o.kind_name(),
+                };
+                self.report(
+                    Problem::TypeMismatch {
+                        context: what.to_string(),
+                        expected: "a vector `(x, y, z)`",
+                        found,
+                    },
+                    span,
+                );
+                None
+            }
+        }
+    }
+
+    fn const_vector3(&mut self, v: &Value, span: Span, what: &'static str, dim: Dim) -> Option<[f64; 3]> {
+        let e = self.param_vector3(v.clone(), span, what, dim)?;
+        let mut out = [0.0; 3];
+        for (o, c) in out.iter_mut().zip(e) {
+            *o = self.const_number(&Value::num(c, dim), span, what, Some(dim))?;
+        }
+        Some(out)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn cargo(
+        &mut self,
+        scope: &mut Scope,
+        name: &ast::Ident,
+        model: &ast::Ident,
+        args: &[ast::Arg],
+        mount: &ast::Ident,
+        body: &ast::Block,
+        span: Span,
+    ) {
+        let mount_index = match scope.get(&mount.name) {
+            Some(Value::Ref(Ref::Mount(m))) => Some(*m),
+            Some(other) => {
+                let found = other.kind_name();
+                self.report(
+                    Problem::WrongKind { name: mount.name.clone(), expected: "a mount", found },
+                    mount.span,
+                );
+                None
+            }
+            None => {
+                let names: Vec<&str> = self.mounts.iter().map(|m| m.name.as_str()).collect();
+                let suggestion = suggest(&mount.name, names);
+                self.report(Problem::UnknownName { name: mount.name.clone(), suggestion }, mount.span);
+                None
+            }
+        };
+        let Some(def) = self.models.get(&model.name).map(|d| d.def.clone()) else {
+            if self.materials.contains_key(&model.name) {
+                self.report(
+                    Problem::WrongKind { name: model.name.clone(), expected: "a model", found: "a material" },
+                    model.span,
+                );
+            } else {
+                let names: Vec<&str> = self.models.keys().map(String::as_str).collect();
+                let suggestion = suggest(&model.name, names);
+                self.report(Problem::UnknownFunction { name: model.name.clone(), suggestion }, model.span);
+            }
+            return;
+        };
+        let Some(mount_index) = mount_index else { return };
+        let mut evaluated = Vec::with_capacity(args.len());
+        for a in args {
+            let value = self.eval(scope, &a.value);
+            let name_span = a.name.as_ref().map_or(a.value.span, |n| n.span);
+            evaluated.push(CallArg {
+                name: a.name.as_ref().map(|n| n.name.clone()),
+                value,
+                span: name_span.to(a.value.span),
+                name_span,
+            });
+        }
+        let c = self.new_cargo(&name.name, &model.name, mount_index, span);
+        self.instantiate_model(c, &def, evaluated, model.span, false);
+        self.current_scope_names = scope.names().into_iter().map(String::from).collect();
+        let start = self.start(scope, c, body);
+        self.cargos[c].start = start;
+        self.check_supported(c);
+        self.bind_top(scope, name, Value::Ref(Ref::Cargo(c)));
+    }
+
+    /// `start = drop(h) | settled | { particle = height, ... }`, `velocity = { ... }`.
+    fn start(&mut self, scope: &Scope, c: usize, body: &ast::Block) -> Start {
+        let mut props = self.props(scope, body, "cargo", &["start", "velocity"]);
+        let velocity = props.take("velocity");
+        let start = match props.take("start") {
+            None => Start::Settled,
+            Some((v, s)) => match v {
+                Value::Symbol(ref w) if w == "settled" => Start::Settled,
+                Value::Call { ref name, .. } if name == "settled" => Start::Settled,
+                Value::Call { name, args } if name == "drop" => {
+                    let mut a = self.call_props("drop", &["height"], args, s);
+                    match a.take("height") {
+                        Some((h, hs)) => {
+                            match self.expect_param_expr(h, hs, "the height of a drop", Dim::LENGTH) {
+                                Some(h) => {
+                                    self.check_positive(h, "the height of a drop", hs, false);
+                                    Start::Drop(h)
+                                }
+                                None => Start::Settled,
+                            }
+                        }
+                        None => {
+                            self.report(
+                                Problem::MissingArgument { callee: "drop".into(), name: "height".into() },
+                                s,
+                            );
+                            Start::Settled
+                        }
+                    }
+                }
+                Value::Record(entries) => self.explicit_start(c, entries, s, Dim::LENGTH),
+                Value::Error => Start::Settled,
+                other => {
+                    let found = other.kind_name();
+                    self.report(
+                        Problem::TypeMismatch {
+                            context: "a start".into(),
+                            expected: "`drop(h)`, `settled` or a record of heights",
+                            found,
+                        },
+                        s,
+                    );
+                    Start::Settled
+                }
+            },
+        };
+        match (velocity, start) {
+            (None, start) => start,
+            (Some((Value::Record(entries), s)), Start::Explicit { q, .. }) => {
+                match self.explicit_start(c, entries, s, Dim::VELOCITY) {
+                    Start::Explicit { q: v, .. } => Start::Explicit { q, v },
+                    other => other,
+                }
+            }
+            (Some((_, s)), start) => {
+                self.report(
+                    Problem::NotAllowedHere {
+                        what: "`velocity`".into(),
+                        place: "a cargo that does not start from explicit heights",
+                    },
+                    s,
+                );
+                start
+            }
+        }
+    }
+
+    /// Per-particle start values from a record; particles not named start at 0.
+    fn explicit_start(
+        &mut self,
+        c: usize,
+        entries: Vec<(String, Value, Span)>,
+        span: Span,
+        dim: Dim,
+    ) -> Start {
+        let n = self.cargos[c].particles.len();
+        let zero = self.pool.constant(0.0, span);
+        let mut values = vec![None; n];
+        for (name, value, s) in entries {
+            let Some(i) = self.cargos[c].particles.iter().position(|p| p.name == name) else {
+                let names: Vec<String> = self.cargos[c].particles.iter().map(|p| p.name.clone()).collect();
+                let suggestion = suggest(&name, names.iter().map(String::as_str));
+                self.report(Problem::UnknownParticle { name, suggestion }, s);
+                continue;
+            };
+            let what = if dim == Dim::LENGTH { "a start height" } else { "a start velocity" };
+            values[i] = self.expect_param_expr(value, s, what, dim);
+        }
+        if dim == Dim::LENGTH {
+            for (i, v) in values.iter().enumerate() {
+                if v.is_none() {
+                    let name = self.cargos[c].particles[i].name.clone();
+                    self.report(Problem::MissingStartValue { particle: name }, span);
+                }
+            }
+        }
+        let q: Vec<ExprId> = values.into_iter().map(|v| v.unwrap_or(zero)).collect();
+        let v = vec![zero; n];
+        Start::Explicit { q, v }
+    }
+
+    /// Warns about particles with no path through springs and dampers to a contact.
+    pub(super) fn check_supported(&mut self, c: usize) {
+        let cargo = &self.cargos[c];
+        let n = cargo.particles.len();
+        let mut supported = vec![false; n];
+        let mut stack: Vec<usize> = cargo.contacts.iter().map(|k| k.particle).collect();
+        while let Some(p) = stack.pop() {
+            if supported[p] {
+                continue;
+            }
+            supported[p] = true;
+            for l in cargo.springs.iter().chain(&cargo.dampers) {
+                if l.a == p && !supported[l.b] {
+                    stack.push(l.b);
+                }
+                if l.b == p && !supported[l.a] {
+                    stack.push(l.a);
+                }
+            }
+        }
+        let unsupported: Vec<(String, Span)> = cargo
+            .particles
+            .iter()
+            .zip(&supported)
+            .filter(|(_, s)| !**s)
+            .map(|(p, _)| (p.name.clone(), p.span))
+            .collect();
+        for (particle, span) in unsupported {
+            self.report(Problem::Unsupported { particle }, span);
+        }
+    }
+
+    fn simulate(&mut self, scope: &Scope, items: &[ast::Item], root: &Loaded) -> Option<Simulate> {
+        let mut blocks = items.iter().filter_map(|i| match &i.kind {
+            ItemKind::Simulate { body } => Some((body, i.span)),
+            _ => None,
+        });
+        let Some((body, _)) = blocks.next() else {
+            self.report(Problem::MissingItem { what: "`simulate` block" }, Span::new(root.file, 0..0));
+            return None;
+        };
+        for (_, extra) in blocks {
+            self.report(Problem::SecondSimulate, extra);
+        }
+        let mut props =
+            self.props(scope, body, "simulate block", &["until", "sample", "rtol", "atol", "max_step"]);
+        let until = match props.take("until") {
+            Some((Value::Symbol(w), _)) if w == "end" => Until::End,
+            Some((v, s)) => Until::Time(self.positive_const(&v, s, "`until`", Dim::TIME)?),
+            None => {
+                self.report(Problem::MissingProperty { element: "simulate block", name: "until" }, body.span);
+                return None;
+            }
+        };
+        let sample_dt = match props.take("sample") {
+            None => 1e-3,
+            Some((v, s)) => match &v {
+                Value::Num { dim: Some(d), .. } if *d == Dim::TIME => {
+                    self.positive_const(&v, s, "`sample`", Dim::TIME)?
+                }
+                _ => 1.0 / self.positive_const(&v, s, "`sample`", Dim::FREQUENCY)?,
+            },
+        };
+        let rtol = match props.take("rtol") {
+            None => 1e-6,
+            Some((v, s)) => self.positive_const(&v, s, "`rtol`", Dim::NONE)?,
+        };
+        let atol = match props.take("atol") {
+            None => 1e-9,
+            Some((v, s)) => self.positive_const(&v, s, "`atol`", Dim::NONE)?,
+        };
+        let max_step = match props.take("max_step") {
+            None => f64::INFINITY,
+            Some((v, s)) => self.positive_const(&v, s, "`max_step`", Dim::TIME)?,
+        };
+        Some(Simulate { until, sample_dt, rtol, atol, max_step, span: body.span })
+    }
+
+    fn positive_const(&mut self, v: &Value, span: Span, what: &'static str, dim: Dim) -> Option<f64> {
+        let x = self.const_number(v, span, what, Some(dim))?;
+        if x <= 0.0 {
+            self.report(Problem::NotPositive { what: what.into(), value: x.to_string() }, span);
+            return None;
+        }
+        Some(x)
+    }
+
+    fn fatigue_block(
+        &mut self,
+        scope: &Scope,
+        name: &ast::Ident,
+        body: &ast::Block,
+        span: Span,
+    ) -> Option<FatigueBlock> {
+        let known = ["material", "method", "stress", "repeats", "safety", "miner"];
+        // `stress` is evaluated per case, with `load` bound, so it is taken from the AST.
+        let stress_ast = body.properties.iter().find(|p| p.name.name == "stress").map(|p| p.value.clone());
+        let others = ast::Block {
+            properties: body.properties.iter().filter(|p| p.name.name != "stress").cloned().collect(),
+            cases: Vec::new(),
+            span: body.span,
+        };
+        let mut props = self.props(scope, &others, "fatigue block", &known);
+        let method = match props.take("method") {
+            None => Method::StrainLife { mean: MeanStress::Swt, neuber: true },
+            Some((v, s)) => self.method(v, s)?,
+        };
+        let material = match props.take("material") {
+            Some((v, s)) => self.material_value(scope, v, s),
+            None => {
+                if matches!(method, Method::StrainLife { .. }) {
+                    self.report(
+                        Problem::MissingProperty { element: "fatigue block", name: "material" },
+                        body.span,
+                    );
+                }
+                None
+            }
+        };
+        let repeats = match props.take("repeats") {
+            None => 1.0,
+            Some((v, s)) => self.positive_const(&v, s, "`repeats`", Dim::NONE)?,
+        };
+        let safety = match props.take("safety") {
+            None => None,
+            Some((Value::Range(lo, hi), s)) => {
+                let lo = self.positive_const(&lo, s, "a safety factor", Dim::NONE)?;
+                let hi = self.positive_const(&hi, s, "a safety factor", Dim::NONE)?;
+                Some((lo.min(hi), lo.max(hi)))
+            }
+            Some((v, s)) => {
+                let x = self.positive_const(&v, s, "a safety factor", Dim::NONE)?;
+                Some((x, x))
+            }
+        };
+        let miner = match props.take("miner") {
+            None => Miner::Elementary,
+            Some((v, s)) => match self.expect_choice(&v, s, "Miner rule", &["elementary", "original"])? {
+                "original" => Miner::Original,
+                _ => Miner::Elementary,
+            },
+        };
+        let Some(stress_ast) = stress_ast else {
+            self.report(Problem::MissingProperty { element: "fatigue block", name: "stress" }, body.span);
+            return None;
+        };
+        let mut cases = Vec::new();
+        let case_list: Vec<(String, Option<&ast::Block>, Span)> = if body.cases.is_empty() {
+            vec![(name.name.clone(), None, span)]
+        } else {
+            body.cases.iter().map(|c| (c.name.name.clone(), Some(&c.body), c.name.span)).collect()
+        };
+        for (case_name, case_body, case_span) in case_list {
+            if cases.iter().any(|c: &FatigueCase| c.name == case_name) {
+                self.report(Problem::Duplicate { kind: "case", name: case_name }, case_span);
+                continue;
+            }
+            let mut inner = scope.clone();
+            inner.push();
+            if let Some(b) = case_body {
+                let mut cp = self.props(scope, b, "case", &["load"]);
+                match cp.take("load") {
+                    Some((v, _)) => {
+                        inner.bind("load", v);
+                    }
+                    None => self.report(Problem::MissingProperty { element: "case", name: "load" }, b.span),
+                }
+            }
+            self.current_scope_names = inner.names().into_iter().map(String::from).collect();
+            let stress = self.eval(&inner, &stress_ast);
+            let Some((e, _)) =
+                self.expect_num(stress, stress_ast.span, "the stress of a fatigue block", Some(Dim::STRESS))
+            else {
+                continue;
+            };
+            cases.push(FatigueCase { name: case_name, stress: vec![e], span: case_span });
+        }
+        if cases.is_empty() {
+            return None;
+        }
+        Some(FatigueBlock {
+            name: name.name.clone(),
+            material,
+            method,
+            miner,
+            locations: vec![String::new()],
+            cases,
+            repeats,
+            safety,
+            span,
+        })
+    }
+
+    fn method(&mut self, v: Value, span: Span) -> Option<Method> {
+        let (name, args) = match v {
+            Value::Symbol(s) => (s, Vec::new()),
+            Value::Call { name, args } => (name, args),
+            Value::Error => return None,
+            other => {
+                let found = other.kind_name();
+                self.report(
+                    Problem::TypeMismatch {
+                        context: "a fatigue method".into(),
+                        expected: "`strain_life(...)`, `stress_life(...)` or `pseudo_damage(...)`",
+                        found,
+                    },
+                    span,
+                );
+                return None;
+            }
+        };
+        match name.as_str() {
+            "strain_life" => {
+                let mut a = self.call_props("strain_life", &["mean", "notch"], args, span);
+                let mean = match a.take("mean") {
+                    None => MeanStress::Swt,
+                    Some((v, s)) => match self.expect_choice(
+                        &v,
+                        s,
+                        "mean-stress correction",
+                        &["swt", "morrow", "none"],
+                    )? {
+                        "morrow" => MeanStress::Morrow,
+                        "none" => MeanStress::None,
+                        _ => MeanStress::Swt,
+                    },
+                };
+                let neuber = match a.take("notch") {
+                    None => true,
+                    Some((v, s)) => self.expect_choice(&v, s, "notch rule", &["neuber", "none"])? == "neuber",
+                };
+                Some(Method::StrainLife { mean, neuber })
+            }
+            "stress_life" => {
+                let mut a = self.call_props("stress_life", &["s_d", "n_d", "k", "k2"], args, span);
+                let s_d = match a.take("s_d") {
+                    Some((v, s)) => {
+                        self.positive_const(&v, s, "the endurance amplitude `s_d`", Dim::STRESS)?
+                    }
+                    None => {
+                        self.report(
+                            Problem::MissingArgument { callee: "stress_life".into(), name: "s_d".into() },
+                            span,
+                        );
+                        return None;
+                    }
+                };
+                let n_d = match a.take("n_d") {
+                    None => 1e6,
+                    Some((v, s)) => self.positive_const(&v, s, "the endurance life `n_d`", Dim::NONE)?,
+                };
+                let k = match a.take("k") {
+                    None => 5.0,
+                    Some((v, s)) => self.positive_const(&v, s, "the slope `k`", Dim::NONE)?,
+                };
+                let k2 = match a.take("k2") {
+                    None => f64::INFINITY,
+                    Some((v, s)) => self.positive_const(&v, s, "the slope `k2`", Dim::NONE)?,
+                };
+                Some(Method::StressLife { s_d, n_d, k, k2 })
+            }
+            "pseudo_damage" => {
+                let mut a = self.call_props("pseudo_damage", &["m"], args, span);
+                let m = match a.take("m") {
+                    None => 5.0,
+                    Some((v, s)) => self.positive_const(&v, s, "the exponent `m`", Dim::NONE)?,
+                };
+                Some(Method::PseudoDamage { m })
+            }
+            other => {
+                let suggestion = suggest(other, ["strain_life", "stress_life", "pseudo_damage"]);
+                self.report(Problem::UnknownFunction { name: other.to_string(), suggestion }, span);
+                None
+            }
+        }
+    }
+
+    /// `material = steel_uml(uts = 300 MPa)` or a material name.
+    fn material_value(&mut self, scope: &Scope, v: Value, span: Span) -> Option<MaterialDef> {
+        let (name, args) = match v {
+            Value::Symbol(s) => (s, Vec::new()),
+            Value::Call { name, args } => (name, args),
+            Value::Error => return None,
+            other => {
+                let found = other.kind_name();
+                self.report(
+                    Problem::TypeMismatch {
+                        context: "a material".into(),
+                        expected: "a material such as `steel_uml(uts = 300 MPa)`",
+                        found,
+                    },
+                    span,
+                );
+                return None;
+            }
+        };
+        let Some(def) = self.materials.get(&name).map(|d| d.def.clone()) else {
+            if self.models.contains_key(&name) {
+                self.report(Problem::WrongKind { name, expected: "a material", found: "a model" }, span);
+            } else {
+                let names: Vec<&str> = self.materials.keys().map(String::as_str).collect();
+                let suggestion = suggest(&name, names);
+                self.report(Problem::UnknownFunction { name, suggestion }, span);
+            }
+            return None;
+        };
+        let written = self.sources.snippet(span).to_string();
+        self.instantiate_material(scope, &def, args, span, false, &written)
+    }
+
+    /// Evaluates a material's properties with its arguments bound.
+    pub(super) fn instantiate_material(
+        &mut self,
+        _scope: &Scope,
+        def: &ast::Material,
+        args: Vec<CallArg>,
+        span: Span,
+        for_check_only: bool,
+        written: &str,
+    ) -> Option<MaterialDef> {
+        let names: Vec<&str> = def.params.iter().map(|p| p.name.name.as_str()).collect();
+        let slots = self.match_args(&def.name.name, &names, args, span);
+        let mut scope = Scope::new();
+        for (decl, arg) in def.params.iter().zip(slots) {
+            let value = match (arg, &decl.default) {
+                (Some(a), _) => a.value,
+                (None, Some(d)) => self.eval(&scope, d),
+                (None, None) if for_check_only => {
+                    let nan = self.pool.constant(f64::NAN, decl.name.span);
+                    Value::Num { e: nan, dim: None, unit: None }
+                }
+                (None, None) => {
+                    self.report(
+                        Problem::MissingArgument {
+                            callee: def.name.name.clone(),
+                            name: decl.name.name.clone(),
+                        },
+                        span,
+                    );
+                    Value::Error
+                }
+            };
+            if !scope.bind(&decl.name.name, value) {
+                self.report(
+                    Problem::Duplicate { kind: "parameter", name: decl.name.name.clone() },
+                    decl.name.span,
+                );
+            }
+        }
+        let required: [(&str, Dim); 8] = [
+            ("modulus", Dim::STRESS),
+            ("sigma_f", Dim::STRESS),
+            ("b", Dim::NONE),
+            ("eps_f", Dim::NONE),
+            ("c", Dim::NONE),
+            ("k_cyclic", Dim::STRESS),
+            ("n_cyclic", Dim::NONE),
+            ("endurance", Dim::NONE),
+        ];
+        let mut found: Vec<Option<ExprId>> = vec![None; required.len()];
+        let mut seen: Vec<(String, Span)> = Vec::new();
+        for p in &def.body.properties {
+            self.current_scope_names = scope.names().into_iter().map(String::from).collect();
+            if let Some((_, first)) = seen.iter().find(|(n, _)| *n == p.name.name) {
+                let d = Diagnostic::new(
+                    Problem::Duplicate { kind: "property", name: p.name.name.clone() },
+                    p.name.span,
+                )
+                .with_related(*first, "first set here");
+                self.diags.push(d);
+                continue;
+            }
+            seen.push((p.name.name.clone(), p.name.span));
+            let v = self.eval(&scope, &p.value);
+            if let Some(i) = required.iter().position(|(n, _)| *n == p.name.name) {
+                let context = format!("the `{}` of a material", p.name.name);
+                if let Some(e) = self.expect_param_expr(v.clone(), p.value.span, &context, required[i].1) {
+                    found[i] = Some(e);
+                }
+            }
+            scope.bind(&p.name.name, v);
+        }
+        let mut missing = false;
+        for ((name, _), f) in required.iter().zip(&found) {
+            if f.is_none() && !def.body.properties.iter().any(|p| p.name.name == *name) {
+                self.report(Problem::MissingProperty { element: "material", name }, def.name.span);
+                missing = true;
+            }
+        }
+        if missing || found.iter().any(Option::is_none) {
+            return None;
+        }
+        let f: Vec<ExprId> = found.into_iter().flatten().collect();
+        let material = MaterialDef {
+            written: written.to_string(),
+            modulus: f[0],
+            sigma_f: f[1],
+            b: f[2],
+            eps_f: f[3],
+            c: f[4],
+            k_cyclic: f[5],
+            n_cyclic: f[6],
+            endurance: f[7],
+            span,
+        };
+        self.check_material_signs(&material);
+        Some(material)
+    }
+
+    fn check_material_signs(&mut self, m: &MaterialDef) {
+        for (e, what) in [
+            (m.modulus, "the modulus"),
+            (m.sigma_f, "sigma_f"),
+            (m.eps_f, "eps_f"),
+            (m.k_cyclic, "k_cyclic"),
+            (m.n_cyclic, "n_cyclic"),
+            (m.endurance, "the endurance"),
+        ] {
+            self.check_positive(e, what, m.span, true);
+        }
+        for (e, what) in [(m.b, "the exponent b"), (m.c, "the exponent c")] {
+            if let Some(v) = self.eval_now(e)
+                && v >= 0.0
+            {
+                self.report(Problem::NotNegativeExponent { what: what.into(), value: v }, m.span);
+            }
+        }
+    }
+}

@@ -1,0 +1,739 @@
+//! Model instantiation: binding a model's parameters and elaborating its body into the
+//! particles, springs, dampers, contacts and outputs of one cargo.
+//!
+//! Arguments become runtime parameters named `CARGO.PARAM`, so a sweep can change them
+//! without recompiling; loops are unrolled and particle arrays expanded here. Elements are
+//! elaborated in order: a name must be declared before it is used.
+
+use super::Checker;
+use super::eval::{Scope, describe, dims_agree, found_text};
+use super::scenario::{Cargo, Contact, ContactLaw, Link, Output, Particle, Start};
+use super::units::Dim;
+use super::value::{CallArg, Ref, Value};
+use crate::diag::{Diagnostic, Problem, Span, suggest};
+use crate::ir::expr::{ExprId, Node};
+use crate::syntax::ast::{self, ElementKind};
+
+/// The most loop iterations one model may unroll, in total.
+pub const MAX_ITERATIONS: usize = 1_000_000;
+
+/// The properties found in a block, taken one by one by the code that knows their meaning.
+pub(super) struct Props {
+    entries: Vec<(String, Value, Span, Span)>,
+    /// The block's span (for missing properties).
+    pub span: Span,
+}
+
+impl Props {
+    /// No properties (for calls whose arguments are filled in one by one).
+    pub fn empty(span: Span) -> Props {
+        Props { entries: Vec::new(), span }
+    }
+
+    /// Adds a property.
+    pub fn insert(&mut self, name: &str, value: Value, span: Span) {
+        self.entries.push((name.to_string(), value, span, span));
+    }
+
+    /// Takes a property: its value, the span of its value and the span of its name.
+    pub fn take(&mut self, name: &str) -> Option<(Value, Span)> {
+        let i = self.entries.iter().position(|(n, ..)| n == name)?;
+        let (_, v, value_span, _) = self.entries.remove(i);
+        Some((v, value_span))
+    }
+}
+
+/// How a model parameter is bound.
+struct ParamBinding {
+    name: String,
+    value: Value,
+    span: Span,
+}
+
+impl Checker<'_> {
+    /// Evaluates a block's properties, reporting unknown and duplicate names.
+    pub(super) fn props(
+        &mut self,
+        scope: &Scope,
+        block: &ast::Block,
+        element: &'static str,
+        known: &[&str],
+    ) -> Props {
+        let mut entries: Vec<(String, Value, Span, Span)> = Vec::new();
+        for p in &block.properties {
+            let name = p.name.name.as_str();
+            if !known.contains(&name) {
+                let suggestion = suggest(name, known.iter().copied());
+                self.report(
+                    Problem::UnknownProperty { element, name: name.to_string(), suggestion },
+                    p.name.span,
+                );
+                continue;
+            }
+            if let Some((_, _, _, first)) = entries.iter().find(|(n, ..)| n == name) {
+                let d = Diagnostic::new(
+                    Problem::Duplicate { kind: "property", name: name.to_string() },
+                    p.name.span,
+                )
+                .with_related(*first, "first set here");
+                self.diags.push(d);
+                continue;
+            }
+            let value = self.eval(scope, &p.value);
+            entries.push((name.to_string(), value, p.value.span, p.name.span));
+        }
+        Props { entries, span: block.span }
+    }
+
+    /// A numeric property of a given dimension that must be known before the run (it may
+    /// depend on parameters, not on the state). `default` is in SI.
+    pub(super) fn num_prop(
+        &mut self,
+        props: &mut Props,
+        name: &'static str,
+        element: &'static str,
+        dim: Dim,
+        default: Option<f64>,
+    ) -> Option<ExprId> {
+        let Some((value, span)) = props.take(name) else {
+            return match default {
+                Some(v) => Some(self.pool.constant(v, props.span)),
+                None => {
+                    self.report(Problem::MissingProperty { element, name }, props.span);
+                    None
+                }
+            };
+        };
+        let context = format!("the {name} of a {element}");
+        self.expect_param_expr(value, span, &context, dim)
+    }
+
+    /// A number of the given dimension that may depend on parameters only.
+    pub(super) fn expect_param_expr(
+        &mut self,
+        value: Value,
+        span: Span,
+        context: &str,
+        dim: Dim,
+    ) -> Option<ExprId> {
+        let e = self.expect_num(value, span, context, Some(dim))?.0;
+        if !self.pool.depends_only_on(e, |n| matches!(n, Node::Param(_))) {
+            self.report(Problem::DependsOnState { what: context.to_string() }, span);
+            return None;
+        }
+        Some(e)
+    }
+
+    /// A number of the given dimension (any dimension for `None`); returns it and its dimension.
+    pub(super) fn expect_num(
+        &mut self,
+        value: Value,
+        span: Span,
+        context: &str,
+        dim: Option<Dim>,
+    ) -> Option<(ExprId, Option<Dim>)> {
+        match value {
+            Value::Num { e, dim: d, .. } if dims_agree(dim, d) => Some((e, d.or(dim))),
+            v @ Value::Num { .. } => {
+                let expected = describe(dim);
+                self.report(
+                    Problem::DimensionMismatch {
+                        context: context.to_string(),
+                        expected,
+                        found: found_text(&v),
+                    },
+                    span,
+                );
+                None
+            }
+            Value::Error => None,
+            Value::Symbol(s) => {
+                self.unknown_name(&s, span);
+                None
+            }
+            Value::Call { name, .. } => {
+                let candidates = ["sqrt", "exp", "ln", "sin", "cos", "tan", "abs", "min", "max"];
+                let suggestion = suggest(&name, candidates);
+                self.report(Problem::UnknownFunction { name, suggestion }, span);
+                None
+            }
+            other => {
+                let found = other.kind_name();
+                self.report(
+                    Problem::TypeMismatch { context: context.to_string(), expected: "a number", found },
+                    span,
+                );
+                None
+            }
+        }
+    }
+
+    /// A symbolic choice: one of `choices`, written as a bare word (or a call without arguments).
+    pub(super) fn expect_choice(
+        &mut self,
+        value: &Value,
+        span: Span,
+        property: &str,
+        choices: &[&'static str],
+    ) -> Option<&'static str> {
+        let word = match value {
+            Value::Symbol(s) => s.as_str(),
+            Value::Call { name, args } if args.is_empty() => name.as_str(),
+            Value::Error => return None,
+            _ => {
+                let found = value.kind_name();
+                self.report(
+                    Problem::TypeMismatch {
+                        context: format!("the {property}"),
+                        expected: "one of its named choices",
+                        found,
+                    },
+                    span,
+                );
+                return None;
+            }
+        };
+        match choices.iter().find(|c| **c == word) {
+            Some(c) => Some(c),
+            None => {
+                self.report(
+                    Problem::UnknownChoice {
+                        property: property.to_string(),
+                        found: word.to_string(),
+                        choices: choices.to_vec(),
+                    },
+                    span,
+                );
+                None
+            }
+        }
+    }
+
+    /// Matches call arguments to declared parameters. Returns, per parameter, the argument
+    /// given for it (if any). Reports unknown, duplicate, surplus and misplaced arguments.
+    pub(super) fn match_args(
+        &mut self,
+        callee: &str,
+        params: &[&str],
+        args: Vec<CallArg>,
+        call_span: Span,
+    ) -> Vec<Option<CallArg>> {
+        let mut slots: Vec<Option<CallArg>> = vec![None; params.len()];
+        let mut seen_named = false;
+        let mut position = 0;
+        for arg in args {
+            match &arg.name {
+                None => {
+                    if seen_named {
+                        self.report(Problem::PositionalAfterNamed, arg.span);
+                        continue;
+                    }
+                    if position >= params.len() {
+                        let expected = format!(
+                            "at most {} argument{}",
+                            params.len(),
+                            if params.len() == 1 { "" } else { "s" }
+                        );
+                        self.report(
+                            Problem::ArgumentCount { callee: callee.into(), expected, found: position + 1 },
+                            arg.span,
+                        );
+                        position += 1;
+                        continue;
+                    }
+                    slots[position] = Some(arg);
+                    position += 1;
+                }
+                Some(name) => {
+                    seen_named = true;
+                    match params.iter().position(|p| p == name) {
+                        Some(i) if slots[i].is_some() => {
+                            self.report(
+                                Problem::DuplicateArgument { callee: callee.into(), name: name.clone() },
+                                arg.name_span,
+                            );
+                        }
+                        Some(i) => slots[i] = Some(arg),
+                        None => {
+                            let suggestion = suggest(name, params.iter().copied());
+                            self.report(
+                                Problem::UnknownArgument {
+                                    callee: callee.into(),
+                                    name: name.clone(),
+                                    suggestion,
+                                },
+                                arg.name_span,
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        let _ = call_span;
+        slots
+    }
+
+    /// Instantiates `model` as the cargo at `cargo_index` (already pushed, empty).
+    pub(super) fn instantiate_model(
+        &mut self,
+        cargo_index: usize,
+        model: &ast::Model,
+        args: Vec<CallArg>,
+        call_span: Span,
+        for_check_only: bool,
+    ) {
+        let cargo_name = self.cargos[cargo_index].name.clone();
+        let names: Vec<&str> = model.params.iter().map(|p| p.name.name.as_str()).collect();
+        let slots = self.match_args(&model.name.name, &names, args, call_span);
+        let mut scope = Scope::new();
+        let mut bindings = Vec::new();
+        for (decl, arg) in model.params.iter().zip(slots) {
+            let full = format!("{cargo_name}.{}", decl.name.name);
+            let (mut value, span) = match (arg, &decl.default) {
+                (Some(arg), _) => (arg.value, arg.span),
+                (None, Some(default)) => (self.eval(&scope, default), default.span),
+                (None, None) if for_check_only => (
+                    Value::Num { e: self.unknown_param(&full, decl.name.span), dim: None, unit: None },
+                    decl.name.span,
+                ),
+                (None, None) => {
+                    self.report(
+                        Problem::MissingArgument {
+                            callee: model.name.name.clone(),
+                            name: decl.name.name.clone(),
+                        },
+                        call_span,
+                    );
+                    (Value::Error, decl.name.span)
+                }
+            };
+            if let Some(o) = self.take_override(&full) {
+                value = self.checked_override(&o, value, span);
+            }
+            let value = self.bind_param_value(full, value, span);
+            bindings.push(ParamBinding { name: decl.name.name.clone(), value, span: decl.name.span });
+        }
+        for b in bindings {
+            if !scope.bind(&b.name, b.value) {
+                self.report(Problem::Duplicate { kind: "parameter", name: b.name }, b.span);
+            }
+        }
+        let mut iterations = 0;
+        self.elaborate(cargo_index, &model.body, &mut scope, false, &mut iterations);
+    }
+
+    /// A parameter with no value (checking a library model on its own): unknown dimension.
+    pub(super) fn unknown_param(&mut self, name: &str, span: Span) -> ExprId {
+        let init = self.pool.constant(f64::NAN, span);
+        self.add_param(name.to_string(), Dim::NONE, init, span)
+    }
+
+    /// Turns an argument value into a runtime parameter when it is a number.
+    pub(super) fn bind_param_value(&mut self, full_name: String, value: Value, span: Span) -> Value {
+        match value {
+            Value::Num { e, dim: Some(dim), unit } => {
+                if !self.pool.depends_only_on(e, |n| matches!(n, Node::Param(_))) {
+                    self.report(
+                        Problem::DependsOnState { what: format!("the parameter `{full_name}`") },
+                        span,
+                    );
+                    return Value::Error;
+                }
+                let p = self.add_param(full_name, dim, e, span);
+                Value::Num { e: p, dim: Some(dim), unit }
+            }
+            other => other,
+        }
+    }
+
+    /// Evaluates an override and checks it has the same kind and dimension as the value it replaces.
+    pub(super) fn checked_override(&mut self, o: &super::Override, original: Value, span: Span) -> Value {
+        let new = self.override_value(o);
+        match (&original, &new) {
+            (Value::Num { dim: d0, .. }, Value::Num { dim: d1, .. }) if !dims_agree(*d0, *d1) => {
+                let problem = Problem::BadSetValue {
+                    name: o.name.clone(),
+                    message: format!(
+                        "it must be {}, like its default, but it is {}",
+                        describe(*d0),
+                        found_text(&new)
+                    ),
+                };
+                self.report(problem, span);
+                Value::Error
+            }
+            _ => new,
+        }
+    }
+
+    /// Elaborates elements into the cargo, in order.
+    fn elaborate(
+        &mut self,
+        c: usize,
+        body: &[ast::Element],
+        scope: &mut Scope,
+        in_loop: bool,
+        iterations: &mut usize,
+    ) {
+        for element in body {
+            self.current_scope_names = scope.names().into_iter().map(String::from).collect();
+            match &element.kind {
+                ElementKind::Particle { name, len, body } => {
+                    if in_loop {
+                        self.report(
+                            Problem::NotAllowedHere {
+                                what: "a particle".into(),
+                                place: "a `for` loop (use a particle array)",
+                            },
+                            element.span,
+                        );
+                        continue;
+                    }
+                    self.particle(c, scope, name, len.as_ref(), body);
+                }
+                ElementKind::Spring { a, b, body } | ElementKind::Damper { a, b, body } => {
+                    let is_spring = matches!(element.kind, ElementKind::Spring { .. });
+                    let (kind, prop, dim) = if is_spring {
+                        ("spring", "stiffness", Dim::STIFFNESS)
+                    } else {
+                        ("damper", "damping", Dim::DAMPING)
+                    };
+                    let pa = self.endpoint(c, scope, a);
+                    let pb = self.endpoint(c, scope, b);
+                    let mut props = self.props(scope, body, kind, &[prop]);
+                    let coefficient = self.num_prop(&mut props, prop, kind, dim, None);
+                    let (Some(pa), Some(pb), Some(coefficient)) = (pa, pb, coefficient) else { continue };
+                    if pa == pb {
+                        let particle = self.particle_name(c, pa);
+                        self.report(Problem::SelfConnection { element: kind, particle }, a.span.to(b.span));
+                        continue;
+                    }
+                    let what = format!("the {prop} of this {kind}");
+                    if is_spring {
+                        self.check_positive(coefficient, &what, body.span, true);
+                    } else {
+                        self.check_positive(coefficient, &what, body.span, false);
+                    }
+                    let link = Link { a: pa, b: pb, coefficient, span: element.span };
+                    if is_spring {
+                        self.cargos[c].springs.push(link);
+                    } else {
+                        self.cargos[c].dampers.push(link);
+                    }
+                }
+                ElementKind::Contact { name, particle, body } => {
+                    self.contact(c, scope, name, particle, body, element.span);
+                }
+                ElementKind::Output { name, value } => {
+                    if in_loop {
+                        self.report(
+                            Problem::NotAllowedHere { what: "an output".into(), place: "a `for` loop" },
+                            element.span,
+                        );
+                        continue;
+                    }
+                    let v = self.eval(scope, value);
+                    let Some((e, dim)) = self.expect_num(v, value.span, "an output", None) else { continue };
+                    let dim = dim.unwrap_or(Dim::NONE);
+                    if self.cargos[c].outputs.iter().any(|o| o.name == name.name) {
+                        self.report(
+                            Problem::Duplicate { kind: "output", name: name.name.clone() },
+                            name.span,
+                        );
+                        continue;
+                    }
+                    self.cargos[c].outputs.push(Output {
+                        name: name.name.clone(),
+                        value: e,
+                        dim,
+                        unit: dim.si_unit(),
+                        span: element.span,
+                    });
+                }
+                ElementKind::Let { name, value } => {
+                    let v = self.eval(scope, value);
+                    if !scope.bind(&name.name, v) {
+                        self.report(Problem::Duplicate { kind: "name", name: name.name.clone() }, name.span);
+                    }
+                }
+                ElementKind::For { var, lo, hi, body } => {
+                    let lo_v = self.eval(scope, lo);
+                    let hi_v = self.eval(scope, hi);
+                    let (Some(lo_i), Some(hi_i)) = (
+                        self.const_integer(&lo_v, lo.span, "a loop bound"),
+                        self.const_integer(&hi_v, hi.span, "a loop bound"),
+                    ) else {
+                        continue;
+                    };
+                    let count = usize::try_from(hi_i - lo_i).unwrap_or(0);
+                    if *iterations + count > MAX_ITERATIONS {
+                        self.report(
+                            Problem::TooManyIterations { count: *iterations + count, limit: MAX_ITERATIONS },
+                            lo.span.to(hi.span),
+                        );
+                        continue;
+                    }
+                    *iterations += count;
+                    let errors_before = self.diags.error_count();
+                    for i in lo_i..hi_i {
+                        scope.push();
+                        let value = Value::num(self.pool.constant(i as f64, var.span), Dim::NONE);
+                        scope.bind(&var.name, value);
+                        self.elaborate(c, body, scope, true, iterations);
+                        scope.pop();
+                        // One mistake in a loop body is one mistake, not one per iteration.
+                        if self.diags.error_count() > errors_before {
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    fn particle(
+        &mut self,
+        c: usize,
+        scope: &mut Scope,
+        name: &ast::Ident,
+        len: Option<&ast::Expr>,
+        body: &ast::Block,
+    ) {
+        let count = match len {
+            None => None,
+            Some(len_expr) => {
+                let v = self.eval(scope, len_expr);
+                let Some(n) = self.const_integer(&v, len_expr.span, "the length of a particle array") else {
+                    return;
+                };
+                if n < 1 {
+                    self.report(
+                        Problem::NotPositive {
+                            what: "the length of a particle array".into(),
+                            value: n.to_string(),
+                        },
+                        len_expr.span,
+                    );
+                    return;
+                }
+                Some(n as usize)
+            }
+        };
+        let total = self.cargos[c].particles.len() + count.unwrap_or(1);
+        if total > super::MAX_PARTICLES {
+            self.report(Problem::TooManyParticles { count: total, limit: super::MAX_PARTICLES }, name.span);
+            return;
+        }
+        let mut props = self.props(scope, body, "particle", &["mass"]);
+        let Some(mass) = self.num_prop(&mut props, "mass", "particle", Dim::MASS, None) else {
+            // Still declare it, so later elements do not report it as unknown.
+            self.declare_particles(c, scope, name, count, None, body.span);
+            return;
+        };
+        self.check_positive(mass, "the mass of a particle", body.span, true);
+        self.declare_particles(c, scope, name, count, Some(mass), body.span);
+    }
+
+    fn declare_particles(
+        &mut self,
+        c: usize,
+        scope: &mut Scope,
+        name: &ast::Ident,
+        count: Option<usize>,
+        mass: Option<ExprId>,
+        span: Span,
+    ) {
+        let mass = mass.unwrap_or_else(|| self.pool.constant(f64::NAN, span));
+        let start = self.cargos[c].particles.len();
+        match count {
+            None => {
+                self.cargos[c].particles.push(Particle { name: name.name.clone(), mass, span: name.span })
+            }
+            Some(n) => {
+                for i in 0..n {
+                    self.cargos[c].particles.push(Particle {
+                        name: format!("{}[{i}]", name.name),
+                        mass,
+                        span: name.span,
+                    });
+                }
+            }
+        }
+        let value = match count {
+            None => Value::Ref(Ref::Particle { cargo: c, index: start }),
+            Some(n) => Value::Ref(Ref::ParticleArray { cargo: c, start, len: n }),
+        };
+        if !scope.bind(&name.name, value) {
+            self.report(Problem::Duplicate { kind: "name", name: name.name.clone() }, name.span);
+        }
+    }
+
+    /// Resolves a particle reference of cargo `c`.
+    fn endpoint(&mut self, c: usize, scope: &Scope, ep: &ast::Endpoint) -> Option<usize> {
+        let value = match scope.get(&ep.name.name) {
+            Some(v) => v.clone(),
+            None => {
+                let particles: Vec<String> = self.cargos[c]
+                    .particles
+                    .iter()
+                    .map(|p| p.name.split('[').next().unwrap_or("").to_string())
+                    .collect();
+                let suggestion = suggest(&ep.name.name, particles.iter().map(String::as_str));
+                self.report(
+                    Problem::UnknownParticle { name: ep.name.name.clone(), suggestion },
+                    ep.name.span,
+                );
+                return None;
+            }
+        };
+        let r = match (value, &ep.index) {
+            (Value::Ref(r @ Ref::Particle { .. }), None) => r,
+            (Value::Ref(Ref::ParticleArray { cargo, start, len }), Some(index)) => {
+                let iv = self.eval(scope, index);
+                let i = self.const_integer(&iv, index.span, "an index")?;
+                if i < 0 || i as usize >= len {
+                    self.report(
+                        Problem::IndexOutOfRange { name: ep.name.name.clone(), index: i, len },
+                        index.span,
+                    );
+                    return None;
+                }
+                Ref::Particle { cargo, index: start + i as usize }
+            }
+            (Value::Ref(Ref::ParticleArray { .. }), None) => {
+                self.report(
+                    Problem::WrongKind {
+                        name: ep.name.name.clone(),
+                        expected: "a particle (index it: `p[i]`)",
+                        found: "a particle array",
+                    },
+                    ep.span,
+                );
+                return None;
+            }
+            (Value::Error, _) => return None,
+            (other, _) => {
+                self.report(
+                    Problem::WrongKind {
+                        name: ep.name.name.clone(),
+                        expected: "a particle",
+                        found: other.kind_name(),
+                    },
+                    ep.span,
+                );
+                return None;
+            }
+        };
+        let Ref::Particle { cargo, index } = r else { return None };
+        if cargo != c {
+            let owner = self.cargos[cargo].name.clone();
+            self.report(
+                Problem::ForeignParticle { particle: self.particle_name(cargo, index), cargo: owner },
+                ep.span,
+            );
+            return None;
+        }
+        Some(index)
+    }
+
+    fn contact(
+        &mut self,
+        c: usize,
+        scope: &mut Scope,
+        name: &ast::Ident,
+        particle: &ast::Endpoint,
+        body: &ast::Block,
+        span: Span,
+    ) {
+        let p = self.endpoint(c, scope, particle);
+        let mut props =
+            self.props(scope, body, "contact", &["stiffness", "damping", "law", "shelf_mass", "restitution"]);
+        let stiffness = self.num_prop(&mut props, "stiffness", "contact", Dim::STIFFNESS, None);
+        let damping = self.num_prop(&mut props, "damping", "contact", Dim::DAMPING, Some(0.0));
+        let shelf_mass = self.num_prop(&mut props, "shelf_mass", "contact", Dim::MASS, Some(0.0));
+        let restitution = self.num_prop(&mut props, "restitution", "contact", Dim::NONE, Some(0.0));
+        let law = match props.take("law") {
+            None => Some(ContactLaw::CompressionOnly),
+            Some((v, s)) => self
+                .expect_choice(&v, s, "contact law", &["compression_only", "clipped", "linear"])
+                .map(|w| match w {
+                    "clipped" => ContactLaw::Clipped,
+                    "linear" => ContactLaw::Linear,
+                    _ => ContactLaw::CompressionOnly,
+                }),
+        };
+        if let Some(k) = stiffness {
+            self.check_positive(k, "the stiffness of a contact", body.span, true);
+        }
+        if let Some(d) = damping {
+            self.check_positive(d, "the damping of a contact", body.span, false);
+        }
+        if let Some(m) = shelf_mass {
+            self.check_positive(m, "the shelf mass of a contact", body.span, false);
+        }
+        if let Some(e) = restitution
+            && let Some(v) = self.eval_now(e)
+            && !(0.0..=1.0).contains(&v)
+        {
+            self.report(Problem::RestitutionRange { value: v }, body.span);
+        }
+        if self.cargos[c].contacts.iter().any(|k| k.name == name.name) {
+            self.report(Problem::Duplicate { kind: "contact", name: name.name.clone() }, name.span);
+            return;
+        }
+        let (Some(particle), Some(stiffness), Some(damping), Some(shelf_mass), Some(restitution), Some(law)) =
+            (p, stiffness, damping, shelf_mass, restitution, law)
+        else {
+            return;
+        };
+        let index = self.cargos[c].contacts.len();
+        self.cargos[c].contacts.push(Contact {
+            name: name.name.clone(),
+            particle,
+            stiffness,
+            damping,
+            law,
+            shelf_mass,
+            restitution,
+            span,
+        });
+        if !scope.bind(&name.name, Value::Ref(Ref::Contact { cargo: c, index })) {
+            self.report(Problem::Duplicate { kind: "name", name: name.name.clone() }, name.span);
+        }
+    }
+
+    /// Reports a parameter expression that is not positive (`strict`) or is negative.
+    pub(super) fn check_positive(&mut self, e: ExprId, what: &str, span: Span, strict: bool) {
+        let Some(v) = self.eval_now(e) else { return };
+        if v.is_nan() {
+            return;
+        }
+        let bad = if strict { v <= 0.0 } else { v < 0.0 };
+        if bad {
+            let value = format!("{v}");
+            let problem = if strict {
+                Problem::NotPositive { what: what.to_string(), value }
+            } else {
+                Problem::Negative { what: what.to_string(), value }
+            };
+            self.report(problem, span);
+        }
+    }
+
+    /// An empty cargo to instantiate a model into.
+    pub(super) fn new_cargo(&mut self, name: &str, model: &str, mount: usize, span: Span) -> usize {
+        self.cargos.push(Cargo {
+            name: name.to_string(),
+            model: model.to_string(),
+            mount,
+            particles: Vec::new(),
+            springs: Vec::new(),
+            dampers: Vec::new(),
+            contacts: Vec::new(),
+            outputs: Vec::new(),
+            start: Start::Settled,
+            span,
+        });
+        self.cargos.len() - 1
+    }
+}

@@ -1,0 +1,266 @@
+//! Physical dimensions and the unit table.
+//!
+//! A [`Dim`] holds the exponents of length, mass and time (the only base dimensions the
+//! physics of stowage needs; angles are dimensionless, as in SI). Every unit name the grammar
+//! accepts is listed once in [`UNITS`] with its factor to SI and its dimension. Messages name
+//! dimensions in an engineer's words ("a stiffness (N/m)") through [`Dim::describe`].
+
+use std::fmt;
+
+/// Exponents of length (m), mass (kg) and time (s).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub struct Dim {
+    /// Exponent of metres.
+    pub length: i8,
+    /// Exponent of kilograms.
+    pub mass: i8,
+    /// Exponent of seconds.
+    pub time: i8,
+}
+
+const fn dim(length: i8, mass: i8, time: i8) -> Dim {
+    Dim { length, mass, time }
+}
+
+impl Dim {
+    /// No dimension: a plain number.
+    pub const NONE: Dim = dim(0, 0, 0);
+    /// Metres.
+    pub const LENGTH: Dim = dim(1, 0, 0);
+    /// Kilograms.
+    pub const MASS: Dim = dim(0, 1, 0);
+    /// Seconds.
+    pub const TIME: Dim = dim(0, 0, 1);
+    /// Hertz.
+    pub const FREQUENCY: Dim = dim(0, 0, -1);
+    /// m/s.
+    pub const VELOCITY: Dim = dim(1, 0, -1);
+    /// m/s².
+    pub const ACCELERATION: Dim = dim(1, 0, -2);
+    /// N.
+    pub const FORCE: Dim = dim(1, 1, -2);
+    /// N/m.
+    pub const STIFFNESS: Dim = dim(0, 1, -2);
+    /// N·s/m.
+    pub const DAMPING: Dim = dim(0, 1, -1);
+    /// Pa.
+    pub const STRESS: Dim = dim(-1, 1, -2);
+    /// J.
+    pub const ENERGY: Dim = dim(2, 1, -2);
+    /// W.
+    pub const POWER: Dim = dim(2, 1, -3);
+    /// rad/s.
+    pub const RATE: Dim = dim(0, 0, -1);
+
+    /// The product dimension.
+    pub fn times(self, o: Dim) -> Option<Dim> {
+        Some(dim(
+            self.length.checked_add(o.length)?,
+            self.mass.checked_add(o.mass)?,
+            self.time.checked_add(o.time)?,
+        ))
+    }
+
+    /// The quotient dimension.
+    pub fn per(self, o: Dim) -> Option<Dim> {
+        Some(dim(
+            self.length.checked_sub(o.length)?,
+            self.mass.checked_sub(o.mass)?,
+            self.time.checked_sub(o.time)?,
+        ))
+    }
+
+    /// The dimension raised to an integer power.
+    pub fn pow(self, n: i32) -> Option<Dim> {
+        let p = |e: i8| i8::try_from(i32::from(e).checked_mul(n)?).ok();
+        Some(dim(p(self.length)?, p(self.mass)?, p(self.time)?))
+    }
+
+    /// The square root, if every exponent is even.
+    pub fn sqrt(self) -> Option<Dim> {
+        let h = |e: i8| (e % 2 == 0).then_some(e / 2);
+        Some(dim(h(self.length)?, h(self.mass)?, h(self.time)?))
+    }
+
+    /// Whether this is a plain number.
+    pub fn is_none(self) -> bool {
+        self == Dim::NONE
+    }
+
+    /// The usual name of the quantity, if it has one.
+    pub fn quantity_name(self) -> Option<&'static str> {
+        Some(match self {
+            Dim::NONE => "a plain number",
+            Dim::LENGTH => "a length",
+            Dim::MASS => "a mass",
+            Dim::TIME => "a time",
+            Dim::FREQUENCY => "a frequency",
+            Dim::VELOCITY => "a velocity",
+            Dim::ACCELERATION => "an acceleration",
+            Dim::FORCE => "a force",
+            Dim::STIFFNESS => "a stiffness",
+            Dim::DAMPING => "a damping",
+            Dim::STRESS => "a stress",
+            Dim::ENERGY => "an energy",
+            Dim::POWER => "a power",
+            _ => return None,
+        })
+    }
+
+    /// The SI unit of this dimension, in the notation authors write: `N/m`, `m/s^2`.
+    pub fn si_unit(self) -> String {
+        let named = match self {
+            Dim::NONE => "1",
+            Dim::LENGTH => "m",
+            Dim::MASS => "kg",
+            Dim::TIME => "s",
+            Dim::FREQUENCY => "Hz",
+            Dim::VELOCITY => "m/s",
+            Dim::ACCELERATION => "m/s^2",
+            Dim::FORCE => "N",
+            Dim::STIFFNESS => "N/m",
+            Dim::DAMPING => "N*s/m",
+            Dim::STRESS => "Pa",
+            Dim::ENERGY => "J",
+            Dim::POWER => "W",
+            _ => "",
+        };
+        if !named.is_empty() {
+            return named.to_string();
+        }
+        let mut num = Vec::new();
+        let mut den = Vec::new();
+        for (name, e) in [("kg", self.mass), ("m", self.length), ("s", self.time)] {
+            let text = |e: i8| if e == 1 { name.to_string() } else { format!("{name}^{e}") };
+            match e.cmp(&0) {
+                std::cmp::Ordering::Greater => num.push(text(e)),
+                std::cmp::Ordering::Less => den.push(text(-e)),
+                std::cmp::Ordering::Equal => {}
+            }
+        }
+        let num = if num.is_empty() { "1".to_string() } else { num.join("*") };
+        if den.is_empty() { num } else { format!("{num}/{}", den.join("/")) }
+    }
+
+    /// "a stiffness (N/m)", or "a quantity in kg*m^2/s" for unnamed dimensions.
+    pub fn describe(self) -> String {
+        match self.quantity_name() {
+            Some(name) if self.is_none() => name.to_string(),
+            Some(name) => format!("{name} ({})", self.si_unit()),
+            None => format!("a quantity in {}", self.si_unit()),
+        }
+    }
+}
+
+impl fmt::Display for Dim {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.si_unit())
+    }
+}
+
+/// A unit name, its factor to SI and its dimension.
+#[derive(Clone, Copy, Debug)]
+pub struct UnitDef {
+    /// The name as written.
+    pub name: &'static str,
+    /// Multiply a value in this unit by this to get SI.
+    pub factor: f64,
+    /// Its dimension.
+    pub dim: Dim,
+}
+
+const fn u(name: &'static str, factor: f64, dim: Dim) -> UnitDef {
+    UnitDef { name, factor, dim }
+}
+
+/// Standard gravity, m/s² (ISO 80000-3): the unit `gn`.
+pub const STANDARD_GRAVITY: f64 = 9.80665;
+
+/// Every unit the language knows. The grammar's `unit_name` rule lists the same names.
+pub const UNITS: &[UnitDef] = &[
+    u("m", 1.0, Dim::LENGTH),
+    u("mm", 1e-3, Dim::LENGTH),
+    u("cm", 1e-2, Dim::LENGTH),
+    u("km", 1e3, Dim::LENGTH),
+    u("um", 1e-6, Dim::LENGTH),
+    u("s", 1.0, Dim::TIME),
+    u("ms", 1e-3, Dim::TIME),
+    u("us", 1e-6, Dim::TIME),
+    u("min", 60.0, Dim::TIME),
+    u("h", 3600.0, Dim::TIME),
+    u("kg", 1.0, Dim::MASS),
+    u("g", 1e-3, Dim::MASS),
+    u("t", 1e3, Dim::MASS),
+    u("N", 1.0, Dim::FORCE),
+    u("kN", 1e3, Dim::FORCE),
+    u("MN", 1e6, Dim::FORCE),
+    u("Pa", 1.0, Dim::STRESS),
+    u("kPa", 1e3, Dim::STRESS),
+    u("MPa", 1e6, Dim::STRESS),
+    u("GPa", 1e9, Dim::STRESS),
+    u("J", 1.0, Dim::ENERGY),
+    u("kJ", 1e3, Dim::ENERGY),
+    u("W", 1.0, Dim::POWER),
+    u("kW", 1e3, Dim::POWER),
+    u("rad", 1.0, Dim::NONE),
+    u("deg", std::f64::consts::PI / 180.0, Dim::NONE),
+    u("Hz", 1.0, Dim::FREQUENCY),
+    u("kHz", 1e3, Dim::FREQUENCY),
+    u("mph", 0.44704, Dim::VELOCITY),
+    u("gn", STANDARD_GRAVITY, Dim::ACCELERATION),
+];
+
+/// Looks a unit name up.
+pub fn unit(name: &str) -> Option<&'static UnitDef> {
+    UNITS.iter().find(|u| u.name == name)
+}
+
+/// The factor to SI and the dimension of a unit written as factors with powers.
+pub fn resolve(factors: &[(String, i32)]) -> Result<(f64, Dim), String> {
+    let mut factor = 1.0;
+    let mut d = Dim::NONE;
+    for (name, power) in factors {
+        let def = unit(name).ok_or_else(|| name.clone())?;
+        factor *= def.factor.powi(*power);
+        d = def.dim.pow(*power).and_then(|p| d.times(p)).ok_or_else(|| name.clone())?;
+    }
+    Ok((factor, d))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn of(text: &[(&str, i32)]) -> (f64, Dim) {
+        resolve(&text.iter().map(|(n, p)| (n.to_string(), *p)).collect::<Vec<_>>()).unwrap()
+    }
+
+    #[test]
+    fn derived_units_have_their_dimensions() {
+        assert_eq!(of(&[("N", 1), ("mm", -1)]), (1e3, Dim::STIFFNESS));
+        assert_eq!(of(&[("N", 1), ("s", 1), ("m", -1)]), (1.0, Dim::DAMPING));
+        assert_eq!(of(&[("m", 1), ("s", -2)]), (1.0, Dim::ACCELERATION));
+        let (f, d) = of(&[("km", 1), ("h", -1)]);
+        assert!((f - 1.0 / 3.6).abs() < 1e-15);
+        assert_eq!(d, Dim::VELOCITY);
+        assert_eq!(of(&[("MPa", 1), ("N", -1)]).1, dim(-2, 0, 0));
+    }
+
+    #[test]
+    fn grammar_and_table_list_the_same_units() {
+        let grammar = include_str!("../../grammar/stow.pest");
+        let rule = grammar.split("unit_name = @{").nth(1).and_then(|r| r.split('}').next()).unwrap();
+        let mut in_grammar: Vec<&str> = rule.split('"').skip(1).step_by(2).collect();
+        let mut in_table: Vec<&str> = UNITS.iter().map(|u| u.name).collect();
+        in_grammar.sort_unstable();
+        in_table.sort_unstable();
+        assert_eq!(in_grammar, in_table);
+    }
+
+    #[test]
+    fn descriptions_name_the_quantity() {
+        assert_eq!(Dim::STIFFNESS.describe(), "a stiffness (N/m)");
+        assert_eq!(dim(2, 1, -1).describe(), "a quantity in kg*m^2/s");
+        assert_eq!(Dim::NONE.describe(), "a plain number");
+    }
+}
