@@ -251,6 +251,8 @@ pub enum Problem {
     UnknownOutput { name: String, choices: Vec<String>, suggestion: Option<String> },
     /// A particle with no path through springs and dampers to any contact (warning).
     Unsupported { particle: String },
+    /// More contacts than mode bits.
+    TooManyContacts { count: usize, limit: usize },
     /// A mount normal of zero length.
     ZeroNormal,
     /// `until = end` without a motion table to end with.
@@ -328,6 +330,7 @@ impl Problem {
             UnknownOutput { .. } => "E0406",
             Unsupported { .. } => "W0407",
             ZeroNormal => "E0408",
+            TooManyContacts { .. } => "E0413",
             EndWithoutTable => "E0410",
             MissingStartValue { .. } => "E0411",
             NotNegativeExponent { .. } => "E0412",
@@ -416,6 +419,9 @@ impl Problem {
                 format!("the loops of this model run {count} times; the limit is {limit}")
             }
             DependsOnState { what } => format!("{what} must be known before the run starts"),
+            TooManyContacts { count, limit } => {
+                format!("the scenario has {count} contacts; the limit is {limit}")
+            }
             EndWithoutTable => "`until = end` needs a vehicle whose motion is a table or a course".into(),
             MissingStartValue { particle } => format!("the start gives no height for `{particle}`"),
             NotNegativeExponent { what, value } => format!("{what} must be negative, but it is {value}"),
@@ -485,6 +491,7 @@ impl Problem {
             TooManyIterations { .. } => "too many iterations".into(),
             DependsOnState { .. } => "depends on the simulation state".into(),
             EndWithoutTable => "needs a motion table".into(),
+            TooManyContacts { .. } => "one contact too many".into(),
             MissingStartValue { .. } => "incomplete start".into(),
             NotNegativeExponent { .. } => "not negative".into(),
             NotPositive { .. } => "not positive".into(),

@@ -12,5 +12,6 @@
 pub mod cli;
 pub mod diag;
 pub mod ir;
+pub mod pipeline;
 pub mod sema;
 pub mod syntax;

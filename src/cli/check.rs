@@ -51,14 +51,17 @@ pub fn check(cx: &Context, files: &[PathBuf]) -> u8 {
     status
 }
 
-/// `stow emit --ast FILE`.
-pub fn emit(cx: &Context, file: &Path, ast: bool) -> u8 {
+/// `stow emit --ast|--ir FILE`.
+pub fn emit(cx: &Context, file: &Path, ast: bool, ir: bool) -> u8 {
     if let Err(message) = readable(file) {
         eprintln!("error: {message}");
         return EXIT_USAGE;
     }
+    if ir {
+        return emit_ir(cx, file);
+    }
     if !ast {
-        eprintln!("error: say which stage to emit: --ast");
+        eprintln!("error: say which stage to emit: --ast or --ir");
         return EXIT_USAGE;
     }
     let bytes = match super::fs::read_file(file) {
@@ -108,4 +111,31 @@ fn plural(n: usize) -> &'static str {
 
 fn warning_note(n: usize) -> String {
     if n == 0 { String::new() } else { format!(", {n} warning{}", plural(n)) }
+}
+
+/// `stow emit --ir FILE`.
+fn emit_ir(cx: &Context, file: &Path) -> u8 {
+    let mut loader = FsLoader::new(cx.stdlib.clone());
+    let mut sources = SourceMap::new();
+    let (checked, mut diags) = sema::check(file, &mut loader, &mut sources, Purpose::Check, &[]);
+    let lowered = match checked {
+        Some(Checked::Scenario(s)) => crate::ir::lower(*s, &mut diags),
+        Some(Checked::Library) => {
+            print_diagnostics(&sources, &diags.into_vec(), cx.short);
+            eprintln!(
+                "error: `{}` is a library (models and materials only): there is no system to emit",
+                file.display()
+            );
+            return EXIT_USAGE;
+        }
+        None => None,
+    };
+    print_diagnostics(&sources, &diags.into_vec(), cx.short);
+    match lowered {
+        Some(l) => {
+            print!("{}", crate::ir::display::listing(&l.system));
+            0
+        }
+        None => EXIT_MODEL_ERROR,
+    }
 }

@@ -48,6 +48,9 @@ enum Command {
         /// The parsed syntax tree, as JSON.
         #[arg(long, group = "stage")]
         ast: bool,
+        /// The hybrid system: states, parameters, equations, guards, resets, outputs.
+        #[arg(long, group = "stage")]
+        ir: bool,
         /// The model file.
         file: PathBuf,
     },
@@ -66,7 +69,7 @@ pub fn main() -> ExitCode {
     let context = Context { stdlib: cli.stdlib.clone(), short: cli.short };
     let status = match cli.command {
         Command::Check { files } => check::check(&context, &files),
-        Command::Emit { ast, file } => check::emit(&context, &file, ast),
+        Command::Emit { ast, ir, file } => check::emit(&context, &file, ast, ir),
     };
     ExitCode::from(status)
 }

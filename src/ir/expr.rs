@@ -209,8 +209,10 @@ impl ExprPool {
         self.intern(Node::Unary(f, a), span)
     }
 
-    /// `f(a, b)`, folded when both are constant and simplified by the identities that hold
-    /// exactly in floating point (`x + 0`, `x * 1`, `x / 1`, `x ^ 1`).
+    /// `f(a, b)`, folded when both are constant and simplified by identities: `x + 0`, `x * 1`,
+    /// `x / 1`, `x ^ 1` (exact in floating point), `x * 0 = 0` (exact for finite `x`: a
+    /// constant zero factor, such as a zero mount coordinate, removes its term), and negations
+    /// absorbed into `+` and `-`.
     pub fn binary(&mut self, f: Func2, a: ExprId, b: ExprId, span: Span) -> ExprId {
         let (ca, cb) = (self.as_const(a), self.as_const(b));
         if let (Some(x), Some(y)) = (ca, cb) {
@@ -225,6 +227,17 @@ impl ExprPool {
             (Func2::Mul, Some(1.0), _) => return b,
             (Func2::Mul | Func2::Div | Func2::Pow, _, Some(1.0)) => return a,
             (Func2::Sub, Some(0.0), _) => return self.unary(Func1::Neg, b, span),
+            (Func2::Mul, Some(0.0), _) | (Func2::Mul, _, Some(0.0)) => return self.constant(0.0, span),
+            _ => {}
+        }
+        let negated = |pool: &ExprPool, e: ExprId| match pool.node(e) {
+            Node::Unary(Func1::Neg, inner) => Some(inner),
+            _ => None,
+        };
+        match (f, negated(self, a), negated(self, b)) {
+            (Func2::Add, _, Some(nb)) => return self.binary(Func2::Sub, a, nb, span),
+            (Func2::Add, Some(na), None) => return self.binary(Func2::Sub, b, na, span),
+            (Func2::Sub, _, Some(nb)) => return self.binary(Func2::Add, a, nb, span),
             _ => {}
         }
         // Commutative operations get a canonical operand order, so `a*b` and `b*a` share a node.
@@ -454,6 +467,12 @@ mod tests {
         assert_eq!(a, b, "commutative operands are ordered");
         let one = p.constant(1.0, s);
         assert_eq!(p.mul(x, one, s), x);
+        let nothing = p.constant(0.0, s);
+        let product = p.mul(nothing, y, s);
+        assert_eq!(p.as_const(product), Some(0.0));
+        let minus_y = p.neg(y, s);
+        let sum = p.add(x, minus_y, s);
+        assert_eq!(sum, p.sub(x, y, s));
         let zero = p.constant(0.0, s);
         assert_eq!(p.add(zero, x, s), x);
         let neg = p.neg(x, s);

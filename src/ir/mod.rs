@@ -1,4 +1,20 @@
 //! The hybrid system: states, parameters, inputs, modes, guards, resets and outputs over one
-//! expression DAG, lowered from a checked scenario; and its interpreter.
+//! expression DAG, lowered from a checked scenario; its interpreter; its start conditions.
+//!
+//! Nothing here knows the syntax of the language or how the system is integrated.
 
+pub mod backend;
+pub mod display;
 pub mod expr;
+pub mod interp;
+pub mod lower;
+pub mod start;
+pub mod system;
+
+pub use backend::Backend;
+pub use interp::Interpreter;
+pub use lower::{Lowered, lower};
+pub use system::System;
+
+#[cfg(test)]
+mod tests;

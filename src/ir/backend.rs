@@ -1,0 +1,24 @@
+//! The interface every backend implements: the interpreter (the reference) and the JIT.
+//!
+//! All functions take the time `t`, the states `y`, the input channels `u` at `t`, the
+//! parameters `p` and the mode bits, as the system in `ir::system` defines them. A backend is
+//! cheap to clone (compiled code is shared), so parallel runs each take their own.
+
+/// The functions of a compiled hybrid system.
+pub trait Backend: Clone + Send {
+    /// `dy/dt`.
+    fn rhs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, dydt: &mut [f64]);
+
+    /// The guard values, one per contact (the gaps).
+    fn guards(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, g: &mut [f64]);
+
+    /// The touchdown impact of guard `guard`: updates `y` in place and returns whether the
+    /// bodies stay in contact after it.
+    fn touchdown(&mut self, guard: usize, t: f64, y: &mut [f64], u: &[f64], p: &[f64], mode: u64) -> bool;
+
+    /// The outputs, in the system's order.
+    fn outputs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]);
+
+    /// The number of states.
+    fn n_states(&self) -> usize;
+}

@@ -1,0 +1,215 @@
+//! The interpreter: the reference backend, which evaluates the system straight from the IR.
+//!
+//! Each function of the system (right-hand side, guards, each touchdown reset, outputs) is
+//! flattened once into a [`Tape`]: the nodes it needs in dependency order, each writing one
+//! slot. Evaluating is then one pass over the tape. Shared subexpressions are computed once
+//! per call because the DAG shares them. The arithmetic is [`eval1`]/[`eval2`], the same
+//! functions the JIT calls for everything that is not a plain machine instruction, so the two
+//! backends agree.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use super::backend::Backend;
+use super::expr::{ExprId, ExprPool, Func1, Func2, Node, eval1, eval2};
+use super::system::System;
+
+/// One instruction: computes its slot from earlier slots or from the arguments.
+#[derive(Debug, Clone, Copy)]
+enum Op {
+    Const(f64),
+    Time,
+    Param(u32),
+    Input(u32),
+    State(u32),
+    Mode(u32),
+    Unary(Func1, u32),
+    Binary(Func2, u32, u32),
+    Select(u32, u32, u32),
+}
+
+/// A flattened function: instructions, and which slots are its results.
+#[derive(Debug, Clone, Default)]
+pub struct Tape {
+    ops: Vec<Op>,
+    results: Vec<u32>,
+}
+
+impl Tape {
+    /// Flattens the expressions `roots` of a pool, sharing common nodes.
+    pub fn new(pool: &ExprPool, roots: &[ExprId]) -> Tape {
+        let mut slot_of: HashMap<ExprId, u32> = HashMap::new();
+        let mut ops = Vec::new();
+        for &root in roots {
+            // Iterative post-order, so deep expressions cannot overflow the stack.
+            let mut stack = vec![(root, false)];
+            while let Some((e, children_done)) = stack.pop() {
+                if slot_of.contains_key(&e) {
+                    continue;
+                }
+                let node = pool.node(e);
+                let children: &[ExprId] = match &node {
+                    Node::Unary(_, a) => std::slice::from_ref(a),
+                    Node::Binary(_, a, b) => &[*a, *b][..],
+                    Node::Select(c, a, b) => &[*c, *a, *b][..],
+                    _ => &[],
+                };
+                let children = children.to_vec();
+                if !children_done && !children.is_empty() {
+                    stack.push((e, true));
+                    stack.extend(children.iter().rev().map(|&c| (c, false)));
+                    continue;
+                }
+                let s = |c: ExprId| slot_of[&c];
+                let op = match node {
+                    Node::Const(v) => Op::Const(v),
+                    Node::Time => Op::Time,
+                    Node::Param(i) => Op::Param(i),
+                    Node::Input(i) => Op::Input(i),
+                    Node::State(i) => Op::State(i),
+                    Node::Mode(i) => Op::Mode(i),
+                    // The lowering replaces every signal; a leftover one evaluates to NaN, which
+                    // the integrator reports as a non-finite value with the node's span.
+                    Node::Signal(_) => Op::Const(f64::NAN),
+                    Node::Unary(f, a) => Op::Unary(f, s(a)),
+                    Node::Binary(f, a, b) => Op::Binary(f, s(a), s(b)),
+                    Node::Select(c, a, b) => Op::Select(s(c), s(a), s(b)),
+                };
+                slot_of.insert(e, ops.len() as u32);
+                ops.push(op);
+            }
+        }
+        let results = roots.iter().map(|r| slot_of[r]).collect();
+        Tape { ops, results }
+    }
+
+    /// The number of instructions.
+    pub fn len(&self) -> usize {
+        self.ops.len()
+    }
+
+    /// Whether the tape is empty.
+    pub fn is_empty(&self) -> bool {
+        self.ops.is_empty()
+    }
+
+    /// Runs the tape, writing every slot into `slots` (resized as needed) and the results to `out`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn run(
+        &self,
+        slots: &mut Vec<f64>,
+        t: f64,
+        y: &[f64],
+        u: &[f64],
+        p: &[f64],
+        mode: u64,
+        out: &mut [f64],
+    ) {
+        slots.resize(self.ops.len(), 0.0);
+        for i in 0..self.ops.len() {
+            let v = match self.ops[i] {
+                Op::Const(v) => v,
+                Op::Time => t,
+                Op::Param(k) => p[k as usize],
+                Op::Input(k) => u[k as usize],
+                Op::State(k) => y[k as usize],
+                Op::Mode(k) => f64::from((mode >> k) & 1 == 1),
+                Op::Unary(f, a) => eval1(f, slots[a as usize]),
+                Op::Binary(f, a, b) => eval2(f, slots[a as usize], slots[b as usize]),
+                Op::Select(c, a, b) => {
+                    if slots[c as usize] != 0.0 {
+                        slots[a as usize]
+                    } else {
+                        slots[b as usize]
+                    }
+                }
+            };
+            slots[i] = v;
+        }
+        for (o, &r) in out.iter_mut().zip(&self.results) {
+            *o = slots[r as usize];
+        }
+    }
+}
+
+/// The tapes of one system, shared by every interpreter of it.
+#[derive(Debug)]
+pub struct Tapes {
+    rhs: Tape,
+    guards: Tape,
+    touchdowns: Vec<(Tape, Vec<u32>)>,
+    stays: Vec<Tape>,
+    outputs: Tape,
+    n_states: usize,
+}
+
+/// The reference backend.
+#[derive(Debug, Clone)]
+pub struct Interpreter {
+    tapes: Arc<Tapes>,
+    slots: Vec<f64>,
+    values: Vec<f64>,
+}
+
+impl Interpreter {
+    /// Flattens the system's functions.
+    pub fn new(system: &System) -> Interpreter {
+        let pool = &system.pool;
+        let gaps: Vec<ExprId> = system.guards.iter().map(|g| g.gap).collect();
+        let touchdowns = system
+            .guards
+            .iter()
+            .map(|g| {
+                let exprs: Vec<ExprId> = g.touchdown.iter().map(|(_, e)| *e).collect();
+                let targets = g.touchdown.iter().map(|(s, _)| *s).collect();
+                (Tape::new(pool, &exprs), targets)
+            })
+            .collect();
+        let stays = system.guards.iter().map(|g| Tape::new(pool, &[g.stays_in_contact])).collect();
+        let outputs: Vec<ExprId> = system.outputs.iter().map(|o| o.expr).collect();
+        let tapes = Tapes {
+            rhs: Tape::new(pool, &system.rhs),
+            guards: Tape::new(pool, &gaps),
+            touchdowns,
+            stays,
+            outputs: Tape::new(pool, &outputs),
+            n_states: system.n_states(),
+        };
+        Interpreter { tapes: Arc::new(tapes), slots: Vec::new(), values: Vec::new() }
+    }
+
+    /// The number of instructions of the right-hand side.
+    pub fn rhs_len(&self) -> usize {
+        self.tapes.rhs.len()
+    }
+}
+
+impl Backend for Interpreter {
+    fn rhs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, dydt: &mut [f64]) {
+        self.tapes.rhs.run(&mut self.slots, t, y, u, p, mode, dydt);
+    }
+
+    fn guards(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, g: &mut [f64]) {
+        self.tapes.guards.run(&mut self.slots, t, y, u, p, mode, g);
+    }
+
+    fn touchdown(&mut self, guard: usize, t: f64, y: &mut [f64], u: &[f64], p: &[f64], mode: u64) -> bool {
+        let (tape, targets) = &self.tapes.touchdowns[guard];
+        self.values.resize(targets.len(), 0.0);
+        tape.run(&mut self.slots, t, y, u, p, mode, &mut self.values);
+        for (&s, &v) in targets.iter().zip(&self.values) {
+            y[s as usize] = v;
+        }
+        let mut stays = [0.0];
+        self.tapes.stays[guard].run(&mut self.slots, t, y, u, p, mode, &mut stays);
+        stays[0] != 0.0
+    }
+
+    fn outputs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+        self.tapes.outputs.run(&mut self.slots, t, y, u, p, mode, out);
+    }
+
+    fn n_states(&self) -> usize {
+        self.tapes.n_states
+    }
+}
