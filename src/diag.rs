@@ -267,6 +267,12 @@ pub enum Problem {
     MissingDataFile { path: String, reason: String },
     /// A data file could not be read or parsed.
     DataFile { path: String, message: String },
+    /// A motion could not be read or generated (the message names the file, row and column).
+    Motion { message: String },
+    /// A motion table has a sample that looks like a spike (warning).
+    Spike { message: String },
+    /// The run failed (the message says when and why).
+    RunFailed { message: String },
     /// A scenario parameter no `--set` target matches.
     UnknownSetTarget { name: String, suggestion: Option<String> },
     /// A `--set` value that is not a valid expression.
@@ -337,6 +343,9 @@ impl Problem {
             MissingItem { .. } => "E0409",
             MissingDataFile { .. } => "W0501",
             DataFile { .. } => "E0502",
+            Motion { .. } => "E0503",
+            Spike { .. } => "W0504",
+            RunFailed { .. } => "E0701",
             UnknownSetTarget { .. } => "E0601",
             BadSetValue { .. } => "E0602",
             UnusedParameter { .. } => "W0603",
@@ -438,6 +447,9 @@ impl Problem {
             MissingItem { what } => format!("the scenario has no {what}"),
             MissingDataFile { path, reason } => format!("cannot read the data file `{path}`: {reason}"),
             DataFile { path, message } => format!("in the data file `{path}`: {message}"),
+            Motion { message } => message.clone(),
+            Spike { message } => message.clone(),
+            RunFailed { message } => message.clone(),
             UnknownSetTarget { name, .. } => format!("`--set {name}=...` matches no parameter"),
             BadSetValue { name, message } => {
                 format!("the value given to `--set {name}` is invalid: {message}")
@@ -503,7 +515,10 @@ impl Problem {
             Unsupported { .. } => "no spring or damper path to a contact".into(),
             ZeroNormal => "zero vector".into(),
             MissingItem { .. } => String::new(),
-            MissingDataFile { .. } | DataFile { .. } => "referred to here".into(),
+            MissingDataFile { .. } | DataFile { .. } | Motion { .. } | Spike { .. } => {
+                "referred to here".into()
+            }
+            RunFailed { .. } => "the element involved".into(),
             UnknownSetTarget { .. } | BadSetValue { .. } => String::new(),
             UnusedParameter { .. } => "declared here".into(),
         }
@@ -557,6 +572,7 @@ impl Problem {
                 Some("give every particle a height, or use `drop(h)` or `settled`".into())
             }
             MissingDataFile { .. } => Some("`check` goes on without it, but `run` needs it".into()),
+            Spike { .. } => Some("the run goes on; check the sensor log if this is not a real impact".into()),
             RestitutionRange { .. } => {
                 Some("0 is perfectly inelastic (the paper), 1 perfectly elastic".into())
             }

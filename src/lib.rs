@@ -12,6 +12,7 @@
 pub mod cli;
 pub mod diag;
 pub mod ir;
+pub mod motion;
 pub mod pipeline;
 pub mod sema;
 pub mod syntax;

@@ -3,7 +3,9 @@
 //! This is the only module that touches files, the terminal or the process's exit status.
 //! Exit statuses: 0 success, 1 the model (or a data file) has errors, 2 usage or IO errors.
 
+mod atomic;
 mod check;
+mod course;
 mod fs;
 mod render;
 
@@ -54,6 +56,30 @@ enum Command {
         /// The model file.
         file: PathBuf,
     },
+    /// Write a synthetic ISO 8608 durability course (a heavy truck's hull motion) as a
+    /// canonical motion table.
+    ///
+    /// Example: stow course --class E --speed 21mph --length 300m --seed 1 -o models/data/course_e_21mph.csv
+    Course {
+        /// ISO 8608 road class, A (very good) to H.
+        #[arg(long)]
+        class: char,
+        /// Driving speed, with a unit: `21mph`, `9.4 m/s`, `30 km/h`.
+        #[arg(long)]
+        speed: String,
+        /// Length of the course, with a unit: `300m`, `1 km`.
+        #[arg(long)]
+        length: String,
+        /// Seed of the road's random phases.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output sample rate (default 1 kHz).
+        #[arg(long, value_name = "RATE")]
+        sample: Option<String>,
+        /// The CSV file to write.
+        #[arg(short, long, value_name = "FILE")]
+        output: PathBuf,
+    },
 }
 
 /// Runs the tool and returns its exit status.
@@ -70,6 +96,9 @@ pub fn main() -> ExitCode {
     let status = match cli.command {
         Command::Check { files } => check::check(&context, &files),
         Command::Emit { ast, ir, file } => check::emit(&context, &file, ast, ir),
+        Command::Course { class, speed, length, seed, sample, output } => {
+            course::course(class, &speed, &length, seed, sample.as_deref(), &output)
+        }
     };
     ExitCode::from(status)
 }

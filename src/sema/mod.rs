@@ -83,6 +83,23 @@ pub fn check(
     (if has_errors { None } else { result }, diags)
 }
 
+/// Evaluates a constant given as text (`2 s`, `80mm`) and checks its dimension: for command
+/// options such as `--until`. The error is a one-line message.
+pub fn constant(text: &str, dim: units::Dim) -> Result<f64, String> {
+    let mut loader = MemoryLoader::new();
+    let mut sources = SourceMap::new();
+    let mut checker = Checker::new(&mut loader, &mut sources, Purpose::Check, &[]);
+    let file = checker.sources.add("value", text);
+    let value = syntax::parse_value(file, text, &mut checker.diags).map(|e| checker.eval(&Scope::new(), &e));
+    let result =
+        value.and_then(|v| checker.const_number(&v, Span::new(file, 0..text.len()), "the value", Some(dim)));
+    let diags = std::mem::take(&mut checker.diags).into_vec();
+    match result {
+        Some(v) if diags.is_empty() => Ok(v),
+        _ => Err(diags.first().map_or_else(|| "not a valid value".to_string(), |d| d.problem.message())),
+    }
+}
+
 /// A model or material definition.
 #[derive(Debug, Clone)]
 struct Definition<T> {

@@ -1,0 +1,63 @@
+//! `stow course`: writes a synthetic ISO 8608 durability course as a canonical motion table.
+
+use std::path::Path;
+
+use super::EXIT_USAGE;
+use super::atomic::write_file;
+use crate::motion::{self, RoadClass};
+use crate::sema::{self, units::Dim};
+
+/// `stow course --class E --speed 21mph --length 300m --seed 1 -o FILE`.
+pub fn course(class: char, speed: &str, length: &str, seed: u64, rate: Option<&str>, out: &Path) -> u8 {
+    let Some(class) = RoadClass::from_letter(class.to_ascii_uppercase()) else {
+        eprintln!("error: `--class {class}` is not an ISO 8608 road class (A to H)");
+        return EXIT_USAGE;
+    };
+    let value = |text: &str, dim: Dim, what: &str| match sema::constant(text, dim) {
+        Ok(v) if v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("{what} must be positive, not {v}")),
+        Err(m) => Err(format!("{what} `{text}`: {m}")),
+    };
+    let parsed = (|| -> Result<(f64, f64, Option<f64>), String> {
+        let speed = value(speed, Dim::VELOCITY, "the speed")?;
+        let length = value(length, Dim::LENGTH, "the length")?;
+        let rate = rate.map(|r| value(r, Dim::FREQUENCY, "the sample rate")).transpose()?;
+        Ok((speed, length, rate))
+    })();
+    let (speed, length, rate) = match parsed {
+        Ok(v) => v,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_USAGE;
+        }
+    };
+    let mut spec = motion::CourseSpec::new(class, speed, length, seed);
+    if let Some(rate) = rate {
+        spec.sample_rate = rate;
+    }
+    let table = match spec.generate() {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_USAGE;
+        }
+    };
+    let mut bytes = Vec::new();
+    if let Err(e) = motion::write_canonical(&table, &mut bytes) {
+        eprintln!("error: {e}");
+        return EXIT_USAGE;
+    }
+    if let Err(m) = write_file(out, &bytes) {
+        eprintln!("error: {m}");
+        return EXIT_USAGE;
+    }
+    eprintln!(
+        "wrote {}: class {} at {speed:.4} m/s over {:.3} m, {} samples ({:.3} s)",
+        out.display(),
+        class.letter(),
+        spec.lap_length().unwrap_or(length),
+        table.len(),
+        table.duration()
+    );
+    0
+}

@@ -1,0 +1,341 @@
+//! `stow run`: compile a scenario, run it, and report or write its results.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use serde_json::{Map, Value as Json, json};
+
+use super::atomic::FileSet;
+use super::fs::FsLoader;
+use super::render::print_diagnostics;
+use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
+use crate::diag::{Diagnostic, Problem, Severity, SourceMap};
+use crate::ir::display::fmt_num;
+use crate::ir::{Backend, Interpreter, Lowered, System};
+use crate::motion::Motion;
+use crate::pipeline;
+use crate::run::{self, RunOptions, RunRecord, summarize};
+use crate::sema::{Override, Purpose};
+use crate::solve::Workspace;
+
+/// Which backend runs the system.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum BackendChoice {
+    /// Native code compiled with cranelift.
+    Jit,
+    /// The reference interpreter.
+    Interp,
+}
+
+/// The options of `stow run` (shared by the commands that run a scenario first).
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArgs {
+    /// The scenario.
+    pub file: PathBuf,
+    /// Override a parameter: `--set height=80mm`, `--set bag.ratio=0.3`.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Stop at this time instead of `simulate { until }`: `--until 2s`.
+    #[arg(long, value_name = "TIME")]
+    pub until: Option<String>,
+    /// The backend.
+    #[arg(long, value_enum, default_value_t = BackendChoice::Jit)]
+    pub backend: BackendChoice,
+    /// Run even if the results would be very large.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// A compiled scenario with its motions, ready to run.
+pub struct Prepared {
+    /// The source files, for diagnostics.
+    pub sources: SourceMap,
+    /// The lowered scenario.
+    pub lowered: Lowered,
+    /// One motion per vehicle.
+    pub motions: Vec<Motion>,
+    /// Wall time from text to a runnable system, s.
+    pub compile_s: f64,
+}
+
+/// Parses `--set NAME=VALUE` arguments.
+pub fn overrides(set: &[String]) -> Result<Vec<Override>, String> {
+    set.iter()
+        .map(|s| match s.split_once('=') {
+            Some((name, value)) if !name.trim().is_empty() => {
+                Ok(Override { name: name.trim().to_string(), value: value.trim().to_string() })
+            }
+            _ => Err(format!("`--set {s}` must have the form NAME=VALUE")),
+        })
+        .collect()
+}
+
+/// Compiles the scenario and loads its motions, printing diagnostics. `Err` is the exit status.
+pub fn prepare(cx: &Context, args: &RunArgs) -> Result<Prepared, u8> {
+    if let Err(message) = super::check::readable(&args.file) {
+        eprintln!("error: {message}");
+        return Err(EXIT_USAGE);
+    }
+    let overrides = overrides(&args.set).map_err(|m| {
+        eprintln!("error: {m}");
+        EXIT_USAGE
+    })?;
+    let started = Instant::now();
+    let mut loader = FsLoader::new(cx.stdlib.clone());
+    let mut sources = SourceMap::new();
+    let (lowered, diags) = pipeline::compile(&args.file, &mut loader, &mut sources, Purpose::Run, &overrides);
+    let mut diags = diags.into_vec();
+    let Some(lowered) = lowered else {
+        print_diagnostics(&sources, &diags, cx.short);
+        if !diags.iter().any(|d| d.severity() == Severity::Error) {
+            eprintln!("error: `{}` is a library (models and materials only): there is nothing to run", args.file.display());
+            return Err(EXIT_USAGE);
+        }
+        return Err(EXIT_MODEL_ERROR);
+    };
+    let motions = match run::load_motions(&lowered.system, &mut loader) {
+        Ok((motions, spikes)) => {
+            diags.extend(spikes.into_iter().map(|(span, w)| Diagnostic::new(Problem::Spike { message: w.to_string() }, span)));
+            motions
+        }
+        Err(e) => {
+            diags.push(Diagnostic::new(Problem::Motion { message: e.message }, e.span));
+            print_diagnostics(&sources, &diags, cx.short);
+            return Err(EXIT_MODEL_ERROR);
+        }
+    };
+    print_diagnostics(&sources, &diags, cx.short);
+    Ok(Prepared { sources, lowered, motions, compile_s: started.elapsed().as_secs_f64() })
+}
+
+/// Parses `--until`.
+pub fn until(args: &RunArgs) -> Result<Option<f64>, u8> {
+    let Some(text) = &args.until else { return Ok(None) };
+    match crate::sema::constant(text, crate::sema::units::Dim::TIME) {
+        Ok(t) if t > 0.0 => Ok(Some(t)),
+        Ok(t) => {
+            eprintln!("error: `--until {text}` must be after 0 s, not {t} s");
+            Err(EXIT_USAGE)
+        }
+        Err(m) => {
+            eprintln!("error: `--until {text}`: {m}");
+            Err(EXIT_USAGE)
+        }
+    }
+}
+
+/// Runs a prepared scenario with the chosen backend. `Err` is the exit status (the
+/// diagnostic is printed).
+pub fn execute(cx: &Context, prepared: &Prepared, args: &RunArgs, params: &[f64], hidden_outputs: bool) -> Result<RunRecord, u8> {
+    let options = RunOptions { until: until(args)?, force: args.force, hidden_outputs };
+    let system = &prepared.lowered.system;
+    let mut workspace = Workspace::new();
+    let result = match args.backend {
+        BackendChoice::Interp => {
+            let backend = Interpreter::new(system);
+            run::simulate(system, &backend, &prepared.motions, params, &options, &mut workspace)
+        }
+        BackendChoice::Jit => {
+            let backend = Interpreter::new(system);
+            run_backend(system, &backend, prepared, params, &options, &mut workspace)
+        }
+    };
+    result.map_err(|e| {
+        let span = e.span.unwrap_or(system.simulate.span);
+        let d = Diagnostic::new(Problem::RunFailed { message: e.message }, span);
+        print_diagnostics(&prepared.sources, &[d], cx.short);
+        EXIT_MODEL_ERROR
+    })
+}
+
+fn run_backend<B: Backend>(
+    system: &System,
+    backend: &B,
+    prepared: &Prepared,
+    params: &[f64],
+    options: &RunOptions,
+    workspace: &mut Workspace,
+) -> Result<RunRecord, run::RunError> {
+    run::simulate(system, backend, &prepared.motions, params, options, workspace)
+}
+
+/// `stow run`.
+pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, json: bool) -> u8 {
+    let prepared = match prepare(cx, args) {
+        Ok(p) => p,
+        Err(status) => return status,
+    };
+    let system = &prepared.lowered.system;
+    let params = system.default_params();
+    let record = match execute(cx, &prepared, args, &params, false) {
+        Ok(r) => r,
+        Err(status) => return status,
+    };
+    let summary = summary_json(system, &record, prepared.compile_s);
+    if let Some(dir) = out {
+        if let Err(m) = write_results(dir, system, &record, &summary) {
+            eprintln!("error: {m}");
+            return EXIT_USAGE;
+        }
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default());
+    } else if out.is_none() {
+        print!("{}", summary_text(system, &record, prepared.compile_s));
+    } else if let Some(dir) = out {
+        eprintln!("wrote {}/timeseries.csv, events.csv and summary.json", dir.display());
+    }
+    0
+}
+
+/// The summary as JSON.
+pub fn summary_json(system: &System, record: &RunRecord, compile_s: f64) -> Json {
+    let mut outputs = Map::new();
+    for (i, name) in record.names.iter().enumerate() {
+        let s = summarize(&record.times, &record.series[i]);
+        outputs.insert(
+            name.clone(),
+            json!({"unit": record.units[i], "max": s.max, "t_max": s.t_max, "min": s.min, "t_min": s.t_min, "mean": s.mean, "rms": s.rms}),
+        );
+    }
+    let counts: Map<String, Json> = record.event_counts(system).into_iter().map(|(n, c)| (n, json!(c))).collect();
+    json!({
+        "scenario": system.name,
+        "t_end": record.t_end,
+        "outputs": outputs,
+        "events": {"count": counts, "first_touchdown": record.first_touchdown()},
+        "stats": {
+            "steps": record.stats.steps,
+            "rejected": record.stats.rejected_steps,
+            "rhs_evals": record.stats.rhs_evaluations,
+            "events": record.stats.events,
+            "samples": record.stats.samples,
+            "compile_s": compile_s,
+            "solve_s": record.solve_s,
+        },
+    })
+}
+
+/// The human summary.
+pub fn summary_text(system: &System, record: &RunRecord, compile_s: f64) -> String {
+    let mut out = String::new();
+    let st = &record.stats;
+    let _ = writeln!(
+        out,
+        "{}: {} s simulated in {} (compiled in {}); {} steps ({} rejected), {} right-hand sides, {} events",
+        system.name,
+        fmt_num(record.t_end),
+        human_time(record.solve_s),
+        human_time(compile_s),
+        st.steps,
+        st.rejected_steps,
+        st.rhs_evaluations,
+        st.events
+    );
+    let _ = writeln!(out);
+    let header = ["output", "unit", "max", "at t [s]", "min", "at t [s]", "mean", "rms"];
+    let mut rows = vec![header.iter().map(|s| s.to_string()).collect::<Vec<_>>()];
+    for (i, name) in record.names.iter().enumerate() {
+        let s = summarize(&record.times, &record.series[i]);
+        rows.push(vec![
+            name.clone(),
+            record.units[i].clone(),
+            sig(s.max),
+            format!("{:.6}", s.t_max),
+            sig(s.min),
+            format!("{:.6}", s.t_min),
+            sig(s.mean),
+            sig(s.rms),
+        ]);
+    }
+    out.push_str(&table(&rows));
+    let counts = record.event_counts(system);
+    if counts.is_empty() {
+        let _ = writeln!(out, "\nno events");
+    } else {
+        let list: Vec<String> = counts.iter().map(|(n, c)| format!("{n} {c}")).collect();
+        let _ = writeln!(out, "\nevents: {}", list.join(", "));
+        if let Some(t) = record.first_touchdown() {
+            let _ = writeln!(out, "first touchdown at t = {t:.9} s");
+        }
+    }
+    out
+}
+
+/// Aligns rows into columns (the first column left-aligned, the others right-aligned).
+pub fn table(rows: &[Vec<String>]) -> String {
+    let n = rows.iter().map(Vec::len).max().unwrap_or(0);
+    let widths: Vec<usize> = (0..n).map(|c| rows.iter().filter_map(|r| r.get(c)).map(|s| s.chars().count()).max().unwrap_or(0)).collect();
+    let mut out = String::new();
+    for r in rows {
+        let cells: Vec<String> = r
+            .iter()
+            .enumerate()
+            .map(|(c, s)| if c == 0 { format!("{s:<w$}", w = widths[c]) } else { format!("{s:>w$}", w = widths[c]) })
+            .collect();
+        let _ = writeln!(out, "{}", cells.join("  ").trim_end());
+    }
+    out
+}
+
+/// Six significant digits.
+pub fn sig(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let a = v.abs();
+    if (1e-3..1e6).contains(&a) {
+        let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.5e}")
+    }
+}
+
+fn human_time(s: f64) -> String {
+    if s < 1e-3 {
+        format!("{:.1} µs", s * 1e6)
+    } else if s < 1.0 {
+        format!("{:.2} ms", s * 1e3)
+    } else {
+        format!("{s:.2} s")
+    }
+}
+
+/// The time series as CSV: `t [s]` then one column per output with its unit.
+pub fn timeseries_csv(record: &RunRecord) -> String {
+    let mut out = String::with_capacity(record.times.len() * (record.series.len() + 1) * 12);
+    out.push_str("t [s]");
+    for (n, u) in record.names.iter().zip(&record.units) {
+        let _ = write!(out, ",{n} [{u}]");
+    }
+    out.push('\n');
+    for (i, t) in record.times.iter().enumerate() {
+        let _ = write!(out, "{t}");
+        for s in &record.series {
+            let _ = write!(out, ",{}", s[i]);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The events as CSV.
+pub fn events_csv(system: &System, record: &RunRecord) -> String {
+    let mut out = String::from("t [s],contact,kind,velocity_before [m/s],velocity_after [m/s]\n");
+    for e in &record.events {
+        let _ = writeln!(out, "{},{},{},{},{}", e.time, system.guards[e.guard].name, e.kind.name(), e.velocity_before, e.velocity_after);
+    }
+    out
+}
+
+fn write_results(dir: &Path, system: &System, record: &RunRecord, summary: &Json) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create `{}`: {e}", dir.display()))?;
+    let mut set = FileSet::new();
+    set.add(&dir.join("timeseries.csv"), timeseries_csv(record).as_bytes())?;
+    set.add(&dir.join("events.csv"), events_csv(system, record).as_bytes())?;
+    let text = serde_json::to_string_pretty(summary).map_err(|e| e.to_string())? + "\n";
+    set.add(&dir.join("summary.json"), text.as_bytes())?;
+    set.commit()
+}

@@ -1,0 +1,85 @@
+//! Writing a motion table in the canonical CSV layout.
+//!
+//! Header `t,fx,fy,fz,wx,wy,wz,alpha_x,alpha_y,alpha_z`, one row per sample, `\n` line
+//! ends. Numbers use Rust's shortest round-trip formatting: plain decimal for magnitudes in
+//! `[1e-5, 1e16)` and zero, scientific (`1.5e-7`) otherwise, so reading the file back with
+//! the canonical layout gives the table bit for bit (negative zero included).
+//!
+//! This file does not open files: it writes to any `impl Write`. Wrap a file in a
+//! `BufWriter`; the writer formats each row into one reused buffer and writes it whole.
+
+use std::fmt::Write as _;
+use std::io::Write;
+
+use super::canonical::TIME_COLUMN;
+use super::error::DataError;
+use super::table::{CHANNEL_NAMES, MotionTable};
+
+/// Writes `table` in the canonical layout, see the module docs.
+pub fn write_canonical<W: Write>(table: &MotionTable, mut writer: W) -> Result<(), DataError> {
+    let mut line = String::with_capacity(256);
+    line.push_str(TIME_COLUMN);
+    for name in CHANNEL_NAMES {
+        line.push(',');
+        line.push_str(name);
+    }
+    line.push('\n');
+    write_line(&mut writer, &line)?;
+    for (time, row) in table.times().iter().zip(table.rows()) {
+        line.clear();
+        push_number(&mut line, *time);
+        for value in row {
+            line.push(',');
+            push_number(&mut line, *value);
+        }
+        line.push('\n');
+        write_line(&mut writer, &line)?;
+    }
+    writer.flush().map_err(unwritable)
+}
+
+fn write_line<W: Write>(writer: &mut W, line: &str) -> Result<(), DataError> {
+    writer.write_all(line.as_bytes()).map_err(unwritable)
+}
+
+fn unwritable(error: std::io::Error) -> DataError {
+    DataError::Unwritable { reason: error.to_string() }
+}
+
+/// Appends the shortest text that parses back to exactly `value`.
+fn push_number(line: &mut String, value: f64) {
+    let magnitude = value.abs();
+    // Writing to a String cannot fail, so the fmt::Result is always Ok.
+    let _ = if magnitude == 0.0 || (1e-5..1e16).contains(&magnitude) {
+        write!(line, "{value}")
+    } else {
+        write!(line, "{value:e}")
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn every_finite_number_round_trips_through_its_text(value in proptest::num::f64::NORMAL
+            | proptest::num::f64::SUBNORMAL | proptest::num::f64::ZERO) {
+            let mut text = String::new();
+            push_number(&mut text, value);
+            let back: f64 = text.parse().expect("formatted numbers parse");
+            prop_assert_eq!(back.to_bits(), value.to_bits());
+        }
+    }
+
+    #[test]
+    fn short_forms_for_ordinary_and_extreme_magnitudes() {
+        let mut text = String::new();
+        for value in [9.80665, -0.0, 1e-7, 2.5e20, 0.001] {
+            text.clear();
+            push_number(&mut text, value);
+            assert!(text.len() <= 8, "{text}");
+        }
+    }
+}

@@ -1,0 +1,291 @@
+//! Running a compiled system: start conditions, the hull inputs, the integrator, and the
+//! record of outputs and events.
+//!
+//! [`simulate`] joins a [`System`] and a [`Backend`] to the integrator in `solve` (which knows
+//! nothing of the IR) through [`Driven`], an implementation of the integrator's
+//! `HybridSystem` trait. Outputs are sampled on the fixed grid of `simulate { sample = ... }`
+//! from the dense output, each evaluated in the mode valid at its instant; every event is
+//! recorded with the particle's velocity before and after it.
+//!
+//! No IO happens here: motions come in already read (see [`motions`] for turning a system's
+//! motion specifications into motions through a `Loader`).
+
+mod inputs;
+mod motions;
+mod record;
+
+use std::time::Instant;
+
+pub use inputs::{Inputs, breakpoints, end_of_motion};
+pub use motions::{MotionError, load_motions};
+pub use record::{EventKind, EventRecord, OutputSummary, RunRecord, summarize};
+
+use crate::diag::Span;
+use crate::ir::{Backend, System, start};
+use crate::motion::Motion;
+use crate::sema::scenario::Until;
+use crate::solve::{self, Direction, Grid, HybridSystem, Mode, Observer, Options, Problem, SolveError, Workspace};
+
+/// The most output values (samples × outputs) a run stores without `--force`.
+pub const MAX_OUTPUT_VALUES: usize = 100_000_000;
+
+/// How to run, beyond what the system says.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Overrides `simulate { until = ... }`.
+    pub until: Option<f64>,
+    /// Skip the output-size limit.
+    pub force: bool,
+    /// Record the hidden outputs too (fatigue stresses).
+    pub hidden_outputs: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions { until: None, force: false, hidden_outputs: true }
+    }
+}
+
+/// Why a run did not complete.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunError {
+    /// What went wrong, in full.
+    pub message: String,
+    /// The model element involved, when there is one.
+    pub span: Option<Span>,
+}
+
+/// The system the integrator drives: a backend, the inputs and the parameters.
+pub struct Driven<'a, B: Backend> {
+    backend: B,
+    inputs: Inputs<'a>,
+    params: &'a [f64],
+    bits: Vec<u32>,
+}
+
+impl<B: Backend> HybridSystem for Driven<'_, B> {
+    fn n_states(&self) -> usize {
+        self.backend.n_states()
+    }
+
+    fn n_guards(&self) -> usize {
+        self.bits.len()
+    }
+
+    #[inline]
+    fn rhs(&mut self, t: f64, y: &[f64], mode: Mode, dydt: &mut [f64]) {
+        let u = self.inputs.at(t);
+        self.backend.rhs(t, y, u, self.params, mode, dydt);
+    }
+
+    #[inline]
+    fn guards(&mut self, t: f64, y: &[f64], mode: Mode, g: &mut [f64]) {
+        let u = self.inputs.at(t);
+        self.backend.guards(t, y, u, self.params, mode, g);
+    }
+
+    fn guard_direction(&self, i: usize, mode: Mode) -> Option<Direction> {
+        // Free: a touchdown is a falling gap. In contact: a lift-off is a rising one.
+        if (mode >> self.bits[i]) & 1 == 0 { Some(Direction::Falling) } else { Some(Direction::Rising) }
+    }
+
+    fn reset(&mut self, i: usize, t: f64, y: &mut [f64], mode: Mode) -> Mode {
+        let bit = 1u64 << self.bits[i];
+        if mode & bit != 0 {
+            return mode & !bit;
+        }
+        let u = self.inputs.at(t);
+        let stays = self.backend.touchdown(i, t, y, u, self.params, mode);
+        if stays { mode | bit } else { mode }
+    }
+}
+
+/// Records samples and events as the integrator reports them.
+struct Recorder<'a, B: Backend> {
+    backend: B,
+    inputs: Inputs<'a>,
+    params: &'a [f64],
+    columns: Vec<usize>,
+    values: Vec<f64>,
+    record: RunRecord,
+    system: &'a System,
+}
+
+impl<B: Backend> Observer for Recorder<'_, B> {
+    fn sample(&mut self, t: f64, y: &[f64], mode: Mode) {
+        let u = self.inputs.at(t);
+        self.backend.outputs(t, y, u, self.params, mode, &mut self.values);
+        self.record.times.push(t);
+        for (series, &c) in self.record.series.iter_mut().zip(&self.columns) {
+            series.push(self.values[c]);
+        }
+    }
+
+    fn event(&mut self, e: &solve::EventRecord<'_>) {
+        let g = &self.system.guards[e.guard_index];
+        let (_, v) = g.particle_states;
+        let kind = match e.direction {
+            Direction::Falling if e.mode_after == e.mode_before => EventKind::Bounce,
+            Direction::Falling => EventKind::Touchdown,
+            _ => EventKind::LiftOff,
+        };
+        self.record.events.push(EventRecord {
+            time: e.time,
+            guard: e.guard_index,
+            kind,
+            velocity_before: e.state_before[v as usize],
+            velocity_after: e.state_after[v as usize],
+        });
+    }
+}
+
+/// The end time of a run: `--until`, else `simulate { until }`, where `end` is the end of the
+/// shortest motion table.
+pub fn end_time(system: &System, motions: &[Motion], options: &RunOptions) -> Result<f64, RunError> {
+    if let Some(t) = options.until {
+        return Ok(t);
+    }
+    match system.simulate.until {
+        Until::Time(t) => Ok(t),
+        Until::End => end_of_motion(motions).ok_or_else(|| RunError {
+            message: "`until = end` needs a vehicle whose motion is a table or a course".into(),
+            span: Some(system.simulate.span),
+        }),
+    }
+}
+
+/// Runs the system with the given backend, motions (one per vehicle) and parameters.
+pub fn simulate<B: Backend>(
+    system: &System,
+    backend: &B,
+    motions: &[Motion],
+    params: &[f64],
+    options: &RunOptions,
+    workspace: &mut Workspace,
+) -> Result<RunRecord, RunError> {
+    let t_end = end_time(system, motions, options)?;
+    if !(t_end.is_finite() && t_end > 0.0) {
+        return Err(RunError { message: format!("the run must end after t = 0 s, not at {t_end} s"), span: Some(system.simulate.span) });
+    }
+    let dt = system.simulate.sample_dt;
+    let count = (t_end / dt * (1.0 + 1e-12)).floor() as usize + 1;
+    let columns: Vec<usize> = system
+        .outputs
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| o.visible || options.hidden_outputs)
+        .map(|(i, _)| i)
+        .collect();
+    let values = count.saturating_mul(columns.len().max(1));
+    if values > MAX_OUTPUT_VALUES && !options.force {
+        return Err(RunError {
+            message: format!(
+                "the run would store {count} samples of {} outputs ({} values, about {} MB); sample less often, shorten the run, or pass --force",
+                columns.len(),
+                values,
+                values * 8 / 1_000_000
+            ),
+            span: Some(system.simulate.span),
+        });
+    }
+
+    let mut start_inputs = Inputs::new(motions);
+    let u0 = start_inputs.at(0.0).to_vec();
+    let (y0, mode0) = start::initial_state(system, params, &u0)
+        .map_err(|e| RunError { message: e.to_string(), span: system.starts.first().map(|b| b.span) })?;
+    let breakpoints = breakpoints(motions);
+    let bits: Vec<u32> = system.guards.iter().map(|g| g.bit).collect();
+    let mut driven = Driven { backend: backend.clone(), inputs: Inputs::new(motions), params, bits };
+    let mut recorder = Recorder {
+        backend: backend.clone(),
+        inputs: Inputs::new(motions),
+        params,
+        values: vec![0.0; system.outputs.len()],
+        record: RunRecord::new(system, &columns, count),
+        columns,
+        system,
+    };
+    let s = &system.simulate;
+    let mut solver_options = Options::with_tolerances(s.rtol, s.atol);
+    solver_options.max_step = s.max_step;
+    let problem = Problem {
+        t_start: 0.0,
+        t_end,
+        y_start: &y0,
+        mode_start: mode0,
+        breakpoints: &breakpoints,
+        grid: Grid::Uniform { start: 0.0, step: dt, count },
+    };
+    let started = Instant::now();
+    let result = solve::integrate(&mut driven, &problem, &solver_options, workspace, &mut recorder);
+    let solve_s = started.elapsed().as_secs_f64();
+    let mut record = recorder.record;
+    record.initial_state = y0;
+    record.initial_mode = mode0;
+    record.t_end = t_end;
+    record.solve_s = solve_s;
+    match result {
+        Ok(stats) => {
+            record.stats = stats;
+            Ok(record)
+        }
+        Err(e) => Err(explain(system, &e)),
+    }
+}
+
+/// Says what a solver error means in the author's terms, with the element's span.
+pub fn explain(system: &System, e: &SolveError) -> RunError {
+    let state_name = |i: usize| system.states.get(i).map_or_else(|| format!("state {i}"), |s| s.name.clone());
+    let state_span = |i: usize| system.states.get(i).map(|s| s.span);
+    let guard_name = |i: usize| system.guards.get(i).map_or_else(|| format!("guard {i}"), |g| g.name.clone());
+    let guard_span = |i: usize| system.guards.get(i).map(|g| g.span);
+    let state_text = |state: &[f64]| {
+        let parts: Vec<String> =
+            state.iter().enumerate().take(12).map(|(i, v)| format!("{} = {v:.6e}", state_name(i))).collect();
+        let more = if state.len() > 12 { format!(", ... ({} states)", state.len()) } else { String::new() };
+        format!("{}{more}", parts.join(", "))
+    };
+    match e {
+        SolveError::NonFiniteState { time, state_index, state, .. }
+        | SolveError::NonFiniteDerivative { time, state_index, state, .. } => RunError {
+            message: format!(
+                "the state `{}` became infinite or NaN at t = {time:.9} s; the state was: {}",
+                state_name(*state_index),
+                state_text(state)
+            ),
+            span: state_span(*state_index),
+        },
+        SolveError::NonFiniteGuard { time, guard_index, state, .. } => RunError {
+            message: format!("the gap of `{}` became infinite or NaN at t = {time:.9} s; the state was: {}", guard_name(*guard_index), state_text(state)),
+            span: guard_span(*guard_index),
+        },
+        SolveError::NonFiniteReset { time, guard_index, state_index, state, .. } => RunError {
+            message: format!(
+                "the impact of `{}` at t = {time:.9} s made `{}` infinite or NaN; the state after it: {}",
+                guard_name(*guard_index),
+                state_name(*state_index),
+                state_text(state)
+            ),
+            span: guard_span(*guard_index),
+        },
+        SolveError::ZenoBehaviour { time, guard_index, events, window, .. } => RunError {
+            message: format!(
+                "`{}` had {events} impacts within {window:.3e} s at t = {time:.9} s (Zeno behaviour): the cargo chatters on the shelf without coming to rest; give the contact a stiffness the particle can rest on, or less restitution",
+                guard_name(*guard_index)
+            ),
+            span: guard_span(*guard_index),
+        },
+        SolveError::StepSizeUnderflow { time, step, state, .. } => RunError {
+            message: format!(
+                "the step size fell to {step:.3e} s at t = {time:.9} s: the equations are too stiff or discontinuous for the tolerances; the state was: {}",
+                state_text(state)
+            ),
+            span: Some(system.simulate.span),
+        },
+        SolveError::TooManySteps { time, max_steps, .. } => RunError {
+            message: format!("the run reached the limit of {max_steps} steps at t = {time:.6} s"),
+            span: Some(system.simulate.span),
+        },
+        other => RunError { message: other.to_string(), span: Some(system.simulate.span) },
+    }
+}

@@ -1,0 +1,157 @@
+//! What a run produces: the output time series, the events, the statistics; and the summary
+//! numbers of each output.
+
+use serde::Serialize;
+
+use crate::ir::System;
+use crate::solve::Stats;
+
+/// What kind of event happened.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EventKind {
+    /// The particle landed and stays in contact.
+    Touchdown,
+    /// The particle landed and was thrown straight back by the impact.
+    Bounce,
+    /// The particle left the shelf.
+    LiftOff,
+}
+
+impl EventKind {
+    /// The kind as written in event names: `bag.floor.touchdown`.
+    pub fn name(self) -> &'static str {
+        match self {
+            EventKind::Touchdown => "touchdown",
+            EventKind::Bounce => "bounce",
+            EventKind::LiftOff => "lift_off",
+        }
+    }
+}
+
+/// One event of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventRecord {
+    /// When, s.
+    pub time: f64,
+    /// Which guard (contact).
+    pub guard: usize,
+    /// What happened.
+    pub kind: EventKind,
+    /// The contact particle's velocity just before, m/s.
+    pub velocity_before: f64,
+    /// ... and just after.
+    pub velocity_after: f64,
+}
+
+/// The record of one run.
+#[derive(Debug, Clone)]
+pub struct RunRecord {
+    /// The recorded outputs: names, units and indices into the system's outputs.
+    pub names: Vec<String>,
+    /// Their units.
+    pub units: Vec<String>,
+    /// Which system outputs were recorded.
+    pub columns: Vec<usize>,
+    /// Sample times, s.
+    pub times: Vec<f64>,
+    /// One series per recorded output.
+    pub series: Vec<Vec<f64>>,
+    /// Every event, in order.
+    pub events: Vec<EventRecord>,
+    /// The integrator's counters.
+    pub stats: Stats,
+    /// The state the run started from.
+    pub initial_state: Vec<f64>,
+    /// The mode it started in.
+    pub initial_mode: u64,
+    /// End time, s.
+    pub t_end: f64,
+    /// Wall time of the integration, s.
+    pub solve_s: f64,
+}
+
+impl RunRecord {
+    /// An empty record for the given output columns, with room for `count` samples.
+    pub fn new(system: &System, columns: &[usize], count: usize) -> RunRecord {
+        RunRecord {
+            names: columns.iter().map(|&c| system.outputs[c].name.clone()).collect(),
+            units: columns.iter().map(|&c| system.outputs[c].unit.clone()).collect(),
+            columns: columns.to_vec(),
+            times: Vec::with_capacity(count),
+            series: columns.iter().map(|_| Vec::with_capacity(count)).collect(),
+            events: Vec::new(),
+            stats: Stats::default(),
+            initial_state: Vec::new(),
+            initial_mode: 0,
+            t_end: 0.0,
+            solve_s: 0.0,
+        }
+    }
+
+    /// The series of the output with this system output index, if it was recorded.
+    pub fn series_of(&self, output: usize) -> Option<&[f64]> {
+        self.columns.iter().position(|&c| c == output).map(|i| self.series[i].as_slice())
+    }
+
+    /// The number of events of each kind per guard name: `(name.kind, count)`, sorted.
+    pub fn event_counts(&self, system: &System) -> Vec<(String, usize)> {
+        let mut counts: Vec<(String, usize)> = Vec::new();
+        for e in &self.events {
+            let name = format!("{}.{}", system.guards[e.guard].name, e.kind.name());
+            match counts.iter_mut().find(|(n, _)| *n == name) {
+                Some((_, c)) => *c += 1,
+                None => counts.push((name, 1)),
+            }
+        }
+        counts.sort();
+        counts
+    }
+
+    /// The time of the first touchdown or bounce, if any.
+    pub fn first_touchdown(&self) -> Option<f64> {
+        self.events.iter().find(|e| e.kind != EventKind::LiftOff).map(|e| e.time)
+    }
+}
+
+/// Summary numbers of one output.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OutputSummary {
+    /// Largest sample.
+    pub max: f64,
+    /// Its time.
+    pub t_max: f64,
+    /// Smallest sample.
+    pub min: f64,
+    /// Its time.
+    pub t_min: f64,
+    /// Mean of the samples.
+    pub mean: f64,
+    /// Root mean square of the samples.
+    pub rms: f64,
+}
+
+/// The summary of a series sampled at `times`.
+pub fn summarize(times: &[f64], values: &[f64]) -> OutputSummary {
+    let mut s = OutputSummary { max: f64::NEG_INFINITY, t_max: 0.0, min: f64::INFINITY, t_min: 0.0, mean: 0.0, rms: 0.0 };
+    if values.is_empty() {
+        return OutputSummary { max: 0.0, min: 0.0, ..s };
+    }
+    let (mut sum, mut sum_sq) = (0.0, 0.0);
+    for (&t, &v) in times.iter().zip(values) {
+        if v > s.max {
+            s.max = v;
+            s.t_max = t;
+        }
+        if v < s.min {
+            s.min = v;
+            s.t_min = t;
+        }
+        sum += v;
+        sum_sq += v * v;
+    }
+    let n = values.len() as f64;
+    s.mean = sum / n;
+    s.rms = (sum_sq / n).sqrt();
+    s
+}
