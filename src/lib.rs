@@ -11,8 +11,11 @@
 
 pub mod cli;
 pub mod diag;
+pub mod fatigue;
 pub mod ir;
 pub mod motion;
 pub mod pipeline;
+pub mod run;
 pub mod sema;
+pub mod solve;
 pub mod syntax;

@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use super::fs::FsLoader;
-use super::render::print_diagnostics;
+use super::render::{print_diagnostics, print_stdout};
 use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
 use crate::diag::{Diagnostics, Severity, SourceMap};
 use crate::sema::{self, Checked, Purpose};
@@ -83,7 +83,7 @@ pub fn emit(cx: &Context, file: &Path, ast: bool, ir: bool) -> u8 {
     }
     match serde_json::to_string_pretty(&tree) {
         Ok(json) => {
-            println!("{json}");
+            print_stdout(&format!("{json}\n"));
             0
         }
         Err(e) => {
@@ -133,7 +133,7 @@ fn emit_ir(cx: &Context, file: &Path) -> u8 {
     print_diagnostics(&sources, &diags.into_vec(), cx.short);
     match lowered {
         Some(l) => {
-            print!("{}", crate::ir::display::listing(&l.system));
+            print_stdout(&crate::ir::display::listing(&l.system));
             0
         }
         None => EXIT_MODEL_ERROR,

@@ -6,8 +6,11 @@
 mod atomic;
 mod check;
 mod course;
+mod data;
+mod fatigue;
 mod fs;
 mod render;
+mod run;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -56,6 +59,53 @@ enum Command {
         /// The model file.
         file: PathBuf,
     },
+    /// Run a scenario and summarise its outputs and events.
+    ///
+    /// Example: stow run models/drop_test.stow --set height=80mm --out results/
+    Run {
+        #[command(flatten)]
+        args: run::RunArgs,
+        /// Write timeseries.csv, events.csv and summary.json into this folder.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Print the summary as JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run a scenario and evaluate its fatigue blocks: damage, life, life with the safety
+    /// factor, and each case's change against the first.
+    ///
+    /// Example: stow fatigue models/stowage_box.stow --json
+    Fatigue {
+        #[command(flatten)]
+        args: run::RunArgs,
+        /// Print the results as JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Count the cycles of one column of a CSV file (ASTM E1049-85 rainflow).
+    ///
+    /// Example: stow rainflow results/timeseries.csv --column "contact [N]" --bins 20
+    Rainflow {
+        #[command(flatten)]
+        args: fatigue::RainflowArgs,
+    },
+    /// Show a material's constants, and the life at a strain or SWT amplitude.
+    ///
+    /// Example: stow material 'steel_uml(uts = 300 MPa)' --strain-amplitude 0.002
+    Material {
+        /// The material, as in a fatigue block.
+        material: String,
+        /// The life at this strain amplitude (no mean-stress correction).
+        #[arg(long, value_name = "EPS_A")]
+        strain_amplitude: Option<f64>,
+        /// The life at this Smith–Watson–Topper parameter σmax·εa, as a stress: `2.5 MPa`.
+        #[arg(long, value_name = "STRESS")]
+        swt: Option<String>,
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Write a synthetic ISO 8608 durability course (a heavy truck's hull motion) as a
     /// canonical motion table.
     ///
@@ -96,6 +146,12 @@ pub fn main() -> ExitCode {
     let status = match cli.command {
         Command::Check { files } => check::check(&context, &files),
         Command::Emit { ast, ir, file } => check::emit(&context, &file, ast, ir),
+        Command::Run { args, out, json } => run::run(&context, &args, out.as_deref(), json),
+        Command::Fatigue { args, json } => fatigue::fatigue(&context, &args, json),
+        Command::Rainflow { args } => fatigue::rainflow(&args),
+        Command::Material { material, strain_amplitude, swt, json } => {
+            fatigue::material(&context, &material, strain_amplitude, swt.as_deref(), json)
+        }
         Command::Course { class, speed, length, seed, sample, output } => {
             course::course(class, &speed, &length, seed, sample.as_deref(), &output)
         }

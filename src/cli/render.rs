@@ -29,3 +29,11 @@ pub fn print_diagnostics(sources: &SourceMap, diagnostics: &[Diagnostic], short:
     }
     eprint!("{}", diag::render(sources, diagnostics, Style::Plain));
 }
+
+/// Writes to stdout. A closed pipe (`stow run --json | head`) is not an error worth a panic:
+/// the output is simply cut short.
+pub fn print_stdout(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
+}

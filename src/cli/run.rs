@@ -8,7 +8,7 @@ use serde_json::{Map, Value as Json, json};
 
 use super::atomic::FileSet;
 use super::fs::FsLoader;
-use super::render::print_diagnostics;
+use super::render::{print_diagnostics, print_stdout};
 use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
 use crate::diag::{Diagnostic, Problem, Severity, SourceMap};
 use crate::ir::display::fmt_num;
@@ -89,14 +89,21 @@ pub fn prepare(cx: &Context, args: &RunArgs) -> Result<Prepared, u8> {
     let Some(lowered) = lowered else {
         print_diagnostics(&sources, &diags, cx.short);
         if !diags.iter().any(|d| d.severity() == Severity::Error) {
-            eprintln!("error: `{}` is a library (models and materials only): there is nothing to run", args.file.display());
+            eprintln!(
+                "error: `{}` is a library (models and materials only): there is nothing to run",
+                args.file.display()
+            );
             return Err(EXIT_USAGE);
         }
         return Err(EXIT_MODEL_ERROR);
     };
     let motions = match run::load_motions(&lowered.system, &mut loader) {
         Ok((motions, spikes)) => {
-            diags.extend(spikes.into_iter().map(|(span, w)| Diagnostic::new(Problem::Spike { message: w.to_string() }, span)));
+            diags.extend(
+                spikes
+                    .into_iter()
+                    .map(|(span, w)| Diagnostic::new(Problem::Spike { message: w.to_string() }, span)),
+            );
             motions
         }
         Err(e) => {
@@ -127,7 +134,13 @@ pub fn until(args: &RunArgs) -> Result<Option<f64>, u8> {
 
 /// Runs a prepared scenario with the chosen backend. `Err` is the exit status (the
 /// diagnostic is printed).
-pub fn execute(cx: &Context, prepared: &Prepared, args: &RunArgs, params: &[f64], hidden_outputs: bool) -> Result<RunRecord, u8> {
+pub fn execute(
+    cx: &Context,
+    prepared: &Prepared,
+    args: &RunArgs,
+    params: &[f64],
+    hidden_outputs: bool,
+) -> Result<RunRecord, u8> {
     let options = RunOptions { until: until(args)?, force: args.force, hidden_outputs };
     let system = &prepared.lowered.system;
     let mut workspace = Workspace::new();
@@ -173,16 +186,16 @@ pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, json: bool) -> u8 {
         Err(status) => return status,
     };
     let summary = summary_json(system, &record, prepared.compile_s);
-    if let Some(dir) = out {
-        if let Err(m) = write_results(dir, system, &record, &summary) {
-            eprintln!("error: {m}");
-            return EXIT_USAGE;
-        }
+    if let Some(dir) = out
+        && let Err(m) = write_results(dir, system, &record, &summary)
+    {
+        eprintln!("error: {m}");
+        return EXIT_USAGE;
     }
     if json {
-        println!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default());
+        print_stdout(&(serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n"));
     } else if out.is_none() {
-        print!("{}", summary_text(system, &record, prepared.compile_s));
+        print_stdout(&summary_text(system, &record, prepared.compile_s));
     } else if let Some(dir) = out {
         eprintln!("wrote {}/timeseries.csv, events.csv and summary.json", dir.display());
     }
@@ -199,7 +212,8 @@ pub fn summary_json(system: &System, record: &RunRecord, compile_s: f64) -> Json
             json!({"unit": record.units[i], "max": s.max, "t_max": s.t_max, "min": s.min, "t_min": s.t_min, "mean": s.mean, "rms": s.rms}),
         );
     }
-    let counts: Map<String, Json> = record.event_counts(system).into_iter().map(|(n, c)| (n, json!(c))).collect();
+    let counts: Map<String, Json> =
+        record.event_counts(system).into_iter().map(|(n, c)| (n, json!(c))).collect();
     json!({
         "scenario": system.name,
         "t_end": record.t_end,
@@ -266,14 +280,18 @@ pub fn summary_text(system: &System, record: &RunRecord, compile_s: f64) -> Stri
 /// Aligns rows into columns (the first column left-aligned, the others right-aligned).
 pub fn table(rows: &[Vec<String>]) -> String {
     let n = rows.iter().map(Vec::len).max().unwrap_or(0);
-    let widths: Vec<usize> = (0..n).map(|c| rows.iter().filter_map(|r| r.get(c)).map(|s| s.chars().count()).max().unwrap_or(0)).collect();
+    let widths: Vec<usize> = (0..n)
+        .map(|c| rows.iter().filter_map(|r| r.get(c)).map(|s| s.chars().count()).max().unwrap_or(0))
+        .collect();
     let mut out = String::new();
     for r in rows {
-        let cells: Vec<String> = r
-            .iter()
-            .enumerate()
-            .map(|(c, s)| if c == 0 { format!("{s:<w$}", w = widths[c]) } else { format!("{s:>w$}", w = widths[c]) })
-            .collect();
+        let cells: Vec<String> =
+            r.iter()
+                .enumerate()
+                .map(|(c, s)| {
+                    if c == 0 { format!("{s:<w$}", w = widths[c]) } else { format!("{s:>w$}", w = widths[c]) }
+                })
+                .collect();
         let _ = writeln!(out, "{}", cells.join("  ").trim_end());
     }
     out
@@ -325,7 +343,15 @@ pub fn timeseries_csv(record: &RunRecord) -> String {
 pub fn events_csv(system: &System, record: &RunRecord) -> String {
     let mut out = String::from("t [s],contact,kind,velocity_before [m/s],velocity_after [m/s]\n");
     for e in &record.events {
-        let _ = writeln!(out, "{},{},{},{},{}", e.time, system.guards[e.guard].name, e.kind.name(), e.velocity_before, e.velocity_after);
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{}",
+            e.time,
+            system.guards[e.guard].name,
+            e.kind.name(),
+            e.velocity_before,
+            e.velocity_after
+        );
     }
     out
 }

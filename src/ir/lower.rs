@@ -211,7 +211,8 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
                 Some(sh) => (pool.sub(qp, sh.q, span), pool.sub(vp, sh.v, span)),
             };
             let fc = law_force(&mut pool, k.law, k.stiffness, k.damping, gap, rate, span);
-            let gated = pool.mul(in_contact, fc, span);
+            // A select, not a product with the bit: the free mode's force is exactly +0.
+            let gated = pool.select(in_contact, fc, zero, span);
             add_force(&mut pool, &mut force, v_index as usize, gated, span);
             contact_force.insert((ci, ki), gated);
             contact_gap.insert((ci, ki), gap);

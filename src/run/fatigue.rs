@@ -58,7 +58,11 @@ pub struct FatigueEvalError {
 }
 
 /// Evaluates every fatigue block of a run.
-pub fn evaluate(lowered: &Lowered, record: &RunRecord, params: &[f64]) -> Result<Vec<BlockResult>, FatigueEvalError> {
+pub fn evaluate(
+    lowered: &Lowered,
+    record: &RunRecord,
+    params: &[f64],
+) -> Result<Vec<BlockResult>, FatigueEvalError> {
     let pool = &lowered.system.pool;
     lowered
         .fatigue
@@ -69,7 +73,11 @@ pub fn evaluate(lowered: &Lowered, record: &RunRecord, params: &[f64]) -> Result
 }
 
 /// The material constants at the given parameter values.
-pub fn material(pool: &ExprPool, def: &MaterialDef, params: &[f64]) -> Result<fatigue::Material, FatigueEvalError> {
+pub fn material(
+    pool: &ExprPool,
+    def: &MaterialDef,
+    params: &[f64],
+) -> Result<fatigue::Material, FatigueEvalError> {
     let value = |e| pool.eval_params(e, params).unwrap_or(f64::NAN);
     let m = fatigue::Material {
         modulus: value(def.modulus),
@@ -81,19 +89,28 @@ pub fn material(pool: &ExprPool, def: &MaterialDef, params: &[f64]) -> Result<fa
         n_cyclic: value(def.n_cyclic),
         endurance: value(def.endurance),
     };
-    m.validate().map_err(|e| FatigueEvalError { message: format!("the material `{}`: {e}", def.written), span: def.span })?;
+    m.validate().map_err(|e| FatigueEvalError {
+        message: format!("the material `{}`: {e}", def.written),
+        span: def.span,
+    })?;
     Ok(m)
 }
 
 /// The damage model of a block.
-pub fn damage_model(pool: &ExprPool, block: &FatigueBlock, params: &[f64]) -> Result<fatigue::DamageModel, FatigueEvalError> {
+pub fn damage_model(
+    pool: &ExprPool,
+    block: &FatigueBlock,
+    params: &[f64],
+) -> Result<fatigue::DamageModel, FatigueEvalError> {
     let fail = |message: String| FatigueEvalError { message, span: block.span };
     let (method, material) = match &block.method {
         Method::StrainLife { mean, neuber } => {
             let def = block.material.as_ref().ok_or_else(|| fail("strain-life needs a material".into()))?;
             let material = material(pool, def, params)?;
             if !neuber {
-                return Err(fail("`notch = none` is not supported yet: strain-life uses Neuber's rule".into()));
+                return Err(fail(
+                    "`notch = none` is not supported yet: strain-life uses Neuber's rule".into(),
+                ));
             }
             let correction = match mean {
                 MeanStress::None => MeanStressCorrection::None,
@@ -107,7 +124,9 @@ pub fn damage_model(pool: &ExprPool, block: &FatigueBlock, params: &[f64]) -> Re
             let curve = SnCurve::new(*s_d, *n_d, *k, knee).map_err(|e| fail(e.to_string()))?;
             (fatigue::Method::StressLife { curve }, placeholder_material())
         }
-        Method::PseudoDamage { m } => (fatigue::Method::PseudoDamage { exponent: *m }, placeholder_material()),
+        Method::PseudoDamage { m } => {
+            (fatigue::Method::PseudoDamage { exponent: *m }, placeholder_material())
+        }
     };
     let miner = match block.miner {
         scenario::Miner::Elementary => Miner::Elementary,

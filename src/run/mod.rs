@@ -10,6 +10,7 @@
 //! No IO happens here: motions come in already read (see [`motions`] for turning a system's
 //! motion specifications into motions through a `Loader`).
 
+pub mod fatigue;
 mod inputs;
 mod motions;
 mod record;
@@ -17,14 +18,16 @@ mod record;
 use std::time::Instant;
 
 pub use inputs::{Inputs, breakpoints, end_of_motion};
-pub use motions::{MotionError, load_motions};
+pub use motions::{LoadedMotions, MotionError, load_motions};
 pub use record::{EventKind, EventRecord, OutputSummary, RunRecord, summarize};
 
 use crate::diag::Span;
 use crate::ir::{Backend, System, start};
 use crate::motion::Motion;
 use crate::sema::scenario::Until;
-use crate::solve::{self, Direction, Grid, HybridSystem, Mode, Observer, Options, Problem, SolveError, Workspace};
+use crate::solve::{
+    self, Direction, Grid, HybridSystem, Mode, Observer, Options, Problem, SolveError, Workspace,
+};
 
 /// The most output values (samples × outputs) a run stores without `--force`.
 pub const MAX_OUTPUT_VALUES: usize = 100_000_000;
@@ -165,7 +168,10 @@ pub fn simulate<B: Backend>(
 ) -> Result<RunRecord, RunError> {
     let t_end = end_time(system, motions, options)?;
     if !(t_end.is_finite() && t_end > 0.0) {
-        return Err(RunError { message: format!("the run must end after t = 0 s, not at {t_end} s"), span: Some(system.simulate.span) });
+        return Err(RunError {
+            message: format!("the run must end after t = 0 s, not at {t_end} s"),
+            span: Some(system.simulate.span),
+        });
     }
     let dt = system.simulate.sample_dt;
     let count = (t_end / dt * (1.0 + 1e-12)).floor() as usize + 1;
@@ -208,6 +214,9 @@ pub fn simulate<B: Backend>(
     let s = &system.simulate;
     let mut solver_options = Options::with_tolerances(s.rtol, s.atol);
     solver_options.max_step = s.max_step;
+    // The inputs are continuous at their sample times (only their slopes jump), so the
+    // derivative at a breakpoint equals the last stage's: no need to evaluate it again.
+    solver_options.reevaluate_at_breakpoints = false;
     let problem = Problem {
         t_start: 0.0,
         t_end,
@@ -256,7 +265,11 @@ pub fn explain(system: &System, e: &SolveError) -> RunError {
             span: state_span(*state_index),
         },
         SolveError::NonFiniteGuard { time, guard_index, state, .. } => RunError {
-            message: format!("the gap of `{}` became infinite or NaN at t = {time:.9} s; the state was: {}", guard_name(*guard_index), state_text(state)),
+            message: format!(
+                "the gap of `{}` became infinite or NaN at t = {time:.9} s; the state was: {}",
+                guard_name(*guard_index),
+                state_text(state)
+            ),
             span: guard_span(*guard_index),
         },
         SolveError::NonFiniteReset { time, guard_index, state_index, state, .. } => RunError {

@@ -5,7 +5,9 @@ use std::fmt;
 
 use crate::diag::Span;
 use crate::ir::System;
-use crate::motion::{self, ColumnSpec, ImuLayout, KinematicsLayout, Layout, Motion, ReadOptions, RoadClass, SpikeWarning};
+use crate::motion::{
+    self, ColumnSpec, ImuLayout, KinematicsLayout, Layout, Motion, ReadOptions, RoadClass, SpikeWarning,
+};
 use crate::sema::scenario::{CourseSpec, MotionSpec, TableFormat, TableSpec};
 use crate::sema::{LoadError, Loader};
 
@@ -24,9 +26,16 @@ impl fmt::Display for MotionError {
     }
 }
 
+/// The motions of a run, and the spike warnings of the tables read (with the span of the
+/// `table(...)` each came from).
+pub type LoadedMotions = (Vec<Motion>, Vec<(Span, SpikeWarning)>);
+
 /// Reads or generates every vehicle's motion. Returns the motions (in the system's vehicle
 /// order, each table shifted to start at t = 0) and the spike warnings of the tables read.
-pub fn load_motions(system: &System, loader: &mut dyn Loader) -> Result<(Vec<Motion>, Vec<(Span, SpikeWarning)>), MotionError> {
+pub fn load_motions(
+    system: &System,
+    loader: &mut dyn Loader,
+) -> Result<LoadedMotions, MotionError> {
     let mut motions = Vec::with_capacity(system.vehicles.len());
     let mut spikes = Vec::new();
     for v in &system.vehicles {
@@ -47,8 +56,12 @@ pub fn load_motions(system: &System, loader: &mut dyn Loader) -> Result<(Vec<Mot
 fn read_table(spec: &TableSpec, loader: &mut dyn Loader) -> Result<(Motion, Vec<SpikeWarning>), MotionError> {
     let fail = |message: String| MotionError { message, span: spec.span };
     let bytes = loader.data_file(&spec.path).map_err(|e| match e {
-        LoadError::NotFound => fail(format!("cannot read the motion table `{}`: no such file", spec.path.display())),
-        LoadError::Unreadable(r) => fail(format!("cannot read the motion table `{}`: {r}", spec.path.display())),
+        LoadError::NotFound => {
+            fail(format!("cannot read the motion table `{}`: no such file", spec.path.display()))
+        }
+        LoadError::Unreadable(r) => {
+            fail(format!("cannot read the motion table `{}`: {r}", spec.path.display()))
+        }
     })?;
     let column = |channel: &str| {
         let name = spec.columns.iter().find(|(c, _)| c == channel).map_or(channel, |(_, n)| n.as_str());
@@ -73,9 +86,16 @@ fn read_table(spec: &TableSpec, loader: &mut dyn Loader) -> Result<(Motion, Vec<
             ..KinematicsLayout::default()
         }),
     };
-    let options = ReadOptions { from: spec.from, to: spec.to, repeat: spec.repeat as usize, scale: spec.scale, ..ReadOptions::default() };
+    let options = ReadOptions {
+        from: spec.from,
+        to: spec.to,
+        repeat: spec.repeat as usize,
+        scale: spec.scale,
+        ..ReadOptions::default()
+    };
     let name = spec.path.display().to_string();
-    let read = motion::read_motion(bytes.as_slice(), &name, &layout, &options).map_err(|e| fail(e.to_string()))?;
+    let read =
+        motion::read_motion(bytes.as_slice(), &name, &layout, &options).map_err(|e| fail(e.to_string()))?;
     let table = if read.table.start_time() != 0.0 {
         read.table.shifted(-read.table.start_time()).map_err(|e| fail(e.to_string()))?
     } else {
@@ -86,7 +106,8 @@ fn read_table(spec: &TableSpec, loader: &mut dyn Loader) -> Result<(Motion, Vec<
 
 fn generate_course(spec: &CourseSpec) -> Result<Motion, MotionError> {
     let fail = |message: String| MotionError { message, span: spec.span };
-    let class = road_class(spec.class).ok_or_else(|| fail(format!("`{}` is not an ISO 8608 road class", spec.class)))?;
+    let class = road_class(spec.class)
+        .ok_or_else(|| fail(format!("`{}` is not an ISO 8608 road class", spec.class)))?;
     let mut course = motion::CourseSpec::new(class, spec.speed, spec.length, spec.seed);
     course.sample_rate = spec.sample_rate;
     let table = course.generate().map_err(|e| fail(e.to_string()))?;

@@ -133,7 +133,14 @@ pub struct OutputSummary {
 
 /// The summary of a series sampled at `times`.
 pub fn summarize(times: &[f64], values: &[f64]) -> OutputSummary {
-    let mut s = OutputSummary { max: f64::NEG_INFINITY, t_max: 0.0, min: f64::INFINITY, t_min: 0.0, mean: 0.0, rms: 0.0 };
+    let mut s = OutputSummary {
+        max: f64::NEG_INFINITY,
+        t_max: 0.0,
+        min: f64::INFINITY,
+        t_min: 0.0,
+        mean: 0.0,
+        rms: 0.0,
+    };
     if values.is_empty() {
         return OutputSummary { max: 0.0, min: 0.0, ..s };
     }

@@ -1053,7 +1053,7 @@ impl Checker<'_> {
     }
 
     /// `material = steel_uml(uts = 300 MPa)` or a material name.
-    fn material_value(&mut self, scope: &Scope, v: Value, span: Span) -> Option<MaterialDef> {
+    pub(super) fn material_value(&mut self, scope: &Scope, v: Value, span: Span) -> Option<MaterialDef> {
         let (name, args) = match v {
             Value::Symbol(s) => (s, Vec::new()),
             Value::Call { name, args } => (name, args),

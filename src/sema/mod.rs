@@ -100,6 +100,43 @@ pub fn constant(text: &str, dim: units::Dim) -> Result<f64, String> {
     }
 }
 
+/// The constants of a material written as a call (`steel_uml(uts = 300 MPa)`), for `stow
+/// material`: every material of the stdlib's `materials/` folder is in scope. The error is the
+/// rendered diagnostics.
+pub fn material_constants(text: &str, loader: &mut dyn Loader) -> Result<crate::fatigue::Material, String> {
+    let mut sources = SourceMap::new();
+    let mut checker = Checker::new(loader, &mut sources, Purpose::Check, &[]);
+    for (relative, _) in loader::STDLIB.iter().filter(|(p, _)| p.starts_with("materials/")) {
+        let Some(bytes) = checker.loader.stdlib(relative) else { continue };
+        if let Some(loaded) = checker.add_and_parse(&format!("<stdlib>/{relative}"), bytes, None) {
+            checker.collect_definitions(&loaded, false);
+        }
+    }
+    let file = checker.sources.add("material", text);
+    let span = Span::new(file, 0..text.len());
+    let def = syntax::parse_value(file, text, &mut checker.diags)
+        .map(|e| checker.eval(&Scope::new(), &e))
+        .and_then(|v| checker.material_value(&Scope::new(), v, span));
+    let values = def.as_ref().map(|d| {
+        let value = |e| checker.eval_now(e).unwrap_or(f64::NAN);
+        crate::fatigue::Material {
+            modulus: value(d.modulus),
+            sigma_f: value(d.sigma_f),
+            b: value(d.b),
+            eps_f: value(d.eps_f),
+            c: value(d.c),
+            k_cyclic: value(d.k_cyclic),
+            n_cyclic: value(d.n_cyclic),
+            endurance: value(d.endurance),
+        }
+    });
+    let diags = std::mem::take(&mut checker.diags).into_vec();
+    match values {
+        Some(m) if !diags.iter().any(|d| d.severity() == crate::diag::Severity::Error) => Ok(m),
+        _ => Err(crate::diag::render(checker.sources, &diags, crate::diag::Style::Plain)),
+    }
+}
+
 /// A model or material definition.
 #[derive(Debug, Clone)]
 struct Definition<T> {

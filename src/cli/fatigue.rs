@@ -1,0 +1,294 @@
+//! `stow fatigue`, `stow rainflow` and `stow material`.
+
+use serde_json::{Map, Value as Json, json};
+use std::fmt::Write as _;
+
+use super::render::{print_diagnostics, print_stdout};
+use super::run::{RunArgs, execute, prepare, sig, table};
+use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
+use crate::diag::{Diagnostic, Problem};
+use crate::fatigue::{self, CountingMethod, RainflowOptions, RangeHistogram, Residue, StrainLife};
+use crate::run::fatigue::{BlockResult, evaluate};
+
+/// `stow fatigue FILE`: runs the scenario and evaluates every fatigue block.
+pub fn fatigue(cx: &Context, args: &RunArgs, json_out: bool) -> u8 {
+    let prepared = match prepare(cx, args) {
+        Ok(p) => p,
+        Err(status) => return status,
+    };
+    if prepared.lowered.fatigue.is_empty() {
+        eprintln!("error: `{}` has no `fatigue` block", args.file.display());
+        return EXIT_USAGE;
+    }
+    let params = prepared.lowered.system.default_params();
+    let record = match execute(cx, &prepared, args, &params, true) {
+        Ok(r) => r,
+        Err(status) => return status,
+    };
+    let results = match evaluate(&prepared.lowered, &record, &params) {
+        Ok(r) => r,
+        Err(e) => {
+            let d = Diagnostic::new(Problem::RunFailed { message: e.message }, e.span);
+            print_diagnostics(&prepared.sources, &[d], cx.short);
+            return EXIT_MODEL_ERROR;
+        }
+    };
+    if json_out {
+        print_stdout(&(serde_json::to_string_pretty(&fatigue_json(&results)).unwrap_or_default() + "\n"));
+    } else {
+        print_stdout(&fatigue_text(&results));
+    }
+    0
+}
+
+/// The fatigue results as JSON: `{"fatigue": {BLOCK: {"critical", "cases": {CASE: {...}}}}}`.
+pub fn fatigue_json(results: &[BlockResult]) -> Json {
+    let mut blocks = Map::new();
+    for b in results {
+        let mut cases = Map::new();
+        for c in &b.cases {
+            cases.insert(
+                c.name.clone(),
+                json!({
+                    "damage": c.damage,
+                    "life": finite_or_null(c.life),
+                    "life_safety": c.life_safety.map(|(lo, hi)| json!([finite_or_null(lo), finite_or_null(hi)])),
+                    "change_pct": c.change_pct,
+                    "cycles": c.cycles,
+                }),
+            );
+        }
+        blocks
+            .insert(b.name.clone(), json!({"critical": b.critical, "material": b.material, "cases": cases}));
+    }
+    json!({ "fatigue": blocks })
+}
+
+fn finite_or_null(v: f64) -> Json {
+    if v.is_finite() { json!(v) } else { Json::Null }
+}
+
+/// The fatigue results as a table per block.
+pub fn fatigue_text(results: &[BlockResult]) -> String {
+    let mut out = String::new();
+    for b in results {
+        let material = b.material.as_deref().map_or(String::new(), |m| format!(", {m}"));
+        let _ = writeln!(out, "fatigue {}{material}: critical location `{}`\n", b.name, b.critical);
+        let mut rows = vec![vec![
+            "case".to_string(),
+            "damage / duty cycle".into(),
+            "life [duty cycles]".into(),
+            "life with safety".into(),
+            "change".into(),
+        ]];
+        for c in &b.cases {
+            rows.push(vec![
+                c.name.clone(),
+                sig(c.damage),
+                life_text(c.life),
+                c.life_safety
+                    .map_or("-".into(), |(lo, hi)| format!("{} .. {}", life_text(lo), life_text(hi))),
+                c.change_pct.map_or("-".into(), |p| format!("{p:+.0}%")),
+            ]);
+        }
+        out.push_str(&table(&rows));
+        out.push('\n');
+    }
+    out
+}
+
+fn life_text(v: f64) -> String {
+    if v.is_infinite() { "infinite".into() } else { format!("{v:.3}") }
+}
+
+/// The options of `stow rainflow`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RainflowArgs {
+    /// A CSV file with a header row.
+    pub file: std::path::PathBuf,
+    /// The column to count.
+    #[arg(long)]
+    pub column: String,
+    /// Print the cycles and totals as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Bins of the range histogram.
+    #[arg(long, default_value_t = 10)]
+    pub bins: usize,
+    /// The counting method.
+    #[arg(long, value_enum, default_value_t = MethodChoice::ThreePoint)]
+    pub method: MethodChoice,
+    /// What to do with the residue.
+    #[arg(long, value_enum, default_value_t = ResidueChoice::Half)]
+    pub residue: ResidueChoice,
+    /// Drop excursions smaller than this (in the column's units).
+    #[arg(long, default_value_t = 0.0)]
+    pub hysteresis: f64,
+}
+
+/// Rainflow counting method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodChoice {
+    /// ASTM E1049-85 three-point counting with half cycles.
+    ThreePoint,
+    /// Four-point counting.
+    FourPoint,
+}
+
+/// Residue treatment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ResidueChoice {
+    /// Half cycles (ASTM).
+    Half,
+    /// Treat the history as repeating (ASTM §5.4.5).
+    Repeat,
+    /// Drop it.
+    Discard,
+}
+
+/// `stow rainflow FILE.csv --column NAME`.
+pub fn rainflow(args: &RainflowArgs) -> u8 {
+    if let Err(m) = super::check::readable(&args.file) {
+        eprintln!("error: {m}");
+        return EXIT_USAGE;
+    }
+    let values = match super::data::read_column(&args.file, &args.column) {
+        Ok(v) => v,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_MODEL_ERROR;
+        }
+    };
+    let options = RainflowOptions {
+        method: match args.method {
+            MethodChoice::ThreePoint => CountingMethod::ThreePoint,
+            MethodChoice::FourPoint => CountingMethod::FourPoint,
+        },
+        residue: match args.residue {
+            ResidueChoice::Half => Residue::Half,
+            ResidueChoice::Repeat => Residue::Repeat,
+            ResidueChoice::Discard => Residue::Discard,
+        },
+        hysteresis: args.hysteresis,
+    };
+    let cycles = match fatigue::rainflow(&values, &options) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: `{}`, column `{}`: {e}", args.file.display(), args.column);
+            return EXIT_MODEL_ERROR;
+        }
+    };
+    let count = fatigue::total_count(&cycles);
+    let pseudo = fatigue::pseudo_damage(&cycles, 5.0).unwrap_or(f64::NAN);
+    if args.json {
+        let list: Vec<Json> =
+            cycles.iter().map(|c| json!([c.range, c.mean, c.count, c.start_index, c.end_index])).collect();
+        let doc = json!({"cycles": list, "total": {"count": count, "pseudo_damage_m5": pseudo}});
+        print_stdout(&(serde_json::to_string(&doc).unwrap_or_default() + "\n"));
+        return 0;
+    }
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{} samples of `{}`: {} cycles ({} full, {} half), Σ n·ΔS^5 = {}",
+        values.len(),
+        args.column,
+        count,
+        cycles.iter().filter(|c| c.count == 1.0).count(),
+        cycles.iter().filter(|c| c.count != 1.0).count(),
+        sig(pseudo)
+    );
+    let max_range = cycles.iter().map(|c| c.range).fold(0.0, f64::max);
+    if args.bins > 0 && max_range > 0.0 {
+        match RangeHistogram::uniform(args.bins, max_range, &cycles) {
+            Ok(h) => {
+                let mut rows = vec![vec!["range from".to_string(), "to".into(), "cycles".into()]];
+                let edges = h.bins().edges();
+                for (i, n) in h.counts().iter().enumerate() {
+                    rows.push(vec![sig(edges[i]), sig(edges[i + 1]), format!("{n}")]);
+                }
+                out.push('\n');
+                out.push_str(&table(&rows));
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                return EXIT_USAGE;
+            }
+        }
+    }
+    print_stdout(&out);
+    0
+}
+
+/// `stow material 'steel_uml(uts = 300 MPa)'`.
+pub fn material(
+    cx: &Context,
+    text: &str,
+    strain_amplitude: Option<f64>,
+    swt: Option<&str>,
+    json_out: bool,
+) -> u8 {
+    let mut loader = super::fs::FsLoader::new(cx.stdlib.clone());
+    let m = match crate::sema::material_constants(text, &mut loader) {
+        Ok(m) => m,
+        Err(rendered) => {
+            eprint!("{rendered}");
+            return EXIT_MODEL_ERROR;
+        }
+    };
+    let curve = match StrainLife::new(&m) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: `{text}`: {e}");
+            return EXIT_MODEL_ERROR;
+        }
+    };
+    let swt_value = match swt.map(|s| crate::sema::constant(s, crate::sema::units::Dim::STRESS)).transpose() {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("error: `--swt`: {e} (give σmax·εa as a stress, e.g. `2.5 MPa`)");
+            return EXIT_USAGE;
+        }
+    };
+    let life_at_strain = strain_amplitude.map(|ea| curve.life_from_strain_amplitude(ea));
+    let life_at_swt = swt_value.map(|p| curve.life_swt(p, 1.0));
+    if json_out {
+        let doc = json!({
+            "material": text,
+            "modulus": m.modulus, "sigma_f": m.sigma_f, "b": m.b, "eps_f": m.eps_f, "c": m.c,
+            "k_cyclic": m.k_cyclic, "n_cyclic": m.n_cyclic, "endurance": m.endurance,
+            "life_at_strain_amplitude": life_at_strain.map(finite_or_null),
+            "life_at_swt": life_at_swt.map(finite_or_null),
+        });
+        print_stdout(&(serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"));
+        return 0;
+    }
+    let mut out = format!("{text}\n\n");
+    let rows = vec![
+        vec!["E".to_string(), format!("{} MPa", sig(m.modulus / 1e6)), "Young's modulus".into()],
+        vec![
+            "sigma_f".into(),
+            format!("{} MPa", sig(m.sigma_f / 1e6)),
+            "fatigue strength coefficient σ'f".into(),
+        ],
+        vec!["b".into(), sig(m.b), "fatigue strength exponent".into()],
+        vec!["eps_f".into(), sig(m.eps_f), "fatigue ductility coefficient ε'f".into()],
+        vec!["c".into(), sig(m.c), "fatigue ductility exponent".into()],
+        vec![
+            "k_cyclic".into(),
+            format!("{} MPa", sig(m.k_cyclic / 1e6)),
+            "cyclic strength coefficient K'".into(),
+        ],
+        vec!["n_cyclic".into(), sig(m.n_cyclic), "cyclic hardening exponent n'".into()],
+        vec!["endurance".into(), format!("{} cycles", sig(m.endurance)), "endurance life N_D".into()],
+    ];
+    out.push_str(&table(&rows));
+    if let (Some(ea), Some(n)) = (strain_amplitude, life_at_strain) {
+        let _ = writeln!(out, "\nat a strain amplitude of {ea}: N = {} cycles", life_text(n));
+    }
+    if let (Some(p), Some(n)) = (swt_value, life_at_swt) {
+        let _ = writeln!(out, "\nat σmax·εa = {} MPa (SWT): N = {} cycles", sig(p / 1e6), life_text(n));
+    }
+    print_stdout(&out);
+    0
+}

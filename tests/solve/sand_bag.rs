@@ -1,0 +1,85 @@
+//! The paper's two-particle sand bag (MODEL.md §6) written by hand: the 50 mm drop
+//! against MODEL.md's sanity figures and an independent reference
+//! (`reference_sand_bag.py`: plain-Python fixed-step RK4, h = 2 µs, bisection on the
+//! guard), and the bag driven by a rough 1 kHz specific-force input.
+
+use stow::solve::{Direction, Grid, Options};
+
+use crate::systems::{GRAVITY, IN_CONTACT, SandBag, rough_specific_force, run};
+
+/// Event times of the drop from `reference_sand_bag.py`.
+const REFERENCE_EVENTS: [f64; 5] =
+    [0.1009637554692949, 0.22036012418842238, 0.31150145353147124, 0.44582465764986073, 0.45519773147906184];
+
+/// Contact force of the drop at 1.5 s, 3 s and 5 s from `reference_sand_bag.py`.
+const REFERENCE_FORCES: [(f64, f64); 3] =
+    [(1.5, 919.1155399959531), (3.0, 905.4864971190633), (5.0, 906.4391809969624)];
+
+#[test]
+fn drop_test_matches_the_sanity_figures_and_the_reference() {
+    let mut bag = SandBag::paper();
+    let height = 0.05;
+    let times: Vec<f64> = REFERENCE_FORCES.iter().map(|&(t, _)| t).collect();
+    let options = Options::with_tolerances(1e-8, 1e-10);
+    let (result, recorder) =
+        run(&mut bag, 5.0, &SandBag::drop_state(height), 0, &[], Grid::Times(&times), &options);
+    result.unwrap();
+
+    // MODEL.md §6: first touchdown at sqrt(2h/g) = 0.10096 s (both particles fall
+    // together, so this is exact free fall).
+    let touchdown = &recorder.events[0];
+    assert_eq!((touchdown.direction, touchdown.mode_after), (Direction::Falling, IN_CONTACT));
+    assert!((touchdown.time - (2.0 * height / GRAVITY).sqrt()).abs() <= 1e-12);
+    assert!((touchdown.time - 0.10096).abs() < 5e-6);
+    // The touchdown momentum balance with e = 0: v⁺ = m_lower/(m_lower + m_s) v⁻.
+    let factor = bag.mass_lower / (bag.mass_lower + bag.shelf_mass);
+    assert!((touchdown.state_after[3] / touchdown.state_before[3] - factor).abs() < 1e-15);
+
+    // Two bounces, then contact for good: the same five events as the reference.
+    let times: Vec<f64> = recorder.events.iter().map(|e| e.time).collect();
+    assert_eq!(times.len(), REFERENCE_EVENTS.len(), "{times:?}");
+    for (time, reference) in times.iter().zip(REFERENCE_EVENTS) {
+        assert!((time - reference).abs() < 1e-8, "{time} vs {reference}");
+    }
+
+    for ((t, y, mode), (reference_time, reference_force)) in recorder.samples.iter().zip(REFERENCE_FORCES) {
+        assert_eq!(*t, reference_time);
+        let force = bag.contact_force(y, *mode);
+        assert!((force / reference_force - 1.0).abs() < 1e-5, "t {t}: {force} vs {reference_force}");
+    }
+    // At rest the contact carries the cargo and the lumped shelf mass:
+    // (91 + 1.4) kg × 9.81 m/s² = 906.4 N (MODEL.md §6). At 1.5 s the upper mass is
+    // still ringing (919.1 N, 1.4% high, in the reference too); by 5 s it is settled.
+    let (_, y, mode) = &recorder.samples[2];
+    let settled = (91.0 + 1.4) * GRAVITY;
+    let force = bag.contact_force(y, *mode);
+    assert!((force / settled - 1.0).abs() < 1e-3, "{force} vs {settled}");
+}
+
+/// The bag on a rough ride (−0.3 g … +2.3 g, 1 kHz input): it leaves the floor and
+/// lands again, and the contact force at rtol 1e-6 agrees with rtol 1e-10.
+#[test]
+fn driven_bag_converges_with_the_tolerance() {
+    let duration = 8.0;
+    let mut forces = Vec::new();
+    for relative_tolerance in [1e-6, 1e-10] {
+        let mut bag = SandBag::paper();
+        bag.input = rough_specific_force(duration, 1e-3);
+        let breakpoints = bag.input.sample_times();
+        let (y_start, mode_start) = bag.settled_state();
+        let grid = Grid::Uniform { start: 0.0, step: 1e-3, count: breakpoints.len() };
+        let options = Options::with_tolerances(relative_tolerance, relative_tolerance * 1e-3);
+        let (result, recorder) = run(&mut bag, duration, &y_start, mode_start, &breakpoints, grid, &options);
+        let stats = result.unwrap();
+        let lift_offs = recorder.events.iter().filter(|e| e.direction == Direction::Rising).count();
+        assert!(lift_offs >= 3, "rtol {relative_tolerance}: {lift_offs} lift-offs");
+        assert_eq!(stats.breakpoints, breakpoints.len() as u64 - 2, "every interior sample time landed on");
+        forces.push(
+            recorder.samples.iter().map(|(_, y, mode)| bag.contact_force(y, *mode)).collect::<Vec<f64>>(),
+        );
+    }
+    let peak = forces[1].iter().cloned().fold(0.0, f64::max);
+    let worst = forces[0].iter().zip(&forces[1]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    // Tolerance proportionality: the coarse run is within 10·rtol of the peak.
+    assert!(worst < 1e-5 * peak, "worst difference {worst} N of a {peak} N peak");
+}
