@@ -14,6 +14,8 @@ pub mod fatigue;
 mod inputs;
 mod motions;
 mod record;
+#[cfg(test)]
+mod tests;
 
 use std::time::Instant;
 

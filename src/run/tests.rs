@@ -1,0 +1,177 @@
+//! Validation of whole runs against closed forms and invariants, compiled from `.stow` text
+//! and run on every backend.
+
+use super::{RunOptions, RunRecord, simulate};
+use crate::ir::{Backend, Interpreter, Lowered};
+use crate::motion::Motion;
+use crate::pipeline::compile_text;
+use crate::run::EventKind;
+use crate::solve::Workspace;
+
+/// The backends every validation runs on.
+#[derive(Debug, Clone, Copy)]
+enum Which {
+    Interpreter,
+}
+
+const BACKENDS: [Which; 1] = [Which::Interpreter];
+
+fn motions(lowered: &Lowered) -> Vec<Motion> {
+    use crate::sema::scenario::MotionSpec;
+    lowered
+        .system
+        .vehicles
+        .iter()
+        .map(|v| match &v.motion {
+            MotionSpec::Stationary { g } => Motion::Stationary { g: *g },
+            other => panic!("these tests use stationary hulls, not {other:?}"),
+        })
+        .collect()
+}
+
+fn run_with<B: Backend>(lowered: &Lowered, backend: &B) -> RunRecord {
+    let m = motions(lowered);
+    let p = lowered.system.default_params();
+    simulate(&lowered.system, backend, &m, &p, &RunOptions::default(), &mut Workspace::new()).unwrap()
+}
+
+fn run(text: &str, which: Which) -> (Lowered, RunRecord) {
+    let lowered = compile_text(text).unwrap_or_else(|e| panic!("{e}"));
+    let record = match which {
+        Which::Interpreter => run_with(&lowered, &Interpreter::new(&lowered.system)),
+    };
+    (lowered, record)
+}
+
+fn drop_text(height: &str, rtol: &str, until: &str, extra_args: &str) -> String {
+    format!(
+        r#"
+use cargo.sand_bag
+vehicle ground {{ motion = stationary(g = 9.81 m/s^2) }}
+mount box on ground {{ at = (0, 0, 0) m; normal = (0, 0, 1) }}
+cargo bag = sand_bag({extra_args}) in box {{ start = drop({height}) }}
+output contact = bag.force
+simulate {{ until = {until}; sample = 10 kHz; rtol = {rtol} }}
+"#
+    )
+}
+
+#[test]
+fn the_drop_test_lands_at_the_free_fall_time() {
+    let want = (2.0f64 * 0.05 / 9.81).sqrt();
+    for which in BACKENDS {
+        let (_, record) = run(&drop_text("50 mm", "1e-8", "1.5 s", ""), which);
+        let t = record.first_touchdown().unwrap();
+        assert!((t - want).abs() < 1e-9, "{which:?}: {t} vs {want}");
+        assert!((t - 0.10096).abs() < 1e-5, "MODEL.md §6 sanity figure");
+    }
+}
+
+#[test]
+fn the_shipped_drop_test_matches_the_sanity_figures() {
+    let text = include_str!("../../models/drop_test.stow");
+    for which in BACKENDS {
+        let (_, record) = run(&text, which);
+        let t = record.first_touchdown().unwrap();
+        assert!((t - (0.1f64 / 9.81).sqrt()).abs() < 1e-9, "{which:?}: first touchdown {t}");
+        // The bag is still ringing at 1.5 s (the upper mass decays with a 0.4 s time constant),
+        // so the force there is near, not at, the settled 906.4 N.
+        let last = *record.series[0].last().unwrap();
+        assert!((last - 906.4).abs() / 906.4 < 0.03, "{which:?}: {last}");
+    }
+}
+
+#[test]
+fn a_settled_bag_stays_at_the_static_force() {
+    let text = drop_text("1 mm", "1e-8", "0.5 s", "").replace("drop(1 mm)", "settled");
+    for which in BACKENDS {
+        let (_, record) = run(&text, which);
+        assert!(record.events.is_empty(), "{which:?}: {:?}", record.events);
+        let want = (91.0 + 1.4) * 9.81; // 906.4 N, MODEL.md §6
+        for f in &record.series[0] {
+            assert!((f - want).abs() < 1e-6 * want, "{which:?}: {f} vs {want}");
+        }
+    }
+}
+
+#[test]
+fn touchdown_velocities_follow_the_momentum_balance() {
+    for (e, args) in [(0.0, ""), (0.5, "restitution = 0.5")] {
+        for which in BACKENDS {
+            let (_, record) = run(&drop_text("50 mm", "1e-8", "0.3 s", args), which);
+            let (m, ms) = (0.4 * 91.0, 12.6 / 9.0);
+            let first = record.events.iter().find(|ev| ev.kind == EventKind::Touchdown).unwrap();
+            let ratio = first.velocity_after / first.velocity_before;
+            let want = (m - e * ms) / (m + ms);
+            assert!((ratio - want).abs() < 1e-13, "{which:?} e = {e}: {ratio} vs {want}");
+        }
+    }
+}
+
+/// A single particle of 2 kg on a contact spring of 100 kN/m, no damping, no shelf mass.
+fn ball(g: &str, until: &str, rtol: &str, sample: &str) -> String {
+    format!(
+        r#"
+model ball(m = 2 kg, k = 1e5 N/m) {{
+    particle p {{ mass = m }}
+    contact c: p on shelf {{ stiffness = k }}
+}}
+vehicle ground {{ motion = stationary(g = {g}) }}
+mount box on ground {{ at = (0, 0, 0) m }}
+cargo b = ball() in box {{ start = {{ p = 1 mm }}; velocity = {{ p = -1 m/s }} }}
+output force = b.c.force
+output height = b.p.q
+output speed = b.p.v
+simulate {{ until = {until}; sample = {sample}; rtol = {rtol}; atol = 1e-12 }}
+"#
+    )
+}
+
+#[test]
+fn a_particle_on_a_contact_spring_is_a_linear_oscillator_while_in_contact() {
+    let (m, k, v0) = (2.0f64, 1e5f64, 1.0f64);
+    let omega = (k / m).sqrt();
+    for which in BACKENDS {
+        let (_, record) = run(&ball("0 m/s^2", "20 ms", "1e-10", "1 MHz"), which);
+        let down = record.events.iter().find(|e| e.kind == EventKind::Touchdown).unwrap();
+        let up = record.events.iter().find(|e| e.kind == EventKind::LiftOff).unwrap();
+        assert!((down.time - 1e-3).abs() < 1e-12, "{which:?}: touchdown at {}", down.time);
+        let duration = up.time - down.time;
+        let want = std::f64::consts::PI / omega;
+        assert!((duration - want).abs() < 1e-9, "{which:?}: contact lasts {duration} s, closed form {want} s");
+        let peak = record.series[0].iter().copied().fold(0.0, f64::max);
+        let want_peak = m * v0 * omega;
+        // Sampled at 1 MHz, the true peak lies within (1 - cos(ω dt / 2)) of the largest sample.
+        assert!((peak - want_peak).abs() < 1e-6 * want_peak, "{which:?}: peak {peak} vs {want_peak}");
+        assert!((up.velocity_after - v0).abs() < 1e-7, "it leaves at the speed it came: {}", up.velocity_after);
+    }
+}
+
+#[test]
+fn elastic_bounces_keep_their_energy_over_a_hundred_bounces() {
+    for which in BACKENDS {
+        let (_, record) = run(&ball("9.81 m/s^2", "5.5 s", "1e-10", "1 kHz"), which);
+        let touchdowns: Vec<f64> =
+            record.events.iter().filter(|e| e.kind == EventKind::Touchdown).map(|e| e.velocity_before).collect();
+        assert!(touchdowns.len() >= 100, "{which:?}: only {} bounces", touchdowns.len());
+        // At touchdown the height is zero, so the energy is all kinetic: ½ m v².
+        let e0 = touchdowns[0] * touchdowns[0];
+        for (i, v) in touchdowns.iter().enumerate().take(101) {
+            let drift = (v * v - e0).abs() / e0;
+            assert!(drift < 1e-6, "{which:?}: bounce {i} has lost {drift:e} of its energy");
+        }
+    }
+}
+
+#[test]
+fn results_converge_as_the_tolerance_tightens() {
+    let lift_off = |rtol: &str| {
+        let (_, record) = run(&drop_text("50 mm", rtol, "0.3 s", ""), Which::Interpreter);
+        record.events.iter().find(|e| e.kind == EventKind::LiftOff).unwrap().time
+    };
+    let reference = lift_off("1e-12");
+    let coarse = (lift_off("1e-6") - reference).abs();
+    let fine = (lift_off("1e-10") - reference).abs();
+    assert!(coarse < 1e-5, "rtol 1e-6: lift-off off by {coarse} s");
+    assert!(fine < coarse / 100.0, "tightening rtol by 1e4 cut the error only from {coarse} to {fine}");
+}
