@@ -10,6 +10,7 @@
 //! module that touches files or the terminal.
 
 pub mod cli;
+pub mod codegen;
 pub mod diag;
 pub mod ir;
 pub mod pipeline;

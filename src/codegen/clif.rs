@@ -1,0 +1,33 @@
+//! The cranelift IR of a system's functions as text, for `stow emit --clif`: what the JIT
+//! compiles, before cranelift's own optimisation. Nothing is compiled or made executable.
+
+use std::fmt::Write as _;
+
+use super::error::JitError;
+use super::module::{SystemModule, plan};
+use crate::ir::system::System;
+
+/// The cranelift IR of every native function of the system (`rhs`, `guards`, each
+/// `touchdown_<k>`, `outputs`), each headed by a `; name` comment.
+pub fn clif_text(system: &System) -> Result<String, JitError> {
+    let plans = plan(system);
+    let mut module = SystemModule::new(system)?;
+    let mut ids = Vec::with_capacity(plans.len());
+    for p in &plans {
+        match module.declare(p) {
+            Ok(id) => ids.push(id),
+            Err(e) => return Err(module.abandon(e)),
+        }
+    }
+    let mut text = String::new();
+    for (i, (p, &id)) in plans.iter().zip(&ids).enumerate() {
+        module.build(p, id);
+        if i > 0 {
+            text.push('\n');
+        }
+        let _ = writeln!(text, "; {}", p.name);
+        text.push_str(&module.take_text());
+    }
+    module.discard();
+    Ok(text)
+}

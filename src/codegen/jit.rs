@@ -1,0 +1,192 @@
+//! The JIT backend: a system compiled to native code once, run with many parameter vectors.
+//!
+//! [`Jit::compile`] reads as cranelift's steps: declare every function of the system, define
+//! (translate and compile) each, finalize (link and make executable). The code is shared by
+//! every clone through an [`Arc`] and freed when the last clone is dropped. Each call checks
+//! the slices it is given against what the code reads and writes, so no call can reach
+//! memory outside them. This file does not translate expressions (`codegen::translate`) or
+//! decide the functions' shape (`codegen::module`).
+
+use std::sync::{Arc, Mutex, PoisonError};
+
+use cranelift_jit::JITModule;
+
+use super::error::JitError;
+use super::module::{SystemModule, plan};
+use crate::ir::backend::Backend;
+use crate::ir::system::System;
+
+/// `rhs`, `guards`, `outputs`: `(t, y, u, p, mode, out)`.
+type EvalFn = unsafe extern "C" fn(f64, *const f64, *const f64, *const f64, u64, *mut f64);
+
+/// A touchdown: `(t, y, u, p, mode) -> stays_in_contact`.
+type TouchdownFn = unsafe extern "C" fn(f64, *mut f64, *const f64, *const f64, u64) -> u32;
+
+/// The native code of one system, with what its functions need of their arguments.
+struct NativeCode {
+    /// Owns the executable memory. Only [`Drop`] touches it; the mutex is there because the
+    /// module is `Send` but not `Sync`, and a shared [`Arc`] needs its contents `Sync`.
+    module: Mutex<Option<JITModule>>,
+    rhs: EvalFn,
+    guards: EvalFn,
+    touchdowns: Vec<TouchdownFn>,
+    outputs: EvalFn,
+    /// The system's number of states (and of derivatives `rhs` writes).
+    n_states: usize,
+    /// The least lengths of `y`, `u` and `p` every function can be called with: what the code
+    /// reads or writes, and at least the system's numbers of states, inputs and parameters.
+    y_len: usize,
+    u_len: usize,
+    p_len: usize,
+    n_guards: usize,
+    n_outputs: usize,
+}
+
+impl Drop for NativeCode {
+    fn drop(&mut self) {
+        let module = self.module.get_mut().unwrap_or_else(PoisonError::into_inner).take();
+        if let Some(module) = module {
+            // SAFETY: the function pointers into this module live only in this struct, which
+            // is being dropped: the last `Jit` sharing it is gone, so no call is running and
+            // none can start.
+            unsafe { module.free_memory() };
+        }
+    }
+}
+
+/// The native backend: a system's functions compiled by cranelift.
+///
+/// Cloning is cheap (the code is shared); each clone may run on its own thread.
+#[derive(Clone)]
+pub struct Jit {
+    code: Arc<NativeCode>,
+}
+
+impl std::fmt::Debug for Jit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Jit")
+            .field("n_states", &self.code.n_states)
+            .field("u_len", &self.code.u_len)
+            .field("p_len", &self.code.p_len)
+            .field("n_guards", &self.code.n_guards)
+            .field("n_outputs", &self.code.n_outputs)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Jit {
+    /// Compiles the system's right-hand side, guards, touchdowns and outputs to native code.
+    pub fn compile(system: &System) -> Result<Jit, JitError> {
+        let plans = plan(system);
+        let mut module = SystemModule::new(system)?;
+
+        // Declare.
+        let mut ids = Vec::with_capacity(plans.len());
+        for p in &plans {
+            match module.declare(p) {
+                Ok(id) => ids.push(id),
+                Err(e) => return Err(module.abandon(e)),
+            }
+        }
+        // Define.
+        for (p, &id) in plans.iter().zip(&ids) {
+            module.build(p, id);
+            if let Err(e) = module.define(p, id) {
+                return Err(module.abandon(e));
+            }
+        }
+        // Finalize.
+        let (module, extent) = module.finalize()?;
+
+        let eval = |index: usize| -> EvalFn {
+            let address = module.get_finalized_function(ids[index]);
+            // SAFETY: `plan` puts `rhs`, `guards` and `outputs` at these indices, and
+            // `SystemModule::signature` declares them with exactly `EvalFn`'s parameters in
+            // the host's default calling convention, which is the C ABI.
+            unsafe { std::mem::transmute::<*const u8, EvalFn>(address) }
+        };
+        let n_guards = system.guards.len();
+        let (rhs, guards, outputs) = (eval(0), eval(1), eval(2 + n_guards));
+        let touchdowns = (0..n_guards)
+            .map(|k| {
+                let address = module.get_finalized_function(ids[2 + k]);
+                // SAFETY: as above, for the touchdowns between `guards` and `outputs`, declared
+                // with `TouchdownFn`'s parameters and its `u32` result.
+                unsafe { std::mem::transmute::<*const u8, TouchdownFn>(address) }
+            })
+            .collect();
+        let code = NativeCode {
+            module: Mutex::new(Some(module)),
+            rhs,
+            guards,
+            touchdowns,
+            outputs,
+            n_states: system.rhs.len(),
+            y_len: extent.states.max(system.n_states()),
+            u_len: extent.inputs.max(system.inputs.len()),
+            p_len: extent.params.max(system.params.len()),
+            n_guards,
+            n_outputs: system.outputs.len(),
+        };
+        Ok(Jit { code: Arc::new(code) })
+    }
+
+    /// The number of guards (and touchdowns).
+    pub fn n_guards(&self) -> usize {
+        self.code.n_guards
+    }
+
+    /// The number of outputs.
+    pub fn n_outputs(&self) -> usize {
+        self.code.n_outputs
+    }
+
+    /// Checks the argument slices every function reads.
+    fn check(&self, y: usize, u: &[f64], p: &[f64]) {
+        let c = &self.code;
+        assert!(y >= c.y_len, "the JIT needs {} states, got {y}", c.y_len);
+        assert!(u.len() >= c.u_len, "the JIT needs {} inputs, got {}", c.u_len, u.len());
+        assert!(p.len() >= c.p_len, "the JIT needs {} parameters, got {}", c.p_len, p.len());
+    }
+}
+
+/// The slices must be at least as long as the system needs: `y` its states, `u` its input
+/// channels, `p` its parameters, and the output slice the number of values written (states,
+/// guards or outputs). A shorter slice panics, as indexing it would in the interpreter.
+impl Backend for Jit {
+    fn rhs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, dydt: &mut [f64]) {
+        self.check(y.len(), u, p);
+        assert!(dydt.len() >= self.code.n_states, "the JIT writes {} derivatives", self.code.n_states);
+        // SAFETY: `rhs` reads no more than `y[..y_len]`, `u[..u_len]`, `p[..p_len]` (the
+        // extents `SystemModule` recorded) and writes `dydt[..n_states]`, all checked above;
+        // `dydt` is a distinct `&mut` slice, so it overlaps none of the inputs.
+        unsafe { (self.code.rhs)(t, y.as_ptr(), u.as_ptr(), p.as_ptr(), mode, dydt.as_mut_ptr()) }
+    }
+
+    fn guards(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, g: &mut [f64]) {
+        self.check(y.len(), u, p);
+        assert!(g.len() >= self.code.n_guards, "the JIT writes {} guards", self.code.n_guards);
+        // SAFETY: as for `rhs`, with `g[..n_guards]` written.
+        unsafe { (self.code.guards)(t, y.as_ptr(), u.as_ptr(), p.as_ptr(), mode, g.as_mut_ptr()) }
+    }
+
+    fn touchdown(&mut self, guard: usize, t: f64, y: &mut [f64], u: &[f64], p: &[f64], mode: u64) -> bool {
+        self.check(y.len(), u, p);
+        let touchdown = self.code.touchdowns[guard];
+        // SAFETY: a touchdown reads and writes no more than `y[..y_len]` (the extent covers
+        // every state it resets) and reads `u[..u_len]`, `p[..p_len]`, all checked above; `y` is a
+        // `&mut` slice, so it overlaps neither `u` nor `p`.
+        unsafe { touchdown(t, y.as_mut_ptr(), u.as_ptr(), p.as_ptr(), mode) != 0 }
+    }
+
+    fn outputs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+        self.check(y.len(), u, p);
+        assert!(out.len() >= self.code.n_outputs, "the JIT writes {} outputs", self.code.n_outputs);
+        // SAFETY: as for `rhs`, with `out[..n_outputs]` written.
+        unsafe { (self.code.outputs)(t, y.as_ptr(), u.as_ptr(), p.as_ptr(), mode, out.as_mut_ptr()) }
+    }
+
+    fn n_states(&self) -> usize {
+        self.code.n_states
+    }
+}

@@ -1,0 +1,260 @@
+//! The cranelift module of one system: which native functions a system has, their
+//! signatures, the imported runtime functions, and how each function's body is built.
+//!
+//! A system has, in this order: `rhs` (every `dy/dt`), `guards` (every gap), one
+//! `touchdown_<k>` per guard, and `outputs`. The three evaluating ones share one signature,
+//!
+//! ```text
+//! extern "C" fn(t: f64, y: *const f64, u: *const f64, p: *const f64, mode: u64, out: *mut f64)
+//! ```
+//!
+//! writing their values to `out` in the system's order; a touchdown is
+//!
+//! ```text
+//! extern "C" fn(t: f64, y: *mut f64, u: *const f64, p: *const f64, mode: u64) -> u32
+//! ```
+//!
+//! which evaluates every reset on the state before the impact, writes them into `y`, and then
+//! evaluates `stays_in_contact` on the new `y` (as the interpreter does), returning 1 if it is
+//! non-zero. This file builds and links; it does not call the code (`codegen::jit` does).
+
+use cranelift_codegen::Context;
+use cranelift_codegen::ir::condcodes::FloatCC;
+use cranelift_codegen::ir::{AbiParam, InstBuilder, Signature, UserFuncName, types};
+use cranelift_codegen::settings::{self, Configurable};
+use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
+use cranelift_jit::{JITBuilder, JITModule};
+use cranelift_module::{FuncId, Linkage, Module, default_libcall_names};
+
+use super::error::JitError;
+use super::symbols::Runtime;
+use super::translate::{Arguments, Extent, FunctionTranslator, Memo, RuntimeImports};
+use crate::ir::expr::ExprId;
+use crate::ir::system::System;
+
+/// What one native function of a system computes.
+#[derive(Debug, Clone)]
+pub(super) enum Body {
+    /// Evaluates the expressions and writes them to `out`, in order.
+    Values(Vec<ExprId>),
+    /// Evaluates the resets `(state, value)`, writes them into `y`, then returns whether
+    /// `stays` is non-zero on the new `y`.
+    Touchdown {
+        /// The assignments of the impact.
+        resets: Vec<(u32, ExprId)>,
+        /// Whether the bodies stay in contact.
+        stays: ExprId,
+    },
+}
+
+/// One native function of a system.
+#[derive(Debug, Clone)]
+pub(super) struct FunctionPlan {
+    /// Its symbol name in the module: `rhs`, `guards`, `touchdown_0`, `outputs`.
+    pub(super) name: String,
+    /// What it computes.
+    pub(super) body: Body,
+}
+
+/// The functions of a system, in the order the module declares them: `rhs`, `guards`, one
+/// touchdown per guard, `outputs`.
+pub(super) fn plan(system: &System) -> Vec<FunctionPlan> {
+    let mut plans = Vec::with_capacity(system.guards.len() + 3);
+    plans.push(FunctionPlan { name: "rhs".into(), body: Body::Values(system.rhs.clone()) });
+    let gaps = system.guards.iter().map(|g| g.gap).collect();
+    plans.push(FunctionPlan { name: "guards".into(), body: Body::Values(gaps) });
+    for (k, g) in system.guards.iter().enumerate() {
+        plans.push(FunctionPlan {
+            name: format!("touchdown_{k}"),
+            body: Body::Touchdown { resets: g.touchdown.clone(), stays: g.stays_in_contact },
+        });
+    }
+    let outputs = system.outputs.iter().map(|o| o.expr).collect();
+    plans.push(FunctionPlan { name: "outputs".into(), body: Body::Values(outputs) });
+    plans
+}
+
+/// A JIT module being filled with the functions of one system.
+pub(super) struct SystemModule<'s> {
+    system: &'s System,
+    module: JITModule,
+    context: Context,
+    builder_context: FunctionBuilderContext,
+    memo: Memo,
+    stack: Vec<(ExprId, bool)>,
+    runtime: [FuncId; Runtime::ALL.len()],
+    /// How far into `y`, `u` and `p` the functions built so far read or write.
+    extent: Extent,
+}
+
+impl<'s> SystemModule<'s> {
+    /// An empty module for the host processor, with the runtime functions declared.
+    pub(super) fn new(system: &'s System) -> Result<SystemModule<'s>, JitError> {
+        let mut flags = settings::builder();
+        let mut set = |name: &'static str, value: &str| {
+            flags.set(name, value).map_err(|e| JitError::Setting { name, message: e.to_string() })
+        };
+        // Code runs many times per compilation: optimise it.
+        set("opt_level", "speed")?;
+        // The checks of cranelift's own output are for developing this module; a release
+        // build saves their time on every compilation.
+        set("enable_verifier", if cfg!(debug_assertions) { "true" } else { "false" })?;
+        // What cranelift-jit needs: absolute addresses, calls that reach anywhere.
+        set("use_colocated_libcalls", "false")?;
+        set("is_pic", "false")?;
+        let isa_builder =
+            cranelift_native::builder().map_err(|reason| JitError::UnsupportedHost { reason })?;
+        let isa = isa_builder
+            .finish(settings::Flags::new(flags))
+            .map_err(|e| JitError::Isa { message: e.to_string() })?;
+        let mut builder = JITBuilder::with_isa(isa, default_libcall_names());
+        builder.symbols(Runtime::ALL.iter().map(|r| (r.symbol(), r.address())));
+        let mut module = JITModule::new(builder);
+
+        let mut runtime = [FuncId::from_u32(0); Runtime::ALL.len()];
+        for (slot, r) in runtime.iter_mut().zip(Runtime::ALL) {
+            let mut signature = module.make_signature();
+            signature.params.extend((0..r.arity()).map(|_| AbiParam::new(types::F64)));
+            signature.returns.push(AbiParam::new(types::F64));
+            *slot = module
+                .declare_function(r.symbol(), Linkage::Import, &signature)
+                .map_err(|e| module_error(r.symbol(), e))?;
+        }
+        let context = module.make_context();
+        Ok(SystemModule {
+            system,
+            module,
+            context,
+            builder_context: FunctionBuilderContext::new(),
+            memo: Memo::new(system.pool.len()),
+            stack: Vec::new(),
+            runtime,
+            extent: Extent::default(),
+        })
+    }
+
+    /// Declares a function of the system (its body comes later, with [`Self::define`]).
+    pub(super) fn declare(&mut self, plan: &FunctionPlan) -> Result<FuncId, JitError> {
+        let signature = self.signature(&plan.body);
+        self.module
+            .declare_function(&plan.name, Linkage::Local, &signature)
+            .map_err(|e| module_error(&plan.name, e))
+    }
+
+    /// Builds the body of a declared function into the module's context (not yet compiled).
+    pub(super) fn build(&mut self, plan: &FunctionPlan, id: FuncId) {
+        let target = self.module.target_config();
+        self.context.func.signature = self.signature(&plan.body);
+        self.context.func.name = UserFuncName::user(0, id.as_u32());
+        let mut builder = FunctionBuilder::new(&mut self.context.func, &mut self.builder_context);
+        let block = builder.create_block();
+        builder.append_block_params_for_function_params(block);
+        builder.switch_to_block(block);
+        builder.seal_block(block);
+        // `signature` gives every function these five parameters first, and an evaluating
+        // function its `out` pointer sixth.
+        let params = builder.block_params(block).to_vec();
+        let args = Arguments { t: params[0], y: params[1], u: params[2], p: params[3], mode: params[4] };
+        self.memo.clear();
+        let runtime =
+            RuntimeImports { module: &mut self.module, ids: &self.runtime, refs: [None; Runtime::ALL.len()] };
+        let writes_states = matches!(plan.body, Body::Touchdown { .. });
+        let mut tr = FunctionTranslator::new(
+            builder,
+            &self.system.pool,
+            args,
+            &mut self.memo,
+            &mut self.stack,
+            runtime,
+            writes_states,
+        );
+        match &plan.body {
+            Body::Values(roots) => {
+                let out = params[5];
+                for (i, &root) in roots.iter().enumerate() {
+                    // Stored as soon as computed, so long functions keep few values live.
+                    let v = tr.translate(root);
+                    tr.store(v, out, i);
+                }
+                tr.builder.ins().return_(&[]);
+            }
+            Body::Touchdown { resets, stays } => {
+                // Every new value is computed from the state before the impact, then all are
+                // written, in order (a later assignment to the same state wins).
+                let values: Vec<_> = resets.iter().map(|&(_, e)| tr.translate(e)).collect();
+                for (&(state, _), &v) in resets.iter().zip(&values) {
+                    tr.store(v, args.y, state as usize);
+                }
+                // `stays_in_contact` reads the new `y`: nothing computed before is reused.
+                tr.forget_values();
+                let stays = tr.translate(*stays);
+                let zero = tr.builder.ins().f64const(0.0);
+                let truth = tr.builder.ins().fcmp(FloatCC::NotEqual, stays, zero);
+                let result = tr.builder.ins().uextend(types::I32, truth);
+                tr.builder.ins().return_(&[result]);
+            }
+        }
+        let mut extent = tr.extent();
+        if let Body::Touchdown { resets, .. } = &plan.body {
+            let written = resets.iter().map(|&(s, _)| s as usize + 1).max().unwrap_or(0);
+            extent.states = extent.states.max(written);
+        }
+        tr.builder.finalize(target);
+        self.extent = self.extent.max(extent);
+    }
+
+    /// The body built by [`Self::build`], as cranelift IR text; clears it.
+    pub(super) fn take_text(&mut self) -> String {
+        let text = self.context.func.display().to_string();
+        self.module.clear_context(&mut self.context);
+        text
+    }
+
+    /// Compiles the body built by [`Self::build`] into the module; clears it.
+    pub(super) fn define(&mut self, plan: &FunctionPlan, id: FuncId) -> Result<(), JitError> {
+        let result =
+            self.module.define_function(id, &mut self.context).map_err(|e| module_error(&plan.name, e));
+        self.module.clear_context(&mut self.context);
+        result
+    }
+
+    /// Links every defined function and makes the code executable: the module and how far
+    /// into `y`, `u` and `p` its functions reach.
+    pub(super) fn finalize(mut self) -> Result<(JITModule, Extent), JitError> {
+        match self.module.finalize_definitions() {
+            Ok(()) => Ok((self.module, self.extent)),
+            Err(e) => Err(self.abandon(module_error("(linking)", e))),
+        }
+    }
+
+    /// Frees the module, from which no function pointer was taken, and passes on `error`.
+    pub(super) fn abandon(self, error: JitError) -> JitError {
+        // SAFETY: nothing was taken from the module that could call into or read its memory
+        // (function pointers are only taken after `finalize` succeeds, and it consumes `self`).
+        unsafe { self.module.free_memory() };
+        error
+    }
+
+    /// Frees the module after its text was taken (nothing was compiled to be called).
+    pub(super) fn discard(self) {
+        // SAFETY: as for `abandon`: no pointer into the module exists.
+        unsafe { self.module.free_memory() };
+    }
+
+    fn signature(&self, body: &Body) -> Signature {
+        let pointer = self.module.target_config().pointer_type();
+        let mut signature = self.module.make_signature();
+        signature.params.push(AbiParam::new(types::F64));
+        signature.params.extend([pointer, pointer, pointer].map(AbiParam::new));
+        signature.params.push(AbiParam::new(types::I64));
+        match body {
+            Body::Values(_) => signature.params.push(AbiParam::new(pointer)),
+            Body::Touchdown { .. } => signature.returns.push(AbiParam::new(types::I32)),
+        }
+        signature
+    }
+}
+
+fn module_error(function: &str, e: cranelift_module::ModuleError) -> JitError {
+    JitError::Module { function: function.to_string(), source: Box::new(e) }
+}
