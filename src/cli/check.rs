@@ -51,17 +51,17 @@ pub fn check(cx: &Context, files: &[PathBuf]) -> u8 {
     status
 }
 
-/// `stow emit --ast|--ir FILE`.
-pub fn emit(cx: &Context, file: &Path, ast: bool, ir: bool) -> u8 {
+/// `stow emit --ast|--ir|--clif FILE`.
+pub fn emit(cx: &Context, file: &Path, ast: bool, ir: bool, clif: bool) -> u8 {
     if let Err(message) = readable(file) {
         eprintln!("error: {message}");
         return EXIT_USAGE;
     }
-    if ir {
-        return emit_ir(cx, file);
+    if ir || clif {
+        return emit_lowered(cx, file, clif);
     }
     if !ast {
-        eprintln!("error: say which stage to emit: --ast or --ir");
+        eprintln!("error: say which stage to emit: --ast, --ir or --clif");
         return EXIT_USAGE;
     }
     let bytes = match super::fs::read_file(file) {
@@ -113,8 +113,8 @@ fn warning_note(n: usize) -> String {
     if n == 0 { String::new() } else { format!(", {n} warning{}", plural(n)) }
 }
 
-/// `stow emit --ir FILE`.
-fn emit_ir(cx: &Context, file: &Path) -> u8 {
+/// `stow emit --ir FILE`, or with `clif`, `stow emit --clif FILE`.
+fn emit_lowered(cx: &Context, file: &Path, clif: bool) -> u8 {
     let mut loader = FsLoader::new(cx.stdlib.clone());
     let mut sources = SourceMap::new();
     let (checked, mut diags) = sema::check(file, &mut loader, &mut sources, Purpose::Check, &[]);
@@ -132,6 +132,16 @@ fn emit_ir(cx: &Context, file: &Path) -> u8 {
     };
     print_diagnostics(&sources, &diags.into_vec(), cx.short);
     match lowered {
+        Some(l) if clif => match crate::codegen::clif_text(&l.system) {
+            Ok(text) => {
+                print!("{text}");
+                0
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                EXIT_USAGE
+            }
+        },
         Some(l) => {
             print!("{}", crate::ir::display::listing(&l.system));
             0

@@ -51,6 +51,10 @@ enum Command {
         /// The hybrid system: states, parameters, equations, guards, resets, outputs.
         #[arg(long, group = "stage")]
         ir: bool,
+        /// The cranelift IR the JIT compiles: one function each for the right-hand side, the
+        /// guards, every touchdown and the outputs.
+        #[arg(long, group = "stage")]
+        clif: bool,
         /// The model file.
         file: PathBuf,
     },
@@ -69,7 +73,7 @@ pub fn main() -> ExitCode {
     let context = Context { stdlib: cli.stdlib.clone(), short: cli.short };
     let status = match cli.command {
         Command::Check { files } => check::check(&context, &files),
-        Command::Emit { ast, ir, file } => check::emit(&context, &file, ast, ir),
+        Command::Emit { ast, ir, clif, file } => check::emit(&context, &file, ast, ir, clif),
     };
     ExitCode::from(status)
 }

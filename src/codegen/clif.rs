@@ -8,7 +8,8 @@ use super::module::{SystemModule, plan};
 use crate::ir::system::System;
 
 /// The cranelift IR of every native function of the system (`rhs`, `guards`, each
-/// `touchdown_<k>`, `outputs`), each headed by a `; name` comment.
+/// `touchdown_<k>`, `outputs`), each headed by a `; name` comment, after a comment naming
+/// the imported runtime functions.
 pub fn clif_text(system: &System) -> Result<String, JitError> {
     let plans = plan(system);
     let mut module = SystemModule::new(system)?;
@@ -19,14 +20,15 @@ pub fn clif_text(system: &System) -> Result<String, JitError> {
             Err(e) => return Err(module.abandon(e)),
         }
     }
-    let mut text = String::new();
-    for (i, (p, &id)) in plans.iter().zip(&ids).enumerate() {
+    let mut text = String::from("; runtime functions the code may call:");
+    for (name, symbol) in module.runtime_names() {
+        let _ = write!(text, " {name} = {symbol}");
+    }
+    text.push('\n');
+    for (p, &id) in plans.iter().zip(&ids) {
         module.build(p, id);
-        if i > 0 {
-            text.push('\n');
-        }
-        let _ = writeln!(text, "; {}", p.name);
-        text.push_str(&module.take_text());
+        let _ = writeln!(text, "\n; {}", p.name);
+        text.push_str(&module.take_text(&p.name));
     }
     module.discard();
     Ok(text)

@@ -133,6 +133,15 @@ impl<'s> SystemModule<'s> {
         })
     }
 
+    /// The imported runtime functions as the IR names them: `(u0:0, stow_exp)`, ...
+    pub(super) fn runtime_names(&self) -> Vec<(String, &'static str)> {
+        self.runtime
+            .iter()
+            .zip(Runtime::ALL)
+            .map(|(id, r)| (format!("u0:{}", id.as_u32()), r.symbol()))
+            .collect()
+    }
+
     /// Declares a function of the system (its body comes later, with [`Self::define`]).
     pub(super) fn declare(&mut self, plan: &FunctionPlan) -> Result<FuncId, JitError> {
         let signature = self.signature(&plan.body);
@@ -203,8 +212,10 @@ impl<'s> SystemModule<'s> {
         self.extent = self.extent.max(extent);
     }
 
-    /// The body built by [`Self::build`], as cranelift IR text; clears it.
-    pub(super) fn take_text(&mut self) -> String {
+    /// The body built by [`Self::build`], as cranelift IR text under its symbol name
+    /// (`function %rhs(...)`, where the module knows it as `u0:<id>`); clears it.
+    pub(super) fn take_text(&mut self, name: &str) -> String {
+        self.context.func.name = UserFuncName::testcase(name);
         let text = self.context.func.display().to_string();
         self.module.clear_context(&mut self.context);
         text

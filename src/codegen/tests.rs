@@ -529,9 +529,8 @@ fn loads_in(text: &str) -> usize {
 fn each_leaf_is_loaded_once_per_function() {
     let sys = compile_text(LAWS_AND_MOUNTS).unwrap().system;
     let text = clif_text(&sys).unwrap();
-    let functions: Vec<&str> = text.split("\n; ").collect();
-    let names: Vec<&str> =
-        functions.iter().map(|f| f.trim_start_matches("; ").lines().next().unwrap_or("")).collect();
+    let functions: Vec<&str> = text.split("\n; ").skip(1).collect();
+    let names: Vec<&str> = functions.iter().map(|f| f.lines().next().unwrap_or("")).collect();
     assert_eq!(
         names,
         ["rhs", "guards", "touchdown_0", "touchdown_1", "touchdown_2", "touchdown_3", "outputs"]
@@ -557,7 +556,7 @@ fn each_leaf_is_loaded_once_per_function() {
     assert_eq!(loads_in(functions[0]), leaves.len(), "{}", functions[0]);
     // A function of arithmetic only calls nothing; `min`/`max` are not cranelift's NaN-
     // propagating `fmin`/`fmax`.
-    assert!(!text.contains("call") && !text.contains("fmax") && !text.contains("fmin"), "{text}");
+    assert!(!text.contains(" = call ") && !text.contains("fmax") && !text.contains("fmin"), "{text}");
 }
 
 #[test]
@@ -693,9 +692,20 @@ fn the_clif_text_names_every_function_and_its_signature() {
     let sys = compile_text(FLEXIBLE).unwrap().system;
     let text = clif_text(&sys).unwrap();
     let headers: Vec<&str> = text.lines().filter(|l| l.starts_with("; ")).collect();
-    assert_eq!(headers, ["; rhs", "; guards", "; touchdown_0", "; touchdown_1", "; outputs"]);
+    assert_eq!(
+        headers,
+        [
+            "; runtime functions the code may call: u0:0 = stow_exp u0:1 = stow_ln u0:2 = stow_sin \
+             u0:3 = stow_cos u0:4 = stow_tan u0:5 = stow_pow",
+            "; rhs",
+            "; guards",
+            "; touchdown_0",
+            "; touchdown_1",
+            "; outputs"
+        ]
+    );
     let signatures: Vec<&str> = text.lines().filter(|l| l.starts_with("function ")).collect();
     assert_eq!(signatures.len(), 5);
-    assert!(signatures[0].ends_with("(f64, i64, i64, i64, i64, i64) system_v {"), "{}", signatures[0]);
-    assert!(signatures[2].ends_with("(f64, i64, i64, i64, i64) -> i32 system_v {"), "{}", signatures[2]);
+    assert_eq!(signatures[0], "function %rhs(f64, i64, i64, i64, i64, i64) system_v {");
+    assert_eq!(signatures[2], "function %touchdown_0(f64, i64, i64, i64, i64) -> i32 system_v {");
 }
