@@ -110,9 +110,11 @@ pub(super) struct FunctionTranslator<'f, 'c> {
     memo: &'c mut Memo,
     stack: &'c mut Vec<(ExprId, bool)>,
     runtime: RuntimeImports<'c>,
-    /// Flags of the loads from `y`: read-only except in a touchdown, which writes `y`.
+    /// Flags of the loads from `y`: read-only and movable except in a touchdown, which
+    /// writes `y`.
     state_flags: MemFlagsData,
-    /// Flags of the loads from `u` and `p`, which nothing writes while the function runs.
+    /// Flags of the loads from `u` and `p`, which nothing writes while the function runs:
+    /// read-only and movable.
     readonly_flags: MemFlagsData,
     extent: Extent,
 }
@@ -131,9 +133,11 @@ impl<'f, 'c> FunctionTranslator<'f, 'c> {
     ) -> FunctionTranslator<'f, 'c> {
         // The backends' callers pass non-overlapping, aligned, valid slices (checked before
         // each call), so no load traps; `u` and `p` are never written during a call, and `y`
-        // only by a touchdown, whose later loads must then see the stores.
+        // only by a touchdown, whose later loads must then see the stores. A load that may
+        // move is placed by cranelift next to its first use: without it every load stays
+        // where the function starts, and a long function spills them all.
         let trusted = MemFlagsData::trusted();
-        let readonly_flags = trusted.with_readonly();
+        let readonly_flags = trusted.with_readonly().with_can_move();
         let state_flags = if writes_states { trusted } else { readonly_flags };
         FunctionTranslator {
             builder,
