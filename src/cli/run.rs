@@ -10,9 +10,10 @@ use super::atomic::FileSet;
 use super::fs::FsLoader;
 use super::render::{print_diagnostics, print_stdout};
 use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
+use crate::codegen::Jit;
 use crate::diag::{Diagnostic, Problem, Severity, SourceMap};
 use crate::ir::display::fmt_num;
-use crate::ir::{Backend, Interpreter, Lowered, System};
+use crate::ir::{Interpreter, Lowered, System};
 use crate::motion::Motion;
 use crate::pipeline;
 use crate::run::{self, RunOptions, RunRecord, summarize};
@@ -149,10 +150,17 @@ pub fn execute(
             let backend = Interpreter::new(system);
             run::simulate(system, &backend, &prepared.motions, params, &options, &mut workspace)
         }
-        BackendChoice::Jit => {
-            let backend = Interpreter::new(system);
-            run_backend(system, &backend, prepared, params, &options, &mut workspace)
-        }
+        BackendChoice::Jit => match Jit::compile(system) {
+            Ok(backend) => {
+                run::simulate(system, &backend, &prepared.motions, params, &options, &mut workspace)
+            }
+            Err(e) => {
+                eprintln!(
+                    "error: the JIT cannot compile this scenario on this machine: {e}; use --backend interp"
+                );
+                return Err(EXIT_USAGE);
+            }
+        },
     };
     result.map_err(|e| {
         let span = e.span.unwrap_or(system.simulate.span);
@@ -160,17 +168,6 @@ pub fn execute(
         print_diagnostics(&prepared.sources, &[d], cx.short);
         EXIT_MODEL_ERROR
     })
-}
-
-fn run_backend<B: Backend>(
-    system: &System,
-    backend: &B,
-    prepared: &Prepared,
-    params: &[f64],
-    options: &RunOptions,
-    workspace: &mut Workspace,
-) -> Result<RunRecord, run::RunError> {
-    run::simulate(system, backend, &prepared.motions, params, options, workspace)
 }
 
 /// `stow run`.

@@ -32,10 +32,7 @@ pub type LoadedMotions = (Vec<Motion>, Vec<(Span, SpikeWarning)>);
 
 /// Reads or generates every vehicle's motion. Returns the motions (in the system's vehicle
 /// order, each table shifted to start at t = 0) and the spike warnings of the tables read.
-pub fn load_motions(
-    system: &System,
-    loader: &mut dyn Loader,
-) -> Result<LoadedMotions, MotionError> {
+pub fn load_motions(system: &System, loader: &mut dyn Loader) -> Result<LoadedMotions, MotionError> {
     let mut motions = Vec::with_capacity(system.vehicles.len());
     let mut spikes = Vec::new();
     for v in &system.vehicles {

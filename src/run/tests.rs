@@ -12,9 +12,10 @@ use crate::solve::Workspace;
 #[derive(Debug, Clone, Copy)]
 enum Which {
     Interpreter,
+    Jit,
 }
 
-const BACKENDS: [Which; 1] = [Which::Interpreter];
+const BACKENDS: [Which; 2] = [Which::Interpreter, Which::Jit];
 
 fn motions(lowered: &Lowered) -> Vec<Motion> {
     use crate::sema::scenario::MotionSpec;
@@ -39,11 +40,16 @@ fn run(text: &str, which: Which) -> (Lowered, RunRecord) {
     let lowered = compile_text(text).unwrap_or_else(|e| panic!("{e}"));
     let record = match which {
         Which::Interpreter => run_with(&lowered, &Interpreter::new(&lowered.system)),
+        Which::Jit => run_with(&lowered, &crate::codegen::Jit::compile(&lowered.system).unwrap()),
     };
     (lowered, record)
 }
 
 fn drop_text(height: &str, rtol: &str, until: &str, extra_args: &str) -> String {
+    drop_text_atol(height, rtol, "1e-9", until, extra_args)
+}
+
+fn drop_text_atol(height: &str, rtol: &str, atol: &str, until: &str, extra_args: &str) -> String {
     format!(
         r#"
 use cargo.sand_bag
@@ -51,7 +57,7 @@ vehicle ground {{ motion = stationary(g = 9.81 m/s^2) }}
 mount box on ground {{ at = (0, 0, 0) m; normal = (0, 0, 1) }}
 cargo bag = sand_bag({extra_args}) in box {{ start = drop({height}) }}
 output contact = bag.force
-simulate {{ until = {until}; sample = 10 kHz; rtol = {rtol} }}
+simulate {{ until = {until}; sample = 10 kHz; rtol = {rtol}; atol = {atol} }}
 "#
     )
 }
@@ -138,21 +144,32 @@ fn a_particle_on_a_contact_spring_is_a_linear_oscillator_while_in_contact() {
         assert!((down.time - 1e-3).abs() < 1e-12, "{which:?}: touchdown at {}", down.time);
         let duration = up.time - down.time;
         let want = std::f64::consts::PI / omega;
-        assert!((duration - want).abs() < 1e-9, "{which:?}: contact lasts {duration} s, closed form {want} s");
+        assert!(
+            (duration - want).abs() < 1e-9,
+            "{which:?}: contact lasts {duration} s, closed form {want} s"
+        );
         let peak = record.series[0].iter().copied().fold(0.0, f64::max);
         let want_peak = m * v0 * omega;
         // Sampled at 1 MHz, the true peak lies within (1 - cos(ω dt / 2)) of the largest sample.
         assert!((peak - want_peak).abs() < 1e-6 * want_peak, "{which:?}: peak {peak} vs {want_peak}");
-        assert!((up.velocity_after - v0).abs() < 1e-7, "it leaves at the speed it came: {}", up.velocity_after);
+        assert!(
+            (up.velocity_after - v0).abs() < 1e-7,
+            "it leaves at the speed it came: {}",
+            up.velocity_after
+        );
     }
 }
 
 #[test]
 fn elastic_bounces_keep_their_energy_over_a_hundred_bounces() {
     for which in BACKENDS {
-        let (_, record) = run(&ball("9.81 m/s^2", "5.5 s", "1e-10", "1 kHz"), which);
-        let touchdowns: Vec<f64> =
-            record.events.iter().filter(|e| e.kind == EventKind::Touchdown).map(|e| e.velocity_before).collect();
+        let (_, record) = run(&ball("9.81 m/s^2", "22 s", "1e-10", "1 kHz"), which);
+        let touchdowns: Vec<f64> = record
+            .events
+            .iter()
+            .filter(|e| e.kind == EventKind::Touchdown)
+            .map(|e| e.velocity_before)
+            .collect();
         assert!(touchdowns.len() >= 100, "{which:?}: only {} bounces", touchdowns.len());
         // At touchdown the height is zero, so the energy is all kinetic: ½ m v².
         let e0 = touchdowns[0] * touchdowns[0];
@@ -165,13 +182,17 @@ fn elastic_bounces_keep_their_energy_over_a_hundred_bounces() {
 
 #[test]
 fn results_converge_as_the_tolerance_tightens() {
-    let lift_off = |rtol: &str| {
-        let (_, record) = run(&drop_text("50 mm", rtol, "0.3 s", ""), Which::Interpreter);
+    // The absolute tolerance shrinks with the relative one: at a fixed `atol` of 1e-9 m the
+    // positions (a few mm in contact) are only resolved to 1e-9 m, and the lift-off time to
+    // about 1e-8 s, whatever `rtol` is.
+    let lift_off = |rtol: f64| {
+        let text = drop_text_atol("50 mm", &format!("{rtol:e}"), &format!("{:e}", rtol * 1e-3), "0.3 s", "");
+        let (_, record) = run(&text, Which::Interpreter);
         record.events.iter().find(|e| e.kind == EventKind::LiftOff).unwrap().time
     };
-    let reference = lift_off("1e-12");
-    let coarse = (lift_off("1e-6") - reference).abs();
-    let fine = (lift_off("1e-10") - reference).abs();
+    let reference = lift_off(1e-12);
+    let coarse = (lift_off(1e-6) - reference).abs();
+    let fine = (lift_off(1e-10) - reference).abs();
     assert!(coarse < 1e-5, "rtol 1e-6: lift-off off by {coarse} s");
     assert!(fine < coarse / 100.0, "tightening rtol by 1e4 cut the error only from {coarse} to {fine}");
 }

@@ -206,6 +206,7 @@ pub const UNITS: &[UnitDef] = &[
     u("deg", std::f64::consts::PI / 180.0, Dim::NONE),
     u("Hz", 1.0, Dim::FREQUENCY),
     u("kHz", 1e3, Dim::FREQUENCY),
+    u("MHz", 1e6, Dim::FREQUENCY),
     u("mph", 0.44704, Dim::VELOCITY),
     u("gn", STANDARD_GRAVITY, Dim::ACCELERATION),
 ];

@@ -31,9 +31,9 @@ const ITEM_KEYWORDS: [&str; 10] =
     ["use", "param", "model", "material", "vehicle", "mount", "cargo", "output", "simulate", "fatigue"];
 
 /// The unit names the grammar knows, for suggestions.
-pub const UNIT_NAMES: [&str; 31] = [
+pub const UNIT_NAMES: [&str; 32] = [
     "m", "mm", "cm", "km", "um", "s", "ms", "us", "min", "h", "kg", "g", "t", "N", "kN", "MN", "Pa", "kPa",
-    "MPa", "GPa", "J", "kJ", "W", "kW", "rad", "deg", "Hz", "kHz", "mph", "gn", "km/h",
+    "MPa", "GPa", "J", "kJ", "W", "kW", "rad", "deg", "Hz", "kHz", "MHz", "mph", "gn", "km/h",
 ];
 
 /// Parses a whole file. Errors go to `diags`; the returned tree holds every item that parsed.
