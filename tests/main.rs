@@ -1,0 +1,18 @@
+//! The integration tests of `stow`, built as one binary (see `autotests = false` in
+//! `Cargo.toml`): each module below is one concern.
+//!
+//! - `syntax`: the parse fixtures (`fixtures/parse/{ok,err}`), snapshot per fixture.
+//! - `check`: the check fixtures (`fixtures/check/{ok,err}`), and the diagnostics that need
+//!   more than one file on disk (import depth, `--set`, a run's stricter data-file check).
+//! - `codes`: every diagnostic code is documented and exercised, or listed as not reachable.
+//! - `docs`: `docs/language.md` agrees with the implementation (units, examples, messages).
+//! - `examples`: every file in `models/` and `stdlib/` parses (AST snapshot) and checks.
+//! - `robustness`: generated hostile inputs: huge, deep, random; none may panic or hang.
+//! - `cli`: the built `stow` binary: exit statuses, stderr, no colour when piped.
+
+mod check;
+mod cli;
+mod examples;
+mod robustness;
+mod support;
+mod syntax;

@@ -1,0 +1,186 @@
+//! Hostile inputs, generated here rather than committed: huge files, deep nesting, long
+//! operator chains, random bytes and random token soup, import cycles, a missing root file.
+//! None may panic, overflow the stack or hang; each must end in a diagnostic (or a clean
+//! result, for the random inputs that happen to be valid).
+
+use std::path::Path;
+
+use proptest::prelude::*;
+use stow::sema::{MemoryLoader, Purpose};
+
+use crate::support::{Outcome, check_text, check_with};
+
+fn assert_reports(outcome: &Outcome, code: &str) {
+    assert!(
+        outcome.codes().contains(&code),
+        "expected {code}, got {:?}:\n{}",
+        outcome.codes(),
+        outcome.short().chars().take(4000).collect::<String>()
+    );
+    assert!(outcome.checked.is_none());
+}
+
+#[test]
+fn a_ten_megabyte_file_is_refused_not_parsed() {
+    let line = "param x = (1 + 2) * 3 mm   // filler\n";
+    let text = line.repeat(10 * 1024 * 1024 / line.len() + 1);
+    assert!(text.len() > 10 * 1024 * 1024);
+    let outcome = check_text(text);
+    assert_reports(&outcome, "E0106");
+    assert_eq!(outcome.diagnostics.len(), 1, "{}", outcome.short());
+    assert!(outcome.rendered().contains("the file is 10.0 MiB large; a model file may be at most 4.0 MiB"));
+}
+
+#[test]
+fn a_file_at_the_size_limit_is_parsed() {
+    let limit = stow::syntax::MAX_FILE_BYTES;
+    let mut text = "// padding\n".repeat((limit - 100) / 11);
+    text.push_str("model m() { }\n");
+    assert!(text.len() <= limit);
+    let outcome = check_text(text);
+    assert_eq!(outcome.errors(), 0, "{}", outcome.short());
+}
+
+#[test]
+fn a_hundred_thousand_nested_parentheses() {
+    let n = 100_000;
+    let text = format!("param x = {}1{}\n", "(".repeat(n), ")".repeat(n));
+    assert_reports(&check_text(text), "E0103");
+}
+
+#[test]
+fn a_hundred_thousand_unclosed_parentheses() {
+    let text = format!("param x = {}1\n", "(".repeat(100_000));
+    let outcome = check_text(text);
+    assert!(outcome.errors() > 0);
+}
+
+#[test]
+fn a_hundred_thousand_nested_braces_and_brackets() {
+    let n = 100_000;
+    let text = format!("param x = {}1{}\n", "{a = ".repeat(n), "}".repeat(n));
+    assert_reports(&check_text(text), "E0103");
+    let text = format!("param x = a{}\n", "[b".repeat(n) + &"]".repeat(n));
+    assert_reports(&check_text(text), "E0103");
+}
+
+#[test]
+fn a_hundred_thousand_minus_signs() {
+    let text = format!("param x = {}1\n", "-".repeat(100_000));
+    assert_reports(&check_text(text), "E0103");
+    let text = format!("param x = {}1\n", "- ".repeat(100_000));
+    assert_reports(&check_text(text), "E0103");
+}
+
+#[test]
+fn a_hundred_thousand_term_power_chain() {
+    let text = format!("param x = 1{}\n", " ^ 1".repeat(100_000));
+    assert_reports(&check_text(text), "E0103");
+}
+
+#[test]
+fn a_hundred_thousand_term_sum_is_too_deep_too() {
+    // Left-associative chains nest as deeply as right-associative ones.
+    let text = format!("param x = 1{}\n", " + 1".repeat(100_000));
+    assert_reports(&check_text(text), "E0103");
+}
+
+#[test]
+fn sixty_four_levels_are_allowed() {
+    let depth = stow::syntax::MAX_DEPTH;
+    // Each pair of parentheses around a sum adds one level to the tree: keep under the limit.
+    let text = format!("param x = {}1{}\n", "(".repeat(depth - 2), ")".repeat(depth - 2));
+    let outcome = check_text(text);
+    assert!(!outcome.codes().contains(&"E0103"), "{}", outcome.short());
+}
+
+#[test]
+fn an_import_cycle_between_two_files_is_reported() {
+    let mut loader = MemoryLoader::new()
+        .with("root.stow", "use first\nmodel r() { }\n")
+        .with("first.stow", "use second\nmodel f() { }\n")
+        .with("second.stow", "use first\nmodel s() { }\n");
+    let outcome = check_with(&mut loader, Path::new("root.stow"), Purpose::Check, &[]);
+    assert_reports(&outcome, "E0206");
+}
+
+/// Every token of the language, and a few that are not, for the token-soup property.
+#[rustfmt::skip]
+const TOKENS: &[&str] = &[
+    "use", "param", "model", "material", "vehicle", "mount", "cargo", "output", "simulate", "fatigue",
+    "particle", "spring", "damper", "contact", "let", "for", "in", "on", "shelf", "case", "if", "else",
+    "{", "}", "(", ")", "[", "]", ",", ";", "\n", "=", "==", "!=", "<", "<=", ">", ">=", "+", "-", "*",
+    "/", "^", "..", "--", ":", ".", "x", "p", "i", "upper", "lower", "floor", "bag", "box", "ground",
+    "mass", "stiffness", "damping", "law", "start", "velocity", "until", "sample", "rtol", "motion",
+    "at", "normal", "stationary", "table", "course", "drop", "settled", "end", "flexible", "rigid",
+    "0", "1", "2.5", ".5", "1e400", "1e-400", "1e9", "50", "mm", "m", "kg", "N/m", "N*s/m", "s",
+    "kHz", "gn", "deg", "m^2", "\"a.csv\"", "\"\\q\"", "\"", "sqrt", "exp", "ln", "min", "max", "abs",
+    "sand_bag", "steel_uml", "use cargo.sand_bag\n", "strain_life", "load", "stress", "repeats",
+    "safety", "miner", "total", "n", "0..3", "p[0]", "p[i]", "//c\n", "///d\n", "//!f\n", "\u{0}",
+    "\t", "\r\n",
+];
+
+/// A valid scenario to splice token soup into, so the checker gets past the parser.
+const SCENARIO: &str = "use cargo.sand_bag
+use materials.steel_uml
+param height = 50 mm
+model pair(k = 1 kN/m) {
+    particle p[2] { mass = 1 kg }
+    for i in 0..1 { spring p[i] -- p[i + 1] { stiffness = k } }
+    contact floor: p[0] on shelf { stiffness = 100 kN/m }
+    output force = floor.force
+}
+vehicle ground { motion = stationary }
+mount tray on ground { at = (0, 0, 0) m; normal = (0, 0, 1) }
+cargo bag = sand_bag(total = 91 kg) in tray { start = drop(height) }
+cargo two = pair() in tray { start = settled }
+output contact = bag.force
+simulate { until = 1 s; sample = 1 kHz }
+fatigue hole {
+    material = steel_uml(uts = 300 MPa)
+    stress = 0.1 MPa/N * load
+    case a { load = bag.force }
+}
+";
+
+fn soup() -> impl Strategy<Value = String> {
+    prop::collection::vec(prop::sample::select(TOKENS), 0..120).prop_map(|t| t.join(" "))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    #[test]
+    fn arbitrary_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..600)) {
+        let outcome = check_text(bytes);
+        let _ = outcome.rendered();
+    }
+
+    #[test]
+    fn arbitrary_token_soup_never_panics(text in soup()) {
+        let outcome = check_text(text);
+        let _ = outcome.rendered();
+    }
+
+    #[test]
+    fn token_soup_spliced_into_a_scenario_never_panics(
+        at in 0..SCENARIO.len(),
+        cut in 0usize..30,
+        text in soup(),
+    ) {
+        let at = (0..=at).rev().find(|&i| SCENARIO.is_char_boundary(i)).unwrap_or(0);
+        let end = (at + cut).min(SCENARIO.len());
+        let end = (end..=SCENARIO.len()).find(|&i| SCENARIO.is_char_boundary(i)).unwrap_or(SCENARIO.len());
+        let spliced = format!("{}{}{}", &SCENARIO[..at], text, &SCENARIO[end..]);
+        let outcome = check_text(spliced);
+        let _ = outcome.rendered();
+        let _ = outcome.short();
+    }
+}
+
+#[test]
+fn the_splice_base_is_a_valid_scenario() {
+    let outcome = check_text(SCENARIO);
+    assert_eq!(outcome.errors(), 0, "{}", outcome.rendered());
+    assert!(outcome.checked.is_some());
+}
