@@ -116,7 +116,7 @@ const TOKENS: &[&str] = &[
     "0", "1", "2.5", ".5", "1e400", "1e-400", "1e9", "50", "mm", "m", "kg", "N/m", "N*s/m", "s",
     "kHz", "gn", "deg", "m^2", "\"a.csv\"", "\"\\q\"", "\"", "sqrt", "exp", "ln", "min", "max", "abs",
     "sand_bag", "steel_uml", "use cargo.sand_bag\n", "strain_life", "load", "stress", "repeats",
-    "safety", "miner", "total", "n", "0..3", "p[0]", "p[i]", "//c\n", "///d\n", "//!f\n", "\u{0}",
+    "safety", "miner", "total", "n", "0..3", "p[0]", "p[i]", "//c\n", "///d\n", "//!f\n", "\u{b2}", "\u{0}",
     "\t", "\r\n",
 ];
 
@@ -176,6 +176,12 @@ proptest! {
         let _ = outcome.rendered();
         let _ = outcome.short();
     }
+
+    #[test]
+    fn arbitrary_strings_never_panic(text in "\\PC{0,300}") {
+        let outcome = check_text(text);
+        let _ = outcome.rendered();
+    }
 }
 
 #[test]
@@ -183,4 +189,14 @@ fn the_splice_base_is_a_valid_scenario() {
     let outcome = check_text(SCENARIO);
     assert_eq!(outcome.errors(), 0, "{}", outcome.rendered());
     assert!(outcome.checked.is_some());
+}
+
+/// Items that start with a character of more than one byte (regression: the parser sliced
+/// the text in the middle of it and panicked).
+#[test]
+fn items_starting_with_a_multibyte_character() {
+    for text in ["²", "• param x = 1\n", "param x = 1\n€\nparam y = 2\n", "é"] {
+        let outcome = check_text(text);
+        assert!(outcome.codes().contains(&"E0101"), "{text:?}: {}", outcome.short());
+    }
 }

@@ -56,7 +56,9 @@ pub fn parse_file(file: FileId, text: &str, diags: &mut Diagnostics) -> File {
         if pos >= text.len() {
             break;
         }
-        let resume = next_item_start(text, pos + 1);
+        // Resume after the first character, which need not be one byte long.
+        let first_len = text[pos..].chars().next().map_or(1, char::len_utf8);
+        let resume = next_item_start(text, pos + first_len);
         // Skip an item whose brackets nest too deeply: pest would recurse into it.
         while too_deep.peek().is_some_and(|&p| p < pos) {
             too_deep.next();
