@@ -200,3 +200,10 @@ fn items_starting_with_a_multibyte_character() {
         assert!(outcome.codes().contains(&"E0101"), "{text:?}: {}", outcome.short());
     }
 }
+
+/// A UTF-8 byte order mark is not part of the text.
+#[test]
+fn a_byte_order_mark_is_ignored() {
+    let outcome = check_text("\u{feff}model m() { }\n");
+    assert_eq!(outcome.diagnostics, vec![], "{}", outcome.short());
+}

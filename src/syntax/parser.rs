@@ -38,7 +38,9 @@ pub const UNIT_NAMES: [&str; 31] = [
 
 /// Parses a whole file. Errors go to `diags`; the returned tree holds every item that parsed.
 pub fn parse_file(file: FileId, text: &str, diags: &mut Diagnostics) -> File {
-    let docs = file_docs(text);
+    // Editors on Windows may start a UTF-8 file with a byte order mark: it is not text.
+    let body_start = if text.starts_with('\u{feff}') { '\u{feff}'.len_utf8() } else { 0 };
+    let docs = file_docs(&text[body_start..]);
     let mut items = Vec::new();
     if text.len() > MAX_FILE_BYTES {
         diags.report(
@@ -50,7 +52,7 @@ pub fn parse_file(file: FileId, text: &str, diags: &mut Diagnostics) -> File {
     let nesting = scan_nesting(file, text, diags);
     let unclosed = nesting.unclosed;
     let mut too_deep = nesting.too_deep.into_iter().peekable();
-    let mut pos = 0;
+    let mut pos = body_start;
     loop {
         pos = skip_trivia(text, pos);
         if pos >= text.len() {
