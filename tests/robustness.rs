@@ -207,3 +207,22 @@ fn a_byte_order_mark_is_ignored() {
     let outcome = check_text("\u{feff}model m() { }\n");
     assert_eq!(outcome.diagnostics, vec![], "{}", outcome.short());
 }
+
+/// `else if` chains are a repetition in the grammar and are folded without recursion
+/// (regression: 5,000 of them overflowed the stack).
+#[test]
+fn a_hundred_thousand_else_ifs() {
+    for n in [1_000, 5_000, 100_000] {
+        let text = format!("param x = {}{{ 2 }}\n", "if 1 < 2 { 1 } else ".repeat(n));
+        assert_reports(&check_text(text), "E0103");
+    }
+}
+
+#[test]
+fn a_long_else_if_chain_within_the_limit_is_accepted() {
+    // Each `if` adds a level above its condition `1 < 2`, which is two deep itself.
+    let n = stow::syntax::MAX_DEPTH - 2;
+    let text = format!("param x = {}{{ 2 }}\n", "if 1 < 2 { 1 } else ".repeat(n));
+    let outcome = check_text(text);
+    assert!(!outcome.codes().contains(&"E0103"), "{}", outcome.short());
+}

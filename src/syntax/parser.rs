@@ -351,6 +351,8 @@ fn describe_expected(positives: &[Rule]) -> String {
             Rule::array_len => "`[`",
             Rule::shelf_kw => "`shelf`",
             Rule::keyword => "a keyword",
+            Rule::if_kw => "`if`",
+            Rule::else_kw => "`else`",
             Rule::EOI => "the end of the file",
             Rule::standalone_value => "a value",
             _ => "something else",
@@ -796,26 +798,7 @@ impl<'t> Cx<'t, '_> {
                 let depth = props.iter().map(|p| expr_depth(&p.value)).max().unwrap_or(0) + 1;
                 (Expr { kind: ExprKind::Record(props), span }, depth)
             }
-            Rule::if_expr => {
-                let mut parts: Vec<Pair<'_, Rule>> = pair.into_inner().collect();
-                if parts.len() != 3 {
-                    return (self.error_expr(span), 1);
-                }
-                let otherwise_pair = parts.pop().map(|p| (p.as_rule() == Rule::if_expr, p));
-                let then = parts.pop().map(|p| self.expr(p));
-                let cond = parts.pop().map(|p| self.expr(p));
-                let otherwise =
-                    otherwise_pair.map(|(is_if, p)| if is_if { self.primary(p).0 } else { self.expr(p) });
-                match (cond, then, otherwise) {
-                    (Some(c), Some(t), Some(o)) => {
-                        let depth = expr_depth(&c).max(expr_depth(&t)).max(expr_depth(&o)) + 1;
-                        let kind =
-                            ExprKind::If { cond: Box::new(c), then: Box::new(t), otherwise: Box::new(o) };
-                        (Expr { kind, span }, depth)
-                    }
-                    _ => (self.error_expr(span), 1),
-                }
-            }
+            Rule::if_expr => self.if_chain(pair),
             Rule::call => {
                 let (callee, args) = self.call_parts(pair);
                 let depth = args.iter().map(|a| expr_depth(&a.value)).max().unwrap_or(0) + 1;
@@ -824,6 +807,44 @@ impl<'t> Cx<'t, '_> {
             Rule::name => leaf(ExprKind::Name(pair.as_str().to_string())),
             _ => (self.error_expr(span), 1),
         }
+    }
+
+    /// `if c0 { t0 } else if c1 { t1 } ... else { e }`, folded from the right into nested
+    /// [`ExprKind::If`] nodes without recursion. A chain deeper than [`MAX_DEPTH`] is reported
+    /// once and replaced by a placeholder.
+    fn if_chain(&mut self, pair: Pair<'_, Rule>) -> (Expr, usize) {
+        let span = self.span(&pair);
+        let mut branch_starts = Vec::new();
+        let mut exprs = Vec::new();
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::if_kw => branch_starts.push(self.span(&p)),
+                Rule::else_kw => {}
+                _ => exprs.push(p),
+            }
+        }
+        // The pairs are cond, then, cond, then, ..., otherwise.
+        if exprs.len() < 3 || exprs.len() % 2 == 0 || branch_starts.len() != exprs.len() / 2 {
+            return (self.error_expr(span), 1);
+        }
+        if branch_starts.len() >= MAX_DEPTH {
+            self.diags.report(Problem::NestingTooDeep { limit: MAX_DEPTH }, span);
+            return (self.error_expr(span), MAX_DEPTH + 1);
+        }
+        let mut built: Vec<Expr> = exprs.into_iter().map(|p| self.expr(p)).collect();
+        let Some(mut result) = built.pop() else { return (self.error_expr(span), 1) };
+        let mut depth = expr_depth(&result);
+        while let (Some(then), Some(cond), Some(start)) = (built.pop(), built.pop(), branch_starts.pop()) {
+            depth = depth.max(expr_depth(&cond)).max(expr_depth(&then)) + 1;
+            let kind =
+                ExprKind::If { cond: Box::new(cond), then: Box::new(then), otherwise: Box::new(result) };
+            result = Expr { kind, span: start.to(span) };
+        }
+        if depth > MAX_DEPTH {
+            self.diags.report(Problem::NestingTooDeep { limit: MAX_DEPTH }, span);
+            return (self.error_expr(span), MAX_DEPTH + 1);
+        }
+        (result, depth)
     }
 
     fn number(&mut self, pair: Pair<'_, Rule>) -> Expr {
