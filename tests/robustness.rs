@@ -226,3 +226,27 @@ fn a_long_else_if_chain_within_the_limit_is_accepted() {
     let outcome = check_text(text);
     assert!(!outcome.codes().contains(&"E0103"), "{}", outcome.short());
 }
+
+/// Long chains of `.field` and `[index]` are cut off as soon as they are too deep
+/// (regression: 100,000 fields built a tree whose drop overflowed the stack).
+#[test]
+fn a_hundred_thousand_fields_and_indices() {
+    let text = format!("param x = a{}\n", ".b".repeat(100_000));
+    assert_reports(&check_text(text), "E0103");
+    let text = format!("param x = a{}\n", "[1]".repeat(100_000));
+    assert_reports(&check_text(text), "E0103");
+}
+
+/// One excursion past the depth limit is one error, however the expression goes on.
+#[test]
+fn too_deep_is_reported_once() {
+    for text in [
+        format!("model m() {{ let x = {}1 + 1 }}\n", "-".repeat(100)),
+        format!("model m() {{ let x = {}{{ 2 }} + 1 }}\n", "if 1 < 2 { 1 } else ".repeat(100)),
+        format!("model m() {{ let x = a{} * 2 }}\n", ".b".repeat(100)),
+        format!("model m() {{ let x = 1{} }}\n", " ^ 1".repeat(100)),
+    ] {
+        let outcome = check_text(text);
+        assert_eq!(outcome.codes(), ["E0103"], "{}", outcome.short());
+    }
+}

@@ -737,13 +737,23 @@ impl<'t> Cx<'t, '_> {
                 }
                 _ => current = Some(self.primary(part)),
             }
+            // Stop a long chain of `.field` or `[index]` as soon as it is too deep: building
+            // (and later dropping) a deeper tree would recurse past the stack.
+            if current.as_ref().is_some_and(|(_, depth)| *depth > MAX_DEPTH) {
+                return self.too_deep(span);
+            }
         }
         let (expr, depth) = current.unwrap_or_else(|| (self.error_expr(span), 1));
         if depth + negations.len() > MAX_DEPTH {
-            self.diags.report(Problem::NestingTooDeep { limit: MAX_DEPTH }, span);
-            return Operand { expr: self.error_expr(span), depth: MAX_DEPTH + 1, negations: Vec::new() };
+            return self.too_deep(span);
         }
         Operand { expr, depth, negations }
+    }
+
+    /// Reports an operand nested too deeply, once, and stands a placeholder leaf in for it.
+    fn too_deep(&mut self, span: Span) -> Operand {
+        self.diags.report(Problem::NestingTooDeep { limit: MAX_DEPTH }, span);
+        Operand { expr: self.error_expr(span), depth: 1, negations: Vec::new() }
     }
 
     fn primary(&mut self, pair: Pair<'_, Rule>) -> (Expr, usize) {
@@ -811,7 +821,7 @@ impl<'t> Cx<'t, '_> {
 
     /// `if c0 { t0 } else if c1 { t1 } ... else { e }`, folded from the right into nested
     /// [`ExprKind::If`] nodes without recursion. A chain deeper than [`MAX_DEPTH`] is reported
-    /// once and replaced by a placeholder.
+    /// once and replaced by a placeholder leaf.
     fn if_chain(&mut self, pair: Pair<'_, Rule>) -> (Expr, usize) {
         let span = self.span(&pair);
         let mut branch_starts = Vec::new();
@@ -827,9 +837,10 @@ impl<'t> Cx<'t, '_> {
         if exprs.len() < 3 || exprs.len() % 2 == 0 || branch_starts.len() != exprs.len() / 2 {
             return (self.error_expr(span), 1);
         }
+        // Reported here, once; the placeholder is a leaf, so no enclosing node reports again.
         if branch_starts.len() >= MAX_DEPTH {
             self.diags.report(Problem::NestingTooDeep { limit: MAX_DEPTH }, span);
-            return (self.error_expr(span), MAX_DEPTH + 1);
+            return (self.error_expr(span), 1);
         }
         let mut built: Vec<Expr> = exprs.into_iter().map(|p| self.expr(p)).collect();
         let Some(mut result) = built.pop() else { return (self.error_expr(span), 1) };
@@ -842,7 +853,7 @@ impl<'t> Cx<'t, '_> {
         }
         if depth > MAX_DEPTH {
             self.diags.report(Problem::NestingTooDeep { limit: MAX_DEPTH }, span);
-            return (self.error_expr(span), MAX_DEPTH + 1);
+            return (self.error_expr(span), 1);
         }
         (result, depth)
     }
