@@ -304,6 +304,11 @@ impl<'a> Checker<'a> {
         if !is_scenario {
             return Some(Checked::Library);
         }
+        // A syntax error drops the item it is in. Checking the scenario without that item
+        // would report its absence, and every use of its names, as errors of their own.
+        if self.diags.as_slice().iter().any(|d| d.problem.code().starts_with("E01")) {
+            return None;
+        }
         let name =
             path.file_stem().map_or_else(|| "scenario".to_string(), |s| s.to_string_lossy().into_owned());
         self.check_scenario(&root, name).map(|s| Checked::Scenario(Box::new(s)))
