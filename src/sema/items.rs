@@ -185,7 +185,9 @@ impl Checker<'_> {
         if self.mounts.is_empty() {
             self.report(Problem::MissingItem { what: "`mount`" }, at_start);
         }
-        if self.cargos.is_empty() {
+        // A cargo item whose model or mount is unknown has been reported already: only a
+        // scenario that writes none lacks one.
+        if !root.ast.items.iter().any(|i| matches!(i.kind, ItemKind::Cargo { .. })) {
             self.report(Problem::MissingItem { what: "`cargo`" }, at_start);
         }
         if let Some(s) = simulate
@@ -651,9 +653,14 @@ impl Checker<'_> {
                 let suggestion = suggest(&model.name, names);
                 self.report(Problem::UnknownFunction { name: model.name.clone(), suggestion }, model.span);
             }
+            // Bound all the same, so its uses do not report it as unknown again.
+            self.bind_top(scope, name, Value::Error);
             return;
         };
-        let Some(mount_index) = mount_index else { return };
+        let Some(mount_index) = mount_index else {
+            self.bind_top(scope, name, Value::Error);
+            return;
+        };
         let mut evaluated = Vec::with_capacity(args.len());
         for a in args {
             let value = self.eval(scope, &a.value);
