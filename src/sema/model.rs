@@ -681,20 +681,24 @@ impl Checker<'_> {
             self.report(Problem::Duplicate { kind: "contact", name: name.name.clone() }, name.span);
             return;
         }
-        let (Some(particle), Some(stiffness), Some(damping), Some(shelf_mass), Some(restitution), Some(law)) =
-            (p, stiffness, damping, shelf_mass, restitution, law)
-        else {
+        let Some(particle) = p else {
+            // Bound all the same, so its uses do not report it as unknown again.
+            scope.bind(&name.name, Value::Error);
             return;
         };
+        // A property in error has been reported (so the scenario will not be used): a
+        // placeholder stands in for it, and the contact still exists for the names that
+        // refer to it and for the check that every particle is supported.
+        let placeholder = self.pool.constant(f64::NAN, body.span);
         let index = self.cargos[c].contacts.len();
         self.cargos[c].contacts.push(Contact {
             name: name.name.clone(),
             particle,
-            stiffness,
-            damping,
-            law,
-            shelf_mass,
-            restitution,
+            stiffness: stiffness.unwrap_or(placeholder),
+            damping: damping.unwrap_or(placeholder),
+            law: law.unwrap_or(ContactLaw::CompressionOnly),
+            shelf_mass: shelf_mass.unwrap_or(placeholder),
+            restitution: restitution.unwrap_or(placeholder),
             span,
         });
         if !scope.bind(&name.name, Value::Ref(Ref::Contact { cargo: c, index })) {
