@@ -478,7 +478,7 @@ impl Checker<'_> {
                 self.param_vector3(v, s, "the position of a mount", Dim::LENGTH).unwrap_or([zero; 3])
             }
             None => {
-                self.report(Problem::MissingProperty { element: "mount", name: "at" }, body.span);
+                self.missing_property(&props, "mount", "at");
                 [zero; 3]
             }
         };
@@ -832,7 +832,7 @@ impl Checker<'_> {
             Some((Value::Symbol(w), _)) if w == "end" => Until::End,
             Some((v, s)) => Until::Time(self.positive_const(&v, s, "`until`", Dim::TIME)?),
             None => {
-                self.report(Problem::MissingProperty { element: "simulate block", name: "until" }, body.span);
+                self.missing_property(&props, "simulate block", "until");
                 return None;
             }
         };
@@ -893,10 +893,7 @@ impl Checker<'_> {
             Some((v, s)) => self.material_value(scope, v, s),
             None => {
                 if matches!(method, Method::StrainLife { .. }) {
-                    self.report(
-                        Problem::MissingProperty { element: "fatigue block", name: "material" },
-                        body.span,
-                    );
+                    self.missing_property(&props, "fatigue block", "material");
                 }
                 None
             }
@@ -925,7 +922,7 @@ impl Checker<'_> {
             },
         };
         let Some(stress_ast) = stress_ast else {
-            self.report(Problem::MissingProperty { element: "fatigue block", name: "stress" }, body.span);
+            self.missing_property(&props, "fatigue block", "stress");
             return None;
         };
         let mut cases = Vec::new();
@@ -947,7 +944,11 @@ impl Checker<'_> {
                     Some((v, _)) => {
                         inner.bind("load", v);
                     }
-                    None => self.report(Problem::MissingProperty { element: "case", name: "load" }, b.span),
+                    None => {
+                        self.missing_property(&cp, "case", "load");
+                        // Bound all the same, so the stress does not report `load` again.
+                        inner.bind("load", Value::Error);
+                    }
                 }
             }
             self.current_scope_names = inner.names().into_iter().map(String::from).collect();

@@ -20,6 +20,8 @@ pub const MAX_ITERATIONS: usize = 1_000_000;
 /// The properties found in a block, taken one by one by the code that knows their meaning.
 pub(super) struct Props {
     entries: Vec<(String, Value, Span, Span)>,
+    /// Known property names that an unknown property was reported as a likely typo of.
+    misspelt: Vec<String>,
     /// The block's span (for missing properties).
     pub span: Span,
 }
@@ -27,7 +29,13 @@ pub(super) struct Props {
 impl Props {
     /// No properties (for calls whose arguments are filled in one by one).
     pub fn empty(span: Span) -> Props {
-        Props { entries: Vec::new(), span }
+        Props { entries: Vec::new(), misspelt: Vec::new(), span }
+    }
+
+    /// Whether an unknown property of the block was reported as a typo of `name`: then a
+    /// missing `name` is that same mistake, already reported.
+    pub fn is_misspelt(&self, name: &str) -> bool {
+        self.misspelt.iter().any(|m| m == name)
     }
 
     /// Adds a property.
@@ -60,10 +68,12 @@ impl Checker<'_> {
         known: &[&str],
     ) -> Props {
         let mut entries: Vec<(String, Value, Span, Span)> = Vec::new();
+        let mut misspelt = Vec::new();
         for p in &block.properties {
             let name = p.name.name.as_str();
             if !known.contains(&name) {
                 let suggestion = suggest(name, known.iter().copied());
+                misspelt.extend(suggestion.clone());
                 self.report(
                     Problem::UnknownProperty { element, name: name.to_string(), suggestion },
                     p.name.span,
@@ -82,7 +92,14 @@ impl Checker<'_> {
             let value = self.eval(scope, &p.value);
             entries.push((name.to_string(), value, p.value.span, p.name.span));
         }
-        Props { entries, span: block.span }
+        Props { entries, misspelt, span: block.span }
+    }
+
+    /// Reports a required property that is missing, unless it is only misspelt (reported).
+    pub(super) fn missing_property(&mut self, props: &Props, element: &'static str, name: &'static str) {
+        if !props.is_misspelt(name) {
+            self.report(Problem::MissingProperty { element, name }, props.span);
+        }
     }
 
     /// A numeric property of a given dimension that must be known before the run (it may
@@ -99,7 +116,7 @@ impl Checker<'_> {
             return match default {
                 Some(v) => Some(self.pool.constant(v, props.span)),
                 None => {
-                    self.report(Problem::MissingProperty { element, name }, props.span);
+                    self.missing_property(props, element, name);
                     None
                 }
             };
