@@ -192,18 +192,18 @@ impl<'a> Checker<'a> {
     }
 
     /// Resolves the imports of a file, depth first, detecting cycles; collects definitions.
-    fn load_imports(&mut self, loaded: &Loaded, dir: &Path, chain: &mut Vec<String>) {
+    ///
+    /// `chain` holds the files on the current import path, root first, as (the name to show:
+    /// the module path as written, or the root's file name; the file's name in the sources).
+    /// A cycle is a file that is already on the path, however the import that reaches it is
+    /// spelt (`use first` from a sibling, `use lib.first` from the parent folder).
+    fn load_imports(&mut self, loaded: &Loaded, dir: &Path, chain: &mut Vec<(String, String)>) {
         for item in &loaded.ast.items {
             let ast::ItemKind::Use { path } = &item.kind else { continue };
             let dotted: Vec<&str> = path.iter().map(|p| p.name.as_str()).collect();
             let module = dotted.join(".");
-            if chain.contains(&module) {
-                let mut cycle = chain.clone();
-                cycle.push(module.clone());
-                self.report(Problem::ImportCycle { chain: cycle }, item.span);
-                continue;
-            }
-            if chain.len() >= MAX_IMPORT_DEPTH {
+            // The root is on the chain but is not an import.
+            if chain.len() > MAX_IMPORT_DEPTH {
                 self.report(Problem::ImportTooDeep { limit: MAX_IMPORT_DEPTH }, item.span);
                 continue;
             }
@@ -225,12 +225,18 @@ impl<'a> Checker<'a> {
                     }
                 }
             };
+            if let Some(first) = chain.iter().position(|(_, file)| *file == name) {
+                let mut cycle: Vec<String> = chain[first..].iter().map(|(shown, _)| shown.clone()).collect();
+                cycle.push(module);
+                self.report(Problem::ImportCycle { chain: cycle }, item.span);
+                continue;
+            }
             // A module imported twice along different paths is loaded once.
             if self.sources_has(&name) {
                 continue;
             }
             let Some(imported) = self.add_and_parse(&name, bytes, Some(item.span)) else { continue };
-            chain.push(module);
+            chain.push((module, name));
             self.load_imports(&imported, &next_dir, chain);
             chain.pop();
             self.collect_definitions(&imported, false);
@@ -288,7 +294,8 @@ impl<'a> Checker<'a> {
 
     fn check_root(&mut self, root: Loaded, path: &Path) -> Option<Checked> {
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        let mut chain = vec![];
+        let root_name = self.sources.file(root.file).name.clone();
+        let mut chain = vec![(root_name.clone(), root_name)];
         self.load_imports(&root, &dir, &mut chain);
         self.collect_definitions(&root, true);
         self.base_dirs.push(dir);
