@@ -165,6 +165,8 @@ pub enum Problem {
     InvalidEscape { escape: String },
     /// An opening delimiter is never closed.
     Unclosed { delimiter: char },
+    /// The model file to check cannot be read (it does not exist, or is a folder...).
+    UnreadableFile { path: String, reason: String },
 
     // ---- names, imports, properties: E02xx ----
     /// A name that is defined nowhere in scope.
@@ -287,6 +289,7 @@ impl Problem {
             EmptyFile => "E0107",
             InvalidEscape { .. } => "E0108",
             Unclosed { .. } => "E0109",
+            UnreadableFile { .. } => "E0110",
             UnknownName { .. } => "E0201",
             Duplicate { .. } => "E0202",
             UnknownProperty { .. } => "E0203",
@@ -364,6 +367,7 @@ impl Problem {
             EmptyFile => "the file defines nothing".into(),
             InvalidEscape { escape } => format!("unknown escape `{escape}` in a string"),
             Unclosed { delimiter } => format!("this `{delimiter}` is never closed"),
+            UnreadableFile { path, reason } => format!("cannot read `{path}`: {reason}"),
             UnknownName { name, .. } => format!("cannot find `{name}` in this scope"),
             Duplicate { kind, name } => format!("the {kind} `{name}` is defined twice"),
             UnknownProperty { element, name, .. } => format!("a {element} has no property `{name}`"),
@@ -448,7 +452,7 @@ impl Problem {
             UnknownUnit { .. } => "not a unit".into(),
             NestingTooDeep { .. } => "too deep".into(),
             NumberOutOfRange { .. } => "does not fit in a 64-bit float".into(),
-            NotUtf8 | FileTooLarge { .. } | EmptyFile => String::new(),
+            NotUtf8 | FileTooLarge { .. } | EmptyFile | UnreadableFile { .. } => String::new(),
             InvalidEscape { .. } => "unknown escape".into(),
             Unclosed { .. } => "opened here".into(),
             UnknownName { .. } => "not found".into(),

@@ -250,3 +250,14 @@ fn too_deep_is_reported_once() {
         assert_eq!(outcome.codes(), ["E0103"], "{}", outcome.short());
     }
 }
+
+/// A root file the loader cannot provide is an error (regression: it was the warning
+/// W0501, "cannot read the data file", so a check of nothing gave no error).
+#[test]
+fn a_missing_root_file_is_reported() {
+    let mut loader = MemoryLoader::new();
+    let outcome = check_with(&mut loader, Path::new("nowhere.stow"), Purpose::Check, &[]);
+    assert_eq!(outcome.codes(), ["E0110"]);
+    assert!(outcome.checked.is_none());
+    assert_eq!(outcome.short(), "nowhere.stow:1:1: error[E0110]: cannot read `nowhere.stow`: no such file\n");
+}

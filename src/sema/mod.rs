@@ -183,7 +183,7 @@ impl<'a> Checker<'a> {
                     LoadError::Unreadable(r) => r,
                 };
                 self.report(
-                    Problem::MissingDataFile { path: display.to_string(), reason },
+                    Problem::UnreadableFile { path: display.to_string(), reason },
                     Span::new(file, 0..0),
                 );
                 None
