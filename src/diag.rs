@@ -517,7 +517,9 @@ impl Problem {
                 )
             }),
             NestingTooDeep { .. } => Some("split the expression with `let` or `param` definitions".into()),
-            NumberOutOfRange { .. } => Some("the largest finite number is about 1.8e308".into()),
+            NumberOutOfRange { .. } => {
+                Some("a number's size must lie between about 4.9e-324 and 1.8e308, or be 0".into())
+            }
             FileTooLarge { .. } => {
                 Some("generate repeated structure with `for` loops and particle arrays".into())
             }

@@ -862,12 +862,13 @@ impl<'t> Cx<'t, '_> {
         let span = self.span(&pair);
         let text = pair.as_str();
         let value = text.parse::<f64>().unwrap_or(f64::NAN);
-        if !value.is_finite() {
+        // 1e-400 underflows to zero: as wrong as an overflow for a physical constant.
+        let underflow =
+            value == 0.0 && text.bytes().any(|b| (b'1'..=b'9').contains(&b)) && !mantissa_is_zero(text);
+        if !value.is_finite() || underflow {
             self.diags.report(Problem::NumberOutOfRange { text: text.to_string() }, span);
-        } else if value == 0.0 && text.bytes().any(|b| (b'1'..=b'9').contains(&b)) && !mantissa_is_zero(text)
-        {
-            // 1e-400 underflows to zero: as wrong as an overflow for a physical constant.
-            self.diags.report(Problem::NumberOutOfRange { text: text.to_string() }, span);
+            // The placeholder keeps the checker from reporting the infinity or the zero again.
+            return self.error_expr(span);
         }
         Expr { kind: ExprKind::Number(value), span }
     }
