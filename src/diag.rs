@@ -452,7 +452,8 @@ impl Problem {
             UnknownUnit { .. } => "not a unit".into(),
             NestingTooDeep { .. } => "too deep".into(),
             NumberOutOfRange { .. } => "does not fit in a 64-bit float".into(),
-            NotUtf8 | FileTooLarge { .. } | EmptyFile | UnreadableFile { .. } => String::new(),
+            NotUtf8 => "not UTF-8".into(),
+            FileTooLarge { .. } | EmptyFile | UnreadableFile { .. } => String::new(),
             InvalidEscape { .. } => "unknown escape".into(),
             Unclosed { .. } => "opened here".into(),
             UnknownName { .. } => "not found".into(),
@@ -527,6 +528,7 @@ impl Problem {
                 "a scenario needs at least a `vehicle`, a `mount`, a `cargo` and a `simulate` block".into(),
             ),
             InvalidEscape { .. } => Some(r#"the escapes are `\"`, `\\`, `\n` and `\t`"#.into()),
+            NotUtf8 => Some("save the file as UTF-8".into()),
             UnknownName { suggestion, .. }
             | UnknownProperty { suggestion, .. }
             | UnknownFunction { suggestion, .. }

@@ -261,3 +261,22 @@ fn a_missing_root_file_is_reported() {
     assert!(outcome.checked.is_none());
     assert_eq!(outcome.short(), "nowhere.stow:1:1: error[E0110]: cannot read `nowhere.stow`: no such file\n");
 }
+
+/// A file that is not UTF-8 is reported at its first bad byte, wherever that is.
+#[test]
+fn not_utf8_is_located_at_the_first_bad_byte() {
+    for (bytes, line_col) in [
+        (&b"\xff"[..], "1:1"),
+        (&b"param x = 1\n\xe9t\xe9\n"[..], "2:1"),
+        (&b"param x = \"caf\xc3\""[..], "1:15"),
+    ] {
+        let outcome = check_text(bytes);
+        assert_eq!(outcome.codes(), ["E0105"], "{}", outcome.short());
+        assert!(
+            outcome.short().starts_with(&format!("model.stow:{line_col}: error[E0105]")),
+            "{}",
+            outcome.short()
+        );
+        let _ = outcome.rendered();
+    }
+}

@@ -116,7 +116,14 @@ pub fn check_text(text: impl Into<Vec<u8>>) -> Outcome {
 pub fn diagnostic_snapshot(source: &[u8], outcome: &Outcome) -> String {
     let mut out = String::new();
     out.push_str("---- source ----\n");
-    out.push_str(&String::from_utf8_lossy(source));
+    // Control characters are shown escaped, so a snapshot stays text that git can diff.
+    for c in String::from_utf8_lossy(source).chars() {
+        match c {
+            '\n' | '\t' => out.push(c),
+            c if c.is_control() => out.push_str(&c.escape_unicode().to_string()),
+            c => out.push(c),
+        }
+    }
     if !source.ends_with(b"\n") {
         out.push('\n');
     }

@@ -157,7 +157,8 @@ impl<'a> Checker<'a> {
                 let valid = e.utf8_error().valid_up_to();
                 let lossy = String::from_utf8_lossy(e.as_bytes()).into_owned();
                 let file = self.sources.add(name, lossy);
-                let span = Span::new(file, valid..valid + 1);
+                // The lossy text has U+FFFD where the first bad byte was: underline all of it.
+                let span = Span::new(file, valid..valid + char::REPLACEMENT_CHARACTER.len_utf8());
                 self.report(Problem::NotUtf8, error_span.unwrap_or(span));
                 return None;
             }
