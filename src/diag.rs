@@ -544,7 +544,10 @@ impl Problem {
             UnknownChoice { choices, .. } => Some(format!("the choices are {}", list_choices(choices))),
             PositionalAfterNamed => Some("give this argument by name too".into()),
             IncompatibleOperands { .. } => Some("both sides must have the same physical dimension".into()),
-            BadPower { .. } => Some("a dimensioned base needs a constant, whole-number exponent".into()),
+            // Only the reasons about the exponent; a unit too large has no simple fix.
+            BadPower { reason } if reason.contains("exponent") => {
+                Some("a dimensioned base needs a constant, whole-number exponent".into())
+            }
             NotConstant { .. } => {
                 Some("use numbers, `param`s or model arguments with constant values".into())
             }

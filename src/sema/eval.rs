@@ -81,6 +81,15 @@ impl Checker<'_> {
                     unit.factors.iter().map(|f| (f.name.clone(), f.power)).collect();
                 let (factor, udim) = match units::resolve(&factors) {
                     Ok(r) => r,
+                    // The grammar admits only known unit names, so a known name here means
+                    // its powers overflowed (`s*s*s*...`), not that it is unknown.
+                    Err(name) if units::unit(&name).is_some() => {
+                        self.report(
+                            Problem::BadPower { reason: "the resulting unit is too large" },
+                            unit.span,
+                        );
+                        return Value::Error;
+                    }
                     Err(name) => {
                         self.report(Problem::UnknownUnit { name, suggestion: None }, unit.span);
                         return Value::Error;
