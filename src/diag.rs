@@ -735,7 +735,10 @@ impl Diagnostics {
     /// Everything reported, in source order within each file.
     pub fn into_vec(mut self) -> Vec<Diagnostic> {
         self.list.sort_by_key(|d| (d.span.file, d.span.start, d.severity() == Severity::Warning));
-        self.list.dedup();
+        // The same problem can be found twice (a model is checked on its own and again as a
+        // cargo), and the copies need not be next to each other after sorting.
+        let mut seen = std::collections::HashSet::new();
+        self.list.retain(|d| seen.insert(format!("{d:?}")));
         self.list
     }
 
@@ -797,6 +800,23 @@ mod tests {
         assert_eq!(suggest("stifness", ["stiffness", "damping", "mass"]), Some("stiffness".into()));
         assert_eq!(suggest("zzz", ["stiffness", "damping"]), None);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
+    }
+
+    #[test]
+    fn duplicates_are_removed_even_when_apart() {
+        let mut diags = Diagnostics::new();
+        let span = Span::new(FileId(0), 3..4);
+        for name in ["a", "b", "a", "b"] {
+            diags.report(Problem::Unsupported { particle: name.into() }, span);
+        }
+        let kept: Vec<Problem> = diags.into_vec().into_iter().map(|d| d.problem).collect();
+        assert_eq!(
+            kept,
+            vec![
+                Problem::Unsupported { particle: "a".into() },
+                Problem::Unsupported { particle: "b".into() }
+            ]
+        );
     }
 
     #[test]
