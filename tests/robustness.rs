@@ -280,3 +280,22 @@ fn not_utf8_is_located_at_the_first_bad_byte() {
         let _ = outcome.rendered();
     }
 }
+
+/// The largest cargo allowed: a column of 100,000 particles, checked in linear time
+/// (regression: the support check scanned every link for every particle, which took
+/// minutes). A slow check shows as a test that does not finish, not as a timing assertion.
+#[test]
+fn a_column_of_a_hundred_thousand_particles() {
+    let text = "use cargo.particle_column
+vehicle ground { motion = stationary }
+mount tray on ground { at = (0, 0, 0) m; normal = (0, 0, 1) }
+cargo column = particle_column(n = 100000) in tray { start = drop(50 mm) }
+output top = column.p[99999].q
+simulate { until = 1 s }
+";
+    let outcome = check_text(text);
+    assert_eq!(outcome.diagnostics, vec![], "{}", outcome.short());
+    let Some(stow::sema::Checked::Scenario(s)) = &outcome.checked else { panic!("not a scenario") };
+    assert_eq!(s.cargos[0].particles.len(), 100_000);
+    assert_eq!(s.cargos[0].springs.len(), 99_999);
+}

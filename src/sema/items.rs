@@ -786,21 +786,23 @@ impl Checker<'_> {
     pub(super) fn check_supported(&mut self, c: usize) {
         let cargo = &self.cargos[c];
         let n = cargo.particles.len();
+        // Neighbours through springs and dampers, built once: a search that scanned every
+        // link for every particle took minutes for a column of 100,000 particles.
+        let mut neighbours: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for l in cargo.springs.iter().chain(&cargo.dampers) {
+            if l.a < n && l.b < n {
+                neighbours[l.a].push(l.b);
+                neighbours[l.b].push(l.a);
+            }
+        }
         let mut supported = vec![false; n];
-        let mut stack: Vec<usize> = cargo.contacts.iter().map(|k| k.particle).collect();
+        let mut stack: Vec<usize> = cargo.contacts.iter().map(|k| k.particle).filter(|&p| p < n).collect();
         while let Some(p) = stack.pop() {
             if supported[p] {
                 continue;
             }
             supported[p] = true;
-            for l in cargo.springs.iter().chain(&cargo.dampers) {
-                if l.a == p && !supported[l.b] {
-                    stack.push(l.b);
-                }
-                if l.b == p && !supported[l.a] {
-                    stack.push(l.a);
-                }
-            }
+            stack.extend(neighbours[p].iter().copied().filter(|&q| !supported[q]));
         }
         let unsupported: Vec<(String, Span)> = cargo
             .particles
