@@ -299,3 +299,26 @@ simulate { until = 1 s }
     assert_eq!(s.cargos[0].particles.len(), 100_000);
     assert_eq!(s.cargos[0].springs.len(), 99_999);
 }
+
+/// A file near the size limit made of many small items is checked in linear time
+/// (regression: every item recomputed the sorted list of names in scope, and every
+/// parameter copied all earlier ones, so 8,000 parameters took half a minute).
+#[test]
+fn a_hundred_thousand_parameters_and_outputs() {
+    let mut text = String::from(
+        "model block() {\n    particle body { mass = 1 kg }\n    contact floor: body on shelf { stiffness = 1 MN/m }\n}\n\
+         vehicle ground { motion = stationary }\nmount tray on ground { at = (0, 0, 0) m }\n\
+         cargo parcel = block() in tray { start = drop(1 mm) }\nsimulate { until = 1 s }\n",
+    );
+    for i in 0..50_000 {
+        text.push_str(&format!("param p{i} = {i} mm\n"));
+    }
+    for i in 0..50_000 {
+        text.push_str(&format!("output o{i} = p{i} * 2\n"));
+    }
+    assert!(text.len() < stow::syntax::MAX_FILE_BYTES);
+    let outcome = check_text(text);
+    assert_eq!(outcome.diagnostics, vec![], "{}", outcome.short().chars().take(2000).collect::<String>());
+    let Some(stow::sema::Checked::Scenario(s)) = &outcome.checked else { panic!("not a scenario") };
+    assert_eq!(s.outputs.len(), 50_000);
+}

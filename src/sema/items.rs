@@ -4,6 +4,7 @@
 //! Items are checked by kind, in the order their references need (parameters, vehicles,
 //! mounts, cargos, outputs, simulate, fatigue), so an item may refer to one written later.
 
+use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 use super::eval::{Scope, found_text};
@@ -46,23 +47,26 @@ impl Checker<'_> {
     pub(super) fn check_scenario(&mut self, root: &Loaded, name: String) -> Option<Scenario> {
         let mut scope = Scope::new();
         let items = &root.ast.items;
+        // The names offered as suggestions grow with the scope, one at a time: recomputing
+        // them for every item made a file of many items take quadratic time.
+        self.current_scope_names.clear();
         // Parameters, in order: each may use the ones before it.
         for item in items {
             if let ItemKind::Param { name, value } = &item.kind {
-                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
                 let mut v = self.eval(&scope, value);
                 if let Some(o) = self.take_override(&name.name) {
                     v = self.checked_override(&o, v, value.span);
                 }
                 let v = self.bind_param_value(name.name.clone(), v, value.span);
-                if !scope.bind(&name.name, v) {
+                if scope.bind(&name.name, v) {
+                    self.current_scope_names.push(name.name.clone());
+                } else {
                     self.report(Problem::Duplicate { kind: "parameter", name: name.name.clone() }, name.span);
                 }
             }
         }
         for item in items {
             if let ItemKind::Vehicle { name, body } = &item.kind {
-                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
                 let motion = self.motion(&scope, body);
                 let index = self.vehicles.len();
                 self.vehicles.push(Vehicle {
@@ -75,7 +79,6 @@ impl Checker<'_> {
         }
         for item in items {
             if let ItemKind::Mount { name, vehicle, body } = &item.kind {
-                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
                 let v = match scope.get(&vehicle.name) {
                     Some(Value::Ref(Ref::Vehicle(v))) => Some(*v),
                     Some(other) => {
@@ -104,21 +107,20 @@ impl Checker<'_> {
         }
         for item in items {
             if let ItemKind::Cargo { name, model, args, mount, body } = &item.kind {
-                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
                 self.cargo(&mut scope, name, model, args, mount, body, item.span);
             }
         }
         let mut outputs: Vec<Output> = Vec::new();
+        let mut output_index: HashMap<&str, usize> = HashMap::new();
         for item in items {
             if let ItemKind::Output { name, value } = &item.kind {
-                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
                 let v = self.eval(&scope, value);
                 let unit = match &v {
                     Value::Num { unit: Some(u), .. } => Some(u.clone()),
                     _ => None,
                 };
                 let Some((e, dim)) = self.expect_num(v, value.span, "an output", None) else { continue };
-                if let Some(prev) = outputs.iter().find(|o| o.name == name.name) {
+                if let Some(prev) = output_index.get(name.name.as_str()).map(|&i| &outputs[i]) {
                     let d = Diagnostic::new(
                         Problem::Duplicate { kind: "output", name: name.name.clone() },
                         name.span,
@@ -129,6 +131,7 @@ impl Checker<'_> {
                 }
                 let dim = dim.unwrap_or(Dim::NONE);
                 let _ = unit;
+                output_index.insert(&name.name, outputs.len());
                 outputs.push(Output {
                     name: name.name.clone(),
                     value: e,
@@ -140,10 +143,10 @@ impl Checker<'_> {
         }
         let simulate = self.simulate(&scope, items, root);
         let mut fatigue = Vec::new();
+        let mut fatigue_names: HashSet<&str> = HashSet::new();
         for item in items {
             if let ItemKind::Fatigue { name, body } = &item.kind {
-                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
-                if fatigue.iter().any(|f: &FatigueBlock| f.name == name.name) {
+                if !fatigue_names.insert(&name.name) {
                     self.report(
                         Problem::Duplicate { kind: "fatigue block", name: name.name.clone() },
                         name.span,
@@ -172,7 +175,9 @@ impl Checker<'_> {
     }
 
     fn bind_top(&mut self, scope: &mut Scope, name: &ast::Ident, value: Value) {
-        if !scope.bind(&name.name, value) {
+        if scope.bind(&name.name, value) {
+            self.current_scope_names.push(name.name.clone());
+        } else {
             self.report(Problem::Duplicate { kind: "name", name: name.name.clone() }, name.span);
         }
     }
@@ -673,8 +678,10 @@ impl Checker<'_> {
             });
         }
         let c = self.new_cargo(&name.name, &model.name, mount_index, span);
+        // The model's own names are offered while it is instantiated; then the scenario's again.
+        let scenario_names = std::mem::take(&mut self.current_scope_names);
         self.instantiate_model(c, &def, evaluated, model.span, false);
-        self.current_scope_names = scope.names().into_iter().map(String::from).collect();
+        self.current_scope_names = scenario_names;
         let start = self.start(scope, c, body);
         self.cargos[c].start = start;
         self.check_supported(c);
@@ -953,8 +960,9 @@ impl Checker<'_> {
                     }
                 }
             }
-            self.current_scope_names = inner.names().into_iter().map(String::from).collect();
+            self.current_scope_names.push("load".into());
             let stress = self.eval(&inner, &stress_ast);
+            self.current_scope_names.pop();
             let Some((e, _)) =
                 self.expect_num(stress, stress_ast.span, "the stress of a fatigue block", Some(Dim::STRESS))
             else {

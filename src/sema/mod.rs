@@ -336,15 +336,15 @@ impl<'a> Checker<'a> {
         self.pool.leaf(Node::Signal(id), span)
     }
 
-    /// The current parameter values.
-    fn param_values(&self) -> Vec<f64> {
-        self.params.iter().map(|p| p.value).collect()
-    }
-
     /// The value of a parameter expression with the current parameter values.
     fn eval_now(&self, e: ExprId) -> Option<f64> {
-        let values = self.param_values();
-        self.pool.eval_params(e, &values)
+        // Read the parameters in place: copying them all for every evaluation made a file
+        // of many parameters take quadratic time.
+        let mut memo = HashMap::new();
+        self.pool.eval_with(e, &mut memo, &mut |node| match node {
+            Node::Param(i) => self.params.get(i as usize).map(|p| p.value),
+            _ => None,
+        })
     }
 
     /// Marks every parameter `e` depends on as structural.
