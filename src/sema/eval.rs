@@ -38,10 +38,17 @@ impl Scope {
         self.frames.pop();
     }
 
-    /// Binds a name in the innermost frame; returns false if it was already bound there.
+    /// Binds a name in the innermost frame. Returns false, and keeps the first binding, if
+    /// the name was already bound there: the first definition is the one errors point to.
     pub fn bind(&mut self, name: &str, value: Value) -> bool {
         match self.frames.last_mut() {
-            Some(frame) => frame.insert(name.to_string(), value).is_none(),
+            Some(frame) => match frame.entry(name.to_string()) {
+                std::collections::hash_map::Entry::Occupied(_) => false,
+                std::collections::hash_map::Entry::Vacant(slot) => {
+                    slot.insert(value);
+                    true
+                }
+            },
             None => false,
         }
     }

@@ -562,6 +562,16 @@ impl Checker<'_> {
     ) {
         let mass = mass.unwrap_or_else(|| self.pool.constant(f64::NAN, span));
         let start = self.cargos[c].particles.len();
+        let value = match count {
+            None => Value::Ref(Ref::Particle { cargo: c, index: start }),
+            Some(n) => Value::Ref(Ref::ParticleArray { cargo: c, start, len: n }),
+        };
+        // A second particle of the same name is reported and left out: the name keeps
+        // meaning the first, and the second is not a particle nothing can reach.
+        if !scope.bind(&name.name, value) {
+            self.report(Problem::Duplicate { kind: "name", name: name.name.clone() }, name.span);
+            return;
+        }
         match count {
             None => {
                 self.cargos[c].particles.push(Particle { name: name.name.clone(), mass, span: name.span })
@@ -575,13 +585,6 @@ impl Checker<'_> {
                     });
                 }
             }
-        }
-        let value = match count {
-            None => Value::Ref(Ref::Particle { cargo: c, index: start }),
-            Some(n) => Value::Ref(Ref::ParticleArray { cargo: c, start, len: n }),
-        };
-        if !scope.bind(&name.name, value) {
-            self.report(Problem::Duplicate { kind: "name", name: name.name.clone() }, name.span);
         }
     }
 
