@@ -371,7 +371,7 @@ impl Problem {
             UnknownName { name, .. } => format!("cannot find `{name}` in this scope"),
             Duplicate { kind, name } => format!("the {kind} `{name}` is defined twice"),
             UnknownProperty { element, name, .. } => format!("a {element} has no property `{name}`"),
-            MissingProperty { element, name } => format!("this {element} needs a `{name}`"),
+            MissingProperty { element, name } => format!("this {element} needs {} `{name}`", article(name)),
             UnknownImport { path, .. } => format!("cannot find the module `{path}`"),
             ImportCycle { chain } => format!("import cycle: {}", chain.join(" -> ")),
             ImportTooDeep { limit } => format!("imports nest deeper than {limit} files"),
@@ -567,6 +567,11 @@ impl Problem {
             _ => None,
         }
     }
+}
+
+/// "an" before a word that starts with a vowel letter (`an until`), else "a".
+fn article(word: &str) -> &'static str {
+    if word.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" }
 }
 
 fn plural(n: usize) -> &'static str {
