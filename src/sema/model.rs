@@ -356,6 +356,13 @@ impl Checker<'_> {
                     );
                     return Value::Error;
                 }
+                // An overflow such as `1e300 * 1e300` (NaN stands for a value not known yet).
+                // Named without its cargo, as written: a default is checked once per cargo.
+                if self.eval_now(e).is_some_and(f64::is_infinite) {
+                    let written = full_name.rsplit('.').next().unwrap_or(&full_name);
+                    self.report(Problem::NonFinite { what: format!("the parameter `{written}`") }, span);
+                    return Value::Error;
+                }
                 let p = self.add_param(full_name, dim, e, span);
                 Value::Num { e: p, dim: Some(dim), unit }
             }
@@ -730,6 +737,10 @@ impl Checker<'_> {
     pub(super) fn check_positive(&mut self, e: ExprId, what: &str, span: Span, strict: bool) {
         let Some(v) = self.eval_now(e) else { return };
         if v.is_nan() {
+            return;
+        }
+        if v.is_infinite() {
+            self.report(Problem::NonFinite { what: what.to_string() }, span);
             return;
         }
         let bad = if strict { v <= 0.0 } else { v < 0.0 };
