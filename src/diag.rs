@@ -476,7 +476,8 @@ impl Problem {
             NotAllowedHere { .. } => "not allowed here".into(),
             SecondSimulate => "second `simulate`".into(),
             DimensionMismatch { found, .. } => format!("this is {found}"),
-            IncompatibleOperands { .. } => "incompatible units".into(),
+            IncompatibleOperands { op, .. } if needs_same_dimension(op) => "incompatible units".into(),
+            IncompatibleOperands { .. } => "cannot be combined".into(),
             TypeMismatch { found, .. } => format!("this is {found}"),
             BadPower { .. } => "invalid power".into(),
             NotDimensionless { found, .. } => format!("this is {found}"),
@@ -543,7 +544,9 @@ impl Problem {
             UnknownImport { searched, .. } => Some(format!("looked for {}", searched.join(", "))),
             UnknownChoice { choices, .. } => Some(format!("the choices are {}", list_choices(choices))),
             PositionalAfterNamed => Some("give this argument by name too".into()),
-            IncompatibleOperands { .. } => Some("both sides must have the same physical dimension".into()),
+            IncompatibleOperands { op, .. } if needs_same_dimension(op) => {
+                Some("both sides must have the same physical dimension".into())
+            }
             // Only the reasons about the exponent; a unit too large has no simple fix.
             BadPower { reason } if reason.contains("exponent") => {
                 Some("a dimensioned base needs a constant, whole-number exponent".into())
@@ -567,6 +570,12 @@ impl Problem {
             _ => None,
         }
     }
+}
+
+/// Whether the operation of an `IncompatibleOperands` needs operands of one dimension (a
+/// product or a quotient of numbers never does: it fails only for things that are not numbers).
+fn needs_same_dimension(op: &str) -> bool {
+    matches!(op, "add" | "subtract" | "compare" | "choose between" | "join in a vector")
 }
 
 /// "an" before a word that starts with a vowel letter (`an until`), else "a".
