@@ -88,6 +88,7 @@ pub fn parse_file(file: FileId, text: &str, diags: &mut Diagnostics) -> File {
                 }
             }
             Err(error) => {
+                let error = with_attempts(error, || StowGrammar::parse(Rule::item_entry, &text[pos..]));
                 report_syntax_error(&builder, &error, unclosed, diags);
                 pos = resume;
             }
@@ -106,10 +107,28 @@ pub fn parse_value(file: FileId, text: &str, diags: &mut Diagnostics) -> Option<
             Some(cx.value(value))
         }
         Err(error) => {
+            let error = with_attempts(error, || StowGrammar::parse(Rule::standalone_value, text));
             report_syntax_error(&builder, &error, None, diags);
             None
         }
     }
+}
+
+/// The error with the tokens pest tried recorded, which syntax errors are described from:
+/// `error` itself if it has them, else the error of parsing again with recording on.
+///
+/// Recording makes parsing about three times slower, so it is turned on only at the first
+/// syntax error. The switch is process-wide and only ever turned on, so a parse on another
+/// thread never loses it, and every error is described from its tokens either way.
+fn with_attempts<T>(
+    error: pest::error::Error<Rule>,
+    parse_again: impl FnOnce() -> Result<T, pest::error::Error<Rule>>,
+) -> pest::error::Error<Rule> {
+    if error.parse_attempts().is_some_and(|a| !a.expected_tokens().is_empty()) {
+        return error;
+    }
+    pest::set_error_detail(true);
+    parse_again().err().unwrap_or(error)
 }
 
 /// The `//!` lines at the top of a file.
@@ -238,6 +257,42 @@ fn scan_nesting(file: FileId, text: &str, diags: &mut Diagnostics) -> Nesting {
     Nesting { too_deep, unclosed }
 }
 
+/// The innermost bracket still open at the end of `text`, and its offset (strings and
+/// comments skipped).
+fn innermost_open(text: &str) -> Option<(char, usize)> {
+    let bytes = text.as_bytes();
+    let mut open: Vec<(u8, usize)> = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'/' if bytes.get(i + 1) == Some(&b'/') => {
+                i = text[i..].find('\n').map_or(bytes.len(), |n| i + n);
+                continue;
+            }
+            b'"' => {
+                i += 1;
+                while i < bytes.len() && bytes[i] != b'"' && bytes[i] != b'\n' {
+                    i += if bytes[i] == b'\\' { 2 } else { 1 };
+                }
+            }
+            c @ (b'(' | b'[' | b'{') => open.push((c, i)),
+            c @ (b')' | b']' | b'}') => {
+                let want = match c {
+                    b')' => b'(',
+                    b']' => b'[',
+                    _ => b'{',
+                };
+                if open.last().is_some_and(|&(o, _)| o == want) {
+                    open.pop();
+                }
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    open.last().map(|&(c, at)| (c as char, at))
+}
+
 /// Turns a pest error into a located diagnostic in the author's terms.
 fn report_syntax_error(
     b: &Builder,
@@ -249,6 +304,21 @@ fn report_syntax_error(
         pest::error::InputLocation::Pos(p) => p,
         pest::error::InputLocation::Span((s, _)) => s,
     };
+    // pest names only the rules it tried, at the furthest place a rule was tried, which can
+    // be well before the mistake (a missing `,` between arguments is a literal, not a rule).
+    // The parse attempts also hold the literal tokens tried at the furthest place reached.
+    let attempts = error.parse_attempts().filter(|a| !a.expected_tokens().is_empty());
+    // A reserved word where a name should be: the attempts are those of the look-ahead that
+    // refused it, past its end. Say what was expected at the word.
+    let at_keyword = {
+        let here = &b.text[b.base + rel..];
+        ["if", "else"].iter().any(|k| {
+            here.starts_with(k)
+                && !here[k.len()..].starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_')
+        })
+    };
+    let attempts = attempts.filter(|_| !at_keyword);
+    let rel = attempts.as_ref().map_or(rel, |a| a.max_position.max(rel));
     let at = b.base + rel;
     let rest = &b.text[at..];
     // At the very end of the file, "expected `}`" helps less than pointing at what is open.
@@ -259,7 +329,18 @@ fn report_syntax_error(
         return;
     }
     let word_len = rest.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(rest.len());
-    if word_len > 0 && follows_number(&b.text[..at]) && !rest.starts_with(|c: char| c.is_ascii_digit()) {
+    // `1 b = 2` is a missing separator before a property or argument, not a unit `b`.
+    let before_equals = {
+        let after = rest[word_len..].trim_start_matches([' ', '\t']);
+        after.starts_with('=') && !after.starts_with("==")
+    };
+    let keyword = matches!(&rest[..word_len], "if" | "else");
+    if word_len > 0
+        && !before_equals
+        && !keyword
+        && follows_number(&b.text[..at])
+        && !rest.starts_with(|c: char| c.is_ascii_digit())
+    {
         let name = &rest[..word_len];
         diags.report(
             Problem::UnknownUnit { name: name.to_string(), suggestion: suggest(name, UNIT_NAMES) },
@@ -267,10 +348,24 @@ fn report_syntax_error(
         );
         return;
     }
-    let expected = match error.variant {
-        pest::error::ErrorVariant::ParsingError { ref positives, .. } => describe_expected(positives),
-        pest::error::ErrorVariant::CustomError { ref message } => message.clone(),
+    let expected = match (&attempts, &error.variant) {
+        // pest does not export the token type; its `Display` is the token's text, or
+        // `a..z` for a character range.
+        (Some(a), _) => {
+            let tokens: Vec<String> = a.expected_tokens().iter().map(ToString::to_string).collect();
+            describe_expected_tokens(&tokens)
+        }
+        (None, pest::error::ErrorVariant::ParsingError { positives, .. }) => describe_expected(positives),
+        (None, pest::error::ErrorVariant::CustomError { message }) => message.clone(),
     };
+    // A bracket left open lets pest read on to the next item, which is not the mistake.
+    if next_item_start(b.text, at) == at
+        && let Some((delimiter, open_at)) = innermost_open(&b.text[b.base..at])
+    {
+        let open_at = b.base + open_at;
+        diags.report(Problem::Unclosed { delimiter }, Span::new(b.file, open_at..open_at + 1));
+        return;
+    }
     let (found, len) = describe_found(rest);
     diags.report(Problem::Syntax { expected, found }, Span::new(b.file, at..at + len));
 }
@@ -321,7 +416,8 @@ fn describe_expected(positives: &[Rule]) -> String {
             | Rule::ne => "an operator",
             Rule::unit_expr | Rule::unit_factor | Rule::unit_name => "a unit",
             Rule::unit_power => "a whole-number power",
-            Rule::field | Rule::index => "`.` or `[`",
+            // A field or an index may follow any value, like an operator; never the mistake.
+            Rule::field | Rule::index => "an operator",
             Rule::block | Rule::model_body => "`{`",
             Rule::property | Rule::case_entry => "a property `name = value`",
             Rule::particle_el
@@ -367,6 +463,73 @@ fn describe_expected(positives: &[Rule]) -> String {
         [init @ .., last] => format!("{} or {}", init.join(", "), last),
     }
 }
+
+/// Says what the grammar would have accepted, from the tokens pest tried where it stopped,
+/// grouped into the author's terms: "`,`, `)` or an operator".
+fn describe_expected_tokens(tokens: &[String]) -> String {
+    const OPERATORS: [&str; 11] = ["+", "-", "*", "/", "^", "<", "<=", ">", ">=", "==", "!="];
+    const VALUE_STARTS: [&str; 5] = ["(", "\"", "{", "-", "if"];
+    let is_range = |t: &str| {
+        let c: Vec<char> = t.chars().collect();
+        c.len() == 4 && c[1] == '.' && c[2] == '.'
+    };
+    let ranges = tokens.iter().any(|t| is_range(t));
+    let texts: Vec<&str> =
+        tokens.iter().map(String::as_str).filter(|t| !is_range(t) && *t != "BUILTIN_RULE").collect();
+    let has = |t: &str| texts.contains(&t);
+    let value = has("(") && has("\"");
+    let operator = OPERATORS.iter().filter(|o| has(o)).count() >= 3;
+    let unit = texts.iter().filter(|t| UNIT_NAMES.contains(t)).count() >= 5;
+    let item = has("param") && has("model");
+    let element = has("particle") && has("spring");
+    // Inside brackets, and before a value that continues a line, a line break is only
+    // spacing: never what is missing there.
+    let line_break = (has("\n") || has(";")) && !has(")") && !has("]") && !has(",") && !value;
+    let mut names: Vec<String> = Vec::new();
+    for t in &texts {
+        let skip = matches!(*t, " " | "\t" | "//" | "\r" | "\r\n" | "\n" | ";")
+            || (operator && (OPERATORS.contains(t) || matches!(*t, "." | "[" | "..")))
+            || (value && (VALUE_STARTS.contains(t) || *t == "."))
+            || (unit && (UNIT_NAMES.contains(t) || t.len() <= 3 && t.chars().all(|c| c.is_ascii_alphabetic())))
+            || (item && ITEM_KEYWORDS.contains(t))
+            || (element && ELEMENT_KEYWORDS.contains(t))
+            // The exponent of a number, `1e5`: never what the author missed.
+            || t.eq_ignore_ascii_case("e")
+            // The `_` a name may start with goes with the letters of "a name".
+            || (ranges && *t == "_");
+        if !skip {
+            names.push(format!("`{t}`"));
+        }
+    }
+    if item {
+        names.push("an item (`use`, `param`, `model`, `material`, `vehicle`, `mount`, `cargo`, `output`, `simulate`, `fatigue`)".into());
+    }
+    if element {
+        names.push("an element (`particle`, `spring`, `damper`, `contact`, `output`, `let`, `for`)".into());
+    }
+    if value {
+        names.push("a value".into());
+    } else if ranges {
+        names.push("a name".into());
+    }
+    if operator {
+        names.push("an operator".into());
+    }
+    if unit {
+        names.push("a unit".into());
+    }
+    if line_break {
+        names.push("a line break".into());
+    }
+    match names.as_slice() {
+        [] => "something else".into(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} or {}", init.join(", "), last),
+    }
+}
+
+/// Words that start an element of a model body.
+const ELEMENT_KEYWORDS: [&str; 7] = ["particle", "spring", "damper", "contact", "output", "let", "for"];
 
 /// Names the token at the start of `rest`, and its length in bytes.
 fn describe_found(rest: &str) -> (String, usize) {
