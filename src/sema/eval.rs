@@ -486,7 +486,7 @@ impl Checker<'_> {
                     }
                     None => None,
                 };
-                self.check_const_domain(x, xspan, |v| v >= 0.0, "the argument of `sqrt`");
+                self.check_const_domain(x, xspan, |v| v >= 0.0, "sqrt");
                 Value::Num { e: self.pool.unary(Func1::Sqrt, x, span), dim, unit: None }
             }
             _ => {
@@ -507,7 +507,7 @@ impl Checker<'_> {
                     _ => Func1::Tan,
                 };
                 if f == Func1::Ln {
-                    self.check_const_domain(x, xspan, |v| v > 0.0, "the argument of `ln`");
+                    self.check_const_domain(x, xspan, |v| v > 0.0, "ln");
                 }
                 Value::Num { e: self.pool.unary(f, x, span), dim: Some(Dim::NONE), unit: None }
             }
@@ -515,11 +515,12 @@ impl Checker<'_> {
     }
 
     /// Reports a constant argument outside a function's domain.
-    fn check_const_domain(&mut self, x: ExprId, span: Span, ok: impl Fn(f64) -> bool, what: &str) {
+    fn check_const_domain(&mut self, x: ExprId, span: Span, ok: impl Fn(f64) -> bool, function: &str) {
         if let Some(v) = self.pool.as_const(x)
             && !ok(v)
         {
-            self.report(Problem::NonFinite { what: format!("{what} ({v})") }, span);
+            // "`sqrt(-4)` is not a finite number": the result, not the argument, is at fault.
+            self.report(Problem::NonFinite { what: format!("`{function}({v})`") }, span);
         }
     }
 
