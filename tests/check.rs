@@ -73,6 +73,29 @@ fn set(name: &str, value: &str) -> Override {
     Override { name: name.into(), value: value.into() }
 }
 
+/// The outcomes of the diagnostics no fixture file can provoke, for the code coverage test:
+/// overrides, a run's stricter check, an import chain, a file over the size limit, a root
+/// file that cannot be read, and a file that is not UTF-8 (which this page of Rust cannot
+/// hold as text either, so it is not a fixture).
+pub fn outcomes_beyond_fixtures() -> Vec<Outcome> {
+    let run_text = BAG_SCENARIO.replace("stationary", "table(\"data/missing.csv\")");
+    let mut run_loader = MemoryLoader::new().with("drive.stow", run_text);
+    vec![
+        check_bag_with(&[set("hieght", "80 mm")]),
+        check_bag_with(&[set("height", "2 kg")]),
+        check_with(&mut run_loader, Path::new("drive.stow"), Purpose::Run, &[]),
+        check_with(
+            &mut import_chain(stow::sema::MAX_IMPORT_DEPTH + 2),
+            Path::new("level0.stow"),
+            Purpose::Check,
+            &[],
+        ),
+        check_text("// 10 MiB of comments\n".repeat(10 * 1024 * 1024 / 22 + 1)),
+        check_with(&mut MemoryLoader::new(), Path::new("nowhere.stow"), Purpose::Check, &[]),
+        check_text(&b"param caf\xe9 = 1\n"[..]),
+    ]
+}
+
 fn check_bag_with(overrides: &[Override]) -> Outcome {
     let mut loader = MemoryLoader::new().with("drop.stow", BAG_SCENARIO);
     check_with(&mut loader, Path::new("drop.stow"), Purpose::Check, overrides)

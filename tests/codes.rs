@@ -13,7 +13,10 @@ use crate::support::{check_in_folder, crate_root, stow_files};
 /// Codes no input can produce yet, and why. A code that becomes reachable must leave this
 /// list (the test below fails if a listed code is produced).
 const NOT_REACHABLE: &[(&str, &str)] = &[
-    ("E0406", "`UnknownOutput` is for naming outputs on the command line (`stow run --output`), a later phase"),
+    (
+        "E0406",
+        "`UnknownOutput` is for naming outputs on the command line (`stow run --output`), a later phase",
+    ),
     ("W0603", "`UnusedParameter` is declared but the checker does not track parameter uses yet"),
 ];
 
@@ -39,7 +42,8 @@ fn all_codes() -> BTreeSet<String> {
 fn exercised_codes() -> BTreeSet<String> {
     let mut codes = BTreeSet::new();
     let fixtures = crate_root().join("tests/fixtures");
-    for stage in ["parse/err", "parse/ok", "check/err", "check/ok"] {
+    // Not `parse/ok`: those files are not scenarios, and what they provoke is beside the point.
+    for stage in ["parse/err", "check/err", "check/ok"] {
         let folder = fixtures.join(stage);
         for file in stow_files(&folder) {
             let name = file.file_name().expect("a name").to_owned();
@@ -75,7 +79,8 @@ fn every_code_is_exercised_or_explained() {
 
 #[test]
 fn every_code_is_documented() {
-    let doc = std::fs::read_to_string(crate_root().join("docs/language.md")).expect("docs/language.md exists");
+    let doc =
+        std::fs::read_to_string(crate_root().join("docs/language.md")).expect("docs/language.md exists");
     let headings: BTreeSet<String> = doc
         .lines()
         .filter_map(|l| l.strip_prefix("### "))
@@ -87,6 +92,9 @@ fn every_code_is_documented() {
     for (code, _) in NOT_REACHABLE {
         let section = doc.split(&format!("### {code}")).nth(1).unwrap_or_default();
         let section = section.split("\n### ").next().unwrap_or_default();
-        assert!(section.contains("not reported yet"), "{code}: the docs must say it is not reported yet");
+        assert!(
+            section.to_lowercase().contains("not reported yet"),
+            "{code}: the docs must say it is not reported yet"
+        );
     }
 }

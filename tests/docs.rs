@@ -72,6 +72,84 @@ fn code_sections(doc: &str) -> Vec<CodeSection> {
     sections
 }
 
+/// The ```stow blocks before the diagnostics chapter.
+fn examples_before_diagnostics(doc: &str) -> Vec<String> {
+    let before = doc.split("\n## Diagnostics").next().unwrap_or(doc);
+    before.split("```stow\n").skip(1).filter_map(|b| b.split("```").next()).map(String::from).collect()
+}
+
+#[test]
+fn every_example_parses() {
+    let doc = language_md();
+    let examples = examples_before_diagnostics(&doc);
+    assert!(examples.len() > 20, "found {} examples", examples.len());
+    for example in examples {
+        let mut sources = stow::diag::SourceMap::new();
+        let file = sources.add("example.stow", example.clone());
+        let mut diags = stow::diag::Diagnostics::new();
+        let _ = stow::syntax::parse_file(file, &example, &mut diags);
+        let diags = diags.into_vec();
+        assert!(
+            diags.is_empty(),
+            "an example does not parse:\n{example}\n{}",
+            stow::diag::render(&sources, &diags, stow::diag::Style::Plain)
+        );
+    }
+}
+
+/// The drop test on this page is the shipped one.
+#[test]
+fn the_first_example_is_the_drop_test() {
+    let doc = language_md();
+    let first = examples_before_diagnostics(&doc).into_iter().next().expect("an example");
+    let shipped = std::fs::read_to_string(crate_root().join("models/drop_test.stow")).expect("readable");
+    let body = |t: &str| t.lines().filter(|l| !l.starts_with("//!")).collect::<Vec<_>>().join("\n");
+    assert_eq!(body(&first), body(&shipped));
+}
+
+#[test]
+fn the_limits_are_the_implementations() {
+    let doc = language_md();
+    let section = doc.split("\n## Limits").nth(1).expect("a `## Limits` section");
+    let section = section.split("\n## ").next().unwrap_or(section);
+    let value = |limit: &str| {
+        section
+            .lines()
+            .find(|l| l.starts_with(&format!("| {limit} |")))
+            .and_then(|l| l.split('|').nth(2))
+            .map(|v| v.trim().replace(',', ""))
+            .unwrap_or_else(|| panic!("no row `{limit}` in the limits"))
+    };
+    assert_eq!(value("nesting depth of brackets and expressions"), stow::syntax::MAX_DEPTH.to_string());
+    assert_eq!(value("model file size"), format!("{} MiB", stow::syntax::MAX_FILE_BYTES >> 20));
+    assert_eq!(value("particles per cargo"), stow::sema::MAX_PARTICLES.to_string());
+    assert_eq!(value("loop iterations per model"), stow::sema::MAX_ITERATIONS.to_string());
+    assert_eq!(value("nested imports"), stow::sema::MAX_IMPORT_DEPTH.to_string());
+}
+
+/// The messages shown for the codes without a `stow` example (they need more than one file
+/// of text) are the ones the special cases of `check` produce.
+#[test]
+fn messages_shown_without_an_example_are_produced() {
+    let doc = language_md();
+    let produced: Vec<String> = crate::check::outcomes_beyond_fixtures()
+        .iter()
+        .flat_map(|o| o.short().lines().map(String::from).collect::<Vec<_>>())
+        .collect();
+    for s in code_sections(&doc) {
+        if s.example.is_some() {
+            continue;
+        }
+        let Some(message) = s.message else { continue };
+        assert!(
+            produced.iter().any(|l| l.ends_with(&message)),
+            "{}: `{message}` is produced by none of:\n{}",
+            s.code,
+            produced.join("\n")
+        );
+    }
+}
+
 #[test]
 fn every_diagnostic_example_gives_its_code_and_message() {
     let doc = language_md();

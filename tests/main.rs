@@ -12,6 +12,8 @@
 
 mod check;
 mod cli;
+mod codes;
+mod docs;
 mod examples;
 mod robustness;
 mod support;

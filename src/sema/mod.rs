@@ -25,6 +25,7 @@ use crate::ir::expr::{ExprId, ExprPool, Node};
 use crate::syntax::{self, ast};
 pub use eval::Scope;
 pub use loader::{LoadError, Loader, MemoryLoader};
+pub use model::MAX_ITERATIONS;
 pub use scenario::Scenario;
 use scenario::{Cargo, Mount, ParamDef, Signal, Vehicle};
 use value::{Ref, Value};
