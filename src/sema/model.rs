@@ -639,6 +639,9 @@ impl Checker<'_> {
                 return None;
             }
             (Value::Error, _) => return None,
+            // A parameter without a value, in a model checked on its own: it may well be
+            // given a particle (of another cargo) when the model is used.
+            (Value::Num { dim: None, .. }, _) => return None,
             (other, _) => {
                 self.report(
                     Problem::WrongKind {
