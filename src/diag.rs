@@ -165,6 +165,8 @@ pub enum Problem {
     InvalidEscape { escape: String },
     /// An opening delimiter is never closed.
     Unclosed { delimiter: char },
+    /// The model file to check cannot be read (it does not exist, or is a folder...).
+    UnreadableFile { path: String, reason: String },
 
     // ---- names, imports, properties: E02xx ----
     /// A name that is defined nowhere in scope.
@@ -295,6 +297,7 @@ impl Problem {
             EmptyFile => "E0107",
             InvalidEscape { .. } => "E0108",
             Unclosed { .. } => "E0109",
+            UnreadableFile { .. } => "E0110",
             UnknownName { .. } => "E0201",
             Duplicate { .. } => "E0202",
             UnknownProperty { .. } => "E0203",
@@ -376,10 +379,11 @@ impl Problem {
             EmptyFile => "the file defines nothing".into(),
             InvalidEscape { escape } => format!("unknown escape `{escape}` in a string"),
             Unclosed { delimiter } => format!("this `{delimiter}` is never closed"),
+            UnreadableFile { path, reason } => format!("cannot read `{path}`: {reason}"),
             UnknownName { name, .. } => format!("cannot find `{name}` in this scope"),
             Duplicate { kind, name } => format!("the {kind} `{name}` is defined twice"),
             UnknownProperty { element, name, .. } => format!("a {element} has no property `{name}`"),
-            MissingProperty { element, name } => format!("this {element} needs a `{name}`"),
+            MissingProperty { element, name } => format!("this {element} needs {} `{name}`", article(name)),
             UnknownImport { path, .. } => format!("cannot find the module `{path}`"),
             ImportCycle { chain } => format!("import cycle: {}", chain.join(" -> ")),
             ImportTooDeep { limit } => format!("imports nest deeper than {limit} files"),
@@ -466,7 +470,8 @@ impl Problem {
             UnknownUnit { .. } => "not a unit".into(),
             NestingTooDeep { .. } => "too deep".into(),
             NumberOutOfRange { .. } => "does not fit in a 64-bit float".into(),
-            NotUtf8 | FileTooLarge { .. } | EmptyFile => String::new(),
+            NotUtf8 => "not UTF-8".into(),
+            FileTooLarge { .. } | EmptyFile | UnreadableFile { .. } => String::new(),
             InvalidEscape { .. } => "unknown escape".into(),
             Unclosed { .. } => "opened here".into(),
             UnknownName { .. } => "not found".into(),
@@ -489,7 +494,8 @@ impl Problem {
             NotAllowedHere { .. } => "not allowed here".into(),
             SecondSimulate => "second `simulate`".into(),
             DimensionMismatch { found, .. } => format!("this is {found}"),
-            IncompatibleOperands { .. } => "incompatible units".into(),
+            IncompatibleOperands { op, .. } if needs_same_dimension(op) => "incompatible units".into(),
+            IncompatibleOperands { .. } => "cannot be combined".into(),
             TypeMismatch { found, .. } => format!("this is {found}"),
             BadPower { .. } => "invalid power".into(),
             NotDimensionless { found, .. } => format!("this is {found}"),
@@ -535,7 +541,9 @@ impl Problem {
                 )
             }),
             NestingTooDeep { .. } => Some("split the expression with `let` or `param` definitions".into()),
-            NumberOutOfRange { .. } => Some("the largest finite number is about 1.8e308".into()),
+            NumberOutOfRange { .. } => {
+                Some("a number's size must lie between about 4.9e-324 and 1.8e308, or be 0".into())
+            }
             FileTooLarge { .. } => {
                 Some("generate repeated structure with `for` loops and particle arrays".into())
             }
@@ -543,6 +551,7 @@ impl Problem {
                 "a scenario needs at least a `vehicle`, a `mount`, a `cargo` and a `simulate` block".into(),
             ),
             InvalidEscape { .. } => Some(r#"the escapes are `\"`, `\\`, `\n` and `\t`"#.into()),
+            NotUtf8 => Some("save the file as UTF-8".into()),
             UnknownName { suggestion, .. }
             | UnknownProperty { suggestion, .. }
             | UnknownFunction { suggestion, .. }
@@ -557,8 +566,13 @@ impl Problem {
             UnknownImport { searched, .. } => Some(format!("looked for {}", searched.join(", "))),
             UnknownChoice { choices, .. } => Some(format!("the choices are {}", list_choices(choices))),
             PositionalAfterNamed => Some("give this argument by name too".into()),
-            IncompatibleOperands { .. } => Some("both sides must have the same physical dimension".into()),
-            BadPower { .. } => Some("a dimensioned base needs a constant, whole-number exponent".into()),
+            IncompatibleOperands { op, .. } if needs_same_dimension(op) => {
+                Some("both sides must have the same physical dimension".into())
+            }
+            // Only the reasons about the exponent; a unit too large has no simple fix.
+            BadPower { reason } if reason.contains("exponent") => {
+                Some("a dimensioned base needs a constant, whole-number exponent".into())
+            }
             NotConstant { .. } => {
                 Some("use numbers, `param`s or model arguments with constant values".into())
             }
@@ -579,6 +593,17 @@ impl Problem {
             _ => None,
         }
     }
+}
+
+/// Whether the operation of an `IncompatibleOperands` needs operands of one dimension (a
+/// product or a quotient of numbers never does: it fails only for things that are not numbers).
+fn needs_same_dimension(op: &str) -> bool {
+    matches!(op, "add" | "subtract" | "compare" | "choose between" | "join in a vector")
+}
+
+/// "an" before a word that starts with a vowel letter (`an until`), else "a".
+fn article(word: &str) -> &'static str {
+    if word.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" }
 }
 
 fn plural(n: usize) -> &'static str {
@@ -747,7 +772,10 @@ impl Diagnostics {
     /// Everything reported, in source order within each file.
     pub fn into_vec(mut self) -> Vec<Diagnostic> {
         self.list.sort_by_key(|d| (d.span.file, d.span.start, d.severity() == Severity::Warning));
-        self.list.dedup();
+        // The same problem can be found twice (a model is checked on its own and again as a
+        // cargo), and the copies need not be next to each other after sorting.
+        let mut seen = std::collections::HashSet::new();
+        self.list.retain(|d| seen.insert(format!("{d:?}")));
         self.list
     }
 
@@ -809,6 +837,23 @@ mod tests {
         assert_eq!(suggest("stifness", ["stiffness", "damping", "mass"]), Some("stiffness".into()));
         assert_eq!(suggest("zzz", ["stiffness", "damping"]), None);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
+    }
+
+    #[test]
+    fn duplicates_are_removed_even_when_apart() {
+        let mut diags = Diagnostics::new();
+        let span = Span::new(FileId(0), 3..4);
+        for name in ["a", "b", "a", "b"] {
+            diags.report(Problem::Unsupported { particle: name.into() }, span);
+        }
+        let kept: Vec<Problem> = diags.into_vec().into_iter().map(|d| d.problem).collect();
+        assert_eq!(
+            kept,
+            vec![
+                Problem::Unsupported { particle: "a".into() },
+                Problem::Unsupported { particle: "b".into() }
+            ]
+        );
     }
 
     #[test]

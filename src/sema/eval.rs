@@ -38,10 +38,17 @@ impl Scope {
         self.frames.pop();
     }
 
-    /// Binds a name in the innermost frame; returns false if it was already bound there.
+    /// Binds a name in the innermost frame. Returns false, and keeps the first binding, if
+    /// the name was already bound there: the first definition is the one errors point to.
     pub fn bind(&mut self, name: &str, value: Value) -> bool {
         match self.frames.last_mut() {
-            Some(frame) => frame.insert(name.to_string(), value).is_none(),
+            Some(frame) => match frame.entry(name.to_string()) {
+                std::collections::hash_map::Entry::Occupied(_) => false,
+                std::collections::hash_map::Entry::Vacant(slot) => {
+                    slot.insert(value);
+                    true
+                }
+            },
             None => false,
         }
     }
@@ -81,6 +88,15 @@ impl Checker<'_> {
                     unit.factors.iter().map(|f| (f.name.clone(), f.power)).collect();
                 let (factor, udim) = match units::resolve(&factors) {
                     Ok(r) => r,
+                    // The grammar admits only known unit names, so a known name here means
+                    // its powers overflowed (`s*s*s*...`), not that it is unknown.
+                    Err(name) if units::unit(&name).is_some() => {
+                        self.report(
+                            Problem::BadPower { reason: "the resulting unit is too large" },
+                            unit.span,
+                        );
+                        return Value::Error;
+                    }
                     Err(name) => {
                         self.report(Problem::UnknownUnit { name, suggestion: None }, unit.span);
                         return Value::Error;
@@ -470,7 +486,7 @@ impl Checker<'_> {
                     }
                     None => None,
                 };
-                self.check_const_domain(x, xspan, |v| v >= 0.0, "the argument of `sqrt`");
+                self.check_const_domain(x, xspan, |v| v >= 0.0, "sqrt");
                 Value::Num { e: self.pool.unary(Func1::Sqrt, x, span), dim, unit: None }
             }
             _ => {
@@ -491,7 +507,7 @@ impl Checker<'_> {
                     _ => Func1::Tan,
                 };
                 if f == Func1::Ln {
-                    self.check_const_domain(x, xspan, |v| v > 0.0, "the argument of `ln`");
+                    self.check_const_domain(x, xspan, |v| v > 0.0, "ln");
                 }
                 Value::Num { e: self.pool.unary(f, x, span), dim: Some(Dim::NONE), unit: None }
             }
@@ -499,11 +515,12 @@ impl Checker<'_> {
     }
 
     /// Reports a constant argument outside a function's domain.
-    fn check_const_domain(&mut self, x: ExprId, span: Span, ok: impl Fn(f64) -> bool, what: &str) {
+    fn check_const_domain(&mut self, x: ExprId, span: Span, ok: impl Fn(f64) -> bool, function: &str) {
         if let Some(v) = self.pool.as_const(x)
             && !ok(v)
         {
-            self.report(Problem::NonFinite { what: format!("{what} ({v})") }, span);
+            // "`sqrt(-4)` is not a finite number": the result, not the argument, is at fault.
+            self.report(Problem::NonFinite { what: format!("`{function}({v})`") }, span);
         }
     }
 

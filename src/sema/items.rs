@@ -4,6 +4,7 @@
 //! Items are checked by kind, in the order their references need (parameters, vehicles,
 //! mounts, cargos, outputs, simulate, fatigue), so an item may refer to one written later.
 
+use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 use super::eval::{Scope, found_text};
@@ -46,23 +47,26 @@ impl Checker<'_> {
     pub(super) fn check_scenario(&mut self, root: &Loaded, name: String) -> Option<Scenario> {
         let mut scope = Scope::new();
         let items = &root.ast.items;
+        // The names offered as suggestions grow with the scope, one at a time: recomputing
+        // them for every item made a file of many items take quadratic time.
+        self.current_scope_names.clear();
         // Parameters, in order: each may use the ones before it.
         for item in items {
             if let ItemKind::Param { name, value } = &item.kind {
-                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
                 let mut v = self.eval(&scope, value);
                 if let Some(o) = self.take_override(&name.name) {
                     v = self.checked_override(&o, v, value.span);
                 }
                 let v = self.bind_param_value(name.name.clone(), v, value.span);
-                if !scope.bind(&name.name, v) {
+                if scope.bind(&name.name, v) {
+                    self.current_scope_names.push(name.name.clone());
+                } else {
                     self.report(Problem::Duplicate { kind: "parameter", name: name.name.clone() }, name.span);
                 }
             }
         }
         for item in items {
             if let ItemKind::Vehicle { name, body } = &item.kind {
-                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
                 let motion = self.motion(&scope, body);
                 let index = self.vehicles.len();
                 self.vehicles.push(Vehicle {
@@ -75,7 +79,6 @@ impl Checker<'_> {
         }
         for item in items {
             if let ItemKind::Mount { name, vehicle, body } = &item.kind {
-                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
                 let v = match scope.get(&vehicle.name) {
                     Some(Value::Ref(Ref::Vehicle(v))) => Some(*v),
                     Some(other) => {
@@ -104,21 +107,20 @@ impl Checker<'_> {
         }
         for item in items {
             if let ItemKind::Cargo { name, model, args, mount, body } = &item.kind {
-                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
                 self.cargo(&mut scope, name, model, args, mount, body, item.span);
             }
         }
         let mut outputs: Vec<Output> = Vec::new();
+        let mut output_index: HashMap<&str, usize> = HashMap::new();
         for item in items {
             if let ItemKind::Output { name, value } = &item.kind {
-                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
                 let v = self.eval(&scope, value);
                 let unit = match &v {
                     Value::Num { unit: Some(u), .. } => Some(u.clone()),
                     _ => None,
                 };
                 let Some((e, dim)) = self.expect_num(v, value.span, "an output", None) else { continue };
-                if let Some(prev) = outputs.iter().find(|o| o.name == name.name) {
+                if let Some(prev) = output_index.get(name.name.as_str()).map(|&i| &outputs[i]) {
                     let d = Diagnostic::new(
                         Problem::Duplicate { kind: "output", name: name.name.clone() },
                         name.span,
@@ -129,6 +131,7 @@ impl Checker<'_> {
                 }
                 let dim = dim.unwrap_or(Dim::NONE);
                 let _ = unit;
+                output_index.insert(&name.name, outputs.len());
                 outputs.push(Output {
                     name: name.name.clone(),
                     value: e,
@@ -140,10 +143,10 @@ impl Checker<'_> {
         }
         let simulate = self.simulate(&scope, items, root);
         let mut fatigue = Vec::new();
+        let mut fatigue_names: HashSet<&str> = HashSet::new();
         for item in items {
             if let ItemKind::Fatigue { name, body } = &item.kind {
-                self.current_scope_names = scope.names().into_iter().map(String::from).collect();
-                if fatigue.iter().any(|f: &FatigueBlock| f.name == name.name) {
+                if !fatigue_names.insert(&name.name) {
                     self.report(
                         Problem::Duplicate { kind: "fatigue block", name: name.name.clone() },
                         name.span,
@@ -172,7 +175,9 @@ impl Checker<'_> {
     }
 
     fn bind_top(&mut self, scope: &mut Scope, name: &ast::Ident, value: Value) {
-        if !scope.bind(&name.name, value) {
+        if scope.bind(&name.name, value) {
+            self.current_scope_names.push(name.name.clone());
+        } else {
             self.report(Problem::Duplicate { kind: "name", name: name.name.clone() }, name.span);
         }
     }
@@ -185,7 +190,9 @@ impl Checker<'_> {
         if self.mounts.is_empty() {
             self.report(Problem::MissingItem { what: "`mount`" }, at_start);
         }
-        if self.cargos.is_empty() {
+        // A cargo item whose model or mount is unknown has been reported already: only a
+        // scenario that writes none lacks one.
+        if !root.ast.items.iter().any(|i| matches!(i.kind, ItemKind::Cargo { .. })) {
             self.report(Problem::MissingItem { what: "`cargo`" }, at_start);
         }
         if let Some(s) = simulate
@@ -476,7 +483,7 @@ impl Checker<'_> {
                 self.param_vector3(v, s, "the position of a mount", Dim::LENGTH).unwrap_or([zero; 3])
             }
             None => {
-                self.report(Problem::MissingProperty { element: "mount", name: "at" }, body.span);
+                self.missing_property(&props, "mount", "at");
                 [zero; 3]
             }
         };
@@ -651,9 +658,14 @@ impl Checker<'_> {
                 let suggestion = suggest(&model.name, names);
                 self.report(Problem::UnknownFunction { name: model.name.clone(), suggestion }, model.span);
             }
+            // Bound all the same, so its uses do not report it as unknown again.
+            self.bind_top(scope, name, Value::Error);
             return;
         };
-        let Some(mount_index) = mount_index else { return };
+        let Some(mount_index) = mount_index else {
+            self.bind_top(scope, name, Value::Error);
+            return;
+        };
         let mut evaluated = Vec::with_capacity(args.len());
         for a in args {
             let value = self.eval(scope, &a.value);
@@ -666,8 +678,10 @@ impl Checker<'_> {
             });
         }
         let c = self.new_cargo(&name.name, &model.name, mount_index, span);
+        // The model's own names are offered while it is instantiated; then the scenario's again.
+        let scenario_names = std::mem::take(&mut self.current_scope_names);
         self.instantiate_model(c, &def, evaluated, model.span, false);
-        self.current_scope_names = scope.names().into_iter().map(String::from).collect();
+        self.current_scope_names = scenario_names;
         let start = self.start(scope, c, body);
         self.cargos[c].start = start;
         self.check_supported(c);
@@ -779,21 +793,23 @@ impl Checker<'_> {
     pub(super) fn check_supported(&mut self, c: usize) {
         let cargo = &self.cargos[c];
         let n = cargo.particles.len();
+        // Neighbours through springs and dampers, built once: a search that scanned every
+        // link for every particle took minutes for a column of 100,000 particles.
+        let mut neighbours: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for l in cargo.springs.iter().chain(&cargo.dampers) {
+            if l.a < n && l.b < n {
+                neighbours[l.a].push(l.b);
+                neighbours[l.b].push(l.a);
+            }
+        }
         let mut supported = vec![false; n];
-        let mut stack: Vec<usize> = cargo.contacts.iter().map(|k| k.particle).collect();
+        let mut stack: Vec<usize> = cargo.contacts.iter().map(|k| k.particle).filter(|&p| p < n).collect();
         while let Some(p) = stack.pop() {
             if supported[p] {
                 continue;
             }
             supported[p] = true;
-            for l in cargo.springs.iter().chain(&cargo.dampers) {
-                if l.a == p && !supported[l.b] {
-                    stack.push(l.b);
-                }
-                if l.b == p && !supported[l.a] {
-                    stack.push(l.a);
-                }
-            }
+            stack.extend(neighbours[p].iter().copied().filter(|&q| !supported[q]));
         }
         let unsupported: Vec<(String, Span)> = cargo
             .particles
@@ -825,7 +841,7 @@ impl Checker<'_> {
             Some((Value::Symbol(w), _)) if w == "end" => Until::End,
             Some((v, s)) => Until::Time(self.positive_const(&v, s, "`until`", Dim::TIME)?),
             None => {
-                self.report(Problem::MissingProperty { element: "simulate block", name: "until" }, body.span);
+                self.missing_property(&props, "simulate block", "until");
                 return None;
             }
         };
@@ -886,10 +902,7 @@ impl Checker<'_> {
             Some((v, s)) => self.material_value(scope, v, s),
             None => {
                 if matches!(method, Method::StrainLife { .. }) {
-                    self.report(
-                        Problem::MissingProperty { element: "fatigue block", name: "material" },
-                        body.span,
-                    );
+                    self.missing_property(&props, "fatigue block", "material");
                 }
                 None
             }
@@ -918,7 +931,7 @@ impl Checker<'_> {
             },
         };
         let Some(stress_ast) = stress_ast else {
-            self.report(Problem::MissingProperty { element: "fatigue block", name: "stress" }, body.span);
+            self.missing_property(&props, "fatigue block", "stress");
             return None;
         };
         let mut cases = Vec::new();
@@ -940,11 +953,16 @@ impl Checker<'_> {
                     Some((v, _)) => {
                         inner.bind("load", v);
                     }
-                    None => self.report(Problem::MissingProperty { element: "case", name: "load" }, b.span),
+                    None => {
+                        self.missing_property(&cp, "case", "load");
+                        // Bound all the same, so the stress does not report `load` again.
+                        inner.bind("load", Value::Error);
+                    }
                 }
             }
-            self.current_scope_names = inner.names().into_iter().map(String::from).collect();
+            self.current_scope_names.push("load".into());
             let stress = self.eval(&inner, &stress_ast);
+            self.current_scope_names.pop();
             let Some((e, _)) =
                 self.expect_num(stress, stress_ast.span, "the stress of a fatigue block", Some(Dim::STRESS))
             else {

@@ -25,6 +25,7 @@ use crate::ir::expr::{ExprId, ExprPool, Node};
 use crate::syntax::{self, ast};
 pub use eval::Scope;
 pub use loader::{LoadError, Loader, MemoryLoader};
+pub use model::MAX_ITERATIONS;
 pub use scenario::Scenario;
 use scenario::{Cargo, Mount, ParamDef, Signal, Vehicle};
 use value::{Ref, Value};
@@ -211,7 +212,8 @@ impl<'a> Checker<'a> {
                 let valid = e.utf8_error().valid_up_to();
                 let lossy = String::from_utf8_lossy(e.as_bytes()).into_owned();
                 let file = self.sources.add(name, lossy);
-                let span = Span::new(file, valid..valid + 1);
+                // The lossy text has U+FFFD where the first bad byte was: underline all of it.
+                let span = Span::new(file, valid..valid + char::REPLACEMENT_CHARACTER.len_utf8());
                 self.report(Problem::NotUtf8, error_span.unwrap_or(span));
                 return None;
             }
@@ -237,7 +239,7 @@ impl<'a> Checker<'a> {
                     LoadError::Unreadable(r) => r,
                 };
                 self.report(
-                    Problem::MissingDataFile { path: display.to_string(), reason },
+                    Problem::UnreadableFile { path: display.to_string(), reason },
                     Span::new(file, 0..0),
                 );
                 None
@@ -246,18 +248,18 @@ impl<'a> Checker<'a> {
     }
 
     /// Resolves the imports of a file, depth first, detecting cycles; collects definitions.
-    fn load_imports(&mut self, loaded: &Loaded, dir: &Path, chain: &mut Vec<String>) {
+    ///
+    /// `chain` holds the files on the current import path, root first, as (the name to show:
+    /// the module path as written, or the root's file name; the file's name in the sources).
+    /// A cycle is a file that is already on the path, however the import that reaches it is
+    /// spelt (`use first` from a sibling, `use lib.first` from the parent folder).
+    fn load_imports(&mut self, loaded: &Loaded, dir: &Path, chain: &mut Vec<(String, String)>) {
         for item in &loaded.ast.items {
             let ast::ItemKind::Use { path } = &item.kind else { continue };
             let dotted: Vec<&str> = path.iter().map(|p| p.name.as_str()).collect();
             let module = dotted.join(".");
-            if chain.contains(&module) {
-                let mut cycle = chain.clone();
-                cycle.push(module.clone());
-                self.report(Problem::ImportCycle { chain: cycle }, item.span);
-                continue;
-            }
-            if chain.len() >= MAX_IMPORT_DEPTH {
+            // The root is on the chain but is not an import.
+            if chain.len() > MAX_IMPORT_DEPTH {
                 self.report(Problem::ImportTooDeep { limit: MAX_IMPORT_DEPTH }, item.span);
                 continue;
             }
@@ -279,12 +281,18 @@ impl<'a> Checker<'a> {
                     }
                 }
             };
+            if let Some(first) = chain.iter().position(|(_, file)| *file == name) {
+                let mut cycle: Vec<String> = chain[first..].iter().map(|(shown, _)| shown.clone()).collect();
+                cycle.push(module);
+                self.report(Problem::ImportCycle { chain: cycle }, item.span);
+                continue;
+            }
             // A module imported twice along different paths is loaded once.
             if self.sources_has(&name) {
                 continue;
             }
             let Some(imported) = self.add_and_parse(&name, bytes, Some(item.span)) else { continue };
-            chain.push(module);
+            chain.push((module, name));
             self.load_imports(&imported, &next_dir, chain);
             chain.pop();
             self.collect_definitions(&imported, false);
@@ -342,7 +350,8 @@ impl<'a> Checker<'a> {
 
     fn check_root(&mut self, root: Loaded, path: &Path) -> Option<Checked> {
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        let mut chain = vec![];
+        let root_name = self.sources.file(root.file).name.clone();
+        let mut chain = vec![(root_name.clone(), root_name)];
         self.load_imports(&root, &dir, &mut chain);
         self.collect_definitions(&root, true);
         self.base_dirs.push(dir);
@@ -357,6 +366,11 @@ impl<'a> Checker<'a> {
         self.check_definitions(&root);
         if !is_scenario {
             return Some(Checked::Library);
+        }
+        // A syntax error drops the item it is in. Checking the scenario without that item
+        // would report its absence, and every use of its names, as errors of their own.
+        if self.diags.as_slice().iter().any(|d| d.problem.code().starts_with("E01")) {
+            return None;
         }
         let name =
             path.file_stem().map_or_else(|| "scenario".to_string(), |s| s.to_string_lossy().into_owned());
@@ -377,15 +391,15 @@ impl<'a> Checker<'a> {
         self.pool.leaf(Node::Signal(id), span)
     }
 
-    /// The current parameter values.
-    fn param_values(&self) -> Vec<f64> {
-        self.params.iter().map(|p| p.value).collect()
-    }
-
     /// The value of a parameter expression with the current parameter values.
     fn eval_now(&self, e: ExprId) -> Option<f64> {
-        let values = self.param_values();
-        self.pool.eval_params(e, &values)
+        // Read the parameters in place: copying them all for every evaluation made a file
+        // of many parameters take quadratic time.
+        let mut memo = HashMap::new();
+        self.pool.eval_with(e, &mut memo, &mut |node| match node {
+            Node::Param(i) => self.params.get(i as usize).map(|p| p.value),
+            _ => None,
+        })
     }
 
     /// Marks every parameter `e` depends on as structural.

@@ -20,6 +20,8 @@ pub const MAX_ITERATIONS: usize = 1_000_000;
 /// The properties found in a block, taken one by one by the code that knows their meaning.
 pub(super) struct Props {
     entries: Vec<(String, Value, Span, Span)>,
+    /// Known property names that an unknown property was reported as a likely typo of.
+    misspelt: Vec<String>,
     /// The block's span (for missing properties).
     pub span: Span,
 }
@@ -27,7 +29,13 @@ pub(super) struct Props {
 impl Props {
     /// No properties (for calls whose arguments are filled in one by one).
     pub fn empty(span: Span) -> Props {
-        Props { entries: Vec::new(), span }
+        Props { entries: Vec::new(), misspelt: Vec::new(), span }
+    }
+
+    /// Whether an unknown property of the block was reported as a typo of `name`: then a
+    /// missing `name` is that same mistake, already reported.
+    pub fn is_misspelt(&self, name: &str) -> bool {
+        self.misspelt.iter().any(|m| m == name)
     }
 
     /// Adds a property.
@@ -60,10 +68,12 @@ impl Checker<'_> {
         known: &[&str],
     ) -> Props {
         let mut entries: Vec<(String, Value, Span, Span)> = Vec::new();
+        let mut misspelt = Vec::new();
         for p in &block.properties {
             let name = p.name.name.as_str();
             if !known.contains(&name) {
                 let suggestion = suggest(name, known.iter().copied());
+                misspelt.extend(suggestion.clone());
                 self.report(
                     Problem::UnknownProperty { element, name: name.to_string(), suggestion },
                     p.name.span,
@@ -82,7 +92,14 @@ impl Checker<'_> {
             let value = self.eval(scope, &p.value);
             entries.push((name.to_string(), value, p.value.span, p.name.span));
         }
-        Props { entries, span: block.span }
+        Props { entries, misspelt, span: block.span }
+    }
+
+    /// Reports a required property that is missing, unless it is only misspelt (reported).
+    pub(super) fn missing_property(&mut self, props: &Props, element: &'static str, name: &'static str) {
+        if !props.is_misspelt(name) {
+            self.report(Problem::MissingProperty { element, name }, props.span);
+        }
     }
 
     /// A numeric property of a given dimension that must be known before the run (it may
@@ -99,7 +116,7 @@ impl Checker<'_> {
             return match default {
                 Some(v) => Some(self.pool.constant(v, props.span)),
                 None => {
-                    self.report(Problem::MissingProperty { element, name }, props.span);
+                    self.missing_property(props, element, name);
                     None
                 }
             };
@@ -339,6 +356,13 @@ impl Checker<'_> {
                     );
                     return Value::Error;
                 }
+                // An overflow such as `1e300 * 1e300` (NaN stands for a value not known yet).
+                // Named without its cargo, as written: a default is checked once per cargo.
+                if self.eval_now(e).is_some_and(f64::is_infinite) {
+                    let written = full_name.rsplit('.').next().unwrap_or(&full_name);
+                    self.report(Problem::NonFinite { what: format!("the parameter `{written}`") }, span);
+                    return Value::Error;
+                }
                 let p = self.add_param(full_name, dim, e, span);
                 Value::Num { e: p, dim: Some(dim), unit }
             }
@@ -545,6 +569,16 @@ impl Checker<'_> {
     ) {
         let mass = mass.unwrap_or_else(|| self.pool.constant(f64::NAN, span));
         let start = self.cargos[c].particles.len();
+        let value = match count {
+            None => Value::Ref(Ref::Particle { cargo: c, index: start }),
+            Some(n) => Value::Ref(Ref::ParticleArray { cargo: c, start, len: n }),
+        };
+        // A second particle of the same name is reported and left out: the name keeps
+        // meaning the first, and the second is not a particle nothing can reach.
+        if !scope.bind(&name.name, value) {
+            self.report(Problem::Duplicate { kind: "name", name: name.name.clone() }, name.span);
+            return;
+        }
         match count {
             None => {
                 self.cargos[c].particles.push(Particle { name: name.name.clone(), mass, span: name.span })
@@ -558,13 +592,6 @@ impl Checker<'_> {
                     });
                 }
             }
-        }
-        let value = match count {
-            None => Value::Ref(Ref::Particle { cargo: c, index: start }),
-            Some(n) => Value::Ref(Ref::ParticleArray { cargo: c, start, len: n }),
-        };
-        if !scope.bind(&name.name, value) {
-            self.report(Problem::Duplicate { kind: "name", name: name.name.clone() }, name.span);
         }
     }
 
@@ -612,6 +639,9 @@ impl Checker<'_> {
                 return None;
             }
             (Value::Error, _) => return None,
+            // A parameter without a value, in a model checked on its own: it may well be
+            // given a particle (of another cargo) when the model is used.
+            (Value::Num { dim: None, .. }, _) => return None,
             (other, _) => {
                 self.report(
                     Problem::WrongKind {
@@ -681,20 +711,24 @@ impl Checker<'_> {
             self.report(Problem::Duplicate { kind: "contact", name: name.name.clone() }, name.span);
             return;
         }
-        let (Some(particle), Some(stiffness), Some(damping), Some(shelf_mass), Some(restitution), Some(law)) =
-            (p, stiffness, damping, shelf_mass, restitution, law)
-        else {
+        let Some(particle) = p else {
+            // Bound all the same, so its uses do not report it as unknown again.
+            scope.bind(&name.name, Value::Error);
             return;
         };
+        // A property in error has been reported (so the scenario will not be used): a
+        // placeholder stands in for it, and the contact still exists for the names that
+        // refer to it and for the check that every particle is supported.
+        let placeholder = self.pool.constant(f64::NAN, body.span);
         let index = self.cargos[c].contacts.len();
         self.cargos[c].contacts.push(Contact {
             name: name.name.clone(),
             particle,
-            stiffness,
-            damping,
-            law,
-            shelf_mass,
-            restitution,
+            stiffness: stiffness.unwrap_or(placeholder),
+            damping: damping.unwrap_or(placeholder),
+            law: law.unwrap_or(ContactLaw::CompressionOnly),
+            shelf_mass: shelf_mass.unwrap_or(placeholder),
+            restitution: restitution.unwrap_or(placeholder),
             span,
         });
         if !scope.bind(&name.name, Value::Ref(Ref::Contact { cargo: c, index })) {
@@ -706,6 +740,10 @@ impl Checker<'_> {
     pub(super) fn check_positive(&mut self, e: ExprId, what: &str, span: Span, strict: bool) {
         let Some(v) = self.eval_now(e) else { return };
         if v.is_nan() {
+            return;
+        }
+        if v.is_infinite() {
+            self.report(Problem::NonFinite { what: what.to_string() }, span);
             return;
         }
         let bad = if strict { v <= 0.0 } else { v < 0.0 };

@@ -38,7 +38,9 @@ pub const UNIT_NAMES: [&str; 32] = [
 
 /// Parses a whole file. Errors go to `diags`; the returned tree holds every item that parsed.
 pub fn parse_file(file: FileId, text: &str, diags: &mut Diagnostics) -> File {
-    let docs = file_docs(text);
+    // Editors on Windows may start a UTF-8 file with a byte order mark: it is not text.
+    let body_start = if text.starts_with('\u{feff}') { '\u{feff}'.len_utf8() } else { 0 };
+    let docs = file_docs(&text[body_start..]);
     let mut items = Vec::new();
     if text.len() > MAX_FILE_BYTES {
         diags.report(
@@ -50,13 +52,15 @@ pub fn parse_file(file: FileId, text: &str, diags: &mut Diagnostics) -> File {
     let nesting = scan_nesting(file, text, diags);
     let unclosed = nesting.unclosed;
     let mut too_deep = nesting.too_deep.into_iter().peekable();
-    let mut pos = 0;
+    let mut pos = body_start;
     loop {
         pos = skip_trivia(text, pos);
         if pos >= text.len() {
             break;
         }
-        let resume = next_item_start(text, pos + 1);
+        // Resume after the first character, which need not be one byte long.
+        let first_len = text[pos..].chars().next().map_or(1, char::len_utf8);
+        let resume = next_item_start(text, pos + first_len);
         // Skip an item whose brackets nest too deeply: pest would recurse into it.
         while too_deep.peek().is_some_and(|&p| p < pos) {
             too_deep.next();
@@ -84,6 +88,7 @@ pub fn parse_file(file: FileId, text: &str, diags: &mut Diagnostics) -> File {
                 }
             }
             Err(error) => {
+                let error = with_attempts(error, || StowGrammar::parse(Rule::item_entry, &text[pos..]));
                 report_syntax_error(&builder, &error, unclosed, diags);
                 pos = resume;
             }
@@ -102,10 +107,28 @@ pub fn parse_value(file: FileId, text: &str, diags: &mut Diagnostics) -> Option<
             Some(cx.value(value))
         }
         Err(error) => {
+            let error = with_attempts(error, || StowGrammar::parse(Rule::standalone_value, text));
             report_syntax_error(&builder, &error, None, diags);
             None
         }
     }
+}
+
+/// The error with the tokens pest tried recorded, which syntax errors are described from:
+/// `error` itself if it has them, else the error of parsing again with recording on.
+///
+/// Recording makes parsing about three times slower, so it is turned on only at the first
+/// syntax error. The switch is process-wide and only ever turned on, so a parse on another
+/// thread never loses it, and every error is described from its tokens either way.
+fn with_attempts<T>(
+    error: pest::error::Error<Rule>,
+    parse_again: impl FnOnce() -> Result<T, pest::error::Error<Rule>>,
+) -> pest::error::Error<Rule> {
+    if error.parse_attempts().is_some_and(|a| !a.expected_tokens().is_empty()) {
+        return error;
+    }
+    pest::set_error_detail(true);
+    parse_again().err().unwrap_or(error)
 }
 
 /// The `//!` lines at the top of a file.
@@ -234,6 +257,42 @@ fn scan_nesting(file: FileId, text: &str, diags: &mut Diagnostics) -> Nesting {
     Nesting { too_deep, unclosed }
 }
 
+/// The innermost bracket still open at the end of `text`, and its offset (strings and
+/// comments skipped).
+fn innermost_open(text: &str) -> Option<(char, usize)> {
+    let bytes = text.as_bytes();
+    let mut open: Vec<(u8, usize)> = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'/' if bytes.get(i + 1) == Some(&b'/') => {
+                i = text[i..].find('\n').map_or(bytes.len(), |n| i + n);
+                continue;
+            }
+            b'"' => {
+                i += 1;
+                while i < bytes.len() && bytes[i] != b'"' && bytes[i] != b'\n' {
+                    i += if bytes[i] == b'\\' { 2 } else { 1 };
+                }
+            }
+            c @ (b'(' | b'[' | b'{') => open.push((c, i)),
+            c @ (b')' | b']' | b'}') => {
+                let want = match c {
+                    b')' => b'(',
+                    b']' => b'[',
+                    _ => b'{',
+                };
+                if open.last().is_some_and(|&(o, _)| o == want) {
+                    open.pop();
+                }
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    open.last().map(|&(c, at)| (c as char, at))
+}
+
 /// Turns a pest error into a located diagnostic in the author's terms.
 fn report_syntax_error(
     b: &Builder,
@@ -245,6 +304,21 @@ fn report_syntax_error(
         pest::error::InputLocation::Pos(p) => p,
         pest::error::InputLocation::Span((s, _)) => s,
     };
+    // pest names only the rules it tried, at the furthest place a rule was tried, which can
+    // be well before the mistake (a missing `,` between arguments is a literal, not a rule).
+    // The parse attempts also hold the literal tokens tried at the furthest place reached.
+    let attempts = error.parse_attempts().filter(|a| !a.expected_tokens().is_empty());
+    // A reserved word where a name should be: the attempts are those of the look-ahead that
+    // refused it, past its end. Say what was expected at the word.
+    let at_keyword = {
+        let here = &b.text[b.base + rel..];
+        ["if", "else"].iter().any(|k| {
+            here.starts_with(k)
+                && !here[k.len()..].starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_')
+        })
+    };
+    let attempts = attempts.filter(|_| !at_keyword);
+    let rel = attempts.as_ref().map_or(rel, |a| a.max_position.max(rel));
     let at = b.base + rel;
     let rest = &b.text[at..];
     // At the very end of the file, "expected `}`" helps less than pointing at what is open.
@@ -255,7 +329,18 @@ fn report_syntax_error(
         return;
     }
     let word_len = rest.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(rest.len());
-    if word_len > 0 && follows_number(&b.text[..at]) && !rest.starts_with(|c: char| c.is_ascii_digit()) {
+    // `1 b = 2` is a missing separator before a property or argument, not a unit `b`.
+    let before_equals = {
+        let after = rest[word_len..].trim_start_matches([' ', '\t']);
+        after.starts_with('=') && !after.starts_with("==")
+    };
+    let keyword = matches!(&rest[..word_len], "if" | "else");
+    if word_len > 0
+        && !before_equals
+        && !keyword
+        && follows_number(&b.text[..at])
+        && !rest.starts_with(|c: char| c.is_ascii_digit())
+    {
         let name = &rest[..word_len];
         diags.report(
             Problem::UnknownUnit { name: name.to_string(), suggestion: suggest(name, UNIT_NAMES) },
@@ -263,10 +348,24 @@ fn report_syntax_error(
         );
         return;
     }
-    let expected = match error.variant {
-        pest::error::ErrorVariant::ParsingError { ref positives, .. } => describe_expected(positives),
-        pest::error::ErrorVariant::CustomError { ref message } => message.clone(),
+    let expected = match (&attempts, &error.variant) {
+        // pest does not export the token type; its `Display` is the token's text, or
+        // `a..z` for a character range.
+        (Some(a), _) => {
+            let tokens: Vec<String> = a.expected_tokens().iter().map(ToString::to_string).collect();
+            describe_expected_tokens(&tokens)
+        }
+        (None, pest::error::ErrorVariant::ParsingError { positives, .. }) => describe_expected(positives),
+        (None, pest::error::ErrorVariant::CustomError { message }) => message.clone(),
     };
+    // A bracket left open lets pest read on to the next item, which is not the mistake.
+    if next_item_start(b.text, at) == at
+        && let Some((delimiter, open_at)) = innermost_open(&b.text[b.base..at])
+    {
+        let open_at = b.base + open_at;
+        diags.report(Problem::Unclosed { delimiter }, Span::new(b.file, open_at..open_at + 1));
+        return;
+    }
     let (found, len) = describe_found(rest);
     diags.report(Problem::Syntax { expected, found }, Span::new(b.file, at..at + len));
 }
@@ -317,7 +416,8 @@ fn describe_expected(positives: &[Rule]) -> String {
             | Rule::ne => "an operator",
             Rule::unit_expr | Rule::unit_factor | Rule::unit_name => "a unit",
             Rule::unit_power => "a whole-number power",
-            Rule::field | Rule::index => "`.` or `[`",
+            // A field or an index may follow any value, like an operator; never the mistake.
+            Rule::field | Rule::index => "an operator",
             Rule::block | Rule::model_body => "`{`",
             Rule::property | Rule::case_entry => "a property `name = value`",
             Rule::particle_el
@@ -347,6 +447,8 @@ fn describe_expected(positives: &[Rule]) -> String {
             Rule::array_len => "`[`",
             Rule::shelf_kw => "`shelf`",
             Rule::keyword => "a keyword",
+            Rule::if_kw => "`if`",
+            Rule::else_kw => "`else`",
             Rule::EOI => "the end of the file",
             Rule::standalone_value => "a value",
             _ => "something else",
@@ -361,6 +463,73 @@ fn describe_expected(positives: &[Rule]) -> String {
         [init @ .., last] => format!("{} or {}", init.join(", "), last),
     }
 }
+
+/// Says what the grammar would have accepted, from the tokens pest tried where it stopped,
+/// grouped into the author's terms: "`,`, `)` or an operator".
+fn describe_expected_tokens(tokens: &[String]) -> String {
+    const OPERATORS: [&str; 11] = ["+", "-", "*", "/", "^", "<", "<=", ">", ">=", "==", "!="];
+    const VALUE_STARTS: [&str; 5] = ["(", "\"", "{", "-", "if"];
+    let is_range = |t: &str| {
+        let c: Vec<char> = t.chars().collect();
+        c.len() == 4 && c[1] == '.' && c[2] == '.'
+    };
+    let ranges = tokens.iter().any(|t| is_range(t));
+    let texts: Vec<&str> =
+        tokens.iter().map(String::as_str).filter(|t| !is_range(t) && *t != "BUILTIN_RULE").collect();
+    let has = |t: &str| texts.contains(&t);
+    let value = has("(") && has("\"");
+    let operator = OPERATORS.iter().filter(|o| has(o)).count() >= 3;
+    let unit = texts.iter().filter(|t| UNIT_NAMES.contains(t)).count() >= 5;
+    let item = has("param") && has("model");
+    let element = has("particle") && has("spring");
+    // Inside brackets, and before a value that continues a line, a line break is only
+    // spacing: never what is missing there.
+    let line_break = (has("\n") || has(";")) && !has(")") && !has("]") && !has(",") && !value;
+    let mut names: Vec<String> = Vec::new();
+    for t in &texts {
+        let skip = matches!(*t, " " | "\t" | "//" | "\r" | "\r\n" | "\n" | ";")
+            || (operator && (OPERATORS.contains(t) || matches!(*t, "." | "[" | "..")))
+            || (value && (VALUE_STARTS.contains(t) || *t == "."))
+            || (unit && (UNIT_NAMES.contains(t) || t.len() <= 3 && t.chars().all(|c| c.is_ascii_alphabetic())))
+            || (item && ITEM_KEYWORDS.contains(t))
+            || (element && ELEMENT_KEYWORDS.contains(t))
+            // The exponent of a number, `1e5`: never what the author missed.
+            || t.eq_ignore_ascii_case("e")
+            // The `_` a name may start with goes with the letters of "a name".
+            || (ranges && *t == "_");
+        if !skip {
+            names.push(format!("`{t}`"));
+        }
+    }
+    if item {
+        names.push("an item (`use`, `param`, `model`, `material`, `vehicle`, `mount`, `cargo`, `output`, `simulate`, `fatigue`)".into());
+    }
+    if element {
+        names.push("an element (`particle`, `spring`, `damper`, `contact`, `output`, `let`, `for`)".into());
+    }
+    if value {
+        names.push("a value".into());
+    } else if ranges {
+        names.push("a name".into());
+    }
+    if operator {
+        names.push("an operator".into());
+    }
+    if unit {
+        names.push("a unit".into());
+    }
+    if line_break {
+        names.push("a line break".into());
+    }
+    match names.as_slice() {
+        [] => "something else".into(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} or {}", init.join(", "), last),
+    }
+}
+
+/// Words that start an element of a model body.
+const ELEMENT_KEYWORDS: [&str; 7] = ["particle", "spring", "damper", "contact", "output", "let", "for"];
 
 /// Names the token at the start of `rest`, and its length in bytes.
 fn describe_found(rest: &str) -> (String, usize) {
@@ -731,13 +900,23 @@ impl<'t> Cx<'t, '_> {
                 }
                 _ => current = Some(self.primary(part)),
             }
+            // Stop a long chain of `.field` or `[index]` as soon as it is too deep: building
+            // (and later dropping) a deeper tree would recurse past the stack.
+            if current.as_ref().is_some_and(|(_, depth)| *depth > MAX_DEPTH) {
+                return self.too_deep(span);
+            }
         }
         let (expr, depth) = current.unwrap_or_else(|| (self.error_expr(span), 1));
         if depth + negations.len() > MAX_DEPTH {
-            self.diags.report(Problem::NestingTooDeep { limit: MAX_DEPTH }, span);
-            return Operand { expr: self.error_expr(span), depth: MAX_DEPTH + 1, negations: Vec::new() };
+            return self.too_deep(span);
         }
         Operand { expr, depth, negations }
+    }
+
+    /// Reports an operand nested too deeply, once, and stands a placeholder leaf in for it.
+    fn too_deep(&mut self, span: Span) -> Operand {
+        self.diags.report(Problem::NestingTooDeep { limit: MAX_DEPTH }, span);
+        Operand { expr: self.error_expr(span), depth: 1, negations: Vec::new() }
     }
 
     fn primary(&mut self, pair: Pair<'_, Rule>) -> (Expr, usize) {
@@ -792,26 +971,7 @@ impl<'t> Cx<'t, '_> {
                 let depth = props.iter().map(|p| expr_depth(&p.value)).max().unwrap_or(0) + 1;
                 (Expr { kind: ExprKind::Record(props), span }, depth)
             }
-            Rule::if_expr => {
-                let mut parts: Vec<Pair<'_, Rule>> = pair.into_inner().collect();
-                if parts.len() != 3 {
-                    return (self.error_expr(span), 1);
-                }
-                let otherwise_pair = parts.pop().map(|p| (p.as_rule() == Rule::if_expr, p));
-                let then = parts.pop().map(|p| self.expr(p));
-                let cond = parts.pop().map(|p| self.expr(p));
-                let otherwise =
-                    otherwise_pair.map(|(is_if, p)| if is_if { self.primary(p).0 } else { self.expr(p) });
-                match (cond, then, otherwise) {
-                    (Some(c), Some(t), Some(o)) => {
-                        let depth = expr_depth(&c).max(expr_depth(&t)).max(expr_depth(&o)) + 1;
-                        let kind =
-                            ExprKind::If { cond: Box::new(c), then: Box::new(t), otherwise: Box::new(o) };
-                        (Expr { kind, span }, depth)
-                    }
-                    _ => (self.error_expr(span), 1),
-                }
-            }
+            Rule::if_expr => self.if_chain(pair),
             Rule::call => {
                 let (callee, args) = self.call_parts(pair);
                 let depth = args.iter().map(|a| expr_depth(&a.value)).max().unwrap_or(0) + 1;
@@ -822,16 +982,56 @@ impl<'t> Cx<'t, '_> {
         }
     }
 
+    /// `if c0 { t0 } else if c1 { t1 } ... else { e }`, folded from the right into nested
+    /// [`ExprKind::If`] nodes without recursion. A chain deeper than [`MAX_DEPTH`] is reported
+    /// once and replaced by a placeholder leaf.
+    fn if_chain(&mut self, pair: Pair<'_, Rule>) -> (Expr, usize) {
+        let span = self.span(&pair);
+        let mut branch_starts = Vec::new();
+        let mut exprs = Vec::new();
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::if_kw => branch_starts.push(self.span(&p)),
+                Rule::else_kw => {}
+                _ => exprs.push(p),
+            }
+        }
+        // The pairs are cond, then, cond, then, ..., otherwise.
+        if exprs.len() < 3 || exprs.len() % 2 == 0 || branch_starts.len() != exprs.len() / 2 {
+            return (self.error_expr(span), 1);
+        }
+        // Reported here, once; the placeholder is a leaf, so no enclosing node reports again.
+        if branch_starts.len() >= MAX_DEPTH {
+            self.diags.report(Problem::NestingTooDeep { limit: MAX_DEPTH }, span);
+            return (self.error_expr(span), 1);
+        }
+        let mut built: Vec<Expr> = exprs.into_iter().map(|p| self.expr(p)).collect();
+        let Some(mut result) = built.pop() else { return (self.error_expr(span), 1) };
+        let mut depth = expr_depth(&result);
+        while let (Some(then), Some(cond), Some(start)) = (built.pop(), built.pop(), branch_starts.pop()) {
+            depth = depth.max(expr_depth(&cond)).max(expr_depth(&then)) + 1;
+            let kind =
+                ExprKind::If { cond: Box::new(cond), then: Box::new(then), otherwise: Box::new(result) };
+            result = Expr { kind, span: start.to(span) };
+        }
+        if depth > MAX_DEPTH {
+            self.diags.report(Problem::NestingTooDeep { limit: MAX_DEPTH }, span);
+            return (self.error_expr(span), 1);
+        }
+        (result, depth)
+    }
+
     fn number(&mut self, pair: Pair<'_, Rule>) -> Expr {
         let span = self.span(&pair);
         let text = pair.as_str();
         let value = text.parse::<f64>().unwrap_or(f64::NAN);
-        if !value.is_finite() {
+        // 1e-400 underflows to zero: as wrong as an overflow for a physical constant.
+        let underflow =
+            value == 0.0 && text.bytes().any(|b| (b'1'..=b'9').contains(&b)) && !mantissa_is_zero(text);
+        if !value.is_finite() || underflow {
             self.diags.report(Problem::NumberOutOfRange { text: text.to_string() }, span);
-        } else if value == 0.0 && text.bytes().any(|b| (b'1'..=b'9').contains(&b)) && !mantissa_is_zero(text)
-        {
-            // 1e-400 underflows to zero: as wrong as an overflow for a physical constant.
-            self.diags.report(Problem::NumberOutOfRange { text: text.to_string() }, span);
+            // The placeholder keeps the checker from reporting the infinity or the zero again.
+            return self.error_expr(span);
         }
         Expr { kind: ExprKind::Number(value), span }
     }
