@@ -43,6 +43,21 @@ fn exercised_codes() -> BTreeSet<String> {
     let mut codes = BTreeSet::new();
     let fixtures = crate_root().join("tests/fixtures");
     // Not `parse/ok`: those files are not scenarios, and what they provoke is beside the point.
+    for stage in ["run/err", "run/ok"] {
+        let folder = fixtures.join(stage);
+        for file in stow_files(&folder) {
+            let name = file.file_name().expect("a name").to_owned();
+            let run = crate::run::run_in_folder(
+                &folder,
+                Path::new(&name),
+                stow::pipeline::BackendKind::Interpreter,
+            );
+            codes.extend(run.outcome.codes().into_iter().map(String::from));
+        }
+    }
+    for outcome in crate::run::run_outcomes_beyond_fixtures() {
+        codes.extend(outcome.codes().into_iter().map(String::from));
+    }
     for stage in ["parse/err", "check/err", "check/ok"] {
         let folder = fixtures.join(stage);
         for file in stow_files(&folder) {

@@ -128,14 +128,26 @@ fn the_limits_are_the_implementations() {
 }
 
 /// The messages shown for the codes without a `stow` example (they need more than one file
-/// of text) are the ones the special cases of `check` produce.
+/// of text, or a run) are the ones the special cases of `check` and the run fixtures produce.
 #[test]
 fn messages_shown_without_an_example_are_produced() {
     let doc = language_md();
-    let produced: Vec<String> = crate::check::outcomes_beyond_fixtures()
-        .iter()
-        .flat_map(|o| o.short().lines().map(String::from).collect::<Vec<_>>())
-        .collect();
+    let mut outcomes = crate::check::outcomes_beyond_fixtures();
+    outcomes.extend(crate::run::run_outcomes_beyond_fixtures());
+    for stage in ["run/err", "run/ok"] {
+        let folder = crate::support::crate_root().join("tests/fixtures").join(stage);
+        for file in crate::support::stow_files(&folder) {
+            let name = file.file_name().expect("a name").to_owned();
+            let run = crate::run::run_in_folder(
+                &folder,
+                std::path::Path::new(&name),
+                stow::pipeline::BackendKind::Interpreter,
+            );
+            outcomes.push(run.outcome);
+        }
+    }
+    let produced: Vec<String> =
+        outcomes.iter().flat_map(|o| o.short().lines().map(String::from).collect::<Vec<_>>()).collect();
     for s in code_sections(&doc) {
         if s.example.is_some() {
             continue;

@@ -9,12 +9,20 @@
 //! - `examples`: every file in `models/` and `stdlib/` parses (AST snapshot) and checks.
 //! - `robustness`: generated hostile inputs: huge, deep, random; none may panic or hang.
 //! - `cli`: the built `stow` binary: exit statuses, stderr, no colour when piped.
+//! - `run`: the run fixtures (`fixtures/run/{ok,err}`): bad motion tables, failed runs.
+//! - `motion`: the hull-motion readers, their errors, the BorealTC logs, the synthetic course.
+//! - `solve`: the integrator on hand-written systems, against closed forms.
+//! - `fatigue`: rainflow, materials, strain-life and damage against published values.
 
 mod check;
 mod cli;
 mod codes;
 mod docs;
 mod examples;
+mod fatigue;
+mod motion;
 mod robustness;
+mod run;
+mod solve;
 mod support;
 mod syntax;

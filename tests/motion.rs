@@ -2,13 +2,9 @@
 //! bad input and its errors, layouts and the writer, spikes and the BorealTC logs (skipped
 //! with a note when the shared data folder is absent), and the synthetic course.
 
-#[path = "motion/borealtc.rs"]
 mod borealtc;
-#[path = "motion/course.rs"]
 mod course;
-#[path = "motion/layouts.rs"]
 mod layouts;
-#[path = "motion/reader_errors.rs"]
 mod reader_errors;
 
 use stow::motion::{DataError, Layout, MotionTable, ReadOptions, read_motion};

@@ -16,16 +16,17 @@ pub fn fatigue(cx: &Context, args: &RunArgs, json_out: bool) -> u8 {
         Ok(p) => p,
         Err(status) => return status,
     };
-    if prepared.lowered.fatigue.is_empty() {
+    let lowered = &prepared.inner.lowered;
+    if lowered.fatigue.is_empty() {
         eprintln!("error: `{}` has no `fatigue` block", args.file.display());
         return EXIT_USAGE;
     }
-    let params = prepared.lowered.system.default_params();
+    let params = lowered.system.default_params();
     let record = match execute(cx, &prepared, args, &params, true) {
         Ok(r) => r,
         Err(status) => return status,
     };
-    let results = match evaluate(&prepared.lowered, &record, &params) {
+    let results = match evaluate(lowered, &record, &params) {
         Ok(r) => r,
         Err(e) => {
             let d = Diagnostic::new(Problem::RunFailed { message: e.message }, e.span);

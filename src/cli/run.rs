@@ -2,7 +2,6 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use serde_json::{Map, Value as Json, json};
 
@@ -10,15 +9,12 @@ use super::atomic::FileSet;
 use super::fs::FsLoader;
 use super::render::{print_diagnostics, print_stdout};
 use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
-use crate::codegen::Jit;
-use crate::diag::{Diagnostic, Problem, Severity, SourceMap};
+use crate::diag::SourceMap;
+use crate::ir::System;
 use crate::ir::display::fmt_num;
-use crate::ir::{Interpreter, Lowered, System};
-use crate::motion::Motion;
-use crate::pipeline;
-use crate::run::{self, RunOptions, RunRecord, summarize};
-use crate::sema::{Override, Purpose};
-use crate::solve::Workspace;
+use crate::pipeline::{self, BackendKind, Preparation};
+use crate::run::{RunOptions, RunRecord, summarize};
+use crate::sema::Override;
 
 /// Which backend runs the system.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -48,16 +44,12 @@ pub struct RunArgs {
     pub force: bool,
 }
 
-/// A compiled scenario with its motions, ready to run.
+/// A compiled scenario with its motions and its source files, ready to run.
 pub struct Prepared {
     /// The source files, for diagnostics.
     pub sources: SourceMap,
-    /// The lowered scenario.
-    pub lowered: Lowered,
-    /// One motion per vehicle.
-    pub motions: Vec<Motion>,
-    /// Wall time from text to a runnable system, s.
-    pub compile_s: f64,
+    /// The scenario and its motions.
+    pub inner: pipeline::Prepared,
 }
 
 /// Parses `--set NAME=VALUE` arguments.
@@ -82,39 +74,21 @@ pub fn prepare(cx: &Context, args: &RunArgs) -> Result<Prepared, u8> {
         eprintln!("error: {m}");
         EXIT_USAGE
     })?;
-    let started = Instant::now();
     let mut loader = FsLoader::new(cx.stdlib.clone());
     let mut sources = SourceMap::new();
-    let (lowered, diags) = pipeline::compile(&args.file, &mut loader, &mut sources, Purpose::Run, &overrides);
-    let mut diags = diags.into_vec();
-    let Some(lowered) = lowered else {
-        print_diagnostics(&sources, &diags, cx.short);
-        if !diags.iter().any(|d| d.severity() == Severity::Error) {
+    let (preparation, diags) = pipeline::prepare(&args.file, &mut loader, &mut sources, &overrides);
+    print_diagnostics(&sources, &diags, cx.short);
+    match preparation {
+        Preparation::Ready(inner) => Ok(Prepared { sources, inner: *inner }),
+        Preparation::Library => {
             eprintln!(
                 "error: `{}` is a library (models and materials only): there is nothing to run",
                 args.file.display()
             );
-            return Err(EXIT_USAGE);
+            Err(EXIT_USAGE)
         }
-        return Err(EXIT_MODEL_ERROR);
-    };
-    let motions = match run::load_motions(&lowered.system, &mut loader) {
-        Ok((motions, spikes)) => {
-            diags.extend(
-                spikes
-                    .into_iter()
-                    .map(|(span, w)| Diagnostic::new(Problem::Spike { message: w.to_string() }, span)),
-            );
-            motions
-        }
-        Err(e) => {
-            diags.push(Diagnostic::new(Problem::Motion { message: e.message }, e.span));
-            print_diagnostics(&sources, &diags, cx.short);
-            return Err(EXIT_MODEL_ERROR);
-        }
-    };
-    print_diagnostics(&sources, &diags, cx.short);
-    Ok(Prepared { sources, lowered, motions, compile_s: started.elapsed().as_secs_f64() })
+        Preparation::Failed => Err(EXIT_MODEL_ERROR),
+    }
 }
 
 /// Parses `--until`.
@@ -143,31 +117,17 @@ pub fn execute(
     hidden_outputs: bool,
 ) -> Result<RunRecord, u8> {
     let options = RunOptions { until: until(args)?, force: args.force, hidden_outputs };
-    let system = &prepared.lowered.system;
-    let mut workspace = Workspace::new();
-    let result = match args.backend {
-        BackendChoice::Interp => {
-            let backend = Interpreter::new(system);
-            run::simulate(system, &backend, &prepared.motions, params, &options, &mut workspace)
-        }
-        BackendChoice::Jit => match Jit::compile(system) {
-            Ok(backend) => {
-                run::simulate(system, &backend, &prepared.motions, params, &options, &mut workspace)
-            }
-            Err(e) => {
-                eprintln!(
-                    "error: the JIT cannot compile this scenario on this machine: {e}; use --backend interp"
-                );
-                return Err(EXIT_USAGE);
-            }
-        },
+    let kind = match args.backend {
+        BackendChoice::Jit => BackendKind::Jit,
+        BackendChoice::Interp => BackendKind::Interpreter,
     };
-    result.map_err(|e| {
-        let span = e.span.unwrap_or(system.simulate.span);
-        let d = Diagnostic::new(Problem::RunFailed { message: e.message }, span);
-        print_diagnostics(&prepared.sources, &[d], cx.short);
-        EXIT_MODEL_ERROR
-    })
+    match pipeline::run(&prepared.inner, kind, params, &options) {
+        Ok((record, _)) => Ok(record),
+        Err(d) => {
+            print_diagnostics(&prepared.sources, &[*d], cx.short);
+            Err(EXIT_MODEL_ERROR)
+        }
+    }
 }
 
 /// `stow run`.
@@ -176,13 +136,13 @@ pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, json: bool) -> u8 {
         Ok(p) => p,
         Err(status) => return status,
     };
-    let system = &prepared.lowered.system;
+    let system = &prepared.inner.lowered.system;
     let params = system.default_params();
     let record = match execute(cx, &prepared, args, &params, false) {
         Ok(r) => r,
         Err(status) => return status,
     };
-    let summary = summary_json(system, &record, prepared.compile_s);
+    let summary = summary_json(system, &record, prepared.inner.compile_s);
     if let Some(dir) = out
         && let Err(m) = write_results(dir, system, &record, &summary)
     {
@@ -192,7 +152,7 @@ pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, json: bool) -> u8 {
     if json {
         print_stdout(&(serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n"));
     } else if out.is_none() {
-        print_stdout(&summary_text(system, &record, prepared.compile_s));
+        print_stdout(&summary_text(system, &record, prepared.inner.compile_s));
     } else if let Some(dir) = out {
         eprintln!("wrote {}/timeseries.csv, events.csv and summary.json", dir.display());
     }

@@ -12,7 +12,7 @@ use std::path::Path;
 use super::{Jit, clif_text};
 use crate::diag::{Severity, SourceMap, Span};
 use crate::ir::backend::Backend;
-use crate::ir::expr::{ExprId, Func1, Func2, Node};
+use crate::ir::expr::{ExprId, Func1, Func2, Node, max as stow_max, min as stow_min};
 use crate::ir::interp::Interpreter;
 use crate::ir::system::{Guard, OutputDef, System};
 use crate::pipeline::{self, compile_text};
@@ -337,20 +337,21 @@ fn system_with_outputs(build: impl FnOnce(&mut System) -> Vec<ExprId>) -> System
 }
 
 #[test]
-fn min_and_max_match_rust_on_every_pair_of_special_values() {
+fn min_and_max_match_their_definition_on_every_pair_of_special_values() {
     let s = Span::default();
     let sys = system_with_outputs(|sys| {
         let pool = &mut sys.pool;
         let x = pool.leaf(Node::State(0), s);
         let y = pool.leaf(Node::State(1), s);
-        // The lowering made `0` before the states: it is the first operand, as in the
-        // `max(0, -c v)` of a contact. The new constants come after: second operands.
         let zero = pool.constant(0.0, s);
         let quarter = pool.constant(0.25, s);
         let nan = pool.constant(f64::NAN, s);
         let mut out = Vec::new();
+        // Operands keep the order they are written in (min and max are not reordered), so
+        // constants are tested as first operands (the `max(0, -c v)` of a contact) and second.
         for f in [Func2::Min, Func2::Max] {
-            out.extend([x, zero, quarter, nan, y].into_iter().map(|a| pool.binary(f, a, y, s)));
+            out.extend([x, zero, quarter, nan].into_iter().map(|a| pool.binary(f, a, y, s)));
+            out.extend([zero, quarter, nan].into_iter().map(|b| pool.binary(f, x, b, s)));
         }
         out
     });
@@ -358,12 +359,16 @@ fn min_and_max_match_rust_on_every_pair_of_special_values() {
         Node::Binary(_, a, _) => sys.pool.as_const(a).is_some(),
         _ => false,
     };
-    assert!(first_operand_is_const(1) && !first_operand_is_const(2) && !first_operand_is_const(3));
+    assert!(
+        !first_operand_is_const(0)
+            && (1..4).all(first_operand_is_const)
+            && !(4..7).any(first_operand_is_const)
+    );
     let mut interp = Interpreter::new(&sys);
     let mut jit = Jit::compile(&sys).unwrap();
     let p = sys.default_params();
     let u = [0.0; 9];
-    let (mut a, mut b) = (vec![0.0; 10], vec![0.0; 10]);
+    let (mut a, mut b) = (vec![0.0; 14], vec![0.0; 14]);
     for &x in &SPECIAL {
         for &y in &SPECIAL {
             let state = [x, y, 0.0, 0.0];
@@ -372,10 +377,15 @@ fn min_and_max_match_rust_on_every_pair_of_special_values() {
             if let Some(i) = first_difference(&a, &b) {
                 panic!("output {i} of ({x:?}, {y:?}): interpreter {:?}, JIT {:?}", a[i], b[i]);
             }
-            // And both are what Rust's own min and max say.
-            assert_eq!(a[0].to_bits(), x.min(y).to_bits(), "min({x:?}, {y:?})");
-            assert_eq!(a[5].to_bits(), x.max(y).to_bits(), "max({x:?}, {y:?})");
-            assert!(!a[5].is_nan() || (x.is_nan() && y.is_nan()), "max ignores one NaN");
+            // Both are the definition in `ir::expr`, which agrees with Rust's own min and max
+            // except for which of two equal zeros is returned.
+            assert_eq!(a[0].to_bits(), stow_min(x, y).to_bits(), "min({x:?}, {y:?})");
+            assert_eq!(a[7].to_bits(), stow_max(x, y).to_bits(), "max({x:?}, {y:?})");
+            if !(x == 0.0 && y == 0.0) {
+                assert_eq!(a[0].to_bits(), x.min(y).to_bits(), "min({x:?}, {y:?}) as Rust's");
+                assert_eq!(a[7].to_bits(), x.max(y).to_bits(), "max({x:?}, {y:?}) as Rust's");
+            }
+            assert!(!a[7].is_nan() || (x.is_nan() && y.is_nan()), "max ignores one NaN");
         }
     }
 }

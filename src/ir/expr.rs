@@ -241,8 +241,10 @@ impl ExprPool {
             _ => {}
         }
         // Commutative operations get a canonical operand order, so `a*b` and `b*a` share a node.
+        // `min` and `max` are not among them: which of two equal zeros they return depends on
+        // the order.
         let (a, b) = match f {
-            Func2::Add | Func2::Mul | Func2::Min | Func2::Max | Func2::Eq | Func2::Ne if b < a => (b, a),
+            Func2::Add | Func2::Mul | Func2::Eq | Func2::Ne if b < a => (b, a),
             _ => (a, b),
         };
         self.intern(Node::Binary(f, a, b), span)
@@ -424,13 +426,25 @@ pub fn eval2(f: Func2, a: f64, b: f64) -> f64 {
         Func2::Mul => a * b,
         Func2::Div => a / b,
         Func2::Pow => pow(a, b),
-        Func2::Min => a.min(b),
-        Func2::Max => a.max(b),
+        Func2::Min => min(a, b),
+        Func2::Max => max(a, b),
         Func2::Lt => f64::from(a < b),
         Func2::Le => f64::from(a <= b),
         Func2::Eq => f64::from(a == b),
         Func2::Ne => f64::from(a != b),
     }
+}
+
+/// `min(a, b)`, spelled out so that every backend computes the same bits: NaN loses to a
+/// number (as `f64::min`), and of two equal values (`-0` and `+0`) the first is kept, which
+/// `f64::min` leaves unspecified.
+pub fn min(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b < a { b } else { a }
+}
+
+/// `max(a, b)`, spelled out like [`min`].
+pub fn max(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b > a { b } else { a }
 }
 
 /// `a ^ b`, with small integer exponents as exact products (so `x^2` is `x*x` in both backends).

@@ -285,7 +285,7 @@ pub fn explain(system: &System, e: &SolveError) -> RunError {
         },
         SolveError::ZenoBehaviour { time, guard_index, events, window, .. } => RunError {
             message: format!(
-                "`{}` had {events} impacts within {window:.3e} s at t = {time:.9} s (Zeno behaviour): the cargo chatters on the shelf without coming to rest; give the contact a stiffness the particle can rest on, or less restitution",
+                "`{}` had {events} impacts within {window:.3e} s at t = {time:.9} s (Zeno behaviour): the impacts never let it settle into contact; lower the restitution, or check the shelf mass",
                 guard_name(*guard_index)
             ),
             span: guard_span(*guard_index),

@@ -26,9 +26,9 @@ impl fmt::Display for MotionError {
     }
 }
 
-/// The motions of a run, and the spike warnings of the tables read (with the span of the
-/// `table(...)` each came from).
-pub type LoadedMotions = (Vec<Motion>, Vec<(Span, SpikeWarning)>);
+/// The motions of a run, and the spike warnings of the tables read (each with the span of
+/// the `table(...)` it came from, and a message that names the file, line and column).
+pub type LoadedMotions = (Vec<Motion>, Vec<(Span, String)>);
 
 /// Reads or generates every vehicle's motion. Returns the motions (in the system's vehicle
 /// order, each table shifted to start at t = 0) and the spike warnings of the tables read.
@@ -40,7 +40,8 @@ pub fn load_motions(system: &System, loader: &mut dyn Loader) -> Result<LoadedMo
             MotionSpec::Stationary { g } => Motion::Stationary { g: *g },
             MotionSpec::Table(spec) => {
                 let (m, warnings) = read_table(spec, loader)?;
-                spikes.extend(warnings.into_iter().map(|w| (spec.span, w)));
+                let file = spec.path.display();
+                spikes.extend(warnings.into_iter().map(|w| (spec.span, format!("{file}: {w}"))));
                 m
             }
             MotionSpec::Course(spec) => generate_course(spec)?,

@@ -77,7 +77,7 @@ fn the_drop_test_lands_at_the_free_fall_time() {
 fn the_shipped_drop_test_matches_the_sanity_figures() {
     let text = include_str!("../../models/drop_test.stow");
     for which in BACKENDS {
-        let (_, record) = run(&text, which);
+        let (_, record) = run(text, which);
         let t = record.first_touchdown().unwrap();
         assert!((t - (0.1f64 / 9.81).sqrt()).abs() < 1e-9, "{which:?}: first touchdown {t}");
         // The bag is still ringing at 1.5 s (the upper mass decays with a 0.4 s time constant),

@@ -4,7 +4,7 @@
 use proptest::prelude::*;
 use stow::solve::{Direction, Grid, Options, Tolerance};
 
-use crate::systems::{ContactLaw, GRAVITY, IN_CONTACT, Oscillator, Particle, Scalar, run};
+use super::systems::{ContactLaw, GRAVITY, IN_CONTACT, Oscillator, Particle, Scalar, run};
 
 /// A particle of `mass` on a contact spring `stiffness`, rigid massless shelf, no
 /// damping.

@@ -6,7 +6,7 @@ use stow::solve::{
     Direction, Grid, HybridSystem, Mode, Options, Problem, SolveError, SolverOption, Workspace, integrate,
 };
 
-use crate::systems::{ContactLaw, GRAVITY, Oscillator, Particle, Recorder, SandBag, Scalar, run};
+use super::systems::{ContactLaw, GRAVITY, Oscillator, Particle, Recorder, SandBag, Scalar, run};
 
 /// A ball with restitution 0.5 and an instantaneous impact law: bounce `k` lasts
 /// `2 eᵏ v0 / g`, so the bounces accumulate at `t1 + 2 t1 e/(1 − e) = 3 t1`

@@ -4,7 +4,7 @@
 use proptest::prelude::*;
 use stow::solve::{Direction, Grid, Options};
 
-use crate::systems::{Dip, GRAVITY, Oscillator, SandBag, TwoBalls, rough_specific_force, run};
+use super::systems::{Dip, GRAVITY, Oscillator, SandBag, TwoBalls, rough_specific_force, run};
 
 /// Whether any breakpoint lies strictly inside a recorded step.
 fn crossed_breakpoints(steps: &[(f64, f64)], breakpoints: &[f64]) -> Vec<(f64, f64, f64)> {

@@ -5,7 +5,7 @@
 
 use stow::solve::{Direction, Grid, Options};
 
-use crate::systems::{GRAVITY, IN_CONTACT, SandBag, rough_specific_force, run};
+use super::systems::{GRAVITY, IN_CONTACT, SandBag, rough_specific_force, run};
 
 /// Event times of the drop from `reference_sand_bag.py`.
 const REFERENCE_EVENTS: [f64; 5] =
