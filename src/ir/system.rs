@@ -215,6 +215,31 @@ impl System {
         self.params.iter().map(|p| p.value).collect()
     }
 
+    /// The parameter vector with some parameters set: every other parameter is computed from
+    /// its default expression in declaration order, so a default that depends on a set
+    /// parameter follows it (as it would with `--set`). Structural parameters (array lengths,
+    /// loop bounds) cannot change without recompiling: setting one is an error.
+    pub fn params_with(&self, set: &[(usize, f64)]) -> Result<Vec<f64>, String> {
+        let mut p: Vec<f64> = Vec::with_capacity(self.params.len());
+        for (i, def) in self.params.iter().enumerate() {
+            let value = match set.iter().rev().find(|(j, _)| *j == i) {
+                Some(&(_, v)) => {
+                    if def.structural && v != def.value {
+                        return Err(format!(
+                            "`{}` sets the structure of the model (an array length or a loop bound): changing it needs `--set`, which recompiles",
+                            def.name
+                        ));
+                    }
+                    v
+                }
+                // A default refers only to earlier parameters, which are in `p` already.
+                None => self.pool.eval_params(def.init, &p).unwrap_or(def.value),
+            };
+            p.push(value);
+        }
+        Ok(p)
+    }
+
     /// The index of a parameter by its full name.
     pub fn param_index(&self, name: &str) -> Option<usize> {
         self.params.iter().position(|p| p.name == name)

@@ -255,3 +255,44 @@ fn a_dropped_cargo_starts_free_over_a_shelf_sagging_under_its_own_weight() {
     assert_eq!(y[0], 0.02);
     assert!(close(y[2], -10.0 * 9.80665 / 1e6, 1e-12));
 }
+
+#[test]
+fn a_default_that_depends_on_a_set_parameter_follows_it() {
+    let text = r#"
+use cargo.sand_bag
+param mass = 91 kg
+vehicle ground { motion = stationary }
+mount box on ground { at = (0, 0, 0) m }
+cargo bag = sand_bag(total = mass) in box { start = drop(50 mm) }
+simulate { until = 1 s }
+"#;
+    let lowered = compile_text(text).unwrap();
+    let sys = &lowered.system;
+    let mass = sys.param_index("mass").unwrap();
+    let total = sys.param_index("bag.total").unwrap();
+    let ratio = sys.param_index("bag.ratio").unwrap();
+    let p = sys.params_with(&[(mass, 50.0)]).unwrap();
+    assert_eq!(p[total], 50.0, "bag.total = mass follows mass");
+    let p = sys.params_with(&[(mass, 50.0), (total, 60.0)]).unwrap();
+    assert_eq!(p[total], 60.0, "a parameter set directly wins");
+    let p = sys.params_with(&[(ratio, 0.3)]).unwrap();
+    assert_eq!((p[mass], p[ratio]), (91.0, 0.3));
+    assert_eq!(sys.params_with(&[]).unwrap(), sys.default_params());
+}
+
+#[test]
+fn structural_parameters_cannot_change_without_recompiling() {
+    let text = r#"
+use cargo.particle_column
+vehicle ground { motion = stationary }
+mount box on ground { at = (0, 0, 0) m }
+cargo column = particle_column(n = 5) in box { start = settled }
+simulate { until = 1 s }
+"#;
+    let lowered = compile_text(text).unwrap();
+    let sys = &lowered.system;
+    let n = sys.param_index("column.n").unwrap();
+    assert!(sys.params[n].structural);
+    assert!(sys.params_with(&[(n, 6.0)]).is_err());
+    assert!(sys.params_with(&[(n, 5.0)]).is_ok());
+}
