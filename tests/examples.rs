@@ -10,7 +10,7 @@ use stow::sema::{Checked, Purpose};
 use crate::support::{check_in_folder, crate_root, stow_files};
 
 /// Every `.stow` file under `stdlib/` and `models/`, relative to the crate root.
-fn shipped_files() -> Vec<PathBuf> {
+pub fn shipped_files() -> Vec<PathBuf> {
     let root = crate_root();
     let mut files = Vec::new();
     let mut folders = vec![root.join("stdlib"), root.join("models")];

@@ -7,9 +7,12 @@
 //! - `codes`: every diagnostic code is documented and exercised, or listed as not reachable.
 //! - `docs`: `docs/language.md` agrees with the implementation (units, examples, messages).
 //! - `examples`: every file in `models/` and `stdlib/` parses (AST snapshot) and checks.
+//! - `ir`: the hybrid system of every shipped file (snapshots), and both backends agree on
+//!   every model's whole run.
 //! - `robustness`: generated hostile inputs: huge, deep, random; none may panic or hang.
 //! - `cli`: the built `stow` binary: exit statuses, stderr, no colour when piped.
 //! - `run`: the run fixtures (`fixtures/run/{ok,err}`): bad motion tables, failed runs.
+//! - `scenarios`: what the shipped scenarios must show (the course, the damage, the IMU log).
 //! - `motion`: the hull-motion readers, their errors, the BorealTC logs, the synthetic course.
 //! - `solve`: the integrator on hand-written systems, against closed forms.
 //! - `fatigue`: rainflow, materials, strain-life and damage against published values.
@@ -20,9 +23,11 @@ mod codes;
 mod docs;
 mod examples;
 mod fatigue;
+mod ir;
 mod motion;
 mod robustness;
 mod run;
+mod scenarios;
 mod solve;
 mod support;
 mod syntax;

@@ -1,0 +1,84 @@
+//! What the shipped scenarios must show: the course is the tool's own and throws cargo off
+//! the floor; the stowage box's particle loads do more damage than the quasi-static loads,
+//! with the quasi-static damage near the paper's 0.27 per duty cycle; the IMU example reads
+//! the real log it ships.
+
+use std::path::Path;
+
+use stow::diag::SourceMap;
+use stow::motion::{self, Mount, RoadClass};
+use stow::pipeline::{self, BackendKind, Preparation, Prepared};
+use stow::run::RunOptions;
+
+use crate::support::{FolderLoader, crate_root};
+
+fn prepare(file: &str) -> Prepared {
+    let mut loader = FolderLoader::new(crate_root());
+    let mut sources = SourceMap::new();
+    let (preparation, diags) = pipeline::prepare(Path::new(file), &mut loader, &mut sources, &[]);
+    match preparation {
+        Preparation::Ready(p) => *p,
+        _ => panic!("{file} does not prepare: {diags:?}"),
+    }
+}
+
+#[test]
+fn the_shipped_course_is_what_stow_course_makes() {
+    let shipped =
+        std::fs::read(crate_root().join("models/data/course_e_21mph.csv")).expect("the shipped course");
+    let table = motion::CourseSpec::new(RoadClass::E, 21.0 * 0.44704, 300.0, 1).generate().expect("a course");
+    let mut regenerated = Vec::new();
+    motion::write_canonical(&table, &mut regenerated).expect("written");
+    assert!(shipped == regenerated, "models/data/course_e_21mph.csv is not the output of its command");
+}
+
+#[test]
+fn the_shipped_course_throws_cargo_off_the_floor_at_the_papers_mount() {
+    let prepared = prepare("models/stowage_box.stow");
+    let motion::Motion::Table(table) = &prepared.motions[0] else { panic!("a table") };
+    let mount = Mount::new([-2.0, -1.25, 1.25], [0.0, 0.0, 1.0]).expect("a mount");
+    let gloads: Vec<f64> =
+        table.rows().iter().map(|row| mount.normal_specific_force(row) / motion::STANDARD_GRAVITY).collect();
+    let below = gloads.iter().filter(|&&g| g < 0.0).count();
+    let (min, max) =
+        gloads.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &g| (lo.min(g), hi.max(g)));
+    assert!(below > 0, "the g-load never drops below 0 g (min {min})");
+    assert!(min > -4.0 && max < 4.0, "an implausible course: {min} g to {max} g");
+}
+
+#[test]
+fn particle_loads_do_more_damage_than_quasi_static_loads() {
+    let prepared = prepare("models/stowage_box.stow");
+    let params = prepared.lowered.system.default_params();
+    let (record, _) =
+        pipeline::run(&prepared, BackendKind::Jit, &params, &RunOptions::default()).expect("a run");
+    let results = stow::run::fatigue::evaluate(&prepared.lowered, &record, &params).expect("fatigue");
+    let cases = &results[0].cases;
+    assert_eq!((cases[0].name.as_str(), cases[1].name.as_str()), ("quasi_static", "particle"));
+    assert!(cases[1].damage > cases[0].damage, "{cases:?}");
+    assert!(cases[1].change_pct.expect("a change") > 0.0);
+    // The unit stresses are set so that the quasi-static damage is the paper's 0.27.
+    assert!((cases[0].damage - 0.27).abs() < 0.02, "quasi-static damage {}", cases[0].damage);
+    let (lo, hi) = cases[0].life_safety.expect("a safety range");
+    assert!((lo - cases[0].life / 1.5).abs() < 1e-12 && (hi - cases[0].life / 1.3).abs() < 1e-12);
+}
+
+#[test]
+fn the_imu_example_ships_the_real_log() {
+    let ours = std::fs::read(crate_root().join("models/data/snow_imu_00.csv")).expect("the shipped log");
+    match std::fs::read(crate_root().join("../shared/data/borealtc/snow_imu_00.csv")) {
+        Ok(original) => {
+            assert!(ours == original, "models/data/snow_imu_00.csv differs from the BorealTC file")
+        }
+        Err(_) => {
+            eprintln!("note: ../shared/data/borealtc is absent; the copy is not compared with the original")
+        }
+    }
+    let prepared = prepare("models/imu_log.stow");
+    let motion::Motion::Table(table) = &prepared.motions[0] else { panic!("a table") };
+    assert_eq!(table.len(), 2326, "every row of the log");
+    let params = prepared.lowered.system.default_params();
+    let (record, _) =
+        pipeline::run(&prepared, BackendKind::Jit, &params, &RunOptions::default()).expect("a run");
+    assert!((record.t_end - 23.25).abs() < 1e-12);
+}
