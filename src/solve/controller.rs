@@ -49,7 +49,12 @@ pub(super) struct StepController {
 }
 
 /// Hairer's starting value of the previous error norm (`FACOLD`).
+#[cfg(test)]
 const INITIAL_PREVIOUS_ERROR: f64 = 1e-4;
+
+/// `ln(INITIAL_PREVIOUS_ERROR)`, written out: `f64::ln` is not a `const fn`, and calling it
+/// on every accepted step cost a libm call per step.
+const LN_INITIAL_PREVIOUS_ERROR: f64 = -9.210_340_371_976_182;
 
 impl StepController {
     /// A controller with the constants of `options`, in its restarted state.
@@ -60,14 +65,14 @@ impl StepController {
             safety: options.safety,
             factor_min: options.step_factor_min,
             factor_max: options.step_factor_max,
-            previous_log_error: INITIAL_PREVIOUS_ERROR.ln(),
+            previous_log_error: LN_INITIAL_PREVIOUS_ERROR,
             rejected_last: false,
         }
     }
 
     /// Forget the error history (after an event the solution is a new one).
     pub(super) fn restart(&mut self) {
-        self.previous_log_error = INITIAL_PREVIOUS_ERROR.ln();
+        self.previous_log_error = LN_INITIAL_PREVIOUS_ERROR;
         self.rejected_last = false;
     }
 
@@ -86,7 +91,7 @@ impl StepController {
             if self.rejected_last {
                 next_step = next_step.min(h);
             }
-            self.previous_log_error = log_error.max(INITIAL_PREVIOUS_ERROR.ln());
+            self.previous_log_error = log_error.max(LN_INITIAL_PREVIOUS_ERROR);
             self.rejected_last = false;
             StepVerdict::Accept { next_step }
         } else {
@@ -275,5 +280,15 @@ mod tests {
         };
         let expected = 1.0 / 5f64.min(2f64.powf(0.2 - 0.75 * options.beta) / options.safety);
         assert!((retry_step / expected - 1.0).abs() < 1e-5, "{retry_step} vs {expected}");
+    }
+}
+
+#[cfg(test)]
+mod constant_tests {
+    use super::*;
+
+    #[test]
+    fn the_written_out_logarithm_is_the_logarithm() {
+        assert_eq!(LN_INITIAL_PREVIOUS_ERROR, INITIAL_PREVIOUS_ERROR.ln());
     }
 }

@@ -1,0 +1,81 @@
+//! Benchmarks of whole runs (`cargo bench --bench run`; medians in `docs/performance.md`):
+//! the integration alone, with the system compiled and the motions loaded beforehand.
+//!
+//! - `solve/stowage_box_jit`: `models/stowage_box.stow` over its 32 s course (hull motion
+//!   sampled at 1 kHz, so 32,000 breakpoints), `rtol = 1e-6`, outputs sampled at 1 kHz, on
+//!   the JIT (target: under 5 ms);
+//! - `solve/drop_test_jit`: the 50 mm drop test of `models/drop_test.stow` at `rtol = 1e-8`
+//!   over 1.5 s, outputs at 10 kHz (target: under 1 ms);
+//! - the same two on the interpreter, for scale.
+
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use stow::codegen::Jit;
+use stow::diag::SourceMap;
+use stow::ir::{Backend, Interpreter};
+use stow::pipeline::{self, Preparation, Prepared};
+use stow::run::{self, RunOptions};
+use stow::sema::{LoadError, Loader};
+use stow::solve::Workspace;
+
+/// Reads the crate's own files (the benchmark runs from the crate root).
+struct Files;
+
+impl Loader for Files {
+    fn stdlib(&mut self, relative: &str) -> Option<Vec<u8>> {
+        stow::sema::loader::embedded_stdlib(relative).map(|t| t.as_bytes().to_vec())
+    }
+    fn model_file(&mut self, path: &Path) -> Result<Vec<u8>, LoadError> {
+        std::fs::read(root().join(path)).map_err(|e| LoadError::Unreadable(e.to_string()))
+    }
+    fn data_file(&mut self, path: &Path) -> Result<Vec<u8>, LoadError> {
+        self.model_file(path)
+    }
+    fn data_file_exists(&mut self, path: &Path) -> Result<(), LoadError> {
+        self.model_file(path).map(|_| ())
+    }
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn prepare(file: &str) -> Prepared {
+    let mut sources = SourceMap::new();
+    match pipeline::prepare(Path::new(file), &mut Files, &mut sources, &[]) {
+        (Preparation::Ready(p), _) => *p,
+        (_, diags) => panic!("{file}: {diags:?}"),
+    }
+}
+
+fn solve<B: Backend>(prepared: &Prepared, backend: &B, workspace: &mut Workspace) -> usize {
+    let system = &prepared.lowered.system;
+    let params = system.default_params();
+    let options = RunOptions { hidden_outputs: false, ..RunOptions::default() };
+    let record = run::simulate(system, backend, &prepared.motions, &params, &options, workspace).expect("a run");
+    record.events.len()
+}
+
+fn benches(c: &mut Criterion) {
+    let mut group = c.benchmark_group("solve");
+    for (name, file) in [("stowage_box", "models/stowage_box.stow"), ("drop_test", "models/drop_test.stow")] {
+        let prepared = prepare(file);
+        let jit = Jit::compile(&prepared.lowered.system).expect("the JIT compiles");
+        let interp = Interpreter::new(&prepared.lowered.system);
+        let mut workspace = Workspace::new();
+        group.bench_function(format!("{name}_jit"), |b| b.iter(|| black_box(solve(&prepared, &jit, &mut workspace))));
+        group.bench_function(format!("{name}_interpreter"), |b| {
+            b.iter(|| black_box(solve(&prepared, &interp, &mut workspace)))
+        });
+    }
+    group.finish();
+}
+
+criterion_group! {
+    name = run_benches;
+    config = Criterion::default().sample_size(30);
+    targets = benches
+}
+criterion_main!(run_benches);
