@@ -54,7 +54,8 @@ fn solve<B: Backend>(prepared: &Prepared, backend: &B, workspace: &mut Workspace
     let system = &prepared.lowered.system;
     let params = system.default_params();
     let options = RunOptions { hidden_outputs: false, ..RunOptions::default() };
-    let record = run::simulate(system, backend, &prepared.motions, &params, &options, workspace).expect("a run");
+    let record =
+        run::simulate(system, backend, &prepared.motions, &params, &options, workspace).expect("a run");
     record.events.len()
 }
 
@@ -65,7 +66,9 @@ fn benches(c: &mut Criterion) {
         let jit = Jit::compile(&prepared.lowered.system).expect("the JIT compiles");
         let interp = Interpreter::new(&prepared.lowered.system);
         let mut workspace = Workspace::new();
-        group.bench_function(format!("{name}_jit"), |b| b.iter(|| black_box(solve(&prepared, &jit, &mut workspace))));
+        group.bench_function(format!("{name}_jit"), |b| {
+            b.iter(|| black_box(solve(&prepared, &jit, &mut workspace)))
+        });
         group.bench_function(format!("{name}_interpreter"), |b| {
             b.iter(|| black_box(solve(&prepared, &interp, &mut workspace)))
         });

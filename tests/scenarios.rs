@@ -82,3 +82,27 @@ fn the_imu_example_ships_the_real_log() {
         pipeline::run(&prepared, BackendKind::Jit, &params, &RunOptions::default()).expect("a run");
     assert!((record.t_end - 23.25).abs() < 1e-12);
 }
+
+#[test]
+fn hot_spots_report_the_critical_location() {
+    let single = {
+        let prepared = prepare("models/stowage_box.stow");
+        let params = prepared.lowered.system.default_params();
+        let (record, _) =
+            pipeline::run(&prepared, BackendKind::Jit, &params, &RunOptions::default()).expect("a run");
+        stow::run::fatigue::evaluate(&prepared.lowered, &record, &params).expect("fatigue").remove(0)
+    };
+    let prepared = prepare("models/stowage_box_hotspots.stow");
+    let params = prepared.lowered.system.default_params();
+    let (record, _) =
+        pipeline::run(&prepared, BackendKind::Jit, &params, &RunOptions::default()).expect("a run");
+    let block = stow::run::fatigue::evaluate(&prepared.lowered, &record, &params).expect("fatigue").remove(0);
+    assert_eq!(block.locations, ["bolt_hole", "floor_weld", "lid_hinge"]);
+    assert_eq!(block.critical, "bolt_hole");
+    for (case, reference) in block.cases.iter().zip(&single.cases) {
+        // The bolt hole has the unit stresses of the single-location model: the same damage.
+        assert_eq!(case.damage.to_bits(), reference.damage.to_bits(), "{}", case.name);
+        assert_eq!(case.by_location[0], case.damage);
+        assert!(case.by_location[1..].iter().all(|&d| d < case.damage), "{:?}", case.by_location);
+    }
+}

@@ -56,6 +56,7 @@ pub fn fatigue_json(results: &[BlockResult]) -> Json {
                     "life_safety": c.life_safety.map(|(lo, hi)| json!([finite_or_null(lo), finite_or_null(hi)])),
                     "change_pct": c.change_pct,
                     "cycles": c.cycles,
+                    "by_location": b.locations.iter().zip(&c.by_location).map(|(l, d)| (l.clone(), json!(d))).collect::<Map<String, Json>>(),
                 }),
             );
         }
@@ -94,6 +95,18 @@ pub fn fatigue_text(results: &[BlockResult]) -> String {
         }
         out.push_str(&table(&rows));
         out.push('\n');
+        if b.locations.len() > 1 {
+            let mut header = vec!["damage / duty cycle at".to_string()];
+            header.extend(b.cases.iter().map(|c| c.name.clone()));
+            let mut rows = vec![header];
+            for (l, location) in b.locations.iter().enumerate() {
+                let mut row = vec![location.clone()];
+                row.extend(b.cases.iter().map(|c| sig(c.by_location[l])));
+                rows.push(row);
+            }
+            out.push_str(&table(&rows));
+            out.push('\n');
+        }
     }
     out
 }

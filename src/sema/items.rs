@@ -885,7 +885,7 @@ impl Checker<'_> {
         body: &ast::Block,
         span: Span,
     ) -> Option<FatigueBlock> {
-        let known = ["material", "method", "stress", "repeats", "safety", "miner"];
+        let known = ["material", "method", "stress", "repeats", "safety", "miner", "hotspots"];
         // `stress` is evaluated per case, with `load` bound, so it is taken from the AST.
         let stress_ast = body.properties.iter().find(|p| p.name.name == "stress").map(|p| p.value.clone());
         let others = ast::Block {
@@ -930,6 +930,15 @@ impl Checker<'_> {
                 _ => Miner::Elementary,
             },
         };
+        // Hot spots: one unit-stress record per location, bound as `unit` in the stress.
+        let hotspots = match props.take("hotspots") {
+            None => None,
+            Some((v, s)) => Some(self.hotspots(v, s)?),
+        };
+        let (locations, units): (Vec<String>, Vec<Option<Value>>) = match hotspots {
+            None => (vec![String::new()], vec![None]),
+            Some(rows) => rows.into_iter().map(|(name, record)| (name, Some(record))).unzip(),
+        };
         let Some(stress_ast) = stress_ast else {
             self.missing_property(&props, "fatigue block", "stress");
             return None;
@@ -961,14 +970,34 @@ impl Checker<'_> {
                 }
             }
             self.current_scope_names.push("load".into());
-            let stress = self.eval(&inner, &stress_ast);
+            let mut stresses = Vec::with_capacity(units.len());
+            for unit in &units {
+                inner.push();
+                if let Some(record) = unit {
+                    inner.bind("unit", record.clone());
+                    self.current_scope_names.push("unit".into());
+                }
+                let stress = self.eval(&inner, &stress_ast);
+                if unit.is_some() {
+                    self.current_scope_names.pop();
+                }
+                inner.pop();
+                let checked = self.expect_num(
+                    stress,
+                    stress_ast.span,
+                    "the stress of a fatigue block",
+                    Some(Dim::STRESS),
+                );
+                match checked {
+                    Some((e, _)) => stresses.push(e),
+                    None => break,
+                }
+            }
             self.current_scope_names.pop();
-            let Some((e, _)) =
-                self.expect_num(stress, stress_ast.span, "the stress of a fatigue block", Some(Dim::STRESS))
-            else {
+            if stresses.len() != units.len() {
                 continue;
-            };
-            cases.push(FatigueCase { name: case_name, stress: vec![e], span: case_span });
+            }
+            cases.push(FatigueCase { name: case_name, stress: stresses, span: case_span });
         }
         if cases.is_empty() {
             return None;
@@ -978,12 +1007,87 @@ impl Checker<'_> {
             material,
             method,
             miner,
-            locations: vec![String::new()],
+            locations,
             cases,
             repeats,
             safety,
             span,
         })
+    }
+
+    /// `hotspots = table("unit_stress.csv")`: a CSV with a `location` column and one column
+    /// per unit stress, headed `NAME [UNIT]` (`load [MPa/N]`, `gload [MPa]`). Each row becomes
+    /// a record `unit` with a field per column, in SI, for the stress expression of that
+    /// location.
+    fn hotspots(&mut self, v: Value, span: Span) -> Option<Vec<(String, Value)>> {
+        let written = match v {
+            Value::Call { name, args } if name == "table" => match args.as_slice() {
+                [CallArg { name: None, value: Value::Str(path), .. }] => path.clone(),
+                _ => {
+                    self.report(
+                        Problem::TypeMismatch {
+                            context: "the hot spots".into(),
+                            expected: "`table(\"file.csv\")`",
+                            found: "a call with other arguments",
+                        },
+                        span,
+                    );
+                    return None;
+                }
+            },
+            Value::Error => return None,
+            other => {
+                let found = other.kind_name();
+                self.report(
+                    Problem::TypeMismatch {
+                        context: "the hot spots".into(),
+                        expected: "`table(\"file.csv\")`",
+                        found,
+                    },
+                    span,
+                );
+                return None;
+            }
+        };
+        let base = self.base_dirs.last().cloned().unwrap_or_default();
+        let path = base.join(&written);
+        let bytes = match self.loader.data_file(&path) {
+            Ok(b) => b,
+            Err(e) => {
+                let reason = match e {
+                    super::LoadError::NotFound => "no such file".to_string(),
+                    super::LoadError::Unreadable(r) => r,
+                };
+                // As for a motion table: `check` goes on without it (the block is left out).
+                let problem = match self.purpose {
+                    Purpose::Check => Problem::MissingDataFile { path: written, reason },
+                    Purpose::Run => Problem::DataFile { path: written, message: reason },
+                };
+                self.report(problem, span);
+                return None;
+            }
+        };
+        match super::hotspots::parse(&bytes, &written) {
+            Ok(rows) => Some(
+                rows.into_iter()
+                    .map(|row| {
+                        let fields = row
+                            .values
+                            .into_iter()
+                            .map(|(column, value, dim)| {
+                                let e = self.pool.constant(value, span);
+                                (column, Value::Num { e, dim: Some(dim), unit: None }, span)
+                            })
+                            .collect();
+                        (row.location, Value::Record(fields))
+                    })
+                    .collect(),
+            ),
+            Err(message) => {
+                self.report(Problem::DataFile { path: written, message }, span);
+                None
+            }
+        }
     }
 
     fn method(&mut self, v: Value, span: Span) -> Option<Method> {
@@ -1022,7 +1126,10 @@ impl Checker<'_> {
                 };
                 let neuber = match a.take("notch") {
                     None => true,
-                    Some((v, s)) => self.expect_choice(&v, s, "notch rule", &["neuber", "none"])? == "neuber",
+                    // Strain-life needs local strains, and Neuber's rule is the one way to them
+                    // from an elastic stress so far; `none` (stresses taken as local) is not
+                    // built yet, so it is not offered.
+                    Some((v, s)) => self.expect_choice(&v, s, "notch rule", &["neuber"])? == "neuber",
                 };
                 Some(Method::StrainLife { mean, neuber })
             }

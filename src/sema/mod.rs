@@ -10,6 +10,7 @@
 //! that need solving (`settled`), and the meaning of signals such as a contact force.
 
 mod eval;
+mod hotspots;
 mod items;
 pub mod loader;
 mod model;
