@@ -10,6 +10,8 @@
 //! - `ir`: the hybrid system of every shipped file (snapshots), and both backends agree on
 //!   every model's whole run.
 //! - `robustness`: generated hostile inputs: huge, deep, random; none may panic or hang.
+//! - `hardening`: no fixture crashes the binary; result files are bit-identical run after run
+//!   and on both backends; a failed run keeps the previous results.
 //! - `cli`: the built `stow` binary: exit statuses, stderr, no colour when piped.
 //! - `run`: the run fixtures (`fixtures/run/{ok,err}`): bad motion tables, failed runs.
 //! - `scenarios`: what the shipped scenarios must show (the course, the damage, the IMU log).
@@ -23,6 +25,7 @@ mod codes;
 mod docs;
 mod examples;
 mod fatigue;
+mod hardening;
 mod ir;
 mod motion;
 mod robustness;

@@ -75,3 +75,66 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), String> {
     set.add(path, bytes)?;
     set.commit()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_set_replaces_every_file_or_none() {
+        let dir = tempdir();
+        let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
+        fs::write(&a, "old a").unwrap();
+        let mut set = FileSet::new();
+        set.add(&a, b"new a").unwrap();
+        set.add(&b, b"new b").unwrap();
+        // Nothing is visible before the commit.
+        assert_eq!(fs::read_to_string(&a).unwrap(), "old a");
+        assert!(!b.exists());
+        set.commit().unwrap();
+        assert_eq!(fs::read_to_string(&a).unwrap(), "new a");
+        assert_eq!(fs::read_to_string(&b).unwrap(), "new b");
+        assert_eq!(fs::read_dir(&dir).unwrap().count(), 2, "no temporary file is left");
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    /// A full disk: the temporary file of `a.csv` is made a link to `/dev/full`, where every
+    /// write fails with "no space left on device".
+    #[test]
+    #[cfg(target_os = "linux")]
+    fn a_full_disk_is_an_error_and_the_old_results_stay() {
+        if !Path::new("/dev/full").exists() {
+            eprintln!("note: no /dev/full here; the full-disk case is not tested");
+            return;
+        }
+        let dir = tempdir();
+        let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
+        fs::write(&a, "old a").unwrap();
+        fs::write(&b, "old b").unwrap();
+        let temp_of_a = dir.join(format!(".a.csv.tmp-{}", std::process::id()));
+        std::os::unix::fs::symlink("/dev/full", &temp_of_a).unwrap();
+        let mut set = FileSet::new();
+        set.add(&b, b"new b").unwrap();
+        let error = set.add(&a, b"new a").unwrap_err();
+        assert!(error.contains("a.csv"), "{error}");
+        drop(set);
+        assert_eq!(fs::read_to_string(&a).unwrap(), "old a");
+        assert_eq!(fs::read_to_string(&b).unwrap(), "old b", "the whole set is abandoned");
+        let left: Vec<_> = fs::read_dir(&dir).unwrap().flatten().map(|e| e.file_name()).collect();
+        assert_eq!(left.len(), 2, "temporary files are removed: {left:?}");
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    fn tempdir() -> PathBuf {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        static N: AtomicUsize = AtomicUsize::new(0);
+        let dir = std::env::temp_dir().join(format!(
+            "stow-atomic-{}-{}",
+            std::process::id(),
+            N.fetch_add(1, Ordering::Relaxed)
+        ));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+}

@@ -7,6 +7,7 @@ mod atomic;
 mod check;
 mod course;
 mod data;
+pub use data::parse_column;
 mod fatigue;
 mod fs;
 mod render;
