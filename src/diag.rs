@@ -250,7 +250,7 @@ pub enum Problem {
     /// A restitution outside [0, 1].
     RestitutionRange { value: f64 },
     /// An output name that no element provides.
-    UnknownOutput { name: String, choices: Vec<String>, suggestion: Option<String> },
+    UnknownOutput { cargo: String, name: String, choices: Vec<String>, suggestion: Option<String> },
     /// A particle with no path through springs and dampers to any contact (warning).
     Unsupported { particle: String },
     /// More contacts than mode bits.
@@ -445,7 +445,9 @@ impl Problem {
                 format!("`{particle}` belongs to the cargo `{cargo}`, not to this one")
             }
             RestitutionRange { value } => format!("a restitution must lie in [0, 1], but it is {value}"),
-            UnknownOutput { name, .. } => format!("there is no output `{name}`"),
+            UnknownOutput { cargo, name, .. } => {
+                format!("the cargo `{cargo}` has no output, particle or contact `{name}`")
+            }
             Unsupported { particle } => format!("the particle `{particle}` rests on nothing"),
             ZeroNormal => "the shelf normal has zero length".into(),
             MissingItem { what } => format!("the scenario has no {what}"),

@@ -338,8 +338,13 @@ impl Checker<'_> {
                 Some(v) => v,
                 None => {
                     let choices = self.cargo_field_names(c);
-                    let name = self.cargos[c].name.clone();
-                    unknown(self, name, choices)
+                    let suggestion = suggest(field, choices.iter().map(String::as_str));
+                    let cargo = self.cargos[c].name.clone();
+                    self.report(
+                        Problem::UnknownOutput { cargo, name: field.to_string(), choices, suggestion },
+                        field_span,
+                    );
+                    Value::Error
                 }
             },
             Value::Record(entries) => match entries.iter().find(|(n, _, _)| n == field) {
