@@ -77,6 +77,10 @@ const CURSOR_LINEAR_STEPS: usize = 8;
 pub struct MotionTable {
     times: Vec<f64>,
     rows: Vec<Channels>,
+    /// Per segment `i`, the rate of change of every channel, `(rows[i+1] − rows[i]) /
+    /// (times[i+1] − times[i])`: computed once, so an interpolation (a few hundred thousand
+    /// per run) is a multiply-add per channel and no division.
+    slopes: Vec<Channels>,
 }
 
 impl MotionTable {
@@ -107,7 +111,15 @@ impl MotionTable {
                 });
             }
         }
-        Ok(MotionTable { times, rows })
+        let slopes = times
+            .windows(2)
+            .zip(rows.windows(2))
+            .map(|(t, r)| {
+                let dt = t[1] - t[0];
+                std::array::from_fn(|c| (r[1][c] - r[0][c]) / dt)
+            })
+            .collect();
+        Ok(MotionTable { times, rows, slopes })
     }
 
     /// The sample times, s, strictly increasing.
@@ -196,16 +208,12 @@ impl MotionTable {
         self.times.partition_point(|&time| time <= t) - 1
     }
 
+    #[inline]
     fn interpolate_in_segment(&self, segment: usize, t: f64) -> Channels {
-        let start = self.times[segment];
-        let weight = (t - start) / (self.times[segment + 1] - start);
+        let elapsed = t - self.times[segment];
         let before = &self.rows[segment];
-        let after = &self.rows[segment + 1];
-        let mut out = [0.0; CHANNEL_COUNT];
-        for channel in 0..CHANNEL_COUNT {
-            out[channel] = before[channel] + weight * (after[channel] - before[channel]);
-        }
-        out
+        let slope = &self.slopes[segment];
+        std::array::from_fn(|c| before[c] + elapsed * slope[c])
     }
 
     /// The record played `count` times back to back (see the module docs for the join).
