@@ -6,8 +6,9 @@
 //! `syntax` (text to AST) → `sema` (names, imports, units: a checked scenario) → `ir` (the
 //! hybrid system: states, modes, guards, resets, outputs; and its interpreter) → `codegen`
 //! (native code with cranelift) → `solve` (the event-locating integrator) → `fatigue`
-//! (rainflow, strain-life, damage). `motion` supplies the hull inputs; `cli` is the only
-//! module that touches files or the terminal.
+//! (rainflow, strain-life, damage). `motion` supplies the hull inputs; `plot` draws figures
+//! (values in, SVG or PNG bytes out); `cli` is the only module that touches files or the
+//! terminal.
 
 pub mod cli;
 pub mod codegen;
@@ -16,6 +17,7 @@ pub mod fatigue;
 pub mod ir;
 pub mod motion;
 pub mod pipeline;
+pub mod plot;
 pub mod run;
 pub mod sema;
 pub mod solve;

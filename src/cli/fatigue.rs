@@ -147,6 +147,22 @@ pub enum ResidueChoice {
     Discard,
 }
 
+/// The counting options the flags ask for.
+pub fn rainflow_options(method: MethodChoice, residue: ResidueChoice, hysteresis: f64) -> RainflowOptions {
+    RainflowOptions {
+        method: match method {
+            MethodChoice::ThreePoint => CountingMethod::ThreePoint,
+            MethodChoice::FourPoint => CountingMethod::FourPoint,
+        },
+        residue: match residue {
+            ResidueChoice::Half => Residue::Half,
+            ResidueChoice::Repeat => Residue::Repeat,
+            ResidueChoice::Discard => Residue::Discard,
+        },
+        hysteresis,
+    }
+}
+
 /// `stow rainflow FILE.csv --column NAME`.
 pub fn rainflow(args: &RainflowArgs) -> u8 {
     if let Err(m) = super::check::readable(&args.file) {
@@ -160,18 +176,7 @@ pub fn rainflow(args: &RainflowArgs) -> u8 {
             return EXIT_MODEL_ERROR;
         }
     };
-    let options = RainflowOptions {
-        method: match args.method {
-            MethodChoice::ThreePoint => CountingMethod::ThreePoint,
-            MethodChoice::FourPoint => CountingMethod::FourPoint,
-        },
-        residue: match args.residue {
-            ResidueChoice::Half => Residue::Half,
-            ResidueChoice::Repeat => Residue::Repeat,
-            ResidueChoice::Discard => Residue::Discard,
-        },
-        hysteresis: args.hysteresis,
-    };
+    let options = rainflow_options(args.method, args.residue, args.hysteresis);
     let cycles = match fatigue::rainflow(&values, &options) {
         Ok(c) => c,
         Err(e) => {

@@ -9,6 +9,7 @@ mod course;
 mod data;
 mod fatigue;
 mod fs;
+mod plot;
 mod render;
 mod run;
 
@@ -110,6 +111,14 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Draw a figure as SVG or PNG (by the output file's extension): a run's time
+    /// histories, a material's curves, a CSV column's rainflow cycles, or fatigue damage.
+    ///
+    /// Example: stow plot run models/drop_test.stow -o contact.svg
+    Plot {
+        #[command(subcommand)]
+        figure: plot::PlotCommand,
+    },
     /// Write a synthetic ISO 8608 durability course (a heavy truck's hull motion) as a
     /// canonical motion table.
     ///
@@ -156,6 +165,7 @@ pub fn main() -> ExitCode {
         Command::Material { material, strain_amplitude, swt, json } => {
             fatigue::material(&context, &material, strain_amplitude, swt.as_deref(), json)
         }
+        Command::Plot { figure } => plot::plot(&context, &figure),
         Command::Course { class, speed, length, seed, sample, output } => {
             course::course(class, &speed, &length, seed, sample.as_deref(), &output)
         }

@@ -1,0 +1,400 @@
+//! `stow plot run|material|rainflow|fatigue`: figures as SVG or PNG, the format chosen by
+//! the output file's extension, written atomically.
+//!
+//! This file turns runs, materials, CSV columns and fatigue results into the figure values
+//! of `crate::plot` (which draws them without IO), and writes the bytes. The report reuses
+//! the builders here, so a figure in a report is the figure `stow plot` writes.
+
+use std::path::PathBuf;
+
+use super::atomic::write_file;
+use super::fatigue::{MethodChoice, ResidueChoice, rainflow_options};
+use super::render::print_diagnostics;
+use super::run::{RunArgs, execute, prepare};
+use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
+use crate::diag::{Diagnostic, Problem};
+use crate::fatigue::{self, Material};
+use crate::ir::System;
+use crate::plot::{
+    DamageBlock, DamageCase, DamageFigure, EventMark, EventMarkKind, Figure, Format, MaterialFigure,
+    RainflowFigure, Series, TimeHistoryFigure, render,
+};
+use crate::run::fatigue::BlockResult;
+use crate::run::{EventKind, RunRecord};
+
+/// The figures `stow plot` draws.
+#[derive(Debug, clap::Subcommand)]
+pub enum PlotCommand {
+    /// Output time histories of a scenario, overlaid per unit, events marked.
+    ///
+    /// Example: stow plot run models/drop_test.stow --to 0.6s -o contact.svg
+    Run {
+        #[command(flatten)]
+        args: RunArgs,
+        /// The outputs to draw, comma-separated (default: every output the scenario names;
+        /// fatigue stresses such as `bolt_hole.particle.stress` may be named too).
+        #[arg(long, value_delimiter = ',', value_name = "NAME,...")]
+        outputs: Vec<String>,
+        /// Start the time axis here: `--from 0.09s`.
+        #[arg(long, value_name = "TIME")]
+        from: Option<String>,
+        /// End the time axis here: `--to 0.3s`.
+        #[arg(long, value_name = "TIME")]
+        to: Option<String>,
+        #[command(flatten)]
+        figure: FigureArgs,
+    },
+    /// A material's cyclic stress–strain, strain–life and Smith–Watson–Topper curves.
+    ///
+    /// Example: stow plot material 'steel_uml(uts = 300 MPa)' -o steel.png
+    Material {
+        /// The material, as in a fatigue block.
+        material: String,
+        #[command(flatten)]
+        figure: FigureArgs,
+    },
+    /// The range histogram and range–mean matrix of one column of a CSV file.
+    ///
+    /// Example: stow plot rainflow results/timeseries.csv --column "contact [N]" -o cycles.svg
+    Rainflow {
+        /// A CSV file with a header row.
+        file: PathBuf,
+        /// The column to count.
+        #[arg(long)]
+        column: String,
+        /// Bins of the histogram and of each matrix axis.
+        #[arg(long, default_value_t = 12)]
+        bins: usize,
+        /// The counting method.
+        #[arg(long, value_enum, default_value_t = MethodChoice::ThreePoint)]
+        method: MethodChoice,
+        /// What to do with the residue.
+        #[arg(long, value_enum, default_value_t = ResidueChoice::Half)]
+        residue: ResidueChoice,
+        /// Drop excursions smaller than this (in the column's units).
+        #[arg(long, default_value_t = 0.0)]
+        hysteresis: f64,
+        #[command(flatten)]
+        figure: FigureArgs,
+    },
+    /// Damage and life per fatigue case and location of a scenario.
+    ///
+    /// Example: stow plot fatigue models/stowage_box.stow -o damage.svg
+    Fatigue {
+        #[command(flatten)]
+        args: RunArgs,
+        #[command(flatten)]
+        figure: FigureArgs,
+    },
+}
+
+/// Options every figure takes.
+#[derive(Debug, Clone, clap::Args)]
+pub struct FigureArgs {
+    /// The file to write: `.svg` or `.png`.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: PathBuf,
+    /// The figure's title (default: what it shows).
+    #[arg(long)]
+    pub title: Option<String>,
+    /// The size in pixels: `--size 1600x900`.
+    #[arg(long, value_name = "WIDTHxHEIGHT")]
+    pub size: Option<String>,
+}
+
+/// `stow plot ...`.
+pub fn plot(cx: &Context, command: &PlotCommand) -> u8 {
+    match command {
+        PlotCommand::Run { args, outputs, from, to, figure } => plot_run(cx, args, outputs, from, to, figure),
+        PlotCommand::Material { material, figure } => plot_material(cx, material, figure),
+        PlotCommand::Rainflow { file, column, bins, method, residue, hysteresis, figure } => {
+            let options = rainflow_options(*method, *residue, *hysteresis);
+            plot_rainflow(file, column, *bins, &options, figure)
+        }
+        PlotCommand::Fatigue { args, figure } => plot_fatigue(cx, args, figure),
+    }
+}
+
+/// Checks the output path and size before any work: `Err` is the exit status.
+fn target(figure: &FigureArgs) -> Result<(Format, Option<(u32, u32)>), u8> {
+    let name = figure.output.to_string_lossy();
+    let Some(format) = Format::from_file_name(&name) else {
+        eprintln!("error: `{name}`: the figure's file name must end in `.svg` or `.png`");
+        return Err(EXIT_USAGE);
+    };
+    let size = match figure.size.as_deref().map(parse_size).transpose() {
+        Ok(size) => size,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return Err(EXIT_USAGE);
+        }
+    };
+    Ok((format, size))
+}
+
+/// Parses `1600x900`.
+pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let parsed = text
+        .split_once(['x', 'X', '×'])
+        .and_then(|(w, h)| Some((w.trim().parse::<u32>().ok()?, h.trim().parse::<u32>().ok()?)));
+    parsed.ok_or_else(|| format!("`--size {text}` must be WIDTHxHEIGHT in pixels, e.g. `1600x900`"))
+}
+
+/// Renders and writes a figure; the exit status.
+fn write_figure<F: Figure>(figure: &F, args: &FigureArgs) -> u8 {
+    let (format, size) = match target(args) {
+        Ok(t) => t,
+        Err(status) => return status,
+    };
+    let bytes = match render(figure, format, size) {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_MODEL_ERROR;
+        }
+    };
+    if let Err(m) = write_file(&args.output, &bytes) {
+        eprintln!("error: {m}");
+        return EXIT_USAGE;
+    }
+    eprintln!("wrote {}", args.output.display());
+    0
+}
+
+/// An output's unit as an axis shows it, and the factor from SI: stresses in MPa.
+pub fn display_unit(unit: &str) -> (String, f64) {
+    match unit {
+        "Pa" => ("MPa".into(), 1e-6),
+        other => (other.to_string(), 1.0),
+    }
+}
+
+/// The events of a run as figure marks.
+pub fn event_marks(record: &RunRecord) -> Vec<EventMark> {
+    record
+        .events
+        .iter()
+        .map(|e| EventMark {
+            time: e.time,
+            kind: match e.kind {
+                EventKind::Touchdown | EventKind::Bounce => EventMarkKind::Impact,
+                EventKind::LiftOff => EventMarkKind::LiftOff,
+            },
+        })
+        .collect()
+}
+
+/// The time-history figure of the recorded outputs `names` of a run.
+pub fn time_history(
+    record: &RunRecord,
+    names: &[String],
+    title: String,
+    window: Option<(f64, f64)>,
+) -> TimeHistoryFigure {
+    let series = names
+        .iter()
+        .filter_map(|n| record.names.iter().position(|m| m == n))
+        .map(|i| {
+            let (unit, factor) = display_unit(&record.units[i]);
+            Series {
+                name: record.names[i].clone(),
+                unit,
+                times: record.times.clone(),
+                values: record.series[i].iter().map(|v| v * factor).collect(),
+            }
+        })
+        .collect();
+    TimeHistoryFigure { title, series, events: event_marks(record), window }
+}
+
+/// Resolves `--outputs` against the system: `Ok((names, any hidden))`, or the message.
+fn chosen_outputs(system: &System, asked: &[String]) -> Result<(Vec<String>, bool), String> {
+    if asked.is_empty() {
+        let names: Vec<String> = system.visible_outputs().map(|(_, o)| o.name.clone()).collect();
+        if names.is_empty() {
+            return Err(format!("`{}` has no `output`: name one with `--outputs`", system.name));
+        }
+        return Ok((names, false));
+    }
+    let mut hidden = false;
+    for name in asked {
+        match system.outputs.iter().find(|o| &o.name == name) {
+            Some(o) => hidden |= !o.visible,
+            None => {
+                let known: Vec<&str> = system.outputs.iter().map(|o| o.name.as_str()).collect();
+                return Err(format!("there is no output `{name}`; the outputs are {}", known.join(", ")));
+            }
+        }
+    }
+    Ok((asked.to_vec(), hidden))
+}
+
+fn parse_time(flag: &str, text: &Option<String>) -> Result<Option<f64>, u8> {
+    let Some(text) = text else { return Ok(None) };
+    match crate::sema::constant(text, crate::sema::units::Dim::TIME) {
+        Ok(t) => Ok(Some(t)),
+        Err(m) => {
+            eprintln!("error: `{flag} {text}`: {m}");
+            Err(EXIT_USAGE)
+        }
+    }
+}
+
+fn plot_run(
+    cx: &Context,
+    args: &RunArgs,
+    outputs: &[String],
+    from: &Option<String>,
+    to: &Option<String>,
+    figure_args: &FigureArgs,
+) -> u8 {
+    if let Err(status) = target(figure_args) {
+        return status;
+    }
+    let (from, to) = match (parse_time("--from", from), parse_time("--to", to)) {
+        (Ok(f), Ok(t)) => (f, t),
+        (Err(s), _) | (_, Err(s)) => return s,
+    };
+    let prepared = match prepare(cx, args) {
+        Ok(p) => p,
+        Err(status) => return status,
+    };
+    let system = &prepared.inner.lowered.system;
+    let (names, hidden) = match chosen_outputs(system, outputs) {
+        Ok(c) => c,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_USAGE;
+        }
+    };
+    let params = system.default_params();
+    let record = match execute(cx, &prepared, args, &params, hidden) {
+        Ok(r) => r,
+        Err(status) => return status,
+    };
+    let window = match (from, to) {
+        (None, None) => None,
+        (f, t) => Some((f.unwrap_or(0.0), t.unwrap_or(record.t_end))),
+    };
+    let title = figure_args.title.clone().unwrap_or_else(|| format!("{}: {}", system.name, names.join(", ")));
+    write_figure(&time_history(&record, &names, title, window), figure_args)
+}
+
+/// The material figure of a material written as in a fatigue block; `Err` is the message.
+pub fn material_figure(cx: &Context, text: &str, title: Option<String>) -> Result<MaterialFigure, String> {
+    let mut loader = super::fs::FsLoader::new(cx.stdlib.clone());
+    let material: Material = crate::sema::material_constants(text, &mut loader)?;
+    material.validate().map_err(|e| format!("error: `{text}`: {e}\n"))?;
+    Ok(MaterialFigure { title: title.unwrap_or_else(|| format!("Material {text}")), material })
+}
+
+fn plot_material(cx: &Context, text: &str, figure_args: &FigureArgs) -> u8 {
+    if let Err(status) = target(figure_args) {
+        return status;
+    }
+    match material_figure(cx, text, figure_args.title.clone()) {
+        Ok(figure) => write_figure(&figure, figure_args),
+        Err(rendered) => {
+            eprint!("{rendered}");
+            EXIT_MODEL_ERROR
+        }
+    }
+}
+
+fn plot_rainflow(
+    file: &std::path::Path,
+    column: &str,
+    bins: usize,
+    options: &fatigue::RainflowOptions,
+    figure_args: &FigureArgs,
+) -> u8 {
+    if let Err(status) = target(figure_args) {
+        return status;
+    }
+    if bins == 0 {
+        eprintln!("error: `--bins` must be at least 1");
+        return EXIT_USAGE;
+    }
+    if let Err(m) = super::check::readable(file) {
+        eprintln!("error: {m}");
+        return EXIT_USAGE;
+    }
+    let values = match super::data::read_column(file, column) {
+        Ok(v) => v,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_MODEL_ERROR;
+        }
+    };
+    let cycles = match fatigue::rainflow(&values, options) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: `{}`, column `{column}`: {e}", file.display());
+            return EXIT_MODEL_ERROR;
+        }
+    };
+    let title = figure_args.title.clone().unwrap_or_else(|| {
+        let name = file.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned());
+        format!("Rainflow cycles of {column} ({name})")
+    });
+    let figure = RainflowFigure { title, quantity: column.to_string(), cycles, bins };
+    write_figure(&figure, figure_args)
+}
+
+/// The damage figure of evaluated fatigue blocks.
+pub fn damage_figure(results: &[BlockResult], title: String) -> DamageFigure {
+    let blocks = results
+        .iter()
+        .map(|b| DamageBlock {
+            name: b.name.clone(),
+            material: b.material.clone(),
+            locations: b.locations.clone(),
+            critical: b.critical.clone(),
+            cases: b
+                .cases
+                .iter()
+                .map(|c| DamageCase {
+                    name: c.name.clone(),
+                    damage_by_location: c.by_location.clone(),
+                    life: c.life,
+                    life_safety: c.life_safety,
+                    change_pct: c.change_pct,
+                })
+                .collect(),
+        })
+        .collect();
+    DamageFigure { title, blocks }
+}
+
+fn plot_fatigue(cx: &Context, args: &RunArgs, figure_args: &FigureArgs) -> u8 {
+    if let Err(status) = target(figure_args) {
+        return status;
+    }
+    let prepared = match prepare(cx, args) {
+        Ok(p) => p,
+        Err(status) => return status,
+    };
+    let lowered = &prepared.inner.lowered;
+    if lowered.fatigue.is_empty() {
+        eprintln!("error: `{}` has no `fatigue` block", args.file.display());
+        return EXIT_USAGE;
+    }
+    let params = lowered.system.default_params();
+    let record = match execute(cx, &prepared, args, &params, true) {
+        Ok(r) => r,
+        Err(status) => return status,
+    };
+    let results = match crate::run::fatigue::evaluate(lowered, &record, &params) {
+        Ok(r) => r,
+        Err(e) => {
+            let d = Diagnostic::new(Problem::RunFailed { message: e.message }, e.span);
+            print_diagnostics(&prepared.sources, &[d], cx.short);
+            return EXIT_MODEL_ERROR;
+        }
+    };
+    let title = figure_args
+        .title
+        .clone()
+        .unwrap_or_else(|| format!("{}: fatigue damage and life", lowered.system.name));
+    write_figure(&damage_figure(&results, title), figure_args)
+}
