@@ -7,7 +7,7 @@
 //! hybrid system: states, modes, guards, resets, outputs; and its interpreter) → `codegen`
 //! (native code with cranelift) → `solve` (the event-locating integrator) → `fatigue`
 //! (rainflow, strain-life, damage). `motion` supplies the hull inputs; `plot` draws figures
-//! (values in, SVG or PNG bytes out); `cli` is the only module that touches files or the
+//! (values in, SVG or PNG bytes out), `report` writes them into an HTML page; `cli` is the only module that touches files or the
 //! terminal.
 
 pub mod cli;
@@ -18,6 +18,7 @@ pub mod ir;
 pub mod motion;
 pub mod pipeline;
 pub mod plot;
+pub mod report;
 pub mod run;
 pub mod sema;
 pub mod solve;

@@ -11,6 +11,7 @@ mod fatigue;
 mod fs;
 mod plot;
 mod render;
+mod report;
 mod run;
 
 use std::path::PathBuf;
@@ -119,6 +120,18 @@ enum Command {
         #[command(subcommand)]
         figure: plot::PlotCommand,
     },
+    /// Run a scenario and write one self-contained HTML report: the scenario, its inputs,
+    /// the loads (figures inline), the fatigue table, solver statistics and the command
+    /// that reproduces it.
+    ///
+    /// Example: stow report models/stowage_box.stow -o report.html
+    Report {
+        #[command(flatten)]
+        args: run::RunArgs,
+        /// The HTML file to write.
+        #[arg(short, long, value_name = "FILE")]
+        output: PathBuf,
+    },
     /// Write a synthetic ISO 8608 durability course (a heavy truck's hull motion) as a
     /// canonical motion table.
     ///
@@ -166,6 +179,7 @@ pub fn main() -> ExitCode {
             fatigue::material(&context, &material, strain_amplitude, swt.as_deref(), json)
         }
         Command::Plot { figure } => plot::plot(&context, &figure),
+        Command::Report { args, output } => report::report(&context, &args, &output),
         Command::Course { class, speed, length, seed, sample, output } => {
             course::course(class, &speed, &length, seed, sample.as_deref(), &output)
         }

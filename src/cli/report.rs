@@ -1,0 +1,342 @@
+//! `stow report FILE -o report.html`: run a scenario (and its fatigue blocks) and write one
+//! self-contained HTML page about it, atomically.
+//!
+//! This file gathers the values: the scenario as checked (mounts, cargos, parameters), the
+//! g-load at each mount from the loaded motions, the run's outputs and events, the fatigue
+//! results, the figures (rendered by the same builders as `stow plot`). `crate::report`
+//! turns them into HTML.
+
+use std::path::Path;
+
+use super::atomic::write_file;
+use super::fs::FsLoader;
+use super::plot::{damage_figure, time_history};
+use super::render::print_diagnostics;
+use super::run::{BackendChoice, RunArgs, execute, overrides, prepare};
+use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
+use crate::diag::{Diagnostic, Problem, SourceMap};
+use crate::ir::display::fmt_num;
+use crate::motion::{Motion, mount};
+use crate::plot::{MaterialFigure, render_svg};
+use crate::report::{FatigueRow, MountRow, ParamRow, Report, ReportFigure, SignalRow, render_html};
+use crate::run::fatigue::BlockResult;
+use crate::run::{RunRecord, summarize};
+use crate::sema::scenario::{MotionSpec, Scenario, Shelf, Start};
+use crate::sema::units::STANDARD_GRAVITY;
+use crate::sema::{self, Checked, Purpose};
+
+/// `stow report FILE -o report.html`.
+pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> u8 {
+    if !output.to_string_lossy().to_ascii_lowercase().ends_with(".html") {
+        eprintln!("error: `{}`: the report's file name must end in `.html`", output.display());
+        return EXIT_USAGE;
+    }
+    let prepared = match prepare(cx, args) {
+        Ok(p) => p,
+        Err(status) => return status,
+    };
+    let Some(scenario) = checked_scenario(cx, args) else {
+        eprintln!("error: `{}` could not be checked a second time", args.file.display());
+        return EXIT_MODEL_ERROR;
+    };
+    let lowered = &prepared.inner.lowered;
+    let system = &lowered.system;
+    let params = system.default_params();
+    let record = match execute(cx, &prepared, args, &params, true) {
+        Ok(r) => r,
+        Err(status) => return status,
+    };
+    let results = if lowered.fatigue.is_empty() {
+        Vec::new()
+    } else {
+        match crate::run::fatigue::evaluate(lowered, &record, &params) {
+            Ok(r) => r,
+            Err(e) => {
+                let d = Diagnostic::new(Problem::RunFailed { message: e.message }, e.span);
+                print_diagnostics(&prepared.sources, &[d], cx.short);
+                return EXIT_MODEL_ERROR;
+            }
+        }
+    };
+    let mut page = Report {
+        scenario: system.name.clone(),
+        file: args.file.display().to_string(),
+        tool: format!("stow {}", env!("CARGO_PKG_VERSION")),
+        command: command_line(args, output),
+        ..Report::default()
+    };
+    describe_scenario(&mut page, &scenario, system);
+    page.inputs = mount_gloads(&scenario, &prepared.inner.motions, &record.times);
+    page.outputs = record
+        .names
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| system.outputs[record.columns[*i]].visible)
+        .map(|(i, name)| signal_row(name, &record.units[i], &record.times, &record.series[i]))
+        .collect();
+    page.events = record.event_counts(system);
+    page.first_touchdown = record.first_touchdown();
+    page.solver = solver_rows(args, system, &record, prepared.inner.compile_s);
+    page.fatigue = fatigue_rows(&results);
+    if let Err(m) = add_figures(&mut page, lowered, &record, &results, &params) {
+        eprintln!("error: {m}");
+        return EXIT_MODEL_ERROR;
+    }
+    let html = render_html(&page);
+    if let Err(m) = write_file(output, html.as_bytes()) {
+        eprintln!("error: {m}");
+        return EXIT_USAGE;
+    }
+    eprintln!("wrote {}", output.display());
+    0
+}
+
+/// The scenario as checked, for what lowering leaves out (mount poses, cargo starts).
+fn checked_scenario(cx: &Context, args: &RunArgs) -> Option<Scenario> {
+    let overrides = overrides(&args.set).ok()?;
+    let mut loader = FsLoader::new(cx.stdlib.clone());
+    let mut sources = SourceMap::new();
+    match sema::check(&args.file, &mut loader, &mut sources, Purpose::Check, &overrides).0 {
+        Some(Checked::Scenario(s)) => Some(*s),
+        _ => None,
+    }
+}
+
+/// A word that needs no quoting in a POSIX shell stays as it is; any other is single-quoted.
+pub fn shell_word(word: &str) -> String {
+    let plain = !word.is_empty()
+        && word.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | '/' | '=' | ':' | ',' | '+' | '@'));
+    if plain { word.to_string() } else { format!("'{}'", word.replace('\'', "'\\''")) }
+}
+
+/// The command that makes this report again.
+fn command_line(args: &RunArgs, output: &Path) -> String {
+    let mut words = vec!["stow".to_string(), "report".to_string(), shell_word(&args.file.display().to_string())];
+    for s in &args.set {
+        words.push("--set".into());
+        words.push(shell_word(s));
+    }
+    if let Some(u) = &args.until {
+        words.push("--until".into());
+        words.push(shell_word(u));
+    }
+    if args.backend == BackendChoice::Interp {
+        words.push("--backend".into());
+        words.push("interp".into());
+    }
+    if args.force {
+        words.push("--force".into());
+    }
+    words.push("-o".into());
+    words.push(shell_word(&output.display().to_string()));
+    words.join(" ")
+}
+
+fn eval(scenario: &Scenario, e: crate::ir::expr::ExprId) -> f64 {
+    let values: Vec<f64> = scenario.params.iter().map(|p| p.value).collect();
+    scenario.pool.eval_params(e, &values).unwrap_or(f64::NAN)
+}
+
+fn describe_scenario(page: &mut Report, scenario: &Scenario, system: &crate::ir::System) {
+    page.vehicles = scenario
+        .vehicles
+        .iter()
+        .map(|v| {
+            let motion = match &v.motion {
+                MotionSpec::Stationary { g } => format!("stationary, g = {} m/s²", fmt_num(*g)),
+                MotionSpec::Table(t) => format!("table {}", t.written),
+                MotionSpec::Course(c) => format!(
+                    "ISO 8608 class {} course, {} m at {} m/s, seed {}",
+                    c.class,
+                    fmt_num(c.length),
+                    fmt_num(c.speed),
+                    c.seed
+                ),
+            };
+            (v.name.clone(), motion)
+        })
+        .collect();
+    page.mounts = scenario
+        .mounts
+        .iter()
+        .map(|m| {
+            let at = m.at.map(|e| eval(scenario, e));
+            let normal = mount::normalise(m.normal.map(|e| eval(scenario, e))).unwrap_or([f64::NAN; 3]);
+            let shelf = match &m.shelf {
+                Shelf::Rigid => "rigid".to_string(),
+                Shelf::Flexible { mass, stiffness, damping, .. } => format!(
+                    "flexible: {} kg, {} N/m, {} N·s/m",
+                    fmt_num(eval(scenario, *mass)),
+                    fmt_num(eval(scenario, *stiffness)),
+                    fmt_num(eval(scenario, *damping))
+                ),
+            };
+            let vehicle = scenario.vehicles.get(m.vehicle).map_or(String::new(), |v| v.name.clone());
+            MountRow { name: m.name.clone(), vehicle, at, normal, shelf }
+        })
+        .collect();
+    page.cargos = scenario
+        .cargos
+        .iter()
+        .map(|c| {
+            let start = match &c.start {
+                Start::Drop(h) => format!("dropped from {} m", fmt_num(eval(scenario, *h))),
+                Start::Settled => "settled (static equilibrium)".to_string(),
+                Start::Explicit { .. } => "explicit heights and velocities".to_string(),
+            };
+            let mount = scenario.mounts.get(c.mount).map_or(String::new(), |m| format!(" in {}", m.name));
+            (c.name.clone(), format!("{}{mount}", c.model), start)
+        })
+        .collect();
+    page.parameters = system
+        .params
+        .iter()
+        .map(|p| ParamRow {
+            name: p.name.clone(),
+            value: p.value,
+            unit: if p.dim.is_none() { "-".into() } else { p.dim.si_unit() },
+        })
+        .collect();
+}
+
+fn signal_row(name: &str, unit: &str, times: &[f64], values: &[f64]) -> SignalRow {
+    let s = summarize(times, values);
+    SignalRow {
+        name: name.to_string(),
+        unit: unit.to_string(),
+        min: s.min,
+        t_min: s.t_min,
+        max: s.max,
+        t_max: s.t_max,
+        mean: s.mean,
+        rms: s.rms,
+    }
+}
+
+/// The g-load `s / g_n` at each mount at the sample times (MODEL.md §1).
+fn mount_gloads(scenario: &Scenario, motions: &[Motion], times: &[f64]) -> Vec<SignalRow> {
+    scenario
+        .mounts
+        .iter()
+        .filter_map(|m| {
+            let motion = motions.get(m.vehicle)?;
+            let at = m.at.map(|e| eval(scenario, e));
+            let normal = mount::normalise(m.normal.map(|e| eval(scenario, e))).ok()?;
+            let mut cursor = 0;
+            let gload: Vec<f64> = times
+                .iter()
+                .map(|&t| {
+                    let u = motion.at(t, &mut cursor);
+                    let f = [u[0], u[1], u[2]];
+                    let w = [u[3], u[4], u[5]];
+                    let a = [u[6], u[7], u[8]];
+                    let at_point = mount::specific_force_at_point(f, w, a, at);
+                    mount::normal_specific_force(at_point, normal) / STANDARD_GRAVITY
+                })
+                .collect();
+            Some(signal_row(&format!("{}.gload", m.name), "-", times, &gload))
+        })
+        .collect()
+}
+
+fn solver_rows(args: &RunArgs, system: &crate::ir::System, record: &RunRecord, compile_s: f64) -> Vec<(String, String)> {
+    let s = &system.simulate;
+    let st = &record.stats;
+    let backend = match args.backend {
+        BackendChoice::Jit => "native code (cranelift JIT)",
+        BackendChoice::Interp => "interpreter",
+    };
+    vec![
+        ("integrator".into(), "Dormand–Prince 5(4), events located on the dense output".into()),
+        ("backend".into(), backend.into()),
+        ("simulated time".into(), format!("{} s", fmt_num(record.t_end))),
+        ("output interval".into(), format!("{} s", fmt_num(s.sample_dt))),
+        ("relative tolerance".into(), fmt_num(s.rtol)),
+        ("absolute tolerance".into(), fmt_num(s.atol)),
+        ("steps".into(), format!("{} ({} rejected)", st.steps, st.rejected_steps)),
+        ("right-hand sides".into(), st.rhs_evaluations.to_string()),
+        ("guard evaluations".into(), st.guard_evaluations.to_string()),
+        ("events".into(), st.events.to_string()),
+        ("samples".into(), st.samples.to_string()),
+        ("compile time (wall)".into(), format!("{:.2} ms", compile_s * 1e3)),
+        ("solve time (wall)".into(), format!("{:.2} ms", record.solve_s * 1e3)),
+    ]
+}
+
+fn fatigue_rows(results: &[BlockResult]) -> Vec<FatigueRow> {
+    results
+        .iter()
+        .flat_map(|b| {
+            b.cases.iter().map(|c| FatigueRow {
+                block: b.name.clone(),
+                location: b.critical.clone(),
+                case: c.name.clone(),
+                damage: c.damage,
+                life: c.life,
+                life_safety: c.life_safety,
+                change_pct: c.change_pct,
+                cycles: c.cycles,
+            })
+        })
+        .collect()
+}
+
+fn svg_figure<F: crate::plot::Figure>(id: &str, caption: String, figure: &F) -> Result<ReportFigure, String> {
+    let svg = render_svg(figure, None).map_err(|e| format!("the figure `{id}`: {e}"))?;
+    Ok(ReportFigure { id: id.to_string(), caption, svg })
+}
+
+fn add_figures(
+    page: &mut Report,
+    lowered: &crate::ir::Lowered,
+    record: &RunRecord,
+    results: &[BlockResult],
+    params: &[f64],
+) -> Result<(), String> {
+    let system = &lowered.system;
+    let visible: Vec<String> = system.visible_outputs().map(|(_, o)| o.name.clone()).collect();
+    if !visible.is_empty() {
+        let title = format!("{}: outputs", system.name);
+        let figure = time_history(record, &visible, title, None);
+        let caption = format!(
+            "Time histories of the scenario's outputs ({}), one panel per unit; impacts and lift-offs of the cargo are marked.",
+            visible.join(", ")
+        );
+        page.load_figures.push(svg_figure("figure-outputs", caption, &figure)?);
+    }
+    for (b, (block, outputs)) in lowered.fatigue.iter().zip(&lowered.fatigue_outputs).enumerate() {
+        let critical = results.get(b).and_then(|r| r.locations.iter().position(|l| *l == r.critical)).unwrap_or(0);
+        let names: Vec<String> = outputs
+            .iter()
+            .filter_map(|per_location| per_location.get(critical))
+            .map(|&o| system.outputs[o].name.clone())
+            .collect();
+        let location = results.get(b).map_or(block.name.clone(), |r| r.critical.clone());
+        let cases: Vec<&str> = block.cases.iter().map(|c| c.name.as_str()).collect();
+        let title = format!("{}: stress at {location} by case", block.name);
+        let figure = time_history(record, &names, title, None);
+        let caption = format!(
+            "The stress at {location} that fatigue block `{}` counts, case by case ({}): the loads compared through the unit stresses.",
+            block.name,
+            cases.join(" against ")
+        );
+        page.load_figures.push(svg_figure(&format!("figure-stress-{}", block.name), caption, &figure)?);
+    }
+    if !results.is_empty() {
+        let title = format!("{}: fatigue damage and life", system.name);
+        let caption =
+            "Damage per duty cycle per case and location, with each case's change against the first; life at the critical location with the safety factor's range.".to_string();
+        page.fatigue_figures.push(svg_figure("figure-damage", caption, &damage_figure(results, title))?);
+    }
+    for block in &lowered.fatigue {
+        let Some(def) = &block.material else { continue };
+        let Ok(material) = crate::run::fatigue::material(&system.pool, def, params) else { continue };
+        let figure = MaterialFigure { title: format!("Material {}", def.written), material };
+        let caption = format!(
+            "The material of `{}`, {}: cyclic stress–strain, strain–life and Smith–Watson–Topper curves.",
+            block.name, def.written
+        );
+        page.fatigue_figures.push(svg_figure(&format!("figure-material-{}", block.name), caption, &figure)?);
+    }
+    Ok(())
+}
