@@ -115,13 +115,25 @@ pub fn run(
     params: &[f64],
     options: &RunOptions,
 ) -> Result<(RunRecord, f64), Box<Diagnostic>> {
+    run_with_progress(prepared, kind, params, options, &mut |_| {})
+}
+
+/// [`run`], calling `progress` with the simulated time now and then (see
+/// [`run::simulate_with_progress`]).
+pub fn run_with_progress(
+    prepared: &Prepared,
+    kind: BackendKind,
+    params: &[f64],
+    options: &RunOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(RunRecord, f64), Box<Diagnostic>> {
     let system = &prepared.lowered.system;
     let started = Instant::now();
     match kind {
         BackendKind::Interpreter => {
             let backend = Interpreter::new(system);
             let build_s = started.elapsed().as_secs_f64();
-            run_on(prepared, &backend, params, options).map(|r| (r, build_s))
+            run_on_with_progress(prepared, &backend, params, options, progress).map(|r| (r, build_s))
         }
         BackendKind::Jit => {
             let backend = Jit::compile(system).map_err(|e| {
@@ -130,7 +142,7 @@ pub fn run(
                 Box::new(Diagnostic::new(Problem::RunFailed { message }, system.simulate.span))
             })?;
             let build_s = started.elapsed().as_secs_f64();
-            run_on(prepared, &backend, params, options).map(|r| (r, build_s))
+            run_on_with_progress(prepared, &backend, params, options, progress).map(|r| (r, build_s))
         }
     }
 }
@@ -142,8 +154,20 @@ pub fn run_on<B: Backend>(
     params: &[f64],
     options: &RunOptions,
 ) -> Result<RunRecord, Box<Diagnostic>> {
+    run_on_with_progress(prepared, backend, params, options, &mut |_| {})
+}
+
+/// [`run_on`] with a progress callback.
+pub fn run_on_with_progress<B: Backend>(
+    prepared: &Prepared,
+    backend: &B,
+    params: &[f64],
+    options: &RunOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<RunRecord, Box<Diagnostic>> {
     let system = &prepared.lowered.system;
-    run::simulate(system, backend, &prepared.motions, params, options, &mut Workspace::new()).map_err(|e| {
+    let motions = &prepared.motions;
+    run::simulate_with_progress(system, backend, motions, params, options, &mut Workspace::new(), progress).map_err(|e| {
         let span = e.span.unwrap_or(system.simulate.span);
         Box::new(Diagnostic::new(Problem::RunFailed { message: e.message }, span))
     })

@@ -10,6 +10,7 @@ mod data;
 mod fatigue;
 mod fs;
 mod plot;
+mod progress;
 mod render;
 mod report;
 mod run;
@@ -34,6 +35,9 @@ pub struct Cli {
     /// Diagnostics one per line (`file:line:col: error[CODE]: message`).
     #[arg(long, global = true)]
     short: bool,
+    /// No progress bar and no `wrote FILE` notes on stderr (errors are still printed).
+    #[arg(short, long, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -168,7 +172,7 @@ pub fn main() -> ExitCode {
             return ExitCode::from(status);
         }
     };
-    let context = Context { stdlib: cli.stdlib.clone(), short: cli.short };
+    let context = Context { stdlib: cli.stdlib.clone(), short: cli.short, quiet: cli.quiet };
     let status = match cli.command {
         Command::Check { files } => check::check(&context, &files),
         Command::Emit { ast, ir, clif, file } => check::emit(&context, &file, ast, ir, clif),
@@ -194,4 +198,6 @@ pub struct Context {
     pub stdlib: Option<PathBuf>,
     /// `--short`.
     pub short: bool,
+    /// `--quiet`.
+    pub quiet: bool,
 }

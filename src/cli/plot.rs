@@ -109,7 +109,7 @@ pub fn plot(cx: &Context, command: &PlotCommand) -> u8 {
         PlotCommand::Material { material, figure } => plot_material(cx, material, figure),
         PlotCommand::Rainflow { file, column, bins, method, residue, hysteresis, figure } => {
             let options = rainflow_options(*method, *residue, *hysteresis);
-            plot_rainflow(file, column, *bins, &options, figure)
+            plot_rainflow(cx, file, column, *bins, &options, figure)
         }
         PlotCommand::Fatigue { args, figure } => plot_fatigue(cx, args, figure),
     }
@@ -141,7 +141,7 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
 }
 
 /// Renders and writes a figure; the exit status.
-fn write_figure<F: Figure>(figure: &F, args: &FigureArgs) -> u8 {
+fn write_figure<F: Figure>(cx: &Context, figure: &F, args: &FigureArgs) -> u8 {
     let (format, size) = match target(args) {
         Ok(t) => t,
         Err(status) => return status,
@@ -157,7 +157,9 @@ fn write_figure<F: Figure>(figure: &F, args: &FigureArgs) -> u8 {
         eprintln!("error: {m}");
         return EXIT_USAGE;
     }
-    eprintln!("wrote {}", args.output.display());
+    if !cx.quiet {
+        eprintln!("wrote {}", args.output.display());
+    }
     0
 }
 
@@ -277,7 +279,7 @@ fn plot_run(
         (f, t) => Some((f.unwrap_or(0.0), t.unwrap_or(record.t_end))),
     };
     let title = figure_args.title.clone().unwrap_or_else(|| format!("{}: {}", system.name, names.join(", ")));
-    write_figure(&time_history(&record, &names, title, window), figure_args)
+    write_figure(cx, &time_history(&record, &names, title, window), figure_args)
 }
 
 /// The material figure of a material written as in a fatigue block; `Err` is the message.
@@ -293,7 +295,7 @@ fn plot_material(cx: &Context, text: &str, figure_args: &FigureArgs) -> u8 {
         return status;
     }
     match material_figure(cx, text, figure_args.title.clone()) {
-        Ok(figure) => write_figure(&figure, figure_args),
+        Ok(figure) => write_figure(cx, &figure, figure_args),
         Err(rendered) => {
             eprint!("{rendered}");
             EXIT_MODEL_ERROR
@@ -302,6 +304,7 @@ fn plot_material(cx: &Context, text: &str, figure_args: &FigureArgs) -> u8 {
 }
 
 fn plot_rainflow(
+    cx: &Context,
     file: &std::path::Path,
     column: &str,
     bins: usize,
@@ -338,7 +341,7 @@ fn plot_rainflow(
         format!("Rainflow cycles of {column} ({name})")
     });
     let figure = RainflowFigure { title, quantity: column.to_string(), cycles, bins };
-    write_figure(&figure, figure_args)
+    write_figure(cx, &figure, figure_args)
 }
 
 /// The damage figure of evaluated fatigue blocks.
@@ -396,5 +399,5 @@ fn plot_fatigue(cx: &Context, args: &RunArgs, figure_args: &FigureArgs) -> u8 {
         .title
         .clone()
         .unwrap_or_else(|| format!("{}: fatigue damage and life", lowered.system.name));
-    write_figure(&damage_figure(&results, title), figure_args)
+    write_figure(cx, &damage_figure(&results, title), figure_args)
 }

@@ -87,7 +87,9 @@ pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> u8 {
         eprintln!("error: {m}");
         return EXIT_USAGE;
     }
-    eprintln!("wrote {}", output.display());
+    if !cx.quiet {
+        eprintln!("wrote {}", output.display());
+    }
     0
 }
 

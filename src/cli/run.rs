@@ -121,7 +121,11 @@ pub fn execute(
         BackendChoice::Jit => BackendKind::Jit,
         BackendChoice::Interp => BackendKind::Interpreter,
     };
-    match pipeline::run(&prepared.inner, kind, params, &options) {
+    let t_end = crate::run::end_time(&prepared.inner.lowered.system, &prepared.inner.motions, &options).unwrap_or(0.0);
+    let mut progress = super::progress::RunProgress::new(t_end, cx.quiet);
+    let result = pipeline::run_with_progress(&prepared.inner, kind, params, &options, &mut |t| progress.update(t));
+    progress.finish();
+    match result {
         Ok((record, _)) => Ok(record),
         Err(d) => {
             print_diagnostics(&prepared.sources, &[*d], cx.short);
@@ -153,7 +157,9 @@ pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, json: bool) -> u8 {
         print_stdout(&(serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n"));
     } else if out.is_none() {
         print_stdout(&summary_text(system, &record, prepared.inner.compile_s));
-    } else if let Some(dir) = out {
+    } else if let Some(dir) = out
+        && !cx.quiet
+    {
         eprintln!("wrote {}/timeseries.csv, events.csv and summary.json", dir.display());
     }
     0

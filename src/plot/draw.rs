@@ -38,16 +38,14 @@ pub fn legend_line<DB: DrawingBackend>(
         + PathElement::new(outline, s.color.stroke_width(2))
 }
 
-/// Draws a dense polyline (a time history) with a legend entry, and no markers. In an SVG
-/// it is one `<polyline>`; in a PNG each segment is drawn on its own, because `plotters`
-/// fills a thick path as one polygon, which leaves gaps and spikes wherever a dense signal
-/// turns back on itself.
+/// Draws a dense polyline (a time history), without a legend entry. In an SVG it is one
+/// `<polyline>`; in a PNG each segment is drawn on its own, because `plotters` fills a
+/// thick path as one polygon, which leaves gaps and spikes wherever a dense signal turns
+/// back on itself.
 pub fn draw_trace<'a, DB, X, Y>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     points: &[(f64, f64)],
     s: SeriesStyle,
-    label: &str,
-    with_marker: bool,
     format: Format,
 ) -> Result<(), PlotError>
 where
@@ -57,12 +55,28 @@ where
     Y: Ranged<ValueType = f64>,
 {
     let line = style::line_style(&s);
-    let annotation = match format {
+    match format {
         Format::Svg => chart.draw_series(std::iter::once(PathElement::new(points.to_vec(), line)))?,
-        Format::Png => {
-            chart.draw_series(points.windows(2).map(|w| PathElement::new(vec![w[0], w[1]], line)))?
-        }
+        Format::Png => chart.draw_series(points.windows(2).map(|w| PathElement::new(vec![w[0], w[1]], line)))?,
     };
+    Ok(())
+}
+
+/// Adds a legend entry for a series drawn elsewhere: its line, with its marker if asked.
+pub fn legend_entry<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    s: SeriesStyle,
+    label: &str,
+    with_marker: bool,
+) -> Result<(), PlotError>
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let line = style::line_style(&s);
+    let annotation = chart.draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?;
     if with_marker {
         annotation.label(label).legend(move |(x, y)| legend_line(x, y, &s));
     } else {

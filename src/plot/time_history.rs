@@ -174,7 +174,7 @@ impl TimeHistoryFigure {
             .y_label_area_size(118)
             .build_cartesian_2d(window.0..window.1, y.0..y.1)?;
         let unit = if panel.unit.is_empty() { "-" } else { panel.unit };
-        let y_desc = format!("{} [{unit}]", names.join(", "));
+        let y_desc = format!("{} [{unit}]", quantity(&names));
         chart
             .configure_mesh()
             .light_line_style(WHITE)
@@ -194,13 +194,18 @@ impl TimeHistoryFigure {
 
         // Markers tell overlaid series apart in greyscale; a series alone needs none.
         let with_markers = panel.members.len() > 1;
-        for (slot, (&i, points)) in panel.members.iter().zip(&reduced).enumerate() {
+        // The first series (thin, black: the reference) is drawn last so the others do not
+        // hide it; the legend still lists the series in order.
+        for (slot, (&i, points)) in panel.members.iter().zip(&reduced).enumerate().rev() {
             let s = series_style(i);
-            draw::draw_trace(&mut chart, points, s, &self.series[i].name, with_markers, format)?;
+            draw::draw_trace(&mut chart, points, s, format)?;
             if with_markers {
                 let marks = marker_points(points, window, slot, panel.members.len());
                 chart.draw_series(marks.into_iter().map(|p| style::marker_element(p, &s, 13)))?;
             }
+        }
+        for &i in &panel.members {
+            draw::legend_entry(&mut chart, series_style(i), &self.series[i].name, with_markers)?;
         }
         draw::draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
     }
@@ -278,6 +283,25 @@ fn tick_vertices(kind: EventMarkKind, dx: i32, dy: i32) -> Vec<(i32, i32)> {
     }
 }
 
+/// The quantity a panel's axis names: the series' name when alone; for several, the last
+/// part of their dotted names when they share it (`bolt_hole.quasi_static.stress` and
+/// `bolt_hole.particle.stress` are a `stress`), else their names if short, else `value`.
+fn quantity(names: &[&str]) -> String {
+    match names {
+        [] => "value".into(),
+        [one] => one.to_string(),
+        [first, rest @ ..] => {
+            let last = first.rsplit('.').next().unwrap_or(first);
+            if first.contains('.') && rest.iter().all(|n| n.contains('.') && n.rsplit('.').next() == Some(last)) {
+                last.to_string()
+            } else {
+                let joined = names.join(", ");
+                if joined.chars().count() <= 32 { joined } else { "value".into() }
+            }
+        }
+    }
+}
+
 /// Where to put the markers of the `slot`-th of `count` series: evenly along the window,
 /// staggered between series so their markers do not sit on each other.
 fn marker_points(points: &[(f64, f64)], window: (f64, f64), slot: usize, count: usize) -> Vec<(f64, f64)> {
@@ -334,6 +358,14 @@ mod tests {
             window: Some((0.5, 0.5)),
         };
         assert!(matches!(super::super::render_svg(&figure, None), Err(PlotError::NoData { .. })));
+    }
+
+    #[test]
+    fn the_axis_names_the_shared_quantity() {
+        assert_eq!(quantity(&["contact"]), "contact");
+        assert_eq!(quantity(&["b.quasi_static.stress", "b.particle.stress"]), "stress");
+        assert_eq!(quantity(&["contact", "quasi_static"]), "contact, quasi_static");
+        assert_eq!(quantity(&["a_very_long_output_name", "another_very_long_name"]), "value");
     }
 
     #[test]

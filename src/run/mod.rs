@@ -31,6 +31,10 @@ use crate::solve::{
     self, Direction, Grid, HybridSystem, Mode, Observer, Options, Problem, SolveError, Workspace,
 };
 
+/// A run's progress is reported every this many output samples (never per step or per
+/// right-hand side, so it costs nothing measurable).
+pub const PROGRESS_EVERY_SAMPLES: usize = 2000;
+
 /// The most output values (samples × outputs) a run stores without `--force`.
 pub const MAX_OUTPUT_VALUES: usize = 100_000_000;
 
@@ -114,6 +118,8 @@ struct Recorder<'a, B: Backend> {
     values: Vec<f64>,
     record: RunRecord,
     system: &'a System,
+    progress: &'a mut dyn FnMut(f64),
+    samples_since_progress: usize,
 }
 
 impl<B: Backend> Observer for Recorder<'_, B> {
@@ -123,6 +129,11 @@ impl<B: Backend> Observer for Recorder<'_, B> {
         self.record.times.push(t);
         for (series, &c) in self.record.series.iter_mut().zip(&self.columns) {
             series.push(self.values[c]);
+        }
+        self.samples_since_progress += 1;
+        if self.samples_since_progress >= PROGRESS_EVERY_SAMPLES {
+            self.samples_since_progress = 0;
+            (self.progress)(t);
         }
     }
 
@@ -168,6 +179,20 @@ pub fn simulate<B: Backend>(
     options: &RunOptions,
     workspace: &mut Workspace,
 ) -> Result<RunRecord, RunError> {
+    simulate_with_progress(system, backend, motions, params, options, workspace, &mut |_| {})
+}
+
+/// [`simulate`], calling `progress` with the simulated time every
+/// [`PROGRESS_EVERY_SAMPLES`] output samples (for a progress bar).
+pub fn simulate_with_progress<B: Backend>(
+    system: &System,
+    backend: &B,
+    motions: &[Motion],
+    params: &[f64],
+    options: &RunOptions,
+    workspace: &mut Workspace,
+    progress: &mut dyn FnMut(f64),
+) -> Result<RunRecord, RunError> {
     let t_end = end_time(system, motions, options)?;
     if !(t_end.is_finite() && t_end > 0.0) {
         return Err(RunError {
@@ -212,6 +237,8 @@ pub fn simulate<B: Backend>(
         record: RunRecord::new(system, &columns, count),
         columns,
         system,
+        progress,
+        samples_since_progress: 0,
     };
     let s = &system.simulate;
     let mut solver_options = Options::with_tolerances(s.rtol, s.atol);
