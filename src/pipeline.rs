@@ -167,8 +167,9 @@ pub fn run_on_with_progress<B: Backend>(
 ) -> Result<RunRecord, Box<Diagnostic>> {
     let system = &prepared.lowered.system;
     let motions = &prepared.motions;
-    run::simulate_with_progress(system, backend, motions, params, options, &mut Workspace::new(), progress).map_err(|e| {
-        let span = e.span.unwrap_or(system.simulate.span);
-        Box::new(Diagnostic::new(Problem::RunFailed { message: e.message }, span))
-    })
+    run::simulate_with_progress(system, backend, motions, params, options, &mut Workspace::new(), progress)
+        .map_err(|e| {
+            let span = e.span.unwrap_or(system.simulate.span);
+            Box::new(Diagnostic::new(Problem::RunFailed { message: e.message }, span))
+        })
 }

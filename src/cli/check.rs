@@ -9,22 +9,37 @@ use crate::diag::{Diagnostics, Severity, SourceMap};
 use crate::sema::{self, Checked, Purpose};
 use crate::syntax;
 
-/// `stow check FILE...`: exit 0 when every file is clean, 1 when any has errors.
-pub fn check(cx: &Context, files: &[PathBuf]) -> u8 {
+/// `stow check FILE...`: exit 0 when every file is clean, 1 when any has errors. With
+/// `json`, the results go to stdout as one JSON document instead of text on stderr.
+pub fn check(cx: &Context, files: &[PathBuf], json: bool) -> u8 {
     let mut status = 0;
+    let mut reports = Vec::new();
     for file in files {
         if let Err(message) = readable(file) {
             eprintln!("error: {message}");
             status = status.max(EXIT_USAGE);
+            if json {
+                reports.push(serde_json::json!({
+                    "file": file.display().to_string(), "ok": false, "errors": 0, "warnings": 0,
+                    "diagnostics": [], "message": message,
+                }));
+            }
             continue;
         }
         let mut loader = FsLoader::new(cx.stdlib.clone());
         let mut sources = SourceMap::new();
         let (checked, diags) = sema::check(file, &mut loader, &mut sources, Purpose::Check, &[]);
         let diags = diags.into_vec();
-        print_diagnostics(&sources, &diags, cx.short);
         let errors = diags.iter().filter(|d| d.severity() == Severity::Error).count();
         let warnings = diags.len() - errors;
+        if checked.is_none() {
+            status = status.max(EXIT_MODEL_ERROR);
+        }
+        if json {
+            reports.push(file_json(file, &sources, &diags, checked.as_ref(), errors, warnings));
+            continue;
+        }
+        print_diagnostics(&sources, &diags, cx.short);
         match checked {
             Some(Checked::Scenario(s)) => {
                 let particles: usize = s.cargos.iter().map(|c| c.particles.len()).sum();
@@ -44,11 +59,52 @@ pub fn check(cx: &Context, files: &[PathBuf]) -> u8 {
             Some(Checked::Library) => eprintln!("{}: ok: library{}", file.display(), warning_note(warnings)),
             None => {
                 eprintln!("{}: {errors} error{}{}", file.display(), plural(errors), warning_note(warnings));
-                status = status.max(EXIT_MODEL_ERROR);
             }
         }
     }
+    if json {
+        let doc = serde_json::json!({ "files": reports });
+        print_stdout(&(serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"));
+    }
     status
+}
+
+/// One checked file as JSON: `{"file", "ok", "errors", "warnings", "diagnostics": [...]}`.
+fn file_json(
+    file: &Path,
+    sources: &SourceMap,
+    diags: &[crate::diag::Diagnostic],
+    checked: Option<&Checked>,
+    errors: usize,
+    warnings: usize,
+) -> serde_json::Value {
+    let diagnostics: Vec<serde_json::Value> = diags
+        .iter()
+        .map(|d| {
+            let (line, column) = sources.line_col(d.span.file, d.span.start as usize);
+            serde_json::json!({
+                "code": d.problem.code(),
+                "severity": match d.severity() { Severity::Error => "error", Severity::Warning => "warning" },
+                "message": d.problem.message(),
+                "file": sources.file(d.span.file).name,
+                "line": line,
+                "column": column,
+            })
+        })
+        .collect();
+    let kind = match checked {
+        Some(Checked::Scenario(_)) => Some("scenario"),
+        Some(Checked::Library) => Some("library"),
+        None => None,
+    };
+    serde_json::json!({
+        "file": file.display().to_string(),
+        "ok": checked.is_some(),
+        "kind": kind,
+        "errors": errors,
+        "warnings": warnings,
+        "diagnostics": diagnostics,
+    })
 }
 
 /// `stow emit --ast|--ir|--clif FILE`.

@@ -18,12 +18,18 @@ mod run;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 /// Exit status for a model with errors.
 pub const EXIT_MODEL_ERROR: u8 = 1;
 /// Exit status for a usage or IO error.
 pub const EXIT_USAGE: u8 = 2;
+
+/// The exit statuses, as `--help` shows them under every command.
+pub const EXIT_STATUS_HELP: &str = "Exit status:
+  0  success
+  1  the model or a data file has errors (each reported with its file, line and column), or a run failed
+  2  a usage or IO error (a missing file, a bad option, a file that cannot be written)";
 
 /// A model compiler for the durability of off-road vehicle stowage.
 #[derive(Debug, Parser)]
@@ -51,6 +57,11 @@ enum Command {
         /// The files to check.
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// Print the results as JSON on stdout: `{"files": [{"file", "ok", "errors",
+        /// "warnings", "diagnostics": [{"code", "severity", "message", "file", "line",
+        /// "column"}]}]}`.
+        #[arg(long)]
+        json: bool,
     },
     /// Print a compiler stage of a model.
     ///
@@ -136,6 +147,13 @@ enum Command {
         #[arg(short, long, value_name = "FILE")]
         output: PathBuf,
     },
+    /// Print a shell completion script for bash, zsh, fish, elvish or PowerShell.
+    ///
+    /// Example: stow completions bash > ~/.local/share/bash-completion/completions/stow
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
     /// Write a synthetic ISO 8608 durability course (a heavy truck's hull motion) as a
     /// canonical motion table.
     ///
@@ -164,7 +182,8 @@ enum Command {
 
 /// Runs the tool and returns its exit status.
 pub fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let parsed = command().try_get_matches().and_then(|m| Cli::from_arg_matches(&m));
+    let cli = match parsed {
         Ok(cli) => cli,
         Err(e) => {
             let status = if e.use_stderr() { EXIT_USAGE } else { 0 };
@@ -174,7 +193,7 @@ pub fn main() -> ExitCode {
     };
     let context = Context { stdlib: cli.stdlib.clone(), short: cli.short, quiet: cli.quiet };
     let status = match cli.command {
-        Command::Check { files } => check::check(&context, &files),
+        Command::Check { files, json } => check::check(&context, &files, json),
         Command::Emit { ast, ir, clif, file } => check::emit(&context, &file, ast, ir, clif),
         Command::Run { args, out, json } => run::run(&context, &args, out.as_deref(), json),
         Command::Fatigue { args, json } => fatigue::fatigue(&context, &args, json),
@@ -184,11 +203,25 @@ pub fn main() -> ExitCode {
         }
         Command::Plot { figure } => plot::plot(&context, &figure),
         Command::Report { args, output } => report::report(&context, &args, &output),
+        Command::Completions { shell } => {
+            let mut out = Vec::new();
+            clap_complete::generate(shell, &mut command(), "stow", &mut out);
+            render::print_stdout(&String::from_utf8_lossy(&out));
+            0
+        }
         Command::Course { class, speed, length, seed, sample, output } => {
             course::course(class, &speed, &length, seed, sample.as_deref(), &output)
         }
     };
     ExitCode::from(status)
+}
+
+/// The command line's definition, with the exit statuses under every command's help.
+pub fn command() -> clap::Command {
+    fn with_exit_statuses(command: clap::Command) -> clap::Command {
+        command.after_help(EXIT_STATUS_HELP).mut_subcommands(with_exit_statuses)
+    }
+    with_exit_statuses(Cli::command())
 }
 
 /// Options every command shares.

@@ -107,13 +107,16 @@ fn checked_scenario(cx: &Context, args: &RunArgs) -> Option<Scenario> {
 /// A word that needs no quoting in a POSIX shell stays as it is; any other is single-quoted.
 pub fn shell_word(word: &str) -> String {
     let plain = !word.is_empty()
-        && word.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | '/' | '=' | ':' | ',' | '+' | '@'));
+        && word.chars().all(|c| {
+            c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | '/' | '=' | ':' | ',' | '+' | '@')
+        });
     if plain { word.to_string() } else { format!("'{}'", word.replace('\'', "'\\''")) }
 }
 
 /// The command that makes this report again.
 fn command_line(args: &RunArgs, output: &Path) -> String {
-    let mut words = vec!["stow".to_string(), "report".to_string(), shell_word(&args.file.display().to_string())];
+    let mut words =
+        vec!["stow".to_string(), "report".to_string(), shell_word(&args.file.display().to_string())];
     for s in &args.set {
         words.push("--set".into());
         words.push(shell_word(s));
@@ -241,7 +244,12 @@ fn mount_gloads(scenario: &Scenario, motions: &[Motion], times: &[f64]) -> Vec<S
         .collect()
 }
 
-fn solver_rows(args: &RunArgs, system: &crate::ir::System, record: &RunRecord, compile_s: f64) -> Vec<(String, String)> {
+fn solver_rows(
+    args: &RunArgs,
+    system: &crate::ir::System,
+    record: &RunRecord,
+    compile_s: f64,
+) -> Vec<(String, String)> {
     let s = &system.simulate;
     let st = &record.stats;
     let backend = match args.backend {
@@ -307,7 +315,8 @@ fn add_figures(
         page.load_figures.push(svg_figure("figure-outputs", caption, &figure)?);
     }
     for (b, (block, outputs)) in lowered.fatigue.iter().zip(&lowered.fatigue_outputs).enumerate() {
-        let critical = results.get(b).and_then(|r| r.locations.iter().position(|l| *l == r.critical)).unwrap_or(0);
+        let critical =
+            results.get(b).and_then(|r| r.locations.iter().position(|l| *l == r.critical)).unwrap_or(0);
         let names: Vec<String> = outputs
             .iter()
             .filter_map(|per_location| per_location.get(critical))

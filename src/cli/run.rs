@@ -121,9 +121,11 @@ pub fn execute(
         BackendChoice::Jit => BackendKind::Jit,
         BackendChoice::Interp => BackendKind::Interpreter,
     };
-    let t_end = crate::run::end_time(&prepared.inner.lowered.system, &prepared.inner.motions, &options).unwrap_or(0.0);
+    let t_end = crate::run::end_time(&prepared.inner.lowered.system, &prepared.inner.motions, &options)
+        .unwrap_or(0.0);
     let mut progress = super::progress::RunProgress::new(t_end, cx.quiet);
-    let result = pipeline::run_with_progress(&prepared.inner, kind, params, &options, &mut |t| progress.update(t));
+    let result =
+        pipeline::run_with_progress(&prepared.inner, kind, params, &options, &mut |t| progress.update(t));
     progress.finish();
     match result {
         Ok((record, _)) => Ok(record),

@@ -57,7 +57,9 @@ where
     let line = style::line_style(&s);
     match format {
         Format::Svg => chart.draw_series(std::iter::once(PathElement::new(points.to_vec(), line)))?,
-        Format::Png => chart.draw_series(points.windows(2).map(|w| PathElement::new(vec![w[0], w[1]], line)))?,
+        Format::Png => {
+            chart.draw_series(points.windows(2).map(|w| PathElement::new(vec![w[0], w[1]], line)))?
+        }
     };
     Ok(())
 }

@@ -292,7 +292,9 @@ fn quantity(names: &[&str]) -> String {
         [one] => one.to_string(),
         [first, rest @ ..] => {
             let last = first.rsplit('.').next().unwrap_or(first);
-            if first.contains('.') && rest.iter().all(|n| n.contains('.') && n.rsplit('.').next() == Some(last)) {
+            if first.contains('.')
+                && rest.iter().all(|n| n.contains('.') && n.rsplit('.').next() == Some(last))
+            {
                 last.to_string()
             } else {
                 let joined = names.join(", ");

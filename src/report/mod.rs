@@ -157,7 +157,8 @@ nav a{margin-right:1em}";
 
 /// The report as one HTML page.
 pub fn render_html(report: &Report) -> String {
-    let mut out = String::with_capacity(64 * 1024 + report.load_figures.iter().map(|f| f.svg.len()).sum::<usize>());
+    let mut out =
+        String::with_capacity(64 * 1024 + report.load_figures.iter().map(|f| f.svg.len()).sum::<usize>());
     let title = format!("stow report: {}", report.scenario);
     let _ = write!(
         out,
@@ -195,9 +196,15 @@ fn scenario_section(out: &mut String, r: &Report) {
     let rows: Vec<Vec<String>> = r
         .mounts
         .iter()
-        .map(|m| vec![escape(&m.name), escape(&m.vehicle), vector(&m.at), vector(&m.normal), escape(&m.shelf)])
+        .map(|m| {
+            vec![escape(&m.name), escape(&m.vehicle), vector(&m.at), vector(&m.normal), escape(&m.shelf)]
+        })
         .collect();
-    out.push_str(&table(&["mount", "on", "position P [m], hull axes", "shelf normal", "shelf"], &rows, &[1, 4]));
+    out.push_str(&table(
+        &["mount", "on", "position P [m], hull axes", "shelf normal", "shelf"],
+        &rows,
+        &[1, 4],
+    ));
     if !r.cargos.is_empty() {
         out.push_str("<h3>Cargo</h3>\n");
         let rows: Vec<Vec<String>> =
@@ -312,7 +319,8 @@ fn fatigue_section(out: &mut String, r: &Report) {
                 escape(&f.case),
                 number(f.damage),
                 life_text(f.life),
-                f.life_safety.map_or("-".into(), |(lo, hi)| format!("{} .. {}", life_text(lo), life_text(hi))),
+                f.life_safety
+                    .map_or("-".into(), |(lo, hi)| format!("{} .. {}", life_text(lo), life_text(hi))),
                 change,
                 number(f.cycles),
             ]
