@@ -13,14 +13,21 @@
 //! - `motion`: the hull-motion readers, their errors, the BorealTC logs, the synthetic course.
 //! - `solve`: the integrator on hand-written systems, against closed forms.
 //! - `fatigue`: rainflow, materials, strain-life and damage against published values.
+//! - `plot`: `stow plot` writes every figure kind as SVG and PNG; both are read back.
+//! - `report`: `stow report` writes one self-contained page; headless Chromium renders it.
+//! - `conventions`: `--json`, `--quiet`, completions and the exit statuses in `--help`.
 
 mod check;
 mod cli;
 mod codes;
+mod conventions;
 mod docs;
 mod examples;
 mod fatigue;
+mod figures;
 mod motion;
+mod plot;
+mod report;
 mod robustness;
 mod run;
 mod solve;

@@ -121,7 +121,8 @@ mod tests {
         assert_eq!(log_tick(1e4), "10⁴");
         assert_eq!(log_tick(1e-3), "10⁻³");
         assert_eq!(log_tick(1.0), "10⁰");
-        assert_eq!(log_tick(2e4), "2e4");
+        assert_eq!(log_tick(2e4), "20000");
+        assert_eq!(log_tick(2e7), "2e7");
     }
 
     #[test]

@@ -15,17 +15,12 @@ use super::style::{self, LEGEND_SIZE, SeriesStyle};
 /// Markers along a smooth curve.
 const MARKERS_PER_CURVE: usize = 7;
 
+/// A legend entry: a line, then a marker on it, in pixel offsets.
+pub type LegendLine<DB> =
+    ComposedElement<(i32, i32), DB, PathElement<(i32, i32)>, style::MarkerElement<(i32, i32), DB>>;
+
 /// A legend entry: a short line with the series' marker on it, starting at `(x, y)`.
-pub fn legend_line<DB: DrawingBackend>(
-    x: i32,
-    y: i32,
-    s: &SeriesStyle,
-) -> ComposedElement<
-    (i32, i32),
-    DB,
-    PathElement<(i32, i32)>,
-    ComposedElement<(i32, i32), DB, Polygon<(i32, i32)>, PathElement<(i32, i32)>>,
-> {
+pub fn legend_line<DB: DrawingBackend>(x: i32, y: i32, s: &SeriesStyle) -> LegendLine<DB> {
     let vertices: Vec<(i32, i32)> = s.marker.vertices(13).into_iter().map(|(dx, dy)| (dx + 22, dy)).collect();
     let mut outline = vertices.clone();
     if let Some(&first) = vertices.first() {

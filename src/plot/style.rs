@@ -142,12 +142,11 @@ pub fn series_style(index: usize) -> SeriesStyle {
     }
 }
 
+/// A marker: its filled shape and its outline, in pixel offsets from a point of type `C`.
+pub type MarkerElement<C, DB> = ComposedElement<C, DB, Polygon<(i32, i32)>, PathElement<(i32, i32)>>;
+
 /// A marker element centred on `at` (in any coordinate system), `size` px across.
-pub fn marker_element<C, DB: DrawingBackend>(
-    at: C,
-    style: &SeriesStyle,
-    size: i32,
-) -> ComposedElement<C, DB, Polygon<(i32, i32)>, PathElement<(i32, i32)>> {
+pub fn marker_element<C, DB: DrawingBackend>(at: C, style: &SeriesStyle, size: i32) -> MarkerElement<C, DB> {
     let vertices = style.marker.vertices(size);
     let fill = if style.marker.filled() { style.color } else { WHITE };
     let mut outline = vertices.clone();

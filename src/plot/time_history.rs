@@ -73,6 +73,15 @@ pub struct TimeHistoryFigure {
     pub window: Option<(f64, f64)>,
 }
 
+/// Where a panel sits: the first carries the events' legend, the bottom one the time axis
+/// label; and which backend draws it.
+#[derive(Debug, Clone, Copy)]
+struct PanelPlace {
+    first: bool,
+    bottom: bool,
+    format: Format,
+}
+
 /// Series that share a unit, drawn in one panel.
 struct Panel<'a> {
     unit: &'a str,
@@ -131,7 +140,8 @@ impl Figure for TimeHistoryFigure {
             self.events.iter().copied().filter(|e| e.time >= window.0 && e.time <= window.1).collect();
         for (k, (area, panel)) in areas.iter().zip(&panels).enumerate() {
             let bottom = k + 1 == panels.len();
-            self.draw_panel(area, panel, window, &events, k == 0, bottom, format)?;
+            let place = PanelPlace { first: k == 0, bottom, format };
+            self.draw_panel(area, panel, window, &events, place)?;
         }
         Ok(())
     }
@@ -144,9 +154,7 @@ impl TimeHistoryFigure {
         panel: &Panel<'_>,
         window: (f64, f64),
         events: &[EventMark],
-        legend_events: bool,
-        bottom: bool,
-        format: Format,
+        place: PanelPlace,
     ) -> Result<(), PlotError>
     where
         DB::ErrorType: 'static,
@@ -170,7 +178,7 @@ impl TimeHistoryFigure {
             .margin_top(8)
             .margin_right(36)
             .margin_left(12)
-            .x_label_area_size(if bottom { 74 } else { 44 })
+            .x_label_area_size(if place.bottom { 74 } else { 44 })
             .y_label_area_size(118)
             .build_cartesian_2d(window.0..window.1, y.0..y.1)?;
         let unit = if panel.unit.is_empty() { "-" } else { panel.unit };
@@ -180,7 +188,7 @@ impl TimeHistoryFigure {
             .light_line_style(WHITE)
             .bold_line_style(GRID)
             .axis_style(style::AXIS)
-            .x_desc(if bottom { "time [s]" } else { "" })
+            .x_desc(if place.bottom { "time [s]" } else { "" })
             .y_desc(y_desc)
             .x_label_formatter(&|v| tick(*v))
             .y_label_formatter(&|v| tick(*v))
@@ -190,7 +198,7 @@ impl TimeHistoryFigure {
             .y_labels(6)
             .draw()?;
 
-        draw_events(&mut chart, events, y, legend_events)?;
+        draw_events(&mut chart, events, y, place.first)?;
 
         // Markers tell overlaid series apart in greyscale; a series alone needs none.
         let with_markers = panel.members.len() > 1;
@@ -198,7 +206,7 @@ impl TimeHistoryFigure {
         // hide it; the legend still lists the series in order.
         for (slot, (&i, points)) in panel.members.iter().zip(&reduced).enumerate().rev() {
             let s = series_style(i);
-            draw::draw_trace(&mut chart, points, s, format)?;
+            draw::draw_trace(&mut chart, points, s, place.format)?;
             if with_markers {
                 let marks = marker_points(points, window, slot, panel.members.len());
                 chart.draw_series(marks.into_iter().map(|p| style::marker_element(p, &s, 13)))?;
