@@ -14,8 +14,13 @@ use crate::figures::{decode_png, parse_svg, scratch, stderr, stow};
 const SECTIONS: [&str; 7] = ["scenario", "inputs", "loads", "events", "fatigue", "solver", "reproduce"];
 
 /// The figures of the stowage box's report.
-const BOX_FIGURES: [&str; 4] =
-    ["figure-outputs", "figure-stress-bolt_hole", "figure-damage", "figure-material-bolt_hole"];
+const BOX_FIGURES: [&str; 5] = [
+    "figure-outputs",
+    "figure-outputs-peak",
+    "figure-stress-bolt_hole",
+    "figure-damage",
+    "figure-material-bolt_hole",
+];
 
 fn make_report(model: &str, dir: &Path) -> (PathBuf, String) {
     let path = dir.join("report.html");

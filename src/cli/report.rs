@@ -25,6 +25,9 @@ use crate::sema::scenario::{MotionSpec, Scenario, Shelf, Start};
 use crate::sema::units::STANDARD_GRAVITY;
 use crate::sema::{self, Checked, Purpose};
 
+/// Half the width of the report's close-up of a long run, s.
+const ZOOM_HALF_WIDTH_S: f64 = 2.5;
+
 /// `stow report FILE -o report.html`.
 pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> u8 {
     if !output.to_string_lossy().to_ascii_lowercase().ends_with(".html") {
@@ -313,6 +316,25 @@ fn add_figures(
             visible.join(", ")
         );
         page.load_figures.push(svg_figure("figure-outputs", caption, &figure)?);
+        // On a long run the whole history is too dense to compare loads by eye: show the
+        // seconds around the largest value of the first output as well.
+        if record.t_end > 4.0 * ZOOM_HALF_WIDTH_S
+            && let Some(first) = record.names.iter().position(|n| *n == visible[0])
+        {
+            let peak = crate::run::summarize(&record.times, &record.series[first]).t_max;
+            let from = (peak - ZOOM_HALF_WIDTH_S).clamp(0.0, record.t_end - 2.0 * ZOOM_HALF_WIDTH_S);
+            let window = (from, from + 2.0 * ZOOM_HALF_WIDTH_S);
+            let title = format!("{}: outputs around the largest {}", system.name, visible[0]);
+            let figure = time_history(record, &visible, title, Some(window));
+            let caption = format!(
+                "The same outputs from {} s to {} s, around the largest {} (at {} s).",
+                fmt_num(window.0),
+                fmt_num(window.1),
+                visible[0],
+                fmt_num(peak)
+            );
+            page.load_figures.push(svg_figure("figure-outputs-peak", caption, &figure)?);
+        }
     }
     for (b, (block, outputs)) in lowered.fatigue.iter().zip(&lowered.fatigue_outputs).enumerate() {
         let critical =

@@ -268,6 +268,7 @@ where
         };
         if legend {
             let entry = annotation.label(label);
+            let line = EVENT.stroke_width(2);
             match (lines, kind) {
                 (true, EventMarkKind::Impact) => entry
                     .legend(move |(x, y)| PathElement::new(vec![(x + 22, y - 11), (x + 22, y + 11)], line)),

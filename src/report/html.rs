@@ -36,8 +36,12 @@ pub fn number(v: f64) -> String {
 /// `text_columns` are left-aligned (the first always is).
 pub fn table(header: &[&str], cells: &[Vec<String>], text_columns: &[usize]) -> String {
     let mut out = String::from("<table>\n<thead><tr>");
-    for h in header {
-        let _ = write!(out, "<th>{}</th>", escape(h));
+    for (i, h) in header.iter().enumerate() {
+        if text_columns.contains(&i) {
+            let _ = write!(out, "<th class=\"text\">{}</th>", escape(h));
+        } else {
+            let _ = write!(out, "<th>{}</th>", escape(h));
+        }
     }
     out.push_str("</tr></thead>\n<tbody>\n");
     for row in cells {

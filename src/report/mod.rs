@@ -148,7 +148,7 @@ h1{font-size:1.9em;margin:0 0 .2em}h2{font-size:1.35em;margin:1.8em 0 .5em;borde
 h3{font-size:1.1em;margin:1.2em 0 .4em}p.lead{color:#444;margin-top:0}\
 table{border-collapse:collapse;margin:.4em 0 1em;font-variant-numeric:tabular-nums}\
 th,td{border:1px solid #bbb;padding:.28em .7em;text-align:right}th{background:#eee}\
-td:first-child,th:first-child{text-align:left}td.text{text-align:left}\
+td:first-child,th:first-child{text-align:left}td.text,th.text{text-align:left}\
 figure{margin:1em 0 1.6em}figure svg{width:100%;height:auto;border:1px solid #ddd}\
 figcaption{font-size:.95em;color:#333;margin-top:.3em}\
 pre{background:#f4f4f4;border:1px solid #ccc;padding:.7em 1em;overflow-x:auto;white-space:pre-wrap}\
@@ -347,7 +347,7 @@ fn fatigue_section(out: &mut String, r: &Report) {
 fn solver_section(out: &mut String, r: &Report) {
     out.push_str("<section id=\"solver\">\n<h2>Solver</h2>\n");
     let rows: Vec<Vec<String>> = r.solver.iter().map(|(k, v)| vec![escape(k), escape(v)]).collect();
-    out.push_str(&table(&["", "value"], &rows, &[]));
+    out.push_str(&table(&["", "value"], &rows, &[1]));
     out.push_str("</section>\n");
 }
 
