@@ -61,11 +61,14 @@ impl Figure for DamageFigure {
         (1400, (110 + 560 * self.blocks.len().max(1) as u32).min(3000))
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, format: Format) -> Result<(), PlotError>
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        _format: Format,
+    ) -> Result<(), PlotError>
     where
         DB::ErrorType: 'static,
     {
-        let _ = format;
         if self.blocks.is_empty() || self.blocks.iter().any(|b| b.cases.is_empty()) {
             return Err(PlotError::NoData { what: "no fatigue cases".into() });
         }

@@ -40,11 +40,14 @@ impl Figure for MaterialFigure {
         (1400, 1100)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, format: Format) -> Result<(), PlotError>
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        _format: Format,
+    ) -> Result<(), PlotError>
     where
         DB::ErrorType: 'static,
     {
-        let _ = format;
         self.material.validate().map_err(|e| PlotError::NotFinite { what: format!("the material: {e}") })?;
         let body = super::draw::titled(root, &self.title)?;
         let areas = body.split_evenly((2, 2));

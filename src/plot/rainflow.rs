@@ -80,11 +80,14 @@ impl Figure for RainflowFigure {
         (1500, 720)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, format: Format) -> Result<(), PlotError>
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        _format: Format,
+    ) -> Result<(), PlotError>
     where
         DB::ErrorType: 'static,
     {
-        let _ = format;
         let (histogram, matrix) = self.bins()?;
         let body = super::draw::titled(root, &self.title)?;
         let (width, _) = body.dim_in_pixel();
