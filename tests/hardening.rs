@@ -111,3 +111,35 @@ fn a_failed_run_leaves_the_previous_results() {
     assert_eq!(std::fs::read(dir.join("timeseries.csv")).expect("still there"), before);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Ctrl-C during a long run: the command exits with 130 and the previous results stay.
+#[test]
+#[cfg(unix)]
+fn an_interrupted_run_exits_130_and_keeps_the_previous_results() {
+    let dir = out_dir("interrupted");
+    std::fs::create_dir_all(&dir).expect("a folder");
+    let model = dir.join("long.stow");
+    let text = include_str!("../models/drop_test.stow")
+        .replace("until  = 1.5 s", "until  = 100000 s\n    max_step = 1 ms")
+        .replace("sample = 10 kHz", "sample = 1 Hz");
+    std::fs::write(&model, text).expect("a model");
+    let results = dir.join("results");
+    std::fs::create_dir_all(&results).expect("a folder");
+    std::fs::write(results.join("timeseries.csv"), "previous results\n").expect("written");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_stow"))
+        .args(["run", "long.stow", "--out", "results"])
+        .current_dir(&dir)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("started");
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    let killed = Command::new("kill").args(["-INT", &child.id().to_string()]).status().expect("kill runs");
+    assert!(killed.success());
+    let status = child.wait().expect("it ends");
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    assert_eq!(std::fs::read_to_string(results.join("timeseries.csv")).expect("kept"), "previous results\n");
+    let files: Vec<_> =
+        std::fs::read_dir(&results).expect("a folder").flatten().map(|e| e.file_name()).collect();
+    assert_eq!(files.len(), 1, "nothing else was written: {files:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -7,10 +7,19 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use super::interrupt::{Writing, interrupted};
+
 /// A set of files to be written together.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct FileSet {
     pending: Vec<(PathBuf, PathBuf)>,
+    _writing: Writing,
+}
+
+impl Default for FileSet {
+    fn default() -> Self {
+        FileSet { pending: Vec::new(), _writing: Writing::start() }
+    }
 }
 
 impl FileSet {
@@ -41,8 +50,12 @@ impl FileSet {
         }
     }
 
-    /// Renames every temporary file into place.
+    /// Renames every temporary file into place; after a Ctrl-C, removes them instead.
     pub fn commit(mut self) -> Result<(), String> {
+        if interrupted() {
+            self.abandon();
+            return Err("interrupted: nothing was written".into());
+        }
         let pending = std::mem::take(&mut self.pending);
         for (i, (temp, path)) in pending.iter().enumerate() {
             if let Err(e) = fs::rename(temp, path) {

@@ -48,8 +48,7 @@ pub fn course(class: char, speed: &str, length: &str, seed: u64, rate: Option<&s
         return EXIT_USAGE;
     }
     if let Err(m) = write_file(out, &bytes) {
-        eprintln!("error: {m}");
-        return EXIT_USAGE;
+        return super::interrupt::write_failed(&m);
     }
     eprintln!(
         "wrote {}: class {} at {speed:.4} m/s over {:.3} m, {} samples ({:.3} s)",

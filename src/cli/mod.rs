@@ -10,6 +10,7 @@ mod data;
 pub use data::parse_column;
 mod fatigue;
 mod fs;
+mod interrupt;
 mod plot;
 mod progress;
 mod render;
@@ -192,6 +193,7 @@ pub fn main() -> ExitCode {
             return ExitCode::from(status);
         }
     };
+    interrupt::install();
     let context = Context { stdlib: cli.stdlib.clone(), short: cli.short, quiet: cli.quiet };
     let status = match cli.command {
         Command::Check { files, json } => check::check(&context, &files, json),

@@ -154,8 +154,7 @@ fn write_figure<F: Figure>(cx: &Context, figure: &F, args: &FigureArgs) -> u8 {
         }
     };
     if let Err(m) = write_file(&args.output, &bytes) {
-        eprintln!("error: {m}");
-        return EXIT_USAGE;
+        return super::interrupt::write_failed(&m);
     }
     if !cx.quiet {
         eprintln!("wrote {}", args.output.display());

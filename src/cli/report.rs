@@ -87,8 +87,7 @@ pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> u8 {
     }
     let html = render_html(&page);
     if let Err(m) = write_file(output, html.as_bytes()) {
-        eprintln!("error: {m}");
-        return EXIT_USAGE;
+        return super::interrupt::write_failed(&m);
     }
     if !cx.quiet {
         eprintln!("wrote {}", output.display());

@@ -152,8 +152,7 @@ pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, json: bool) -> u8 {
     if let Some(dir) = out
         && let Err(m) = write_results(dir, system, &record, &summary)
     {
-        eprintln!("error: {m}");
-        return EXIT_USAGE;
+        return super::interrupt::write_failed(&m);
     }
     if json {
         print_stdout(&(serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n"));
