@@ -115,15 +115,7 @@ impl Checker<'_> {
                     }
                     Value::Error => Value::Error,
                     other => {
-                        let found = other.kind_name();
-                        self.report(
-                            Problem::TypeMismatch {
-                                context: "a value with a unit".into(),
-                                expected: "a number",
-                                found,
-                            },
-                            value.span,
-                        );
+                        self.type_mismatch("a value with a unit", "a number", &other, value.span);
                         Value::Error
                     }
                 }
@@ -151,15 +143,7 @@ impl Checker<'_> {
                         }
                         Value::Error => return Value::Error,
                         other => {
-                            let found = other.kind_name();
-                            self.report(
-                                Problem::TypeMismatch {
-                                    context: "a vector component".into(),
-                                    expected: "a number",
-                                    found,
-                                },
-                                item.span,
-                            );
+                            self.type_mismatch("a vector component", "a number", &other, item.span);
                             return Value::Error;
                         }
                     }
@@ -205,15 +189,7 @@ impl Checker<'_> {
                 }
                 Value::Error => Value::Error,
                 other => {
-                    let found = other.kind_name();
-                    self.report(
-                        Problem::TypeMismatch {
-                            context: "the operand of `-`".into(),
-                            expected: "a number",
-                            found,
-                        },
-                        inner.span,
-                    );
+                    self.type_mismatch("the operand of `-`", "a number", &other, inner.span);
                     Value::Error
                 }
             },
@@ -230,15 +206,7 @@ impl Checker<'_> {
                     Value::Bool(c) => c,
                     Value::Error => return Value::Error,
                     other => {
-                        let found = other.kind_name();
-                        self.report(
-                            Problem::TypeMismatch {
-                                context: "the condition of `if`".into(),
-                                expected: "a comparison",
-                                found,
-                            },
-                            cond.span,
-                        );
+                        self.type_mismatch("the condition of `if`", "a comparison", &other, cond.span);
                         return Value::Error;
                     }
                 };
@@ -371,13 +339,10 @@ impl Checker<'_> {
             }
             Value::Error => Value::Error,
             other => {
-                let found = other.kind_name();
-                self.report(
-                    Problem::TypeMismatch {
-                        context: format!("the base of `.{field}`"),
-                        expected: "a particle, contact, cargo, mount or record",
-                        found,
-                    },
+                self.type_mismatch(
+                    format!("the base of `.{field}`"),
+                    "a particle, contact, cargo, mount or record",
+                    &other,
                     *base_span,
                 );
                 Value::Error
@@ -418,15 +383,7 @@ impl Checker<'_> {
                 Value::Error
             }
             other => {
-                let found = other.kind_name();
-                self.report(
-                    Problem::TypeMismatch {
-                        context: "an indexed value".into(),
-                        expected: "a particle array or a vector",
-                        found,
-                    },
-                    span,
-                );
+                self.type_mismatch("an indexed value", "a particle array or a vector", &other, span);
                 Value::Error
             }
         }
@@ -450,15 +407,7 @@ impl Checker<'_> {
                     return Value::Error;
                 }
                 other => {
-                    let found = other.kind_name();
-                    self.report(
-                        Problem::TypeMismatch {
-                            context: format!("the argument of `{name}`"),
-                            expected: "a number",
-                            found,
-                        },
-                        a.span,
-                    );
+                    self.type_mismatch(format!("the argument of `{name}`"), "a number", &other, a.span);
                     return Value::Error;
                 }
             }
@@ -700,11 +649,7 @@ impl Checker<'_> {
                 return None;
             }
             other => {
-                let found = other.kind_name();
-                self.report(
-                    Problem::TypeMismatch { context: what.into(), expected: "a number", found },
-                    span,
-                );
+                self.type_mismatch(what, "a number", &other, span);
                 return None;
             }
         };

@@ -214,15 +214,7 @@ impl Checker<'_> {
             Value::Call { name, args } => (name, args),
             Value::Error => return None,
             other => {
-                let found = other.kind_name();
-                self.report(
-                    Problem::TypeMismatch {
-                        context: "a motion".into(),
-                        expected: "`stationary`, `table(...)` or `course(...)`",
-                        found,
-                    },
-                    span,
-                );
+                self.type_mismatch("a motion", "`stationary`, `table(...)` or `course(...)`", &other, span);
                 return None;
             }
         };
@@ -269,15 +261,7 @@ impl Checker<'_> {
             Some((Value::Str(s), _)) => s,
             Some((Value::Error, _)) => return None,
             Some((other, s)) => {
-                let found = other.kind_name();
-                self.report(
-                    Problem::TypeMismatch {
-                        context: "the file of `table`".into(),
-                        expected: "a string",
-                        found,
-                    },
-                    s,
-                );
+                self.type_mismatch("the file of `table`", "a string", &other, s);
                 return None;
             }
             None => {
@@ -304,30 +288,14 @@ impl Checker<'_> {
                             Value::Str(col) => columns.push((channel, col)),
                             Value::Symbol(col) => columns.push((channel, col)),
                             other => {
-                                let found = other.kind_name();
-                                self.report(
-                                    Problem::TypeMismatch {
-                                        context: "a column name".into(),
-                                        expected: "a string",
-                                        found,
-                                    },
-                                    s,
-                                );
+                                self.type_mismatch("a column name", "a string", &other, s);
                             }
                         }
                     }
                 }
                 Value::Error => {}
                 other => {
-                    let found = other.kind_name();
-                    self.report(
-                        Problem::TypeMismatch {
-                            context: "`columns`".into(),
-                            expected: "a record `{ wx = \"gyro_x\", ... }`",
-                            found,
-                        },
-                        s,
-                    );
+                    self.type_mismatch("`columns`", "a record `{ wx = \"gyro_x\", ... }`", &other, s);
                 }
             }
         }
@@ -346,13 +314,10 @@ impl Checker<'_> {
                         match factor {
                             Some(f) => units.push((channel, f)),
                             None => {
-                                let found = value.kind_name();
-                                self.report(
-                                    Problem::TypeMismatch {
-                                        context: "a column unit".into(),
-                                        expected: "a unit such as `1 gn` or `1 deg/s`",
-                                        found,
-                                    },
+                                self.type_mismatch(
+                                    "a column unit",
+                                    "a unit such as `1 gn` or `1 deg/s`",
+                                    &value,
                                     vspan,
                                 );
                             }
@@ -361,15 +326,7 @@ impl Checker<'_> {
                 }
                 Value::Error => {}
                 other => {
-                    let found = other.kind_name();
-                    self.report(
-                        Problem::TypeMismatch {
-                            context: "`units`".into(),
-                            expected: "a record `{ ax = 1 gn, ... }`",
-                            found,
-                        },
-                        s,
-                    );
+                    self.type_mismatch("`units`", "a record `{ ax = 1 gn, ... }`", &other, s);
                 }
             }
         }
@@ -524,15 +481,7 @@ impl Checker<'_> {
             Value::Call { name, args } => (name, args),
             Value::Error => return Shelf::Rigid,
             other => {
-                let found = other.kind_name();
-                self.report(
-                    Problem::TypeMismatch {
-                        context: "a shelf".into(),
-                        expected: "`rigid` or `flexible(...)`",
-                        found,
-                    },
-                    span,
-                );
+                self.type_mismatch("a shelf", "`rigid` or `flexible(...)`", &other, span);
                 return Shelf::Rigid;
             }
         };
@@ -721,15 +670,7 @@ impl Checker<'_> {
                 Value::Record(entries) => self.explicit_start(c, entries, s, Dim::LENGTH),
                 Value::Error => Start::Settled,
                 other => {
-                    let found = other.kind_name();
-                    self.report(
-                        Problem::TypeMismatch {
-                            context: "a start".into(),
-                            expected: "`drop(h)`, `settled` or a record of heights",
-                            found,
-                        },
-                        s,
-                    );
+                    self.type_mismatch("a start", "`drop(h)`, `settled` or a record of heights", &other, s);
                     Start::Settled
                 }
             },
@@ -1037,15 +978,7 @@ impl Checker<'_> {
             },
             Value::Error => return None,
             other => {
-                let found = other.kind_name();
-                self.report(
-                    Problem::TypeMismatch {
-                        context: "the hot spots".into(),
-                        expected: "`table(\"file.csv\")`",
-                        found,
-                    },
-                    span,
-                );
+                self.type_mismatch("the hot spots", "`table(\"file.csv\")`", &other, span);
                 return None;
             }
         };
@@ -1096,13 +1029,10 @@ impl Checker<'_> {
             Value::Call { name, args } => (name, args),
             Value::Error => return None,
             other => {
-                let found = other.kind_name();
-                self.report(
-                    Problem::TypeMismatch {
-                        context: "a fatigue method".into(),
-                        expected: "`strain_life(...)`, `stress_life(...)` or `pseudo_damage(...)`",
-                        found,
-                    },
+                self.type_mismatch(
+                    "a fatigue method",
+                    "`strain_life(...)`, `stress_life(...)` or `pseudo_damage(...)`",
+                    &other,
                     span,
                 );
                 return None;
@@ -1184,13 +1114,10 @@ impl Checker<'_> {
             Value::Call { name, args } => (name, args),
             Value::Error => return None,
             other => {
-                let found = other.kind_name();
-                self.report(
-                    Problem::TypeMismatch {
-                        context: "a material".into(),
-                        expected: "a material such as `steel_uml(uts = 300 MPa)`",
-                        found,
-                    },
+                self.type_mismatch(
+                    "a material",
+                    "a material such as `steel_uml(uts = 300 MPa)`",
+                    &other,
                     span,
                 );
                 return None;

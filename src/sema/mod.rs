@@ -205,6 +205,18 @@ impl<'a> Checker<'a> {
         self.diags.report(problem, span);
     }
 
+    /// Records a value of the wrong kind: `context` must be `expected`, but `found` is not.
+    fn type_mismatch(
+        &mut self,
+        context: impl Into<String>,
+        expected: &'static str,
+        found: &Value,
+        span: Span,
+    ) {
+        let found = found.kind_name();
+        self.report(Problem::TypeMismatch { context: context.into(), expected, found }, span);
+    }
+
     /// Adds a file's text to the source map and parses it. Reports undecodable files.
     fn add_and_parse(&mut self, name: &str, bytes: Vec<u8>, error_span: Option<Span>) -> Option<Loaded> {
         let text = match String::from_utf8(bytes) {

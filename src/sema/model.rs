@@ -175,11 +175,7 @@ impl Checker<'_> {
                 None
             }
             other => {
-                let found = other.kind_name();
-                self.report(
-                    Problem::TypeMismatch { context: context.to_string(), expected: "a number", found },
-                    span,
-                );
+                self.type_mismatch(context.to_string(), "a number", &other, span);
                 None
             }
         }
@@ -198,15 +194,7 @@ impl Checker<'_> {
             Value::Call { name, args } if args.is_empty() => name.as_str(),
             Value::Error => return None,
             _ => {
-                let found = value.kind_name();
-                self.report(
-                    Problem::TypeMismatch {
-                        context: format!("the {property}"),
-                        expected: "one of its named choices",
-                        found,
-                    },
-                    span,
-                );
+                self.type_mismatch(format!("the {property}"), "one of its named choices", &value, span);
                 return None;
             }
         };
