@@ -407,7 +407,7 @@ impl Checker<'_> {
                     return Value::Error;
                 }
                 other => {
-                    self.type_mismatch(format!("the argument of `{name}`"), "a number", &other, a.span);
+                    self.type_mismatch(format!("the argument of `{name}`"), "a number", other, a.span);
                     return Value::Error;
                 }
             }
@@ -649,7 +649,7 @@ impl Checker<'_> {
                 return None;
             }
             other => {
-                self.type_mismatch(what, "a number", &other, span);
+                self.type_mismatch(what, "a number", other, span);
                 return None;
             }
         };

@@ -194,7 +194,7 @@ impl Checker<'_> {
             Value::Call { name, args } if args.is_empty() => name.as_str(),
             Value::Error => return None,
             _ => {
-                self.type_mismatch(format!("the {property}"), "one of its named choices", &value, span);
+                self.type_mismatch(format!("the {property}"), "one of its named choices", value, span);
                 return None;
             }
         };
