@@ -134,7 +134,6 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
 
     let n_states = states.len();
     let zero = pool.constant(0.0, simulate.span);
-    let one = pool.constant(1.0, simulate.span);
     let mut rhs = vec![zero; n_states];
     // Sums of forces per state of velocity, and the mass each velocity equation divides by.
     let mut force: Vec<ExprId> = vec![zero; n_states];
@@ -233,18 +232,27 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
                 }
                 Some(sh) => {
                     shelf_contact_forces[c.mount].push(gated);
-                    // Two-body impact with restitution e.
+                    // Two-body impact with restitution e, written about the common
+                    // velocity v_c = (m_p v_p + m_sh v_sh) / (m_p + m_sh):
+                    //   v_p⁺ = v_c − e m_sh/(m_p+m_sh) (v_p − v_sh),
+                    //   v_sh⁺ = v_c + e m_p/(m_p+m_sh) (v_p − v_sh),
+                    // which is MODEL.md §4's form rearranged. With e = 0 both are v_c
+                    // exactly, so the relative velocity after is exactly 0 and the test
+                    // below keeps the bodies together; the form `v_p − (1+e) w (v_p − v_sh)`
+                    // left a rounding residue of either sign, and a positive one threw the
+                    // particle "free" at zero gap, from where it fell through the shelf.
                     let mp = c.particles[k.particle].mass;
                     let total = pool.add(mp, sh.mass, span);
-                    let one_e = pool.add(one, k.restitution, span);
                     let rel = pool.sub(vp, sh.v, span);
-                    let jump = pool.mul(one_e, rel, span);
                     let wp = pool.div(sh.mass, total, span);
                     let wsh = pool.div(mp, total, span);
-                    let dp = pool.mul(wp, jump, span);
-                    let dsh = pool.mul(wsh, jump, span);
-                    let vp_new = pool.sub(vp, dp, span);
-                    let vsh_new = pool.add(sh.v, dsh, span);
+                    let pull = pool.mul(wp, rel, span);
+                    let common = pool.sub(vp, pull, span);
+                    let e_rel = pool.mul(k.restitution, rel, span);
+                    let dp = pool.mul(wp, e_rel, span);
+                    let dsh = pool.mul(wsh, e_rel, span);
+                    let vp_new = pool.sub(common, dp, span);
+                    let vsh_new = pool.add(common, dsh, span);
                     let stays = pool.binary(Func2::Le, rel, zero, span);
                     (vec![(v_index, vp_new), (sh.v_index, vsh_new)], stays)
                 }

@@ -178,6 +178,27 @@ fn flexible_shelf_impact_keeps_momentum_and_reverses_the_relative_velocity() {
 }
 
 #[test]
+fn a_plastic_impact_on_a_flexible_shelf_leaves_no_relative_velocity() {
+    // With e = 0 both bodies leave the impact at the common velocity exactly (to the bit),
+    // so they stay in contact. The velocities are those of the 30-particle column's third
+    // touchdown in `models/sand_column_drop.stow`, where the earlier form of the impact
+    // left a relative velocity of +1 ulp and threw the particle free at zero gap.
+    let lowered = compile_text(&FLEXIBLE.replace("e = 0.7", "e = 0")).unwrap();
+    let sys = &lowered.system;
+    let mut interp = Interpreter::new(sys);
+    let p = sys.default_params();
+    let u = inputs([0.0, 0.0, 9.80665], [0.0; 3], [0.0; 3]);
+    for (vp, vsh) in [(-0.39727657015871004, -0.0123), (-2.0, 0.5), (-1e-3, 3e-4), (-0.99, 0.0)] {
+        let mut y = [0.0, vp, 0.0, vsh];
+        let stays = interp.touchdown(0, 0.0, &mut y, &u, &p, 0);
+        assert_eq!(y[1].to_bits(), y[3].to_bits(), "{vp} {vsh}: {} vs {}", y[1], y[3]);
+        let common = (5.0 * vp + 10.0 * vsh) / 15.0;
+        assert!(close(y[1], common, 1e-14), "{} vs {common}", y[1]);
+        assert!(stays, "{vp} {vsh}");
+    }
+}
+
+#[test]
 fn the_settled_bag_matches_the_closed_form() {
     let text = DROP.replace("drop(50 mm)", "settled");
     let lowered = compile_text(&text).unwrap();
