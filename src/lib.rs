@@ -19,4 +19,5 @@ pub mod pipeline;
 pub mod run;
 pub mod sema;
 pub mod solve;
+pub mod study;
 pub mod syntax;

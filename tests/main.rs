@@ -13,6 +13,10 @@
 //! - `motion`: the hull-motion readers, their errors, the BorealTC logs, the synthetic course.
 //! - `solve`: the integrator on hand-written systems, against closed forms.
 //! - `fatigue`: rainflow, materials, strain-life and damage against published values.
+//! - `fit`: `stow fit`: the bag recovers its own parameters, and meets the paper's figures
+//!   against the particle column on a flexible shelf.
+//! - `sweep`: `stow sweep` and `stow merge`: the same bytes on any number of jobs and
+//!   shards, on both backends.
 
 mod check;
 mod cli;
@@ -20,9 +24,11 @@ mod codes;
 mod docs;
 mod examples;
 mod fatigue;
+mod fit;
 mod motion;
 mod robustness;
 mod run;
 mod solve;
 mod support;
+mod sweep;
 mod syntax;

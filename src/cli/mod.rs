@@ -8,9 +8,11 @@ mod check;
 mod course;
 mod data;
 mod fatigue;
+mod fit;
 mod fs;
 mod render;
 mod run;
+mod sweep;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -87,6 +89,30 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Identify parameters so an output reproduces a reference time history (an FE result
+    /// or a drop test): Nelder–Mead on one compiled scenario.
+    ///
+    /// Example: stow fit models/drop_test.stow --reference ref.csv --column contact --vary bag.ratio=0.05..0.95,bag.k,bag.c,bag.k_contact,bag.c_contact
+    Fit {
+        #[command(flatten)]
+        args: fit::FitArgs,
+    },
+    /// Run a scenario over a grid or a Monte Carlo sample of its parameters, in parallel:
+    /// one CSV row per variant, and the probability that the damage reaches 1.
+    ///
+    /// Example: stow sweep models/stowage_box.stow --sample 'bag.ratio=normal(0.4, 0.04)' --samples 200 --seed 7 --out sweep.csv
+    Sweep {
+        #[command(flatten)]
+        args: sweep::SweepArgs,
+    },
+    /// Join the CSV files of a sweep split with `--shard` into the file an unsharded run
+    /// writes.
+    ///
+    /// Example: stow merge shard1.csv shard2.csv -o sweep.csv
+    Merge {
+        #[command(flatten)]
+        args: sweep::MergeArgs,
+    },
     /// Count the cycles of one column of a CSV file (ASTM E1049-85 rainflow).
     ///
     /// Example: stow rainflow results/timeseries.csv --column "contact [N]" --bins 20
@@ -152,6 +178,9 @@ pub fn main() -> ExitCode {
         Command::Emit { ast, ir, clif, file } => check::emit(&context, &file, ast, ir, clif),
         Command::Run { args, out, json } => run::run(&context, &args, out.as_deref(), json),
         Command::Fatigue { args, json } => fatigue::fatigue(&context, &args, json),
+        Command::Fit { args } => fit::fit(&context, &args),
+        Command::Sweep { args } => sweep::sweep(&context, &args),
+        Command::Merge { args } => sweep::merge(&args),
         Command::Rainflow { args } => fatigue::rainflow(&args),
         Command::Material { material, strain_amplitude, swt, json } => {
             fatigue::material(&context, &material, strain_amplitude, swt.as_deref(), json)

@@ -1,0 +1,366 @@
+//! `stow sweep` and `stow merge`: run a scenario over a grid or a Monte Carlo sample of its
+//! parameters, in parallel, into one CSV row per variant; and join the CSVs of a study split
+//! with `--shard` into the file one machine would have written.
+//!
+//! The scenario is compiled once with the JIT; every thread runs its own clone. The CSV is
+//! written whole or not at all (`atomic`). The reliability summary (the probability that a
+//! fatigue case's damage reaches 1 within the duty cycle, with its 95 % Wilson interval) is
+//! computed from the CSV text itself, so a sweep and the merge of its shards report the same.
+
+use std::fmt::Write as _;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::{Value as Json, json};
+
+use super::atomic::write_file;
+use super::render::print_stdout;
+use super::run::{BackendChoice, RunArgs, prepare, table, until};
+use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
+use crate::codegen::Jit;
+use crate::ir::Interpreter;
+use crate::run::RunOptions;
+use crate::study::reliability::Proportion;
+use crate::study::scenario::Scenario;
+use crate::study::spec;
+use crate::study::sweep::{self, Plan, Row, Shard};
+use crate::study::table::{self as sweep_table};
+
+/// The options of `stow sweep`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// A grid axis: N values from LO to HI, both included (units as `--set` takes them):
+    /// `--vary 'bag.k=50 kN/m..100 kN/m:6'`. Several axes make their cartesian product, the
+    /// first varying slowest.
+    #[arg(long, value_name = "NAME=LO..HI:N")]
+    pub vary: Vec<String>,
+    /// A sampled parameter: `--sample 'bag.ratio=normal(0.4, 0.04)'` or
+    /// `--sample 'bag.total=uniform(80 kg, 100 kg)'`.
+    #[arg(long, value_name = "NAME=DIST")]
+    pub sample: Vec<String>,
+    /// How many Monte Carlo variants.
+    #[arg(long, value_name = "N")]
+    pub samples: Option<usize>,
+    /// The Monte Carlo seed: variant i draws from the stream i of ChaCha20 seeded with it.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Worker threads (default: the machine's cores).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Run only every N-th variant, starting at the I-th: I counts from 1 (`--shard 1/4` ..
+    /// `--shard 4/4`, as a Slurm array `--array=1-4` numbers its tasks); join the shards'
+    /// files with `stow merge`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// The CSV file to write.
+    #[arg(long, short, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Print the summary as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The options of `stow merge`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct MergeArgs {
+    /// The shards' CSV files, in any order.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// The merged CSV file to write.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: PathBuf,
+    /// Print the summary as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `stow sweep`.
+pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
+    if !args.vary.is_empty() && !args.sample.is_empty() {
+        eprintln!("error: a sweep is a grid (`--vary`) or a Monte Carlo sample (`--sample`), not both");
+        return EXIT_USAGE;
+    }
+    if !args.sample.is_empty() && args.samples.is_none() {
+        eprintln!("error: `--sample` needs `--samples N`, the number of variants");
+        return EXIT_USAGE;
+    }
+    if args.sample.is_empty() && args.samples.is_some() {
+        eprintln!("error: `--samples` counts Monte Carlo variants: give the distributions with `--sample`");
+        return EXIT_USAGE;
+    }
+    let shard = match args.shard.as_deref().map(Shard::parse).transpose() {
+        Ok(s) => s.unwrap_or(Shard::ALL),
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_USAGE;
+        }
+    };
+    let jobs = match args.jobs {
+        Some(0) => {
+            eprintln!("error: `--jobs` must be at least 1");
+            return EXIT_USAGE;
+        }
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let prepared = match prepare(cx, &args.run) {
+        Ok(p) => p,
+        Err(status) => return status,
+    };
+    let until = match until(&args.run) {
+        Ok(u) => u,
+        Err(status) => return status,
+    };
+    let lowered = &prepared.inner.lowered;
+    let system = &lowered.system;
+    let plan = if args.sample.is_empty() {
+        spec::grid_axes(system, &args.vary)
+            .map_err(|e| e.to_string())
+            .and_then(|a| Plan::grid(a).map_err(|e| e.to_string()))
+    } else {
+        spec::sample_axes(system, &args.sample).map_err(|e| e.to_string()).and_then(|a| {
+            Plan::monte_carlo(a, args.samples.unwrap_or(0), args.seed).map_err(|e| e.to_string())
+        })
+    };
+    let plan = match plan {
+        Ok(p) => p,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_USAGE;
+        }
+    };
+    let variants: Vec<usize> = shard.variants(plan.len()).collect();
+    let scenario = Scenario {
+        lowered,
+        motions: &prepared.inner.motions,
+        options: RunOptions { until, force: args.run.force, hidden_outputs: true },
+    };
+    let bar = progress_bar(variants.len());
+    let tick = || bar.inc(1);
+    let started = Instant::now();
+    let rows = match args.run.backend {
+        BackendChoice::Jit => match Jit::compile(system) {
+            Ok(jit) => sweep::run(&scenario, &jit, &plan, &variants, jobs, &tick),
+            Err(e) => {
+                bar.finish_and_clear();
+                eprintln!(
+                    "error: the JIT cannot compile this scenario here: {e}; sweep it with `--backend interp`"
+                );
+                return EXIT_MODEL_ERROR;
+            }
+        },
+        BackendChoice::Interp => {
+            sweep::run(&scenario, &Interpreter::new(system), &plan, &variants, jobs, &tick)
+        }
+    };
+    let elapsed = started.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let rows = match rows {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_USAGE;
+        }
+    };
+    let header = sweep_table::header(&plan.targets(), &sweep::Columns::of(lowered));
+    let text = sweep_table::csv(&header, &rows);
+    if let Err(m) = write_file(&args.out, text.as_bytes()) {
+        eprintln!("error: {m}");
+        return EXIT_USAGE;
+    }
+    report_failures(&rows);
+    let reliability = sweep_table::reliability(&args.out.display().to_string(), &text).unwrap_or_default();
+    let failed = rows.iter().filter(|r| r.outcome.is_err()).count();
+    let summary = Summary {
+        scenario: &system.name,
+        plan: plan_text(&plan),
+        variants: rows.len(),
+        total: plan.len(),
+        shard,
+        jobs,
+        elapsed,
+        failed,
+        out: &args.out,
+        reliability: &reliability,
+    };
+    if args.json {
+        print_stdout(&(serde_json::to_string_pretty(&summary.json()).unwrap_or_default() + "\n"));
+    } else {
+        print_stdout(&summary.text());
+    }
+    if failed > 0 && failed == rows.len() { EXIT_MODEL_ERROR } else { 0 }
+}
+
+/// A bar on stderr when it is a terminal; hidden otherwise (logs, pipes, batch jobs).
+fn progress_bar(len: usize) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(len as u64);
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} variants, {per_sec}, {eta} left") {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// Warns about failed variants on stderr: the count, and the first few messages.
+fn report_failures(rows: &[Row]) {
+    let failed: Vec<&Row> = rows.iter().filter(|r| r.outcome.is_err()).collect();
+    for r in failed.iter().take(3) {
+        if let Err(m) = &r.outcome {
+            eprintln!("warning: variant {} failed: {m}", r.variant);
+        }
+    }
+    if failed.len() > 3 {
+        eprintln!("warning: {} more variants failed (see the `error` column)", failed.len() - 3);
+    }
+}
+
+fn plan_text(plan: &Plan) -> String {
+    match plan {
+        Plan::Grid { axes } => {
+            let sizes: Vec<String> = axes.iter().map(|a| a.values.len().to_string()).collect();
+            format!("grid {}", sizes.join(" × "))
+        }
+        Plan::MonteCarlo { axes, samples, seed } => {
+            let d: Vec<String> =
+                axes.iter().map(|a| format!("{} ~ {}", a.target.name, a.distribution.describe())).collect();
+            format!("Monte Carlo, {samples} samples, seed {seed}: {}", d.join(", "))
+        }
+    }
+}
+
+/// What a sweep or a merge reports.
+struct Summary<'a> {
+    scenario: &'a str,
+    plan: String,
+    variants: usize,
+    total: usize,
+    shard: Shard,
+    jobs: usize,
+    elapsed: f64,
+    failed: usize,
+    out: &'a Path,
+    reliability: &'a [(String, Proportion)],
+}
+
+impl Summary<'_> {
+    fn text(&self) -> String {
+        let mut out = String::new();
+        let shard = if self.shard == Shard::ALL {
+            String::new()
+        } else {
+            format!(" (shard {}/{} of {})", self.shard.number, self.shard.count, self.total)
+        };
+        let rate = if self.elapsed > 0.0 { self.variants as f64 / self.elapsed } else { 0.0 };
+        let _ = writeln!(
+            out,
+            "swept {}: {} variants{shard}, {}, on {} jobs in {:.2} s ({rate:.0} variants/s); {} failed",
+            self.scenario, self.variants, self.plan, self.jobs, self.elapsed, self.failed
+        );
+        let _ = writeln!(out, "wrote {}", self.out.display());
+        out.push_str(&reliability_text(self.reliability));
+        out
+    }
+
+    fn json(&self) -> Json {
+        json!({
+            "scenario": self.scenario,
+            "plan": self.plan,
+            "variants": self.variants,
+            "total": self.total,
+            "shard": {"number": self.shard.number, "count": self.shard.count},
+            "jobs": self.jobs,
+            "elapsed_s": self.elapsed,
+            "failed": self.failed,
+            "out": self.out.display().to_string(),
+            "reliability": reliability_json(self.reliability),
+        })
+    }
+}
+
+fn reliability_text(reliability: &[(String, Proportion)]) -> String {
+    let mut out = String::new();
+    if reliability.is_empty() {
+        return out;
+    }
+    let _ = writeln!(
+        out,
+        "\nprobability that the damage reaches 1 within the duty cycle (95 % Wilson interval):"
+    );
+    let mut rows = vec![vec!["case".to_string(), "failures".into(), "P".into(), "interval".into()]];
+    for (case, p) in reliability {
+        rows.push(vec![
+            case.clone(),
+            format!("{} of {}", p.count, p.trials),
+            format!("{:.4}", p.estimate),
+            format!("{:.4} .. {:.4}", p.lower, p.upper),
+        ]);
+    }
+    out.push_str(&table(&rows));
+    out
+}
+
+fn reliability_json(reliability: &[(String, Proportion)]) -> Json {
+    Json::Array(
+        reliability
+            .iter()
+            .map(|(case, p)| {
+                json!({
+                    "case": case,
+                    "failures": p.count,
+                    "trials": p.trials,
+                    "probability": p.estimate,
+                    "interval": [p.lower, p.upper],
+                    "method": "wilson",
+                    "confidence": 0.95,
+                })
+            })
+            .collect(),
+    )
+}
+
+/// `stow merge`.
+pub fn merge(args: &MergeArgs) -> u8 {
+    let mut files = Vec::with_capacity(args.files.len());
+    for path in &args.files {
+        match std::fs::read_to_string(path) {
+            Ok(text) => files.push((path.display().to_string(), text)),
+            Err(e) => {
+                eprintln!("error: cannot read `{}`: {e}", path.display());
+                return EXIT_USAGE;
+            }
+        }
+    }
+    let (merged, rows) = match sweep_table::merge(&files) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_MODEL_ERROR;
+        }
+    };
+    if let Err(m) = write_file(&args.output, merged.as_bytes()) {
+        eprintln!("error: {m}");
+        return EXIT_USAGE;
+    }
+    let name = args.output.display().to_string();
+    let reliability = sweep_table::reliability(&name, &merged).unwrap_or_default();
+    if args.json {
+        let j = json!({
+            "files": args.files.len(),
+            "variants": rows,
+            "out": name,
+            "reliability": reliability_json(&reliability),
+        });
+        print_stdout(&(serde_json::to_string_pretty(&j).unwrap_or_default() + "\n"));
+    } else {
+        let mut out = format!("merged {} files: {rows} variants into {name}\n", args.files.len());
+        out.push_str(&reliability_text(&reliability));
+        print_stdout(&out);
+    }
+    0
+}

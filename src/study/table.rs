@@ -1,0 +1,413 @@
+//! The CSV of a sweep: one row per variant, and the merging of shards back into the file an
+//! unsharded run writes.
+//!
+//! Columns, in order: `variant` (the index in the plan, from 0); each varied parameter
+//! `NAME [unit]` (SI); per visible output `NAME.max [unit]` and `NAME.rms [unit]`; per
+//! contact and event kind the count `CONTACT.touchdown`, `CONTACT.bounce`,
+//! `CONTACT.lift_off`; per fatigue case `BLOCK.CASE.damage` (per duty cycle) and
+//! `BLOCK.CASE.life [duty cycles]`; last `error`, empty unless the variant failed (then its
+//! measures are empty). Numbers are written in Rust's shortest form that reads back to the
+//! same bits (`inf` for an infinite life), so equal runs give equal bytes.
+//!
+//! Merging checks that every shard has the same header, that no variant appears twice, and
+//! that the variants are `0 .. n` without a gap, then writes the rows in variant order.
+//! Text in, text out: reading and writing the files is the caller's.
+
+use std::fmt;
+
+use super::reliability::{Proportion, failure_probability};
+use super::spec::Target;
+use super::sweep::{Columns, EVENT_KINDS, Row};
+
+/// The header of a sweep's CSV.
+pub fn header(targets: &[&Target], columns: &Columns) -> Vec<String> {
+    let mut h = vec!["variant".to_string()];
+    h.extend(
+        targets
+            .iter()
+            .map(|t| format!("{} [{}]", t.name, if t.dim.is_none() { "-".into() } else { t.unit() })),
+    );
+    for (_, name, unit) in &columns.outputs {
+        h.push(format!("{name}.max [{unit}]"));
+        h.push(format!("{name}.rms [{unit}]"));
+    }
+    for contact in &columns.contacts {
+        h.extend(EVENT_KINDS.iter().map(|k| format!("{contact}.{}", k.name())));
+    }
+    for case in &columns.cases {
+        h.push(format!("{case}.damage"));
+        h.push(format!("{case}.life [duty cycles]"));
+    }
+    h.push("error".into());
+    h
+}
+
+/// The fields of one row.
+pub fn fields(row: &Row, width: usize) -> Vec<String> {
+    let mut f = Vec::with_capacity(width);
+    f.push(row.variant.to_string());
+    f.extend(row.values.iter().map(|v| v.to_string()));
+    match &row.outcome {
+        Ok(m) => {
+            for (max, rms) in &m.outputs {
+                f.push(max.to_string());
+                f.push(rms.to_string());
+            }
+            f.extend(m.events.iter().map(|c| c.to_string()));
+            for (damage, life) in &m.fatigue {
+                f.push(damage.to_string());
+                f.push(life.to_string());
+            }
+            f.push(String::new());
+        }
+        Err(message) => {
+            f.resize(width.saturating_sub(1).max(f.len()), String::new());
+            f.push(message.clone());
+        }
+    }
+    f
+}
+
+/// Writes records as CSV (quoting only where needed).
+fn write_records<'a>(records: impl Iterator<Item = Vec<&'a str>>) -> String {
+    let mut writer = csv::WriterBuilder::new().from_writer(Vec::new());
+    for r in records {
+        // Writing to a `Vec` cannot fail, and every record has the header's width.
+        let _ = writer.write_record(&r);
+    }
+    let bytes = writer.into_inner().unwrap_or_default();
+    String::from_utf8(bytes).unwrap_or_default()
+}
+
+/// The CSV of a sweep's rows.
+pub fn csv(header: &[String], rows: &[Row]) -> String {
+    let bodies: Vec<Vec<String>> = rows.iter().map(|r| fields(r, header.len())).collect();
+    write_records(
+        std::iter::once(header.iter().map(String::as_str).collect())
+            .chain(bodies.iter().map(|b| b.iter().map(String::as_str).collect())),
+    )
+}
+
+/// Why shards cannot be merged.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MergeError {
+    /// No file given.
+    NoFiles,
+    /// A file is not CSV, or is empty.
+    Unreadable {
+        /// The file.
+        file: String,
+        /// Why.
+        reason: String,
+    },
+    /// A file's first column is not `variant`.
+    NotASweep {
+        /// The file.
+        file: String,
+    },
+    /// Two files' headers differ.
+    Header {
+        /// The file that differs.
+        file: String,
+        /// The first file, whose header the others must have.
+        first: String,
+        /// The first column that differs (from 1), and what each has there.
+        column: usize,
+        /// The first file's column.
+        expected: String,
+        /// This file's column.
+        found: String,
+    },
+    /// A row's variant is not a whole number, or its width is not the header's.
+    Row {
+        /// The file.
+        file: String,
+        /// The line (from 1).
+        line: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A variant appears twice.
+    Duplicate {
+        /// The variant.
+        variant: usize,
+        /// Where it appears first.
+        first: String,
+        /// And again.
+        second: String,
+    },
+    /// Variants are missing.
+    Missing {
+        /// The first few missing.
+        variants: Vec<usize>,
+        /// How many in all.
+        count: usize,
+        /// The rows found.
+        found: usize,
+    },
+}
+
+impl fmt::Display for MergeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            MergeError::NoFiles => write!(f, "there are no shards to merge"),
+            MergeError::Unreadable { file, reason } => write!(f, "`{file}` is not a sweep's CSV: {reason}"),
+            MergeError::NotASweep { file } => {
+                write!(f, "`{file}` is not a sweep's CSV: its first column is not `variant`")
+            }
+            MergeError::Header { file, first, column, expected, found } => write!(
+                f,
+                "`{file}` is from another study than `{first}`: column {column} is `{found}`, not `{expected}`"
+            ),
+            MergeError::Row { file, line, reason } => write!(f, "`{file}` line {line}: {reason}"),
+            MergeError::Duplicate { variant, first, second } => {
+                write!(
+                    f,
+                    "variant {variant} is in both `{first}` and `{second}`: a shard was given twice, or shards of different splits were mixed"
+                )
+            }
+            MergeError::Missing { variants, count, found } => {
+                let list: Vec<String> = variants.iter().map(|v| v.to_string()).collect();
+                let more = if *count > variants.len() { ", ..." } else { "" };
+                write!(
+                    f,
+                    "{count} variants are missing (found {found} rows): {}{more}; a shard was left out",
+                    list.join(", ")
+                )
+            }
+        }
+    }
+}
+
+/// A file's header and rows, checked.
+struct Parsed {
+    header: Vec<String>,
+    rows: Vec<(usize, Vec<String>)>,
+}
+
+fn parse(name: &str, text: &str) -> Result<Parsed, MergeError> {
+    let unreadable = |reason: String| MergeError::Unreadable { file: name.to_string(), reason };
+    let mut reader = csv::ReaderBuilder::new().has_headers(true).from_reader(text.as_bytes());
+    let header: Vec<String> =
+        reader.headers().map_err(|e| unreadable(e.to_string()))?.iter().map(str::to_string).collect();
+    if header.is_empty() || header.iter().all(String::is_empty) {
+        return Err(unreadable("it is empty".into()));
+    }
+    if header[0] != "variant" {
+        return Err(MergeError::NotASweep { file: name.to_string() });
+    }
+    let mut rows = Vec::new();
+    for (i, record) in reader.records().enumerate() {
+        let line = i + 2;
+        let row_error = |reason: String| MergeError::Row { file: name.to_string(), line, reason };
+        let record = record.map_err(|e| row_error(e.to_string()))?;
+        if record.len() != header.len() {
+            return Err(row_error(format!("{} fields where the header has {}", record.len(), header.len())));
+        }
+        let variant: usize = record[0]
+            .parse()
+            .map_err(|_| row_error(format!("the variant `{}` is not a whole number", &record[0])))?;
+        rows.push((variant, record.iter().map(str::to_string).collect()));
+    }
+    Ok(Parsed { header, rows })
+}
+
+/// Merges shards (`(name, text)`, the name for messages) into one CSV in variant order;
+/// returns it with its number of variants.
+pub fn merge(files: &[(String, String)]) -> Result<(String, usize), MergeError> {
+    let Some((first_name, _)) = files.first() else { return Err(MergeError::NoFiles) };
+    let mut header: Option<Vec<String>> = None;
+    // (variant, file index, fields).
+    let mut all: Vec<(usize, usize, Vec<String>)> = Vec::new();
+    for (file_index, (name, text)) in files.iter().enumerate() {
+        let parsed = parse(name, text)?;
+        match &header {
+            None => header = Some(parsed.header),
+            Some(h) if *h != parsed.header => {
+                let column = h
+                    .iter()
+                    .zip(&parsed.header)
+                    .position(|(a, b)| a != b)
+                    .unwrap_or(h.len().min(parsed.header.len()));
+                return Err(MergeError::Header {
+                    file: name.clone(),
+                    first: first_name.clone(),
+                    column: column + 1,
+                    expected: h.get(column).cloned().unwrap_or_else(|| "(the end)".into()),
+                    found: parsed.header.get(column).cloned().unwrap_or_else(|| "(the end)".into()),
+                });
+            }
+            Some(_) => {}
+        }
+        all.extend(parsed.rows.into_iter().map(|(v, f)| (v, file_index, f)));
+    }
+    // A stable sort by variant keeps file order among duplicates, for the message.
+    all.sort_by_key(|(v, _, _)| *v);
+    for pair in all.windows(2) {
+        if pair[0].0 == pair[1].0 {
+            return Err(MergeError::Duplicate {
+                variant: pair[0].0,
+                first: files[pair[0].1].0.clone(),
+                second: files[pair[1].1].0.clone(),
+            });
+        }
+    }
+    let expected = all.last().map_or(0, |(v, _, _)| v + 1);
+    if expected != all.len() {
+        let mut missing = Vec::new();
+        let mut next = 0;
+        for (v, _, _) in &all {
+            missing.extend(next..*v);
+            next = v + 1;
+        }
+        return Err(MergeError::Missing {
+            count: missing.len(),
+            variants: missing.into_iter().take(10).collect(),
+            found: all.len(),
+        });
+    }
+    let header = header.unwrap_or_default();
+    let text = write_records(
+        std::iter::once(header.iter().map(String::as_str).collect())
+            .chain(all.iter().map(|(_, _, f)| f.iter().map(String::as_str).collect())),
+    );
+    Ok((text, all.len()))
+}
+
+/// The probability of failure of each fatigue case in a sweep's CSV (`BLOCK.CASE` and its
+/// proportion), from the `.damage` columns; failed variants (empty fields) are not counted.
+pub fn reliability(name: &str, text: &str) -> Result<Vec<(String, Proportion)>, MergeError> {
+    let parsed = parse(name, text)?;
+    Ok(parsed
+        .header
+        .iter()
+        .enumerate()
+        .filter_map(|(c, h)| h.strip_suffix(".damage").map(|case| (c, case)))
+        .map(|(c, case)| {
+            let damages = parsed.rows.iter().map(|(_, f)| f[c].parse::<f64>().unwrap_or(f64::NAN));
+            (case.to_string(), failure_probability(damages))
+        })
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::sweep::Measures;
+
+    fn study() -> (Vec<String>, Vec<Row>) {
+        let header: Vec<String> = [
+            "variant",
+            "k [N/m]",
+            "f.max [N]",
+            "f.rms [N]",
+            "c.touchdown",
+            "c.bounce",
+            "c.lift_off",
+            "b.x.damage",
+            "b.x.life [duty cycles]",
+            "error",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        let rows = (0..7)
+            .map(|v| Row {
+                variant: v,
+                values: vec![1000.0 + v as f64 * 0.1],
+                outcome: if v == 3 {
+                    Err("the state `bag.lower.q` became infinite, at t = 1.5 s".into())
+                } else {
+                    let damage = v as f64 / 4.0;
+                    Ok(Measures {
+                        outputs: vec![(v as f64, 0.5)],
+                        events: vec![v, 0, v],
+                        fatigue: vec![(damage, 1.0 / damage)],
+                    })
+                },
+            })
+            .collect();
+        (header, rows)
+    }
+
+    fn shards(header: &[String], rows: &[Row], count: usize) -> Vec<(String, String)> {
+        (1..=count)
+            .map(|n| {
+                let mine: Vec<Row> = rows.iter().filter(|r| r.variant % count == n - 1).cloned().collect();
+                (format!("shard{n}.csv"), csv(header, &mine))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn rows_are_written_whole_and_failed_rows_keep_the_width() {
+        let (header, rows) = study();
+        let text = csv(&header, &rows);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], header.join(","));
+        assert_eq!(lines[1], "0,1000,0,0.5,0,0,0,0,inf,");
+        assert_eq!(lines[3], "2,1000.2,2,0.5,2,0,2,0.5,2,");
+        // The message has a comma, so it is quoted.
+        assert_eq!(lines[4], "3,1000.3,,,,,,,,\"the state `bag.lower.q` became infinite, at t = 1.5 s\"");
+        assert_eq!(lines.len(), 8);
+    }
+
+    #[test]
+    fn merged_shards_equal_the_whole() {
+        let (header, rows) = study();
+        let whole = csv(&header, &rows);
+        for count in 1..=9 {
+            let mut parts = shards(&header, &rows, count);
+            assert_eq!(merge(&parts).unwrap(), (whole.clone(), rows.len()), "{count} shards");
+            parts.reverse();
+            assert_eq!(merge(&parts).unwrap(), (whole.clone(), rows.len()), "{count} shards, reversed");
+        }
+    }
+
+    #[test]
+    fn merge_refuses_missing_duplicate_and_foreign_shards() {
+        let (header, rows) = study();
+        let mut parts = shards(&header, &rows, 3);
+        let second = parts.remove(1);
+        assert_eq!(
+            merge(&parts).unwrap_err(),
+            MergeError::Missing { variants: vec![1, 4], count: 2, found: 5 }
+        );
+        parts.push(second.clone());
+        parts.push(("again.csv".into(), second.1.clone()));
+        assert!(matches!(merge(&parts).unwrap_err(), MergeError::Duplicate { variant: 1, .. }));
+        let mut other = header.clone();
+        other[1] = "c [N*s/m]".into();
+        let foreign = ("other.csv".to_string(), csv(&other, &rows[..1]));
+        let parts = vec![shards(&header, &rows, 1).remove(0), foreign];
+        assert_eq!(
+            merge(&parts).unwrap_err(),
+            MergeError::Header {
+                file: "other.csv".into(),
+                first: "shard1.csv".into(),
+                column: 2,
+                expected: "k [N/m]".into(),
+                found: "c [N*s/m]".into()
+            }
+        );
+        assert_eq!(merge(&[]).unwrap_err(), MergeError::NoFiles);
+        let not_sweep = vec![("x.csv".to_string(), "t [s],f [N]\n0,1\n".to_string())];
+        assert_eq!(merge(&not_sweep).unwrap_err(), MergeError::NotASweep { file: "x.csv".into() });
+        let bad_row = vec![("x.csv".to_string(), "variant,a\nfirst,1\n".to_string())];
+        assert!(matches!(merge(&bad_row).unwrap_err(), MergeError::Row { line: 2, .. }));
+        let short_row = vec![("x.csv".to_string(), "variant,a\n0\n".to_string())];
+        assert!(matches!(merge(&short_row).unwrap_err(), MergeError::Row { line: 2, .. }));
+        let empty = vec![("x.csv".to_string(), String::new())];
+        assert!(matches!(merge(&empty).unwrap_err(), MergeError::Unreadable { .. }));
+    }
+
+    #[test]
+    fn reliability_counts_damage_columns() {
+        let (header, rows) = study();
+        let r = reliability("s.csv", &csv(&header, &rows)).unwrap();
+        assert_eq!(r.len(), 1);
+        assert_eq!(r[0].0, "b.x");
+        // Damages 0, 0.25, 0.5, (failed), 1, 1.25, 1.5: 3 of 6 reach 1.
+        assert_eq!((r[0].1.count, r[0].1.trials), (3, 6));
+    }
+}
