@@ -76,8 +76,17 @@ fn a_sweep_is_the_same_bytes_on_any_number_of_jobs_and_shards() {
 bag.floor.touchdown,bag.floor.bounce,bag.floor.lift_off,bolt_hole.quasi_static.damage,\
 bolt_hole.quasi_static.life [duty cycles],bolt_hole.particle.damage,bolt_hole.particle.life [duty cycles],error"
     );
-    // The grid's fifth variant (from 0: the middle of both axes) is the paper's bag.
-    assert!(one.lines().nth(5).unwrap().starts_with("4,0.4,75000,"), "{one}");
+    // The grid's fifth variant (from 0: the middle of both axes) is the paper's bag, and
+    // its damages are those of a plain run and fatigue evaluation (the sweep keeps its
+    // damage models from variant to variant; they must not change a number).
+    let row: Vec<&str> = one.lines().nth(5).unwrap().split(',').collect();
+    assert_eq!(row[..3], ["4", "0.4", "75000"], "{one}");
+    let params = prepared.lowered.system.default_params();
+    let options = RunOptions { until: Some(4.0), ..RunOptions::default() };
+    let (record, _) = pipeline::run(&prepared, pipeline::BackendKind::Jit, &params, &options).unwrap();
+    let blocks = stow::run::fatigue::evaluate(&prepared.lowered, &record, &params).unwrap();
+    let damages: Vec<String> = blocks[0].cases.iter().map(|c| c.damage.to_string()).collect();
+    assert_eq!([row[10], row[12]], [damages[0].as_str(), damages[1].as_str()]);
     for count in [2, 3, 4] {
         let shards: Vec<(String, String)> = (1..=count)
             .map(|number| {

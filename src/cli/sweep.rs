@@ -227,8 +227,14 @@ fn plan_text(plan: &Plan) -> String {
             format!("grid {}", sizes.join(" × "))
         }
         Plan::MonteCarlo { axes, samples, seed } => {
-            let d: Vec<String> =
-                axes.iter().map(|a| format!("{} ~ {}", a.target.name, a.distribution.describe())).collect();
+            let d: Vec<String> = axes
+                .iter()
+                .map(|a| {
+                    let unit = a.target.unit();
+                    let unit = if unit.is_empty() { unit } else { format!(" {unit}") };
+                    format!("{} ~ {}{unit}", a.target.name, a.distribution.describe())
+                })
+                .collect();
             format!("Monte Carlo, {samples} samples, seed {seed}: {}", d.join(", "))
         }
     }

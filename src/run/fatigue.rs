@@ -63,12 +63,35 @@ pub fn evaluate(
     record: &RunRecord,
     params: &[f64],
 ) -> Result<Vec<BlockResult>, FatigueEvalError> {
+    let models = damage_models(lowered, params)?;
+    evaluate_with_models(lowered, record, &models)
+}
+
+/// The damage model of every block at these parameters, in block order. A model depends on
+/// the parameters only through the block's material, and building one (its tables) costs
+/// more than evaluating a history with it, so a sweep keeps them while the materials stay
+/// the same.
+pub fn damage_models(
+    lowered: &Lowered,
+    params: &[f64],
+) -> Result<Vec<fatigue::DamageModel>, FatigueEvalError> {
     let pool = &lowered.system.pool;
+    lowered.fatigue.iter().map(|block| damage_model(pool, block, params)).collect()
+}
+
+/// Evaluates every fatigue block of a run with models from [`damage_models`], made at the
+/// run's parameters or at others that give the same materials.
+pub fn evaluate_with_models(
+    lowered: &Lowered,
+    record: &RunRecord,
+    models: &[fatigue::DamageModel],
+) -> Result<Vec<BlockResult>, FatigueEvalError> {
     lowered
         .fatigue
         .iter()
         .zip(&lowered.fatigue_outputs)
-        .map(|(block, outputs)| evaluate_block(pool, block, outputs, record, params))
+        .zip(models)
+        .map(|((block, outputs), model)| evaluate_block(model, block, outputs, record))
         .collect()
 }
 
@@ -150,13 +173,11 @@ fn placeholder_material() -> fatigue::Material {
 }
 
 fn evaluate_block(
-    pool: &ExprPool,
+    model: &fatigue::DamageModel,
     block: &FatigueBlock,
     outputs: &[Vec<usize>],
     record: &RunRecord,
-    params: &[f64],
 ) -> Result<BlockResult, FatigueEvalError> {
-    let model = damage_model(pool, block, params)?;
     let rainflow = RainflowOptions::default();
     // damage[case][location], per duty cycle.
     let mut damage = Vec::with_capacity(block.cases.len());

@@ -22,8 +22,9 @@ use rayon::prelude::*;
 use super::sample;
 use super::scenario::{Scenario, parameters};
 use super::spec::{GridAxis, SampleAxis, Target};
+use crate::fatigue::{DamageModel, Material};
 use crate::ir::{Backend, Lowered};
-use crate::run::fatigue as run_fatigue;
+use crate::run::fatigue::{self as run_fatigue, FatigueEvalError};
 use crate::run::{EventKind, simulate, summarize};
 use crate::solve::Workspace;
 
@@ -236,6 +237,50 @@ pub struct Row {
     pub outcome: Result<Measures, String>,
 }
 
+/// The damage models of a scenario's fatigue blocks, kept while the materials they were
+/// made for stay the same to the bit (building them costs more than a history's damage,
+/// about a fifth of a stowage-box variant's time). One per thread.
+#[derive(Debug, Default)]
+pub struct FatigueModels {
+    materials: Option<Vec<Option<Material>>>,
+    models: Vec<DamageModel>,
+}
+
+/// Whether two materials are the same to the bit (so the models made from them are).
+fn same_material(a: &Material, b: &Material) -> bool {
+    let bits = |m: &Material| {
+        [m.modulus, m.sigma_f, m.b, m.eps_f, m.c, m.k_cyclic, m.n_cyclic, m.endurance].map(f64::to_bits)
+    };
+    bits(a) == bits(b)
+}
+
+impl FatigueModels {
+    /// The models at `params`: the kept ones if their materials are the same, else new ones.
+    pub fn models(&mut self, lowered: &Lowered, params: &[f64]) -> Result<&[DamageModel], FatigueEvalError> {
+        let pool = &lowered.system.pool;
+        let materials = lowered
+            .fatigue
+            .iter()
+            .map(|block| {
+                block.material.as_ref().map(|def| run_fatigue::material(pool, def, params)).transpose()
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let same = self.materials.as_ref().is_some_and(|kept| {
+            kept.len() == materials.len()
+                && kept.iter().zip(&materials).all(|(a, b)| match (a, b) {
+                    (Some(a), Some(b)) => same_material(a, b),
+                    (None, None) => true,
+                    _ => false,
+                })
+        });
+        if !same {
+            self.models = run_fatigue::damage_models(lowered, params)?;
+            self.materials = Some(materials);
+        }
+        Ok(&self.models)
+    }
+}
+
 /// Runs one parameter vector and measures it.
 pub fn measure<B: Backend>(
     scenario: &Scenario<'_>,
@@ -243,6 +288,7 @@ pub fn measure<B: Backend>(
     backend: &B,
     params: &[f64],
     workspace: &mut Workspace,
+    fatigue_models: &mut FatigueModels,
 ) -> Result<Measures, String> {
     let system = &scenario.lowered.system;
     let record = simulate(system, backend, scenario.motions, params, &scenario.options, workspace)
@@ -264,7 +310,9 @@ pub fn measure<B: Backend>(
             *slot += 1;
         }
     }
-    let blocks = run_fatigue::evaluate(scenario.lowered, &record, params).map_err(|e| e.message)?;
+    let models = fatigue_models.models(scenario.lowered, params).map_err(|e| e.message)?;
+    let blocks =
+        run_fatigue::evaluate_with_models(scenario.lowered, &record, models).map_err(|e| e.message)?;
     let fatigue = blocks.iter().flat_map(|b| b.cases.iter().map(|c| (c.damage, c.life))).collect();
     Ok(Measures { outputs, events, fatigue })
 }
@@ -290,13 +338,14 @@ pub fn run<B: Backend + Sync>(
         variants
             .par_iter()
             .map_init(
-                || (backend.clone(), Workspace::new(), Vec::new(), Vec::new()),
-                |(backend, workspace, values, set), &variant| {
+                || (backend.clone(), Workspace::new(), FatigueModels::default(), Vec::new(), Vec::new()),
+                |(backend, workspace, fatigue_models, values, set), &variant| {
                     plan.values(variant, values);
                     set.clear();
                     set.extend(indices.iter().copied().zip(values.iter().copied()));
-                    let outcome = parameters(system, set)
-                        .and_then(|params| measure(scenario, &columns, backend, &params, workspace));
+                    let outcome = parameters(system, set).and_then(|params| {
+                        measure(scenario, &columns, backend, &params, workspace, fatigue_models)
+                    });
                     progress();
                     Row { variant, values: values.clone(), outcome }
                 },
