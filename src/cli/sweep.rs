@@ -201,7 +201,7 @@ fn progress_bar(len: usize) -> ProgressBar {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::new(len as u64);
-    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} variants, {per_sec}, {eta} left") {
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} variants, {eta} left") {
         bar.set_style(style);
     }
     bar
@@ -300,6 +300,10 @@ fn reliability_text(reliability: &[(String, Proportion)]) -> String {
     );
     let mut rows = vec![vec!["case".to_string(), "failures".into(), "P".into(), "interval".into()]];
     for (case, p) in reliability {
+        if p.trials == 0 {
+            rows.push(vec![case.clone(), "no variant ran".into(), "-".into(), "-".into()]);
+            continue;
+        }
         rows.push(vec![
             case.clone(),
             format!("{} of {}", p.count, p.trials),

@@ -16,6 +16,7 @@
 //! No IO: the progress callback is how a caller draws a bar; `table` turns rows into CSV.
 
 use std::fmt;
+use std::sync::{Mutex, PoisonError};
 
 use rayon::prelude::*;
 
@@ -334,25 +335,58 @@ pub fn run<B: Backend + Sync>(
         .num_threads(jobs.max(1))
         .build()
         .map_err(|e| SweepError::Threads { reason: e.to_string() })?;
+    // One state per worker thread, not per rayon job: `map_init` would make a new one for
+    // every piece rayon splits the work into, and each would rebuild the damage models.
+    // Each thread locks only its own slot, so the locks are never contended.
+    let states: Vec<Mutex<WorkerState<B>>> =
+        (0..pool.current_num_threads()).map(|_| Mutex::new(WorkerState::new(backend))).collect();
     let rows = pool.install(|| {
         variants
             .par_iter()
-            .map_init(
-                || (backend.clone(), Workspace::new(), FatigueModels::default(), Vec::new(), Vec::new()),
-                |(backend, workspace, fatigue_models, values, set), &variant| {
-                    plan.values(variant, values);
-                    set.clear();
-                    set.extend(indices.iter().copied().zip(values.iter().copied()));
-                    let outcome = parameters(system, set).and_then(|params| {
-                        measure(scenario, &columns, backend, &params, workspace, fatigue_models)
-                    });
-                    progress();
-                    Row { variant, values: values.clone(), outcome }
-                },
-            )
+            .map(|&variant| {
+                let slot = rayon::current_thread_index().unwrap_or(0).min(states.len() - 1);
+                let mut guard = states[slot].lock().unwrap_or_else(PoisonError::into_inner);
+                let state = &mut *guard;
+                plan.values(variant, &mut state.values);
+                state.set.clear();
+                state.set.extend(indices.iter().copied().zip(state.values.iter().copied()));
+                let outcome = parameters(system, &state.set).and_then(|params| {
+                    measure(
+                        scenario,
+                        &columns,
+                        &state.backend,
+                        &params,
+                        &mut state.workspace,
+                        &mut state.fatigue_models,
+                    )
+                });
+                progress();
+                Row { variant, values: state.values.clone(), outcome }
+            })
             .collect()
     });
     Ok(rows)
+}
+
+/// What one worker thread keeps from variant to variant.
+struct WorkerState<B> {
+    backend: B,
+    workspace: Workspace,
+    fatigue_models: FatigueModels,
+    values: Vec<f64>,
+    set: Vec<(usize, f64)>,
+}
+
+impl<B: Backend> WorkerState<B> {
+    fn new(backend: &B) -> WorkerState<B> {
+        WorkerState {
+            backend: backend.clone(),
+            workspace: Workspace::new(),
+            fatigue_models: FatigueModels::default(),
+            values: Vec::new(),
+            set: Vec::new(),
+        }
+    }
 }
 
 #[cfg(test)]
