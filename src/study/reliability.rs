@@ -100,6 +100,21 @@ mod tests {
         );
     }
 
+    proptest::proptest! {
+        /// The interval is inside [0, 1], holds the estimate, and narrows as the trials grow
+        /// at a fixed proportion.
+        #[test]
+        fn the_interval_holds_the_estimate(count in 0usize..500, extra in 0usize..500) {
+            let trials = count + extra;
+            let p = wilson(count, trials, Z_95);
+            proptest::prop_assert!(0.0 <= p.lower && p.lower <= p.estimate && p.estimate <= p.upper && p.upper <= 1.0, "{:?}", p);
+            if trials > 0 {
+                let more = wilson(count * 4, trials * 4, Z_95);
+                proptest::prop_assert!(more.upper - more.lower <= p.upper - p.lower + 1e-15, "{:?} {:?}", p, more);
+            }
+        }
+    }
+
     #[test]
     fn failures_count_damage_of_one_and_skip_failed_runs() {
         let p = failure_probability([0.5, 1.0, 2.0, f64::NAN, f64::INFINITY, 0.999]);

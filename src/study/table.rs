@@ -401,6 +401,31 @@ mod tests {
         assert!(matches!(merge(&empty).unwrap_err(), MergeError::Unreadable { .. }));
     }
 
+    proptest::proptest! {
+        /// Any number of variants split into any number of shards, given in any order,
+        /// merges back into the unsharded file.
+        #[test]
+        fn any_split_merges_back(
+            n in 0usize..40,
+            count in 1usize..8,
+            rotate in 0usize..8,
+            damages in proptest::collection::vec(0.0f64..3.0, 40),
+        ) {
+            let (header, _) = study();
+            let rows: Vec<Row> = (0..n)
+                .map(|v| Row {
+                    variant: v,
+                    values: vec![damages[v] * 1e5],
+                    outcome: Ok(Measures { outputs: vec![(damages[v], 1.0)], events: vec![v, 0, v], fatigue: vec![(damages[v], 1.0 / damages[v])] }),
+                })
+                .collect();
+            let whole = csv(&header, &rows);
+            let mut parts = shards(&header, &rows, count);
+            parts.rotate_left(rotate % count);
+            proptest::prop_assert_eq!(merge(&parts).unwrap(), (whole, n));
+        }
+    }
+
     #[test]
     fn reliability_counts_damage_columns() {
         let (header, rows) = study();
