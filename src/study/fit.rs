@@ -26,7 +26,7 @@
 use std::cell::RefCell;
 use std::fmt;
 
-use argmin::core::{CostFunction, Executor, State};
+use argmin::core::{CostFunction, Executor};
 use argmin::solver::neldermead::NelderMead;
 
 use super::signal::{Comparison, Reference, Series};
@@ -412,27 +412,22 @@ where
         let iterations = remaining.min(ROUND_ITERATIONS_PER_PARAMETER * n) as u64;
         let outcome = Executor::new(problem, solver).configure(|state| state.max_iters(iterations)).run();
         let spent = match outcome {
-            Ok(result) => {
-                if let Some(best) = result.state().get_best_param() {
-                    z = best.clone();
-                }
-                false
-            }
+            Ok(_) => false,
             Err(e) if e.downcast_ref::<BudgetSpent>().is_some() => true,
             Err(e) => return Err(FitError::Optimiser { message: e.to_string() }),
         };
-        let (round_best, best_values) = {
+        // Restart from the best point ever seen (the search keeps it), not only the last
+        // simplex's.
+        let round_best = {
             let s = search.borrow();
-            let (values, cost, _) = s
-                .best
-                .as_ref()
-                .map_or((Vec::new(), best_cost, None), |(v, c, cmp)| (v.clone(), *c, Some(cmp)));
-            (cost, values)
+            match &s.best {
+                Some((values, cost, _)) => {
+                    z = parameters.iter().zip(values).map(|(p, &x)| p.to_internal(x)).collect();
+                    *cost
+                }
+                None => best_cost,
+            }
         };
-        // Restart from the best point ever seen, not only the last simplex's.
-        if !best_values.is_empty() {
-            z = parameters.iter().zip(&best_values).map(|(p, &x)| p.to_internal(x)).collect();
-        }
         if spent {
             break Stop::Budget;
         }
