@@ -1,7 +1,7 @@
 //! Benchmarks of the studies behind `stow sweep` and `stow fit`. Run with
 //! `cargo bench --bench study`.
 //!
-//! - `sweep/stowage box 32 s/jobs N`: a 4 × 4 grid of `bag.ratio` and `bag.k` over the
+//! - `sweep/stowage box 32 s/jobs N`: an 8 × 8 grid of `bag.ratio` and `bag.k` over the
 //!   stowage box's whole 32 s course (`models/stowage_box.stow`), each variant a run plus its
 //!   outputs' summaries, event counts and both fatigue cases, as `stow sweep` makes them;
 //!   reported as variants per second, on one thread and on two.
@@ -49,7 +49,7 @@ fn sweep_stowage_box(c: &mut Criterion) {
     let system = &prepared.lowered.system;
     let jit = Jit::compile(system).unwrap();
     let axes =
-        spec::grid_axes(system, &["bag.ratio=0.3..0.5:4".into(), "bag.k=60kN/m..90kN/m:4".into()]).unwrap();
+        spec::grid_axes(system, &["bag.ratio=0.3..0.5:8".into(), "bag.k=60kN/m..90kN/m:8".into()]).unwrap();
     let plan = Plan::grid(axes).unwrap();
     let variants: Vec<usize> = (0..plan.len()).collect();
     let scenario =

@@ -331,8 +331,30 @@ pub fn run<B: Backend + Sync>(
     let columns = Columns::of(scenario.lowered);
     let system = &scenario.lowered.system;
     let indices: Vec<usize> = plan.targets().iter().map(|t| t.index).collect();
+    let one = |state: &mut WorkerState<B>, variant: usize| {
+        plan.values(variant, &mut state.values);
+        state.set.clear();
+        state.set.extend(indices.iter().copied().zip(state.values.iter().copied()));
+        let outcome = parameters(system, &state.set).and_then(|params| {
+            measure(
+                scenario,
+                &columns,
+                &state.backend,
+                &params,
+                &mut state.workspace,
+                &mut state.fatigue_models,
+            )
+        });
+        progress();
+        Row { variant, values: state.values.clone(), outcome }
+    };
+    if jobs <= 1 {
+        // One job runs on the caller's thread: no pool to start.
+        let mut state = WorkerState::new(backend);
+        return Ok(variants.iter().map(|&variant| one(&mut state, variant)).collect());
+    }
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
+        .num_threads(jobs)
         .build()
         .map_err(|e| SweepError::Threads { reason: e.to_string() })?;
     // One state per worker thread, not per rayon job: `map_init` would make a new one for
@@ -345,23 +367,8 @@ pub fn run<B: Backend + Sync>(
             .par_iter()
             .map(|&variant| {
                 let slot = rayon::current_thread_index().unwrap_or(0).min(states.len() - 1);
-                let mut guard = states[slot].lock().unwrap_or_else(PoisonError::into_inner);
-                let state = &mut *guard;
-                plan.values(variant, &mut state.values);
-                state.set.clear();
-                state.set.extend(indices.iter().copied().zip(state.values.iter().copied()));
-                let outcome = parameters(system, &state.set).and_then(|params| {
-                    measure(
-                        scenario,
-                        &columns,
-                        &state.backend,
-                        &params,
-                        &mut state.workspace,
-                        &mut state.fatigue_models,
-                    )
-                });
-                progress();
-                Row { variant, values: state.values.clone(), outcome }
+                let mut state = states[slot].lock().unwrap_or_else(PoisonError::into_inner);
+                one(&mut state, variant)
             })
             .collect()
     });
