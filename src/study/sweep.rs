@@ -8,10 +8,12 @@
 //! as `SLURM_ARRAY_TASK_ID` does for `--array=1-N`), so `N` machines split a study evenly
 //! and their rows interleave back into the unsharded order.
 //!
-//! [`run`] evaluates variants on a `rayon` pool of `jobs` threads, each with its own clone of
-//! the backend (the compiled code is shared) and its own integrator workspace. Results come
-//! back in variant order and each depends only on its own parameter vector, so the numbers
-//! are bit-identical whatever the number of jobs.
+//! [`run`] evaluates variants on a `rayon` pool of `jobs` threads (one job: on the calling
+//! thread), each thread with its own clone of the backend (the compiled code is shared), its
+//! own integrator workspace and its own fatigue damage models ([`FatigueModels`], rebuilt
+//! only when a variant changes a material). Results come back in variant order and each
+//! depends only on its own parameter vector, so the numbers are bit-identical whatever the
+//! number of jobs.
 //!
 //! No IO: the progress callback is how a caller draws a bar; `table` turns rows into CSV.
 
