@@ -22,4 +22,5 @@ pub mod report;
 pub mod run;
 pub mod sema;
 pub mod solve;
+pub mod study;
 pub mod syntax;

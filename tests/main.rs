@@ -21,6 +21,10 @@
 //! - `plot`: `stow plot` writes every figure kind as SVG and PNG; both are read back.
 //! - `report`: `stow report` writes one self-contained page; headless Chromium renders it.
 //! - `conventions`: `--json`, `--quiet`, completions and the exit statuses in `--help`.
+//! - `fit`: `stow fit`: the bag recovers its own parameters, and meets the paper's figures
+//!   against the particle column on a flexible shelf.
+//! - `sweep`: `stow sweep` and `stow merge`: the same bytes on any number of jobs and
+//!   shards, on both backends.
 
 mod check;
 mod cli;
@@ -30,6 +34,7 @@ mod docs;
 mod examples;
 mod fatigue;
 mod figures;
+mod fit;
 mod hardening;
 mod ir;
 mod motion;
@@ -40,4 +45,5 @@ mod run;
 mod scenarios;
 mod solve;
 mod support;
+mod sweep;
 mod syntax;
