@@ -9,7 +9,7 @@ use std::hint::black_box;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use stow::fatigue::{
     CountingMethod, Cycle, DamageModel, LocalStrainMethod, Material, MeanStressCorrection, Method, Miner,
-    RainflowCounter, RainflowOptions, Residue, damage, rainflow, rainflow_into,
+    NotchRule, RainflowCounter, RainflowOptions, Residue, damage, rainflow, rainflow_into,
 };
 
 /// splitmix64: a tiny, fixed, well-mixed generator.
@@ -119,13 +119,18 @@ fn bench_damage(c: &mut Criterion) {
         ("swt hcm 1M cycles", LocalStrainMethod::Hcm),
         ("swt per-cycle 1M cycles", LocalStrainMethod::PerCycleNeuber),
     ] {
-        let method = Method::StrainLife { correction: MeanStressCorrection::Swt, local };
+        let method =
+            Method::StrainLife { correction: MeanStressCorrection::Swt, local, notch: NotchRule::Neuber };
         let model = DamageModel::new(&method, &material, Miner::Elementary).unwrap();
         let report = model.evaluate(&history, &options).unwrap();
         assert!(report.cycle_count >= 999_999.0 && report.damage > 0.0);
         group.bench_function(name, |b| b.iter(|| model.evaluate(black_box(&history), &options).unwrap()));
     }
-    let method = Method::StrainLife { correction: MeanStressCorrection::Swt, local: LocalStrainMethod::Hcm };
+    let method = Method::StrainLife {
+        correction: MeanStressCorrection::Swt,
+        local: LocalStrainMethod::Hcm,
+        notch: NotchRule::Neuber,
+    };
     group.bench_function("swt hcm 1M cycles incl. model build", |b| {
         b.iter(|| damage(black_box(&history), &method, &material, Miner::Elementary, &options).unwrap())
     });

@@ -8,7 +8,7 @@ use approx::assert_relative_eq;
 use proptest::prelude::*;
 use stow::fatigue::{
     CountingMethod, Cycle, DamageModel, Knee, LocalStrainMethod, Material, MeanStressCorrection, Method,
-    Miner, Neuber, RainflowCounter, RainflowOptions, RangeHistogram, Residue, SnCurve, StrainLife,
+    Miner, Neuber, NotchRule, RainflowCounter, RainflowOptions, RangeHistogram, Residue, SnCurve, StrainLife,
     masing_strain_range, notch_cycles, rainflow, rainflow_into, rainflow_of_reversals, reversals,
 };
 
@@ -375,7 +375,7 @@ fn all_models() -> &'static Vec<NamedModel> {
         {
             for local in [LocalStrainMethod::Hcm, LocalStrainMethod::PerCycleNeuber] {
                 for miner in [Miner::Elementary, Miner::Original] {
-                    let method = Method::StrainLife { correction, local };
+                    let method = Method::StrainLife { correction, local, notch: NotchRule::Neuber };
                     models.push(NamedModel {
                         name: format!("{correction:?} {local:?} {miner:?}"),
                         model: DamageModel::new(&method, &material, miner).unwrap(),
@@ -504,7 +504,11 @@ fn swt_with_hcm_can_fall_when_the_history_is_scaled_up() {
     // monotone in the scale (checked above).
     let signal = [-722.515414, -194.327062, -310.160333, -295.179328, -498.564242].map(|x| x * MPA);
     let scaled = signal.map(|x| x * 2.582102514);
-    let method = Method::StrainLife { correction: MeanStressCorrection::Swt, local: LocalStrainMethod::Hcm };
+    let method = Method::StrainLife {
+        correction: MeanStressCorrection::Swt,
+        local: LocalStrainMethod::Hcm,
+        notch: NotchRule::Neuber,
+    };
     let model = DamageModel::new(&method, &uml_300(), Miner::Elementary).unwrap();
     let discard = options(CountingMethod::ThreePoint, Residue::Discard);
     let low = model.evaluate(&signal, &discard).unwrap();
@@ -536,7 +540,7 @@ proptest! {
         let signal: Vec<f64> = (0..41).map(|i| if i % 2 == 0 { amplitude * MPA } else { -amplitude * MPA }).collect();
         let repeat = options(CountingMethod::ThreePoint, Residue::Repeat);
         let evaluate = |correction| {
-            let method = Method::StrainLife { correction, local: LocalStrainMethod::Hcm };
+            let method = Method::StrainLife { correction, local: LocalStrainMethod::Hcm, notch: NotchRule::Neuber };
             DamageModel::new(&method, &material, Miner::Elementary).unwrap().evaluate(&signal, &repeat).unwrap().damage
         };
         let plain = evaluate(MeanStressCorrection::None);

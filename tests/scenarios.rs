@@ -84,6 +84,36 @@ fn the_imu_example_ships_the_real_log() {
 }
 
 #[test]
+fn a_stress_taken_as_local_does_more_damage_than_the_same_stress_taken_as_elastic() {
+    // `notch = none` reads the stress history as the local stress at the notch; Neuber's
+    // local point for the same value lies inside the cyclic curve's, so every case of the
+    // box does more damage without the notch rule (and the cycles are the same).
+    let root = crate_root();
+    let text = std::fs::read_to_string(root.join("models/stowage_box.stow")).expect("the model");
+    let course = std::fs::read(root.join("models/data/course_e_21mph.csv")).expect("the course");
+    assert!(text.contains("notch = neuber"));
+    let evaluate = |text: String| {
+        let mut loader = stow::sema::MemoryLoader::new()
+            .with("models/stowage_box.stow", text)
+            .with("models/data/course_e_21mph.csv", course.clone());
+        let mut sources = SourceMap::new();
+        let (preparation, diags) =
+            pipeline::prepare(Path::new("models/stowage_box.stow"), &mut loader, &mut sources, &[]);
+        let Preparation::Ready(prepared) = preparation else { panic!("does not prepare: {diags:?}") };
+        let params = prepared.lowered.system.default_params();
+        let options = RunOptions { until: Some(4.0), ..RunOptions::default() };
+        let (record, _) = pipeline::run(&prepared, BackendKind::Jit, &params, &options).expect("a run");
+        stow::run::fatigue::evaluate(&prepared.lowered, &record, &params).expect("fatigue").remove(0)
+    };
+    let elastic = evaluate(text.clone());
+    let local = evaluate(text.replace("notch = neuber", "notch = none"));
+    for (e, l) in elastic.cases.iter().zip(&local.cases) {
+        assert_eq!(e.cycles, l.cycles, "{}", e.name);
+        assert!(l.damage > e.damage, "{}: {} against {}", e.name, l.damage, e.damage);
+    }
+}
+
+#[test]
 fn hot_spots_report_the_critical_location() {
     let single = {
         let prepared = prepare("models/stowage_box.stow");

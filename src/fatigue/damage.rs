@@ -7,8 +7,8 @@
 //! can be repeated `1/D` times before a crack ([`DamageReport::passes_to_failure`]).
 //!
 //! Methods:
-//! - `StrainLife`: local loops by HCM (default) or the per-cycle Neuber variant
-//!   (`local_path.rs`), life from Coffin–Manson–Basquin with a mean-stress correction
+//! - `StrainLife`: local loops by HCM (default) or the per-cycle variant
+//!   (`local_path.rs`), local values by Neuber's rule or none (`notch.rs`), life from Coffin–Manson–Basquin with a mean-stress correction
 //!   (`strain_life.rs`); Miner's `Original` rule uses the material's endurance life.
 //! - `StressLife`: amplitude = half the elastic range, life from an S–N curve
 //!   (`stress_life.rs`); `Original` uses the curve's knee life.
@@ -20,7 +20,7 @@
 use super::error::{FatigueError, FatigueParameter};
 use super::local_path::{LocalStrainMethod, NotchCycle, notch_cycles};
 use super::material::Material;
-use super::notch::Neuber;
+use super::notch::{Neuber, NotchRule, Unnotched};
 use super::rainflow::{Cycle, RainflowCounter, RainflowOptions};
 use super::strain_life::{LocalCycle, MeanStressCorrection, StrainLife};
 use super::stress_life::{Miner, SnCurve};
@@ -28,12 +28,14 @@ use super::stress_life::{Miner, SnCurve};
 /// How a cycle's life is found.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Method {
-    /// Strain–life with local loops from Neuber's rule.
+    /// Strain–life on the local loops of the history.
     StrainLife {
         /// Mean-stress correction.
         correction: MeanStressCorrection,
-        /// How local loops are found from the elastic history.
+        /// How local loops are found from the history.
         local: LocalStrainMethod,
+        /// How the history's values become local stress and strain.
+        notch: NotchRule,
     },
     /// Stress–life on the elastic stress amplitude.
     StressLife {
@@ -136,10 +138,17 @@ impl DamageSum {
 /// The parts a strain–life evaluation needs, prepared once.
 #[derive(Clone, Debug)]
 struct StrainLifeParts {
-    neuber: Neuber,
+    notch: Notch,
     strain_life: StrainLife,
     correction: MeanStressCorrection,
     local: LocalStrainMethod,
+}
+
+/// A notch rule prepared for one material.
+#[derive(Clone, Debug)]
+enum Notch {
+    Neuber(Neuber),
+    None(Unnotched),
 }
 
 /// What a [`DamageModel`] evaluates, prepared.
@@ -166,9 +175,12 @@ impl DamageModel {
     /// exponent is invalid.
     pub fn new(method: &Method, material: &Material, miner: Miner) -> Result<Self, FatigueError> {
         let (prepared, endurance) = match *method {
-            Method::StrainLife { correction, local } => (
+            Method::StrainLife { correction, local, notch } => (
                 Prepared::StrainLife(Box::new(StrainLifeParts {
-                    neuber: Neuber::new(material)?,
+                    notch: match notch {
+                        NotchRule::Neuber => Notch::Neuber(Neuber::new(material)?),
+                        NotchRule::None => Notch::None(Unnotched::new(material)?),
+                    },
                     strain_life: StrainLife::new(material)?,
                     correction,
                     local,
@@ -217,7 +229,14 @@ impl DamageModel {
                     sum.add(&record);
                     on_cycle(&record);
                 };
-                notch_cycles(elastic_stress, &parts.neuber, parts.local, rainflow, &mut on_notch_cycle)?;
+                match &parts.notch {
+                    Notch::Neuber(rule) => {
+                        notch_cycles(elastic_stress, rule, parts.local, rainflow, &mut on_notch_cycle)?
+                    }
+                    Notch::None(rule) => {
+                        notch_cycles(elastic_stress, rule, parts.local, rainflow, &mut on_notch_cycle)?
+                    }
+                }
             }
             Prepared::StressLife(curve) => {
                 let mut on_elastic_cycle = |cycle: Cycle| {
@@ -302,7 +321,7 @@ mod tests {
     }
 
     fn strain_life(correction: MeanStressCorrection) -> Method {
-        Method::StrainLife { correction, local: LocalStrainMethod::Hcm }
+        Method::StrainLife { correction, local: LocalStrainMethod::Hcm, notch: NotchRule::Neuber }
     }
 
     #[test]
@@ -341,6 +360,67 @@ mod tests {
         assert_eq!(report.full_cycles, 50);
         assert_relative_eq!(report.damage, 50.0 / life, max_relative = 1e-9);
         assert_relative_eq!(report.passes_to_failure(), life / 50.0, max_relative = 1e-9);
+    }
+
+    #[test]
+    fn unnotched_strain_life_takes_the_history_as_the_local_stress() {
+        // ±σa repeated with `notch = none`: the loops are ±σa exactly, the strain amplitude
+        // is Ramberg–Osgood's at σa, and the life solves Coffin–Manson–Basquin for it
+        // (solved here by bisection on log 2N, independently of the library's solver).
+        let material = uml_300();
+        let amplitude = 250.0 * MPA;
+        let strain_amplitude =
+            amplitude / material.modulus + (amplitude / material.k_cyclic).powf(1.0 / material.n_cyclic);
+        let curve = |reversals: f64| {
+            material.sigma_f / material.modulus * reversals.powf(material.b)
+                + material.eps_f * reversals.powf(material.c)
+        };
+        let (mut low, mut high) = (0.0f64, 40.0f64); // ln 2N
+        for _ in 0..200 {
+            let mid = 0.5 * (low + high);
+            if curve(mid.exp()) > strain_amplitude { low = mid } else { high = mid }
+        }
+        let life = 0.5 * (0.5 * (low + high)).exp();
+
+        let signal: Vec<f64> = (0..101).map(|i| if i % 2 == 0 { amplitude } else { -amplitude }).collect();
+        let repeat = RainflowOptions { residue: Residue::Repeat, ..RainflowOptions::default() };
+        let unnotched = Method::StrainLife {
+            correction: MeanStressCorrection::None,
+            local: LocalStrainMethod::Hcm,
+            notch: NotchRule::None,
+        };
+        let report = damage(&signal, &unnotched, &material, Miner::Elementary, &repeat).unwrap();
+        assert_eq!(report.full_cycles, 50);
+        let loop_ = report.worst.unwrap().local.unwrap();
+        assert_eq!((loop_.stress_max, loop_.stress_min), (amplitude, -amplitude));
+        assert_relative_eq!(loop_.strain_max, strain_amplitude, max_relative = 1e-12);
+        assert_relative_eq!(report.damage, 50.0 / life, max_relative = 1e-9);
+    }
+
+    #[test]
+    fn a_local_stress_history_does_more_damage_than_the_same_elastic_one() {
+        // Neuber's local point for σe lies on the hyperbola σ·ε = σe²/E; the point of the
+        // cyclic curve at σe itself lies beyond it (σe·ε(σe) > σe²/E), so every loop is
+        // larger with `notch = none`, and with every mean-stress correction so is the damage.
+        let material = uml_300();
+        let signal =
+            [0.0, 180.0, -40.0, 260.0, 20.0, 210.0, -150.0, 90.0, -60.0, 240.0, 0.0].map(|s| s * MPA);
+        for correction in
+            [MeanStressCorrection::None, MeanStressCorrection::Morrow, MeanStressCorrection::Swt]
+        {
+            let with = |notch| {
+                let method = Method::StrainLife { correction, local: LocalStrainMethod::Hcm, notch };
+                damage(&signal, &method, &material, Miner::Elementary, &RainflowOptions::default()).unwrap()
+            };
+            let (elastic, local) = (with(NotchRule::Neuber), with(NotchRule::None));
+            assert_eq!(elastic.cycle_count, local.cycle_count);
+            assert!(
+                local.damage > elastic.damage,
+                "{correction:?}: {} against {}",
+                local.damage,
+                elastic.damage
+            );
+        }
     }
 
     #[test]

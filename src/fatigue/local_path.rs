@@ -1,6 +1,11 @@
 //! The local stress–strain path at a notch, driven by the elastic (pseudo) stress
 //! history: which hysteresis loops close, and their local stress and strain extremes.
 //!
+//! The map from a value of the history to local stress and strain is a [`LocalRule`]:
+//! Neuber's rule on an elastic history (what the steps below say), or `Unnotched` on a
+//! history that already is the local stress (`notch = none`: the same steps, with the
+//! stress taken as given and the strain from the cyclic curve).
+//!
 //! Two methods, chosen by [`LocalStrainMethod`]:
 //!
 //! **`Hcm` (the default): Masing behaviour with material memory**, the HCM algorithm of
@@ -51,7 +56,7 @@
 //! This file does not compute lives or damage (see `strain_life.rs`, `damage.rs`).
 
 use super::error::FatigueError;
-use super::notch::Neuber;
+use super::notch::LocalRule;
 use super::rainflow::{Cycle, RainflowCounter, RainflowOptions, Residue};
 use super::reversals::{Reversal, ReversalExtractor};
 use super::strain_life::LocalCycle;
@@ -115,17 +120,17 @@ fn notch_cycle(from: &PathPoint, to: &PathPoint, count: f64) -> NotchCycle {
 /// Masing branch from the point below it. An empty stack means the path is on the
 /// cyclic curve.
 #[derive(Clone, Debug)]
-pub struct HcmPath<'a> {
-    neuber: &'a Neuber,
+pub struct HcmPath<'a, R: LocalRule> {
+    rule: &'a R,
     stack: Vec<PathPoint>,
     /// Largest elastic magnitude reached on the cyclic curve, Pa.
     max_magnitude: f64,
 }
 
-impl<'a> HcmPath<'a> {
-    /// A path in the unloaded state, using `neuber` for local values.
-    pub fn new(neuber: &'a Neuber) -> Self {
-        HcmPath { neuber, stack: Vec::new(), max_magnitude: 0.0 }
+impl<'a, R: LocalRule> HcmPath<'a, R> {
+    /// A path in the unloaded state, using `rule` for local values.
+    pub fn new(rule: &'a R) -> Self {
+        HcmPath { rule, stack: Vec::new(), max_magnitude: 0.0 }
     }
 
     /// Follows the path to the elastic reversal `reversal`; calls `on_cycle` for each
@@ -140,7 +145,7 @@ impl<'a> HcmPath<'a> {
                     // The unloaded starting point itself: nothing happens.
                     return;
                 }
-                let local = self.neuber.cyclic(load);
+                let local = self.rule.cyclic(load);
                 self.max_magnitude = self.max_magnitude.max(load.abs());
                 self.stack.push(PathPoint {
                     load,
@@ -173,7 +178,7 @@ impl<'a> HcmPath<'a> {
                 continue;
             }
             // A Masing branch from the top point.
-            let change = self.neuber.masing(load - top.load);
+            let change = self.rule.masing(load - top.load);
             self.stack.push(PathPoint {
                 load,
                 stress: top.stress + change.stress,
@@ -208,31 +213,31 @@ impl<'a> HcmPath<'a> {
 /// `rainflow` gives the residue treatment and the hysteresis gate for both methods, and
 /// the counting method for `PerCycleNeuber` (HCM is its own counting method). Errors on
 /// a non-finite sample or an invalid gate.
-pub fn notch_cycles(
+pub fn notch_cycles<R: LocalRule>(
     elastic_stress: &[f64],
-    neuber: &Neuber,
+    rule: &R,
     method: LocalStrainMethod,
     rainflow: &RainflowOptions,
     on_cycle: &mut impl FnMut(NotchCycle),
 ) -> Result<(), FatigueError> {
     match method {
-        LocalStrainMethod::Hcm => hcm_cycles(elastic_stress, neuber, rainflow, on_cycle),
+        LocalStrainMethod::Hcm => hcm_cycles(elastic_stress, rule, rainflow, on_cycle),
         LocalStrainMethod::PerCycleNeuber => {
-            per_cycle_neuber_cycles(elastic_stress, neuber, rainflow, on_cycle)
+            per_cycle_neuber_cycles(elastic_stress, rule, rainflow, on_cycle)
         }
     }
 }
 
 /// The HCM method over a whole history (see the module documentation).
-fn hcm_cycles(
+fn hcm_cycles<R: LocalRule>(
     elastic_stress: &[f64],
-    neuber: &Neuber,
+    rule: &R,
     rainflow: &RainflowOptions,
     on_cycle: &mut impl FnMut(NotchCycle),
 ) -> Result<(), FatigueError> {
     let mut extractor = ReversalExtractor::new(rainflow.hysteresis)?;
     let mut buffer = Vec::new();
-    let mut path = HcmPath::new(neuber);
+    let mut path = HcmPath::new(rule);
     let count_first_pass = rainflow.residue != Residue::Repeat;
     {
         let mut on_reversal = |reversal: Reversal| {
@@ -287,14 +292,14 @@ fn hcm_cycles(
 }
 
 /// The per-cycle Neuber variant over a whole history.
-fn per_cycle_neuber_cycles(
+fn per_cycle_neuber_cycles<R: LocalRule>(
     elastic_stress: &[f64],
-    neuber: &Neuber,
+    rule: &R,
     rainflow: &RainflowOptions,
     on_cycle: &mut impl FnMut(NotchCycle),
 ) -> Result<(), FatigueError> {
     let mut counter = RainflowCounter::new(rainflow)?;
-    let mut on_elastic_cycle = |cycle: Cycle| on_cycle(per_cycle_neuber(neuber, cycle));
+    let mut on_elastic_cycle = |cycle: Cycle| on_cycle(per_cycle_neuber(rule, cycle));
     counter.push_slice(elastic_stress, &mut on_elastic_cycle)?;
     counter.finish(&mut on_elastic_cycle);
     Ok(())
@@ -302,9 +307,9 @@ fn per_cycle_neuber_cycles(
 
 /// The local loop of one elastic cycle by the per-cycle Neuber variant.
 #[inline]
-pub fn per_cycle_neuber(neuber: &Neuber, cycle: Cycle) -> NotchCycle {
-    let range = neuber.masing(cycle.range);
-    let maximum = neuber.cyclic(cycle.max());
+pub fn per_cycle_neuber<R: LocalRule>(rule: &R, cycle: Cycle) -> NotchCycle {
+    let range = rule.masing(cycle.range);
+    let maximum = rule.cyclic(cycle.max());
     NotchCycle {
         elastic: cycle,
         local: LocalCycle {
@@ -320,6 +325,7 @@ pub fn per_cycle_neuber(neuber: &Neuber, cycle: Cycle) -> NotchCycle {
 mod tests {
     use super::*;
     use crate::fatigue::material::Material;
+    use crate::fatigue::notch::Neuber;
     use crate::fatigue::power_sum::Solver;
     use approx::assert_relative_eq;
 

@@ -12,7 +12,8 @@
 //! - `material.rs`: [`Material`] constants and the Uniform Material Law.
 //! - `strain_life.rs`: cyclic curve, Masing branch, Coffin–Manson–Basquin life with
 //!   Morrow or Smith–Watson–Topper mean-stress correction ([`StrainLife`]).
-//! - `notch.rs`: Neuber's rule on the cyclic curve and the Masing branch ([`Neuber`]).
+//! - `notch.rs`: Neuber's rule on the cyclic curve and the Masing branch ([`Neuber`]),
+//!   or none ([`Unnotched`]: the history is the local stress).
 //! - `local_path.rs`: the local stress–strain path with material memory (HCM), or the
 //!   simpler per-cycle Neuber variant ([`notch_cycles`]).
 //! - `stress_life.rs`: Basquin S–N curve with a knee, Miner's rule.
@@ -51,7 +52,7 @@ pub use damage::{CycleDamage, DamageModel, DamageReport, Method, damage};
 pub use error::{FatigueError, FatigueParameter};
 pub use local_path::{HcmPath, LocalStrainMethod, NotchCycle, notch_cycles, per_cycle_neuber};
 pub use material::{Material, UML_ENDURANCE_CYCLES};
-pub use notch::{LocalPoint, Neuber};
+pub use notch::{LocalPoint, LocalRule, Neuber, NotchRule, Unnotched};
 pub use rainflow::{
     CountingMethod, Cycle, RainflowCounter, RainflowOptions, Residue, rainflow, rainflow_into,
     rainflow_of_reversals,

@@ -13,13 +13,43 @@
 //! logarithm or an exponential. Both stay within 1e-10 relative of Newton. Neuber's own
 //! relation gives the strain without a second power: `ε = σe²/(E σ)`.
 //!
-//! This file does not follow a load history (see `hcm.rs`): it maps one elastic value or
-//! range at a time.
+//! With `notch = none` ([`NotchRule::None`], [`Unnotched`]) the history is taken as the
+//! local stress itself: the stress is the input and the strain is the cyclic curve's,
+//! `ε = σ/E + (σ/K')^(1/n')`, and on a Masing branch `Δε = Δσ/E + 2(Δσ/2K')^(1/n')`. That
+//! is the reading for a stress measured at the critical point (a strain gauge converted to
+//! stress, or an elastic–plastic analysis), where Neuber would correct twice.
+//!
+//! Both rules implement [`LocalRule`], which the local path is generic over. This file
+//! does not follow a load history (see `local_path.rs`): it maps one value or range at a
+//! time.
 
 use super::error::FatigueError;
 use super::material::Material;
 use super::octave_table::OctaveTable;
 use super::power_sum::{PowerSum, Scaling, Solver};
+use super::strain_life::cyclic_strain;
+
+/// How the stress history of a strain–life evaluation becomes local stress and strain.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum NotchRule {
+    /// The history is the elastic (pseudo) stress of a linear analysis; Neuber's rule
+    /// gives the local values.
+    #[default]
+    Neuber,
+    /// The history is the local stress; strains follow the cyclic curve.
+    None,
+}
+
+/// A rule from the history's value (or range) to the local stress and strain, on the
+/// cyclic curve for first loading and on the Masing branch for a change since a reversal.
+/// Both maps are odd, and 0 gives 0.
+pub trait LocalRule {
+    /// The local point on the cyclic curve for the value `load` (Pa), from the unloaded
+    /// state.
+    fn cyclic(&self, load: f64) -> LocalPoint;
+    /// The local ranges on a Masing branch for the change `range` (Pa) since a reversal.
+    fn masing(&self, range: f64) -> LocalPoint;
+}
 
 /// The fast table covers elastic magnitudes from 2^10 Pa (1 kPa) to 2^37 Pa (137 GPa).
 const FAST_TABLE_OCTAVES: (i32, i32) = (10, 37);
@@ -111,6 +141,45 @@ impl Neuber {
     }
 }
 
+impl LocalRule for Neuber {
+    #[inline]
+    fn cyclic(&self, load: f64) -> LocalPoint {
+        Neuber::cyclic(self, load)
+    }
+
+    #[inline]
+    fn masing(&self, range: f64) -> LocalPoint {
+        Neuber::masing(self, range)
+    }
+}
+
+/// No notch rule: the history is the local stress, and the strain is the cyclic curve's
+/// (Ramberg–Osgood) at it, doubled on a Masing branch.
+#[derive(Clone, Debug)]
+pub struct Unnotched {
+    material: Material,
+}
+
+impl Unnotched {
+    /// The rule for `material`. Errors if the material is invalid.
+    pub fn new(material: &Material) -> Result<Self, FatigueError> {
+        material.validate()?;
+        Ok(Unnotched { material: *material })
+    }
+}
+
+impl LocalRule for Unnotched {
+    #[inline]
+    fn cyclic(&self, load: f64) -> LocalPoint {
+        LocalPoint { stress: load, strain: cyclic_strain(&self.material, load) }
+    }
+
+    #[inline]
+    fn masing(&self, range: f64) -> LocalPoint {
+        LocalPoint { stress: range, strain: 2.0 * cyclic_strain(&self.material, 0.5 * range) }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -121,6 +190,27 @@ mod tests {
 
     fn uml_300() -> Material {
         Material::steel_uml(300.0 * MPA, 210e9).unwrap()
+    }
+
+    #[test]
+    fn unnotched_keeps_the_stress_and_follows_the_cyclic_curve() {
+        let material = uml_300();
+        let rule = Unnotched::new(&material).unwrap();
+        for stress in [0.0, 50.0 * MPA, 185.0 * MPA, 400.0 * MPA] {
+            // ε = σ/E + (σ/K')^(1/n'), written out.
+            let strain =
+                stress / material.modulus + (stress / material.k_cyclic).powf(1.0 / material.n_cyclic);
+            let point = LocalRule::cyclic(&rule, stress);
+            assert_eq!(point.stress, stress);
+            assert_relative_eq!(point.strain, strain, max_relative = 1e-14);
+            let negative = LocalRule::cyclic(&rule, -stress);
+            assert_eq!((negative.stress, negative.strain), (-point.stress, -point.strain));
+            // The Masing branch is the cyclic curve doubled.
+            let range = LocalRule::masing(&rule, 2.0 * stress);
+            assert_eq!(range.stress, 2.0 * stress);
+            assert_relative_eq!(range.strain, 2.0 * strain, max_relative = 1e-14);
+        }
+        assert!(Unnotched::new(&Material { n_cyclic: -0.1, ..material }).is_err());
     }
 
     #[test]

@@ -8,7 +8,9 @@
 //! damage in any case, and every case is reported at it.
 
 use crate::diag::Span;
-use crate::fatigue::{self, Knee, LocalStrainMethod, MeanStressCorrection, Miner, RainflowOptions, SnCurve};
+use crate::fatigue::{
+    self, Knee, LocalStrainMethod, MeanStressCorrection, Miner, NotchRule, RainflowOptions, SnCurve,
+};
 use crate::ir::Lowered;
 use crate::ir::expr::ExprPool;
 use crate::run::RunRecord;
@@ -130,17 +132,13 @@ pub fn damage_model(
         Method::StrainLife { mean, neuber } => {
             let def = block.material.as_ref().ok_or_else(|| fail("strain-life needs a material".into()))?;
             let material = material(pool, def, params)?;
-            if !neuber {
-                return Err(fail(
-                    "`notch = none` is not supported yet: strain-life uses Neuber's rule".into(),
-                ));
-            }
             let correction = match mean {
                 MeanStress::None => MeanStressCorrection::None,
                 MeanStress::Morrow => MeanStressCorrection::Morrow,
                 MeanStress::Swt => MeanStressCorrection::Swt,
             };
-            (fatigue::Method::StrainLife { correction, local: LocalStrainMethod::Hcm }, material)
+            let notch = if *neuber { NotchRule::Neuber } else { NotchRule::None };
+            (fatigue::Method::StrainLife { correction, local: LocalStrainMethod::Hcm, notch }, material)
         }
         Method::StressLife { s_d, n_d, k, k2 } => {
             let knee = if k2.is_infinite() { Knee::CutOff } else { Knee::Slope(*k2) };

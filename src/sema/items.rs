@@ -1056,10 +1056,7 @@ impl Checker<'_> {
                 };
                 let neuber = match a.take("notch") {
                     None => true,
-                    // Strain-life needs local strains, and Neuber's rule is the one way to them
-                    // from an elastic stress so far; `none` (stresses taken as local) is not
-                    // built yet, so it is not offered.
-                    Some((v, s)) => self.expect_choice(&v, s, "notch rule", &["neuber"])? == "neuber",
+                    Some((v, s)) => self.expect_choice(&v, s, "notch rule", &["neuber", "none"])? == "neuber",
                 };
                 Some(Method::StrainLife { mean, neuber })
             }

@@ -373,7 +373,8 @@ pub enum Method {
     StrainLife {
         /// Mean-stress correction.
         mean: MeanStress,
-        /// Neuber's rule on the elastic stress.
+        /// `notch = neuber` (the default): the stress is elastic, Neuber's rule gives the
+        /// local values; `false` for `notch = none`, the stress is the local stress.
         neuber: bool,
     },
     /// `stress_life(s_d = ..., n_d = ..., k = ..., k2 = ...)`: a Basquin curve, stress in Pa.
