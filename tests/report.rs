@@ -158,6 +158,11 @@ fn run_chromium(
 #[test]
 fn headless_chromium_renders_the_report() {
     let Some(browser) = chromium() else {
+        // `.ci/run` installs a browser and sets STOW_REQUIRE_BROWSER, so CI cannot skip this.
+        assert!(
+            std::env::var_os("STOW_REQUIRE_BROWSER").is_none(),
+            "STOW_REQUIRE_BROWSER is set but chromium is not installed"
+        );
         println!("note: chromium is not installed; skipping the browser test (`.ci/run` installs it)");
         return;
     };
