@@ -589,6 +589,9 @@ impl Problem {
             }
             MissingDataFile { .. } => Some("`check` goes on without it, but `run` needs it".into()),
             Spike { .. } => Some("the run goes on; check the sensor log if this is not a real impact".into()),
+            UnusedParameter { .. } => {
+                Some("remove it, or refer to it where it should act (setting it changes nothing)".into())
+            }
             RestitutionRange { .. } => {
                 Some("0 is perfectly inelastic (the paper), 1 perfectly elastic".into())
             }

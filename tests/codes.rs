@@ -12,8 +12,7 @@ use crate::support::{check_in_folder, crate_root, stow_files};
 
 /// Codes no input can produce yet, and why. A code that becomes reachable must leave this
 /// list (the test below fails if a listed code is produced).
-const NOT_REACHABLE: &[(&str, &str)] =
-    &[("W0603", "`UnusedParameter` is declared but the checker does not track parameter uses yet")];
+const NOT_REACHABLE: &[(&str, &str)] = &[];
 
 /// The codes in the `code` match of `src/diag.rs`, read from the source so a new variant
 /// cannot be forgotten here.

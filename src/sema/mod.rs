@@ -16,6 +16,7 @@ pub mod loader;
 mod model;
 pub mod scenario;
 pub mod units;
+mod unused;
 mod value;
 
 use std::collections::{HashMap, HashSet};
@@ -377,6 +378,7 @@ impl<'a> Checker<'a> {
         // Every definition of the root file is checked on its own, with its defaults, so a
         // library file gets the same scrutiny as a model that uses it.
         self.check_definitions(&root);
+        self.report_unused_parameters(&root);
         if !is_scenario {
             return Some(Checked::Library);
         }
@@ -388,6 +390,17 @@ impl<'a> Checker<'a> {
         let name =
             path.file_stem().map_or_else(|| "scenario".to_string(), |s| s.to_string_lossy().into_owned());
         self.check_scenario(&root, name).map(|s| Checked::Scenario(Box::new(s)))
+    }
+
+    /// W0603 for every parameter of the root file that nothing refers to. Not after a syntax
+    /// error: the item it dropped may be the one that used the parameter.
+    fn report_unused_parameters(&mut self, root: &Loaded) {
+        if self.diags.as_slice().iter().any(|d| d.problem.code().starts_with("E01")) {
+            return;
+        }
+        for (name, span) in unused::unused_parameters(&root.ast) {
+            self.report(Problem::UnusedParameter { name }, span);
+        }
     }
 
     /// The placeholder node of a signal (one per distinct signal).
