@@ -257,27 +257,28 @@ impl Checker<'_> {
     fn table(&mut self, args: Vec<CallArg>, span: Span) -> Option<TableSpec> {
         let params = ["path", "format", "columns", "units", "offset", "repeat", "from", "to", "scale"];
         let mut a = self.call_props("table", &params, args, span);
+        // Every argument is checked, so one bad value does not hide the next.
         let written = match a.take("path") {
-            Some((Value::Str(s), _)) => s,
-            Some((Value::Error, _)) => return None,
+            Some((Value::Str(s), _)) => Some(s),
+            Some((Value::Error, _)) => None,
             Some((other, s)) => {
                 self.type_mismatch("the file of `table`", "a string", &other, s);
-                return None;
+                None
             }
             None => {
                 self.report(Problem::MissingArgument { callee: "table".into(), name: "path".into() }, span);
-                return None;
+                None
             }
         };
         let format = match a.take("format") {
-            None => TableFormat::Canonical,
-            Some((v, s)) => {
-                match self.expect_choice(&v, s, "table format", &["canonical", "imu", "kinematics"])? {
+            None => Some(TableFormat::Canonical),
+            Some((v, s)) => self
+                .expect_choice(&v, s, "table format", &["canonical", "imu", "kinematics"])
+                .map(|choice| match choice {
                     "imu" => TableFormat::Imu,
                     "kinematics" => TableFormat::Kinematics,
                     _ => TableFormat::Canonical,
-                }
-            }
+                }),
         };
         let mut columns = Vec::new();
         if let Some((v, s)) = a.take("columns") {
@@ -331,36 +332,43 @@ impl Checker<'_> {
             }
         }
         let offset = match a.take("offset") {
-            None => [0.0; 3],
-            Some((v, s)) => self.const_vector3(&v, s, "the offset of the IMU", Dim::LENGTH)?,
+            None => Some([0.0; 3]),
+            Some((v, s)) => self.const_vector3(&v, s, "the offset of the IMU", Dim::LENGTH),
         };
         let repeat = match a.take("repeat") {
-            None => 1,
-            Some((v, s)) => {
-                let n = self.const_integer(&v, s, "`repeat`")?;
+            None => Some(1),
+            Some((v, s)) => self.const_integer(&v, s, "`repeat`").and_then(|n| {
                 if n < 1 {
                     self.report(Problem::NotPositive { what: "`repeat`".into(), value: n.to_string() }, s);
                     return None;
                 }
-                u32::try_from(n).unwrap_or(u32::MAX)
-            }
+                Some(u32::try_from(n).unwrap_or(u32::MAX))
+            }),
         };
-        let from = match a.take("from") {
-            None => None,
-            Some((v, s)) => Some(self.const_number(&v, s, "the start of the window", Some(Dim::TIME))?),
+        let mut optional = |name: &str, what: &'static str, dim: Dim| match a.take(name) {
+            None => Some(None),
+            Some((v, s)) => self.const_number(&v, s, what, Some(dim)).map(Some),
         };
-        let to = match a.take("to") {
-            None => None,
-            Some((v, s)) => Some(self.const_number(&v, s, "the end of the window", Some(Dim::TIME))?),
-        };
-        let scale = match a.take("scale") {
-            None => 1.0,
-            Some((v, s)) => self.const_number(&v, s, "`scale`", Some(Dim::NONE))?,
-        };
+        let from = optional("from", "the start of the window", Dim::TIME);
+        let to = optional("to", "the end of the window", Dim::TIME);
+        let scale = optional("scale", "`scale`", Dim::NONE);
+        let written = written?;
         let base = self.base_dirs.last().cloned().unwrap_or_default();
         let path = base.join(&written);
         self.check_data_file(&path, &written, span);
-        Some(TableSpec { path, written, format, columns, units, offset, repeat, from, to, scale, span })
+        Some(TableSpec {
+            path,
+            written,
+            format: format?,
+            columns,
+            units,
+            offset: offset?,
+            repeat: repeat?,
+            from: from?,
+            to: to?,
+            scale: scale?.unwrap_or(1.0),
+            span,
+        })
     }
 
     fn check_data_file(&mut self, path: &Path, written: &str, span: Span) {
@@ -381,15 +389,14 @@ impl Checker<'_> {
 
     fn course(&mut self, args: Vec<CallArg>, span: Span) -> Option<CourseSpec> {
         let mut a = self.call_props("course", &["class", "speed", "length", "seed", "sample"], args, span);
+        // Every argument is checked, so one bad value does not hide the next.
         let class = match a.take("class") {
-            Some((v, s)) => {
-                let choice =
-                    self.expect_choice(&v, s, "road class", &["A", "B", "C", "D", "E", "F", "G", "H"])?;
-                choice.chars().next()?
-            }
+            Some((v, s)) => self
+                .expect_choice(&v, s, "road class", &["A", "B", "C", "D", "E", "F", "G", "H"])
+                .and_then(|choice| choice.chars().next()),
             None => {
                 self.report(Problem::MissingArgument { callee: "course".into(), name: "class".into() }, span);
-                return None;
+                None
             }
         };
         let mut required = |this: &mut Self, name: &'static str, what: &'static str, dim: Dim| match a
@@ -411,17 +418,27 @@ impl Checker<'_> {
         let speed = required(self, "speed", "the speed of a course", Dim::VELOCITY);
         let length = required(self, "length", "the length of a course", Dim::LENGTH);
         let seed = match a.take("seed") {
-            None => 1,
-            Some((v, s)) => {
-                let n = self.const_integer(&v, s, "a seed")?;
-                u64::try_from(n).unwrap_or(0)
-            }
+            None => Some(1),
+            Some((v, s)) => self.const_integer(&v, s, "a seed").and_then(|n| match u64::try_from(n) {
+                Ok(seed) => Some(seed),
+                Err(_) => {
+                    self.report(Problem::Negative { what: "a seed".into(), value: n.to_string() }, s);
+                    None
+                }
+            }),
         };
         let sample_rate = match a.take("sample") {
-            None => 1000.0,
-            Some((v, s)) => self.const_number(&v, s, "the sample rate of a course", Some(Dim::FREQUENCY))?,
+            None => Some(1000.0),
+            Some((v, s)) => self.positive_const(&v, s, "the sample rate of a course", Dim::FREQUENCY),
         };
-        Some(CourseSpec { class, speed: speed?, length: length?, seed, sample_rate, span })
+        Some(CourseSpec {
+            class: class?,
+            speed: speed?,
+            length: length?,
+            seed: seed?,
+            sample_rate: sample_rate?,
+            span,
+        })
     }
 
     fn mount(
@@ -778,36 +795,39 @@ impl Checker<'_> {
         }
         let mut props =
             self.props(scope, body, "simulate block", &["until", "sample", "rtol", "atol", "max_step"]);
+        // Every property is checked, so one bad value does not hide the next.
         let until = match props.take("until") {
-            Some((Value::Symbol(w), _)) if w == "end" => Until::End,
-            Some((v, s)) => Until::Time(self.positive_const(&v, s, "`until`", Dim::TIME)?),
+            Some((Value::Symbol(w), _)) if w == "end" => Some(Until::End),
+            Some((v, s)) => self.positive_const(&v, s, "`until`", Dim::TIME).map(Until::Time),
             None => {
                 self.missing_property(&props, "simulate block", "until");
-                return None;
+                None
             }
         };
         let sample_dt = match props.take("sample") {
-            None => 1e-3,
+            None => Some(1e-3),
             Some((v, s)) => match &v {
                 Value::Num { dim: Some(d), .. } if *d == Dim::TIME => {
-                    self.positive_const(&v, s, "`sample`", Dim::TIME)?
+                    self.positive_const(&v, s, "`sample`", Dim::TIME)
                 }
-                _ => 1.0 / self.positive_const(&v, s, "`sample`", Dim::FREQUENCY)?,
+                _ => self.positive_const(&v, s, "`sample`", Dim::FREQUENCY).map(|f| 1.0 / f),
             },
         };
-        let rtol = match props.take("rtol") {
-            None => 1e-6,
-            Some((v, s)) => self.positive_const(&v, s, "`rtol`", Dim::NONE)?,
+        let mut positive = |name: &str, default: f64, what: &'static str, dim: Dim| match props.take(name) {
+            None => Some(default),
+            Some((v, s)) => self.positive_const(&v, s, what, dim),
         };
-        let atol = match props.take("atol") {
-            None => 1e-9,
-            Some((v, s)) => self.positive_const(&v, s, "`atol`", Dim::NONE)?,
-        };
-        let max_step = match props.take("max_step") {
-            None => f64::INFINITY,
-            Some((v, s)) => self.positive_const(&v, s, "`max_step`", Dim::TIME)?,
-        };
-        Some(Simulate { until, sample_dt, rtol, atol, max_step, span: body.span })
+        let rtol = positive("rtol", 1e-6, "`rtol`", Dim::NONE);
+        let atol = positive("atol", 1e-9, "`atol`", Dim::NONE);
+        let max_step = positive("max_step", f64::INFINITY, "`max_step`", Dim::TIME);
+        Some(Simulate {
+            until: until?,
+            sample_dt: sample_dt?,
+            rtol: rtol?,
+            atol: atol?,
+            max_step: max_step?,
+            span: body.span,
+        })
     }
 
     fn positive_const(&mut self, v: &Value, span: Span, what: &'static str, dim: Dim) -> Option<f64> {
@@ -835,54 +855,53 @@ impl Checker<'_> {
             span: body.span,
         };
         let mut props = self.props(scope, &others, "fatigue block", &known);
+        // Every property is checked, so one bad value does not hide the next.
         let method = match props.take("method") {
-            None => Method::StrainLife { mean: MeanStress::Swt, neuber: true },
-            Some((v, s)) => self.method(v, s)?,
+            None => Some(Method::StrainLife { mean: MeanStress::Swt, neuber: true }),
+            Some((v, s)) => self.method(v, s),
         };
         let material = match props.take("material") {
             Some((v, s)) => self.material_value(scope, v, s),
             None => {
-                if matches!(method, Method::StrainLife { .. }) {
+                if matches!(method, Some(Method::StrainLife { .. })) {
                     self.missing_property(&props, "fatigue block", "material");
                 }
                 None
             }
         };
         let repeats = match props.take("repeats") {
-            None => 1.0,
-            Some((v, s)) => self.positive_const(&v, s, "`repeats`", Dim::NONE)?,
+            None => Some(1.0),
+            Some((v, s)) => self.positive_const(&v, s, "`repeats`", Dim::NONE),
         };
         let safety = match props.take("safety") {
-            None => None,
+            None => Some(None),
             Some((Value::Range(lo, hi), s)) => {
-                let lo = self.positive_const(&lo, s, "a safety factor", Dim::NONE)?;
-                let hi = self.positive_const(&hi, s, "a safety factor", Dim::NONE)?;
-                Some((lo.min(hi), lo.max(hi)))
+                let lo = self.positive_const(&lo, s, "a safety factor", Dim::NONE);
+                let hi = self.positive_const(&hi, s, "a safety factor", Dim::NONE);
+                lo.zip(hi).map(|(lo, hi)| Some((lo.min(hi), lo.max(hi))))
             }
-            Some((v, s)) => {
-                let x = self.positive_const(&v, s, "a safety factor", Dim::NONE)?;
-                Some((x, x))
-            }
+            Some((v, s)) => self.positive_const(&v, s, "a safety factor", Dim::NONE).map(|x| Some((x, x))),
         };
         let miner = match props.take("miner") {
-            None => Miner::Elementary,
-            Some((v, s)) => match self.expect_choice(&v, s, "Miner rule", &["elementary", "original"])? {
-                "original" => Miner::Original,
-                _ => Miner::Elementary,
-            },
+            None => Some(Miner::Elementary),
+            Some((v, s)) => self
+                .expect_choice(&v, s, "Miner rule", &["elementary", "original"])
+                .map(|c| if c == "original" { Miner::Original } else { Miner::Elementary }),
         };
         // Hot spots: one unit-stress record per location, bound as `unit` in the stress.
         let hotspots = match props.take("hotspots") {
-            None => None,
-            Some((v, s)) => Some(self.hotspots(v, s)?),
-        };
-        let (locations, units): (Vec<String>, Vec<Option<Value>>) = match hotspots {
-            None => (vec![String::new()], vec![None]),
-            Some(rows) => rows.into_iter().map(|(name, record)| (name, Some(record))).unzip(),
+            None => Some(None),
+            Some((v, s)) => self.hotspots(v, s).map(Some),
         };
         let Some(stress_ast) = stress_ast else {
             self.missing_property(&props, "fatigue block", "stress");
             return None;
+        };
+        // Without its locations the stress cannot be evaluated per location.
+        let hotspots = hotspots?;
+        let (locations, units): (Vec<String>, Vec<Option<Value>>) = match hotspots {
+            None => (vec![String::new()], vec![None]),
+            Some(rows) => rows.into_iter().map(|(name, record)| (name, Some(record))).unzip(),
         };
         let mut cases = Vec::new();
         let case_list: Vec<(String, Option<&ast::Block>, Span)> = if body.cases.is_empty() {
@@ -946,12 +965,12 @@ impl Checker<'_> {
         Some(FatigueBlock {
             name: name.name.clone(),
             material,
-            method,
-            miner,
+            method: method?,
+            miner: miner?,
             locations,
             cases,
-            repeats,
-            safety,
+            repeats: repeats?,
+            safety: safety?,
             span,
         })
     }
@@ -1042,51 +1061,43 @@ impl Checker<'_> {
             "strain_life" => {
                 let mut a = self.call_props("strain_life", &["mean", "notch"], args, span);
                 let mean = match a.take("mean") {
-                    None => MeanStress::Swt,
-                    Some((v, s)) => match self.expect_choice(
-                        &v,
-                        s,
-                        "mean-stress correction",
-                        &["swt", "morrow", "none"],
-                    )? {
-                        "morrow" => MeanStress::Morrow,
-                        "none" => MeanStress::None,
-                        _ => MeanStress::Swt,
-                    },
+                    None => Some(MeanStress::Swt),
+                    Some((v, s)) => self
+                        .expect_choice(&v, s, "mean-stress correction", &["swt", "morrow", "none"])
+                        .map(|c| match c {
+                            "morrow" => MeanStress::Morrow,
+                            "none" => MeanStress::None,
+                            _ => MeanStress::Swt,
+                        }),
                 };
                 let neuber = match a.take("notch") {
-                    None => true,
-                    Some((v, s)) => self.expect_choice(&v, s, "notch rule", &["neuber", "none"])? == "neuber",
+                    None => Some(true),
+                    Some((v, s)) => {
+                        self.expect_choice(&v, s, "notch rule", &["neuber", "none"]).map(|c| c == "neuber")
+                    }
                 };
-                Some(Method::StrainLife { mean, neuber })
+                Some(Method::StrainLife { mean: mean?, neuber: neuber? })
             }
             "stress_life" => {
                 let mut a = self.call_props("stress_life", &["s_d", "n_d", "k", "k2"], args, span);
                 let s_d = match a.take("s_d") {
-                    Some((v, s)) => {
-                        self.positive_const(&v, s, "the endurance amplitude `s_d`", Dim::STRESS)?
-                    }
+                    Some((v, s)) => self.positive_const(&v, s, "the endurance amplitude `s_d`", Dim::STRESS),
                     None => {
                         self.report(
                             Problem::MissingArgument { callee: "stress_life".into(), name: "s_d".into() },
                             span,
                         );
-                        return None;
+                        None
                     }
                 };
-                let n_d = match a.take("n_d") {
-                    None => 1e6,
-                    Some((v, s)) => self.positive_const(&v, s, "the endurance life `n_d`", Dim::NONE)?,
+                let mut positive = |name: &str, default: f64, what: &'static str| match a.take(name) {
+                    None => Some(default),
+                    Some((v, s)) => self.positive_const(&v, s, what, Dim::NONE),
                 };
-                let k = match a.take("k") {
-                    None => 5.0,
-                    Some((v, s)) => self.positive_const(&v, s, "the slope `k`", Dim::NONE)?,
-                };
-                let k2 = match a.take("k2") {
-                    None => f64::INFINITY,
-                    Some((v, s)) => self.positive_const(&v, s, "the slope `k2`", Dim::NONE)?,
-                };
-                Some(Method::StressLife { s_d, n_d, k, k2 })
+                let n_d = positive("n_d", 1e6, "the endurance life `n_d`");
+                let k = positive("k", 5.0, "the slope `k`");
+                let k2 = positive("k2", f64::INFINITY, "the slope `k2`");
+                Some(Method::StressLife { s_d: s_d?, n_d: n_d?, k: k?, k2: k2? })
             }
             "pseudo_damage" => {
                 let mut a = self.call_props("pseudo_damage", &["m"], args, span);
