@@ -196,3 +196,33 @@ fn results_converge_as_the_tolerance_tightens() {
     assert!(coarse < 1e-5, "rtol 1e-6: lift-off off by {coarse} s");
     assert!(fine < coarse / 100.0, "tightening rtol by 1e4 cut the error only from {coarse} to {fine}");
 }
+
+#[test]
+fn a_particle_array_starts_from_the_heights_named_for_it() {
+    // One height and one velocity for every element: the column falls as a rigid body
+    // (its springs are unstretched), so the bottom particle lands when
+    // 10 mm − 1 m/s · t − g t²/2 = 0.
+    let column = |start: &str, velocity: &str| {
+        format!(
+            "use cargo.particle_column\n\
+             vehicle ground {{ motion = stationary(g = 9.81 m/s^2) }}\n\
+             mount box on ground {{ at = (0, 0, 0) m; normal = (0, 0, 1) }}\n\
+             cargo col = particle_column(n = 3) in box {{ start = {{ p = {start} }}; velocity = {{ p = {velocity} }} }}\n\
+             output bottom = col.p[0].q\n\
+             output middle = col.p[1].q\n\
+             output top = col.p[2].q\n\
+             simulate {{ until = 0.05 s; sample = 10 kHz; rtol = 1e-10; atol = 1e-12 }}\n"
+        )
+    };
+    let g = 9.81;
+    let want = (-1.0 + (1.0f64 + 2.0 * g * 0.01).sqrt()) / g;
+    for which in BACKENDS {
+        let (_, record) = run(&column("10 mm", "-1 m/s"), which);
+        let t = record.first_touchdown().unwrap();
+        assert!((t - want).abs() < 1e-9, "{which:?}: {t} vs {want}");
+        // One value per element, in element order.
+        let (_, record) = run(&column("(10, 20, 30) mm", "(0, 0, 0) m/s"), which);
+        let first: Vec<f64> = (0..3).map(|o| record.series_of(o).unwrap()[0]).collect();
+        assert_eq!(first, [0.01, 0.02, 0.03], "{which:?}");
+    }
+}

@@ -713,7 +713,9 @@ impl Checker<'_> {
         }
     }
 
-    /// Per-particle start values from a record; particles not named start at 0.
+    /// Per-particle start values from a record; particles not named start at 0. A particle
+    /// array is named as a whole (`p = (0, 10, 20) mm`, one value per element, or one value
+    /// for every element).
     fn explicit_start(
         &mut self,
         c: usize,
@@ -724,15 +726,45 @@ impl Checker<'_> {
         let n = self.cargos[c].particles.len();
         let zero = self.pool.constant(0.0, span);
         let mut values = vec![None; n];
+        let what = if dim == Dim::LENGTH { "a start height" } else { "a start velocity" };
         for (name, value, s) in entries {
-            let Some(i) = self.cargos[c].particles.iter().position(|p| p.name == name) else {
+            if let Some(i) = self.cargos[c].particles.iter().position(|p| p.name == name) {
+                values[i] = self.expect_param_expr(value, s, what, dim);
+                continue;
+            }
+            let prefix = format!("{name}[");
+            let elements: Vec<usize> =
+                (0..n).filter(|&i| self.cargos[c].particles[i].name.starts_with(&prefix)).collect();
+            if elements.is_empty() {
                 let names: Vec<String> = self.cargos[c].particles.iter().map(|p| p.name.clone()).collect();
                 let suggestion = suggest(&name, names.iter().map(String::as_str));
                 self.report(Problem::UnknownParticle { name, suggestion }, s);
                 continue;
+            }
+            let per_element: Vec<Value> = match value {
+                Value::Vector { e, dim: d } if e.len() == elements.len() => {
+                    e.into_iter().map(|e| Value::Num { e, dim: d, unit: None }).collect()
+                }
+                Value::Vector { .. } => {
+                    self.report(
+                        Problem::TypeMismatch {
+                            context: format!("the start values of the particle array `{name}`"),
+                            expected: "one value per element, or one value for all",
+                            found: "a vector of another length",
+                        },
+                        s,
+                    );
+                    // Reported: the elements are not missing as well.
+                    for i in elements {
+                        values[i] = Some(zero);
+                    }
+                    continue;
+                }
+                one => vec![one; elements.len()],
             };
-            let what = if dim == Dim::LENGTH { "a start height" } else { "a start velocity" };
-            values[i] = self.expect_param_expr(value, s, what, dim);
+            for (i, value) in elements.into_iter().zip(per_element) {
+                values[i] = self.expect_param_expr(value, s, what, dim);
+            }
         }
         if dim == Dim::LENGTH {
             for (i, v) in values.iter().enumerate() {
