@@ -116,6 +116,14 @@ fn an_unknown_option_exits_2() {
 }
 
 #[test]
+fn a_negative_until_is_refused_with_its_reason() {
+    // Not taken for an unknown option `-1`.
+    let o = stow(&["run", "models/drop_test.stow", "--until", "-1s"], &[]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("`--until -1s` must be after 0 s"), "{}", stderr(&o));
+}
+
+#[test]
 fn no_color_and_pipes_get_plain_text() {
     for envs in [&[][..], &[("NO_COLOR", "1")][..], &[("TERM", "xterm-256color")][..]] {
         let o = stow(&["check", "tests/fixtures/check/err/adding_metres_and_seconds.stow"], envs);

@@ -36,10 +36,10 @@ pub enum PlotCommand {
         #[arg(long, value_delimiter = ',', value_name = "NAME,...")]
         outputs: Vec<String>,
         /// Start the time axis here: `--from 0.09s`.
-        #[arg(long, value_name = "TIME")]
+        #[arg(long, value_name = "TIME", allow_hyphen_values = true)]
         from: Option<String>,
         /// End the time axis here: `--to 0.3s`.
-        #[arg(long, value_name = "TIME")]
+        #[arg(long, value_name = "TIME", allow_hyphen_values = true)]
         to: Option<String>,
         #[command(flatten)]
         figure: FigureArgs,

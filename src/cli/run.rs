@@ -34,7 +34,8 @@ pub struct RunArgs {
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
     /// Stop at this time instead of `simulate { until }`: `--until 2s`.
-    #[arg(long, value_name = "TIME")]
+    // A negative time is refused with its reason, not taken for an unknown option.
+    #[arg(long, value_name = "TIME", allow_hyphen_values = true)]
     pub until: Option<String>,
     /// The backend.
     #[arg(long, value_enum, default_value_t = BackendChoice::Jit)]
