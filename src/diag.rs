@@ -281,6 +281,9 @@ pub enum Problem {
     BadSetValue { name: String, message: String },
     /// A parameter declared but never used (warning).
     UnusedParameter { name: String },
+    /// A unit name after a unit's `*` or `/` that is also a value in scope: it reads as the
+    /// unit (`10 N / g` is newtons per gram), which is rarely what was meant (warning).
+    UnitShadowsValue { name: String, unit: String },
 }
 
 impl Problem {
@@ -317,6 +320,7 @@ impl Problem {
             WrongKind { .. } => "E0217",
             NotAllowedHere { .. } => "E0218",
             SecondSimulate => "E0219",
+            UnitShadowsValue { .. } => "W0220",
             DimensionMismatch { .. } => "E0301",
             IncompatibleOperands { .. } => "E0302",
             TypeMismatch { .. } => "E0303",
@@ -461,6 +465,9 @@ impl Problem {
                 format!("the value given to `--set {name}` is invalid: {message}")
             }
             UnusedParameter { name } => format!("the parameter `{name}` is never used"),
+            UnitShadowsValue { name, unit } => {
+                format!("`{name}` here is part of the unit `{unit}`, not the value `{name}` in scope")
+            }
         }
     }
 
@@ -529,6 +536,7 @@ impl Problem {
             RunFailed { .. } => "the element involved".into(),
             UnknownSetTarget { .. } | BadSetValue { .. } => String::new(),
             UnusedParameter { .. } => "declared here".into(),
+            UnitShadowsValue { name, .. } => format!("the unit `{name}`"),
         }
     }
 
@@ -589,6 +597,10 @@ impl Problem {
             }
             MissingDataFile { .. } => Some("`check` goes on without it, but `run` needs it".into()),
             Spike { .. } => Some("the run goes on; check the sensor log if this is not a real impact".into()),
+            UnitShadowsValue { name, .. } => Some(format!(
+                "after a unit, `*` or `/` and a unit name continue the unit; to use the value `{name}`, \
+                 put the quantity before it in parentheses (as in `(10 N) / g`), or rename the value"
+            )),
             UnusedParameter { .. } => {
                 Some("remove it, or refer to it where it should act (setting it changes nothing)".into())
             }

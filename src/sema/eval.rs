@@ -84,6 +84,22 @@ impl Checker<'_> {
             }
             ExprKind::Quantity { value, unit } => {
                 let inner = self.eval(scope, value);
+                // `10 N / g` with a value `g` in scope: the grammar reads newtons per gram. Units
+                // are written without spaces (`N/m`, even with a mass `m` in scope); spaces
+                // around the operator are the sign of a division by the value.
+                let spaced = self
+                    .sources
+                    .file(unit.span.file)
+                    .text
+                    .get(unit.span.range())
+                    .is_some_and(|text| text.trim().contains(char::is_whitespace));
+                for factor in unit.factors.iter().skip(1).filter(|_| spaced) {
+                    if scope.get(&factor.name).is_some() {
+                        let problem =
+                            Problem::UnitShadowsValue { name: factor.name.clone(), unit: unit.text.clone() };
+                        self.report(problem, unit.span);
+                    }
+                }
                 let factors: Vec<(String, i32)> =
                     unit.factors.iter().map(|f| (f.name.clone(), f.power)).collect();
                 let (factor, udim) = match units::resolve(&factors) {
