@@ -8,8 +8,9 @@
 //!
 //! Methods:
 //! - `StrainLife`: local loops by HCM (default) or the per-cycle variant
-//!   (`local_path.rs`), local values by Neuber's rule or none (`notch.rs`), life from Coffin–Manson–Basquin with a mean-stress correction
-//!   (`strain_life.rs`); Miner's `Original` rule uses the material's endurance life.
+//!   (`local_path.rs`), local values by Neuber's rule or none (`notch.rs`), life from
+//!   Coffin–Manson–Basquin with a mean-stress correction (`strain_life.rs`); Miner's
+//!   `Original` rule uses the material's endurance life.
 //! - `StressLife`: amplitude = half the elastic range, life from an S–N curve
 //!   (`stress_life.rs`); `Original` uses the curve's knee life.
 //! - `PseudoDamage`: `Σ n·ΔS^m`, the paper's uncalibrated relative damage (ranges in the
