@@ -215,8 +215,30 @@ impl TimeHistoryFigure {
         for &i in &panel.members {
             draw::legend_entry(&mut chart, series_style(i), &self.series[i].name, with_markers)?;
         }
-        draw::draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
+        draw::draw_legend(&mut chart, quietest_corner(&reduced, window, y))
     }
+}
+
+/// The corner of the plot where the legend hides the fewest samples: of a box a third of
+/// the width wide and two fifths of the height high in each corner, the one with the fewest
+/// points inside (ties: upper right, upper left, lower right, lower left). The peaks a
+/// reader looks for are seldom in all four.
+fn quietest_corner(series: &[Vec<(f64, f64)>], window: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition {
+    let (x_span, y_span) = (window.1 - window.0, y.1 - y.0);
+    let left = |x: f64| x < window.0 + x_span / 3.0;
+    let right = |x: f64| x > window.1 - x_span / 3.0;
+    let low = |v: f64| v < y.0 + 0.4 * y_span;
+    let high = |v: f64| v > y.1 - 0.4 * y_span;
+    let count =
+        |inside: &dyn Fn(f64, f64) -> bool| series.iter().flatten().filter(|&&(x, v)| inside(x, v)).count();
+    let corners: [(SeriesLabelPosition, usize); 4] = [
+        (SeriesLabelPosition::UpperRight, count(&|x, v| right(x) && high(v))),
+        (SeriesLabelPosition::UpperLeft, count(&|x, v| left(x) && high(v))),
+        (SeriesLabelPosition::LowerRight, count(&|x, v| right(x) && low(v))),
+        (SeriesLabelPosition::LowerLeft, count(&|x, v| left(x) && low(v))),
+    ];
+    // `min_by_key` keeps the first of equal counts.
+    corners.into_iter().min_by_key(|&(_, n)| n).map_or(SeriesLabelPosition::UpperRight, |(p, _)| p)
 }
 
 type TimeChart<'a, DB> = ChartContext<
@@ -339,6 +361,19 @@ fn marker_points(points: &[(f64, f64)], window: (f64, f64), slot: usize, count: 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_legend_avoids_the_peak() {
+        // A flat signal at 0 with one tall peak near the end: the upper right is taken.
+        let mut points: Vec<(f64, f64)> = (0..100).map(|i| (i as f64 * 0.1, 0.0)).collect();
+        points.extend([(9.0, 8.0), (9.1, 10.0), (9.2, 8.0)]);
+        let corner = quietest_corner(&[points.clone()], (0.0, 10.0), (-1.0, 11.0));
+        assert!(matches!(corner, SeriesLabelPosition::UpperLeft), "{corner:?}");
+        // With nothing in any corner box, the upper right as before.
+        let middle = vec![(5.0, 5.0)];
+        let corner = quietest_corner(&[middle], (0.0, 10.0), (0.0, 10.0));
+        assert!(matches!(corner, SeriesLabelPosition::UpperRight), "{corner:?}");
+    }
 
     fn series(name: &str, unit: &str) -> Series {
         let times: Vec<f64> = (0..100).map(|i| i as f64 * 0.01).collect();
