@@ -175,13 +175,6 @@ enum Command {
         #[arg(short, long, value_name = "FILE")]
         output: PathBuf,
     },
-    /// Print a shell completion script for bash, zsh, fish, elvish or PowerShell.
-    ///
-    /// Example: stow completions bash > ~/.local/share/bash-completion/completions/stow
-    Completions {
-        /// The shell.
-        shell: clap_complete::Shell,
-    },
     /// Write a synthetic ISO 8608 durability course (a heavy truck's hull motion) as a
     /// canonical motion table.
     ///
@@ -205,6 +198,13 @@ enum Command {
         /// The CSV file to write.
         #[arg(short, long, value_name = "FILE")]
         output: PathBuf,
+    },
+    /// Print a shell completion script for bash, zsh, fish, elvish or PowerShell.
+    ///
+    /// Example: stow completions bash > ~/.local/share/bash-completion/completions/stow
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
     },
 }
 
