@@ -101,8 +101,8 @@ fn check_bag_with(overrides: &[Override]) -> Outcome {
     check_with(&mut loader, Path::new("drop.stow"), Purpose::Check, overrides)
 }
 
-/// `--set` overrides reach parameters and model arguments; the CLI does not offer `--set`
-/// yet, so these go through the library.
+/// `--set` overrides reach parameters and model arguments (through the library here; the
+/// CLI passes them on as they are).
 #[test]
 fn set_overrides_a_parameter_and_a_model_argument() {
     let outcome = check_bag_with(&[set("height", "80 mm"), set("bag.total", "50 kg")]);
@@ -125,6 +125,21 @@ fn set_with_the_wrong_dimension_is_refused() {
     let outcome = check_bag_with(&[set("height", "2 kg")]);
     insta::assert_snapshot!(outcome.rendered());
     assert_eq!(outcome.codes(), ["E0602"]);
+}
+
+#[test]
+fn a_value_made_bad_by_set_names_the_override() {
+    // `bag.ratio = 2` makes the upper mass of the stdlib's bag negative: the error is in the
+    // library, and its label says which command-line override is behind it.
+    let outcome = check_bag_with(&[set("bag.ratio", "2")]);
+    assert_eq!(outcome.codes(), ["E0401"], "{}", outcome.rendered());
+    let related = &outcome.diagnostics[0].related;
+    assert_eq!(related.len(), 1, "{}", outcome.rendered());
+    assert_eq!(related[0].1, "`bag.ratio` is set by `--set bag.ratio=2`");
+    // Only the overrides the bad value depends on are named: not the drop height.
+    let both = check_bag_with(&[set("height", "80 mm"), set("bag.ratio", "2")]);
+    let labels: Vec<&str> = both.diagnostics[0].related.iter().map(|(_, l)| l.as_str()).collect();
+    assert_eq!(labels, ["`bag.ratio` is set by `--set bag.ratio=2`"], "{}", both.rendered());
 }
 
 #[test]

@@ -742,8 +742,35 @@ impl Checker<'_> {
             } else {
                 Problem::Negative { what: what.to_string(), value }
             };
-            self.report(problem, span);
+            let mut diagnostic = crate::diag::Diagnostic::new(problem, span);
+            for (at, label) in self.overrides_behind(e) {
+                diagnostic = diagnostic.with_related(at, label);
+            }
+            self.diags.push(diagnostic);
         }
+    }
+
+    /// The `--set` overrides among the parameters `e` depends on, as (the parameter's
+    /// declaration, a label naming the override): a bad value in a library model is then
+    /// traced to the command line that caused it.
+    fn overrides_behind(&self, e: ExprId) -> Vec<(Span, String)> {
+        let mut params = Vec::new();
+        self.pool.depends_only_on(e, |node| {
+            if let Node::Param(i) = node {
+                params.push(i as usize);
+            }
+            true
+        });
+        params.sort_unstable();
+        params.dedup();
+        params
+            .into_iter()
+            .filter_map(|i| {
+                let def = self.params.get(i)?;
+                let (o, _) = self.overrides.iter().find(|(o, _)| o.name == def.name)?;
+                Some((def.span, format!("`{}` is set by `--set {}={}`", def.name, o.name, o.value)))
+            })
+            .collect()
     }
 
     /// An empty cargo to instantiate a model into.
