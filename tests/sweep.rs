@@ -73,7 +73,7 @@ fn a_sweep_is_the_same_bytes_on_any_number_of_jobs_and_shards() {
     assert_eq!(
         one.lines().next().unwrap(),
         "variant,bag.ratio [-],bag.k [N/m],contact.max [N],contact.rms [N],gload.max [-],gload.rms [-],quasi_static.max [N],quasi_static.rms [N],\
-bag.floor.touchdown,bag.floor.bounce,bag.floor.lift_off,bolt_hole.quasi_static.damage,\
+bag.floor.touchdown,bag.floor.lift_off,bolt_hole.quasi_static.damage,\
 bolt_hole.quasi_static.life [duty cycles],bolt_hole.particle.damage,bolt_hole.particle.life [duty cycles],error"
     );
     // The grid's fifth variant (from 0: the middle of both axes) is the paper's bag, and
@@ -86,7 +86,7 @@ bolt_hole.quasi_static.life [duty cycles],bolt_hole.particle.damage,bolt_hole.pa
     let (record, _) = pipeline::run(&prepared, pipeline::BackendKind::Jit, &params, &options).unwrap();
     let blocks = stow::run::fatigue::evaluate(&prepared.lowered, &record, &params).unwrap();
     let damages: Vec<String> = blocks[0].cases.iter().map(|c| c.damage.to_string()).collect();
-    assert_eq!([row[12], row[14]], [damages[0].as_str(), damages[1].as_str()]);
+    assert_eq!([row[11], row[13]], [damages[0].as_str(), damages[1].as_str()]);
     for count in [2, 3, 4] {
         let shards: Vec<(String, String)> = (1..=count)
             .map(|number| {
@@ -122,7 +122,7 @@ fn a_variant_the_model_cannot_run_is_a_row_with_its_error() {
     let text = csv_of(&prepared, &jit, &plan, &[0, 1], 1, 1.0);
     let lines: Vec<&str> = text.lines().collect();
     assert!(lines[1].ends_with(','), "the first runs: {}", lines[1]);
-    assert_eq!(lines[2], "1,1.5,,,,,,,,,,,,,,the mass of `bag.upper` is -45.5 kg: it must be positive");
+    assert_eq!(lines[2], "1,1.5,,,,,,,,,,,,,the mass of `bag.upper` is -45.5 kg: it must be positive");
 }
 
 fn stow(args: &[&str]) -> Output {

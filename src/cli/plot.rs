@@ -178,7 +178,7 @@ pub fn event_marks(record: &RunRecord) -> Vec<EventMark> {
         .map(|e| EventMark {
             time: e.time,
             kind: match e.kind {
-                EventKind::Touchdown | EventKind::Bounce => EventMarkKind::Impact,
+                EventKind::Touchdown => EventMarkKind::Impact,
                 EventKind::LiftOff => EventMarkKind::LiftOff,
             },
         })

@@ -215,6 +215,14 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
             add_force(&mut pool, &mut force, v_index as usize, gated, span);
             contact_force.insert((ci, ki), gated);
             contact_gap.insert((ci, ki), gap);
+            // MODEL.md §3: after every touchdown, mode := in contact, whatever the velocity
+            // the impact leaves. A rebound (restitution with a heavy shelf) then leaves
+            // contact at the lift-off that follows, as soon as the gap opens. Staying free
+            // instead, as a "bounce", failed where the rebounds shrink towards rest: a
+            // rebound too small for the event checks to see let the cargo fall through the
+            // shelf unseen (kilometres in 30 s of course), where a lift-off too small to see
+            // only leaves it in contact, as it physically is.
+            let into_contact = pool.constant(1.0, span);
             let (touchdown, stays) = match shelf {
                 None => {
                     // The shelf's effective mass rides with the particle while in contact.
@@ -227,8 +235,7 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
                     let den = pool.add(c.particles[k.particle].mass, k.shelf_mass, span);
                     let ratio = pool.div(num, den, span);
                     let v_new = pool.mul(ratio, vp, span);
-                    let stays = pool.binary(Func2::Le, vp, zero, span);
-                    (vec![(v_index, v_new)], stays)
+                    (vec![(v_index, v_new)], into_contact)
                 }
                 Some(sh) => {
                     shelf_contact_forces[c.mount].push(gated);
@@ -237,10 +244,8 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
                     //   v_p⁺ = v_c − e m_sh/(m_p+m_sh) (v_p − v_sh),
                     //   v_sh⁺ = v_c + e m_p/(m_p+m_sh) (v_p − v_sh),
                     // which is MODEL.md §4's form rearranged. With e = 0 both are v_c
-                    // exactly, so the relative velocity after is exactly 0 and the test
-                    // below keeps the bodies together; the form `v_p − (1+e) w (v_p − v_sh)`
-                    // left a rounding residue of either sign, and a positive one threw the
-                    // particle "free" at zero gap, from where it fell through the shelf.
+                    // exactly, so the relative velocity after is exactly 0 (the form
+                    // `v_p − (1+e) w (v_p − v_sh)` left a rounding residue of either sign).
                     let mp = c.particles[k.particle].mass;
                     let total = pool.add(mp, sh.mass, span);
                     let rel = pool.sub(vp, sh.v, span);
@@ -253,8 +258,7 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
                     let dsh = pool.mul(wsh, e_rel, span);
                     let vp_new = pool.sub(common, dp, span);
                     let vsh_new = pool.add(common, dsh, span);
-                    let stays = pool.binary(Func2::Le, rel, zero, span);
-                    (vec![(v_index, vp_new), (sh.v_index, vsh_new)], stays)
+                    (vec![(v_index, vp_new), (sh.v_index, vsh_new)], into_contact)
                 }
             };
             guards.push(Guard {

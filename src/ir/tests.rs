@@ -122,10 +122,11 @@ fn touchdown_is_a_momentum_balance_with_restitution() {
     let (v, stays) = touchdown_velocity(0.5, ms);
     assert!(close(v, -(m - 0.5 * ms) / (m + ms), 1e-15), "e = 0.5: {v}");
     assert!(stays);
-    // A shelf heavier than the particle with e = 1 throws it back up: it does not stay.
+    // A shelf heavier than the particle with e = 1 throws it back up; the touchdown still
+    // enters contact (MODEL.md §3), and the lift-off that follows lets it go.
     let (v, stays) = touchdown_velocity(1.0, 50.0);
     assert!(close(v, -(m - 50.0) / (m + 50.0), 1e-15));
-    assert!(v > 0.0 && !stays);
+    assert!(v > 0.0 && stays);
 }
 
 const FLEXIBLE: &str = r#"
@@ -161,7 +162,8 @@ fn flexible_shelf_impact_keeps_momentum_and_reverses_the_relative_velocity() {
     let rel_before = vp - vsh;
     let rel_after = y[1] - y[3];
     assert!(close(rel_after, -e * rel_before, 1e-14), "{rel_after} vs {}", -e * rel_before);
-    assert!(!stays, "with e > 0 the bodies separate");
+    // In contact, whatever the rebound: the lift-off that follows separates the bodies.
+    assert!(stays);
     // The shelf's load into the structure is minus its spring and damper force.
     let mut out = [0.0];
     let y = [0.01, 0.0, -0.001, 0.2];

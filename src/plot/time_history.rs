@@ -45,7 +45,7 @@ pub struct Series {
 /// What kind of event a mark shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EventMarkKind {
-    /// A touchdown or bounce: the cargo lands on the shelf.
+    /// A touchdown: the cargo lands on the shelf.
     Impact,
     /// The cargo leaves the shelf.
     LiftOff,

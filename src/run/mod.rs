@@ -141,7 +141,6 @@ impl<B: Backend> Observer for Recorder<'_, B> {
         let g = &self.system.guards[e.guard_index];
         let (_, v) = g.particle_states;
         let kind = match e.direction {
-            Direction::Falling if e.mode_after == e.mode_before => EventKind::Bounce,
             Direction::Falling => EventKind::Touchdown,
             _ => EventKind::LiftOff,
         };

@@ -10,10 +10,8 @@ use crate::solve::Stats;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum EventKind {
-    /// The particle landed and stays in contact.
+    /// The particle landed: the impact's momentum balance, then contact (MODEL.md §3).
     Touchdown,
-    /// The particle landed and was thrown straight back by the impact.
-    Bounce,
     /// The particle left the shelf.
     LiftOff,
 }
@@ -23,7 +21,6 @@ impl EventKind {
     pub fn name(self) -> &'static str {
         match self {
             EventKind::Touchdown => "touchdown",
-            EventKind::Bounce => "bounce",
             EventKind::LiftOff => "lift_off",
         }
     }
@@ -108,7 +105,7 @@ impl RunRecord {
         counts
     }
 
-    /// The time of the first touchdown or bounce, if any.
+    /// The time of the first touchdown, if any.
     pub fn first_touchdown(&self) -> Option<f64> {
         self.events.iter().find(|e| e.kind != EventKind::LiftOff).map(|e| e.time)
     }

@@ -226,3 +226,32 @@ fn a_particle_array_starts_from_the_heights_named_for_it() {
         assert_eq!(first, [0.01, 0.02, 0.03], "{which:?}");
     }
 }
+
+#[test]
+fn a_ball_thrown_back_by_every_impact_comes_to_rest_on_the_shelf() {
+    // A light ball on a heavy shelf with e = 0.5: every touchdown reverses it (MODEL.md §3:
+    // v⁺ = (m − e m_s)/(m + m_s) v⁻ = −0.485 v⁻, upwards), enters contact, and lifts off
+    // again, ever weaker, until it rests on the contact spring carrying the lumped shelf
+    // mass: q = −(m + m_s) g / k. It must never fall through the shelf.
+    let text = "model ball(m = 1 kg) {\n\
+                    particle p { mass = m }\n\
+                    contact floor: p on shelf { stiffness = 1e6 N/m; damping = 5000 N*s/m; shelf_mass = 100 kg; restitution = 0.5 }\n\
+                }\n\
+                vehicle ground { motion = stationary(g = 9.81 m/s^2) }\n\
+                mount box on ground { at = (0, 0, 0) m }\n\
+                cargo ball = ball() in box { start = drop(50 mm) }\n\
+                output height = ball.p.q\n\
+                simulate { until = 3 s; sample = 1 kHz }\n";
+    let rest = -(1.0 + 100.0) * 9.81 / 1e6;
+    for which in BACKENDS {
+        let (_, record) = run(text, which);
+        let heights = record.series_of(0).unwrap();
+        let lowest = heights.iter().copied().fold(f64::INFINITY, f64::min);
+        assert!(lowest > 10.0 * rest, "{which:?}: the ball sank to {lowest} m");
+        let last = *heights.last().unwrap();
+        assert!((last - rest).abs() < 1e-6, "{which:?}: it rests at {last} m, not {rest} m");
+        let downs = record.events.iter().filter(|e| e.kind == EventKind::Touchdown).count();
+        let ups = record.events.iter().filter(|e| e.kind == EventKind::LiftOff).count();
+        assert!(downs > 5 && (downs == ups || downs == ups + 1), "{which:?}: {downs} down, {ups} up");
+    }
+}

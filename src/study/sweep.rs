@@ -32,7 +32,7 @@ use crate::run::{EventKind, simulate, summarize};
 use crate::solve::Workspace;
 
 /// The event kinds a row counts, in column order.
-pub const EVENT_KINDS: [EventKind; 3] = [EventKind::Touchdown, EventKind::Bounce, EventKind::LiftOff];
+pub const EVENT_KINDS: [EventKind; 2] = [EventKind::Touchdown, EventKind::LiftOff];
 
 /// The variants of a study.
 #[derive(Debug, Clone, PartialEq)]

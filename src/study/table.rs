@@ -3,8 +3,8 @@
 //!
 //! Columns, in order: `variant` (the index in the plan, from 0); each varied parameter
 //! `NAME [unit]` (SI); per visible output `NAME.max [unit]` and `NAME.rms [unit]`; per
-//! contact and event kind the count `CONTACT.touchdown`, `CONTACT.bounce`,
-//! `CONTACT.lift_off`; per fatigue case `BLOCK.CASE.damage` (per duty cycle) and
+//! contact and event kind the count `CONTACT.touchdown` and `CONTACT.lift_off`; per
+//! fatigue case `BLOCK.CASE.damage` (per duty cycle) and
 //! `BLOCK.CASE.life [duty cycles]`; last `error`, empty unless the variant failed (then its
 //! measures are empty). Numbers are written in Rust's shortest form that reads back to the
 //! same bits (`inf` for an infinite life), so equal runs give equal bytes.
@@ -302,7 +302,6 @@ mod tests {
             "f.max [N]",
             "f.rms [N]",
             "c.touchdown",
-            "c.bounce",
             "c.lift_off",
             "b.x.damage",
             "b.x.life [duty cycles]",
@@ -321,7 +320,7 @@ mod tests {
                     let damage = v as f64 / 4.0;
                     Ok(Measures {
                         outputs: vec![(v as f64, 0.5)],
-                        events: vec![v, 0, v],
+                        events: vec![v, v],
                         fatigue: vec![(damage, 1.0 / damage)],
                     })
                 },
@@ -345,10 +344,10 @@ mod tests {
         let text = csv(&header, &rows);
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines[0], header.join(","));
-        assert_eq!(lines[1], "0,1000,0,0.5,0,0,0,0,inf,");
-        assert_eq!(lines[3], "2,1000.2,2,0.5,2,0,2,0.5,2,");
+        assert_eq!(lines[1], "0,1000,0,0.5,0,0,0,inf,");
+        assert_eq!(lines[3], "2,1000.2,2,0.5,2,2,0.5,2,");
         // The message has a comma, so it is quoted.
-        assert_eq!(lines[4], "3,1000.3,,,,,,,,\"the state `bag.lower.q` became infinite, at t = 1.5 s\"");
+        assert_eq!(lines[4], "3,1000.3,,,,,,,\"the state `bag.lower.q` became infinite, at t = 1.5 s\"");
         assert_eq!(lines.len(), 8);
     }
 
@@ -416,7 +415,7 @@ mod tests {
                 .map(|v| Row {
                     variant: v,
                     values: vec![damages[v] * 1e5],
-                    outcome: Ok(Measures { outputs: vec![(damages[v], 1.0)], events: vec![v, 0, v], fatigue: vec![(damages[v], 1.0 / damages[v])] }),
+                    outcome: Ok(Measures { outputs: vec![(damages[v], 1.0)], events: vec![v, v], fatigue: vec![(damages[v], 1.0 / damages[v])] }),
                 })
                 .collect();
             let whole = csv(&header, &rows);
