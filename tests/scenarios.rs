@@ -114,6 +114,39 @@ fn a_stress_taken_as_local_does_more_damage_than_the_same_stress_taken_as_elasti
 }
 
 #[test]
+fn cargo_thrown_back_by_its_impacts_never_falls_through_the_shelf() {
+    // A 5 kg ball on a 20 kg shelf mass with e = 0.3 and 0.6 rebounds from every impact
+    // ((m − e m_s)/(m + m_s) < 0). When rebounds stayed free, the accumulating bounces at
+    // 0.48 s became too small to see and the ball fell through the shelf: 60 km by the end
+    // of the course. Every touchdown now enters contact, so it stays on the shelf.
+    let course = std::fs::read(crate_root().join("models/data/course_e_21mph.csv")).expect("the course");
+    for e in ["0.3", "0.6"] {
+        let text = format!(
+            "model ball(m = 5 kg) {{\n\
+                 particle p {{ mass = m }}\n\
+                 contact floor: p on shelf {{ stiffness = 1e6 N/m; damping = 500 N*s/m; shelf_mass = 20 kg; restitution = {e} }}\n\
+             }}\n\
+             vehicle hull {{ motion = table(\"data/course.csv\") }}\n\
+             mount box on hull {{ at = (-2.0, -1.25, 1.25) m; normal = (0, 0, 1) }}\n\
+             cargo ball = ball() in box {{ start = settled }}\n\
+             output q = ball.p.q\n\
+             simulate {{ until = end; sample = 1 kHz; rtol = 1e-6 }}\n"
+        );
+        let mut loader =
+            stow::sema::MemoryLoader::new().with("ball.stow", text).with("data/course.csv", course.clone());
+        let mut sources = SourceMap::new();
+        let (preparation, diags) = pipeline::prepare(Path::new("ball.stow"), &mut loader, &mut sources, &[]);
+        let Preparation::Ready(prepared) = preparation else { panic!("does not prepare: {diags:?}") };
+        let params = prepared.lowered.system.default_params();
+        let (record, _) =
+            pipeline::run(&prepared, BackendKind::Jit, &params, &RunOptions::default()).expect("a run");
+        let lowest = record.series_of(0).unwrap().iter().copied().fold(f64::INFINITY, f64::min);
+        assert!(lowest > -0.01, "e = {e}: the ball sank to {lowest} m below the shelf");
+        assert!(record.events.len() > 10, "e = {e}: {} events", record.events.len());
+    }
+}
+
+#[test]
 fn hot_spots_report_the_critical_location() {
     let single = {
         let prepared = prepare("models/stowage_box.stow");
