@@ -4,35 +4,18 @@ use serde_json::{Map, Value as Json, json};
 use std::fmt::Write as _;
 
 use super::render::{print_diagnostics, print_stdout};
-use super::run::{RunArgs, execute, prepare, sig, table};
+use super::run::{Prepared, RunArgs, execute, prepare, sig, table};
 use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
 use crate::diag::{Diagnostic, Problem};
 use crate::fatigue::{self, CountingMethod, RainflowOptions, RangeHistogram, Residue, StrainLife};
+use crate::run::RunRecord;
 use crate::run::fatigue::{BlockResult, evaluate};
 
 /// `stow fatigue FILE`: runs the scenario and evaluates every fatigue block.
 pub fn fatigue(cx: &Context, args: &RunArgs, json_out: bool) -> u8 {
-    let prepared = match prepare(cx, args) {
-        Ok(p) => p,
-        Err(status) => return status,
-    };
-    let lowered = &prepared.inner.lowered;
-    if lowered.fatigue.is_empty() {
-        eprintln!("error: `{}` has no `fatigue` block", args.file.display());
-        return EXIT_USAGE;
-    }
-    let params = lowered.system.default_params();
-    let record = match execute(cx, &prepared, args, &params, true) {
+    let (_, results) = match run_fatigue(cx, args) {
         Ok(r) => r,
         Err(status) => return status,
-    };
-    let results = match evaluate(lowered, &record, &params) {
-        Ok(r) => r,
-        Err(e) => {
-            let d = Diagnostic::new(Problem::RunFailed { message: e.message }, e.span);
-            print_diagnostics(&prepared.sources, &[d], cx.short);
-            return EXIT_MODEL_ERROR;
-        }
     };
     if json_out {
         print_stdout(&(serde_json::to_string_pretty(&fatigue_json(&results)).unwrap_or_default() + "\n"));
@@ -40,6 +23,36 @@ pub fn fatigue(cx: &Context, args: &RunArgs, json_out: bool) -> u8 {
         print_stdout(&fatigue_text(&results));
     }
     0
+}
+
+/// Prepares and runs the scenario of `args`, then evaluates its fatigue blocks (for `stow
+/// fatigue` and `stow plot fatigue`). Diagnostics are printed; the error is the exit status.
+pub fn run_fatigue(cx: &Context, args: &RunArgs) -> Result<(Prepared, Vec<BlockResult>), u8> {
+    let prepared = prepare(cx, args)?;
+    let lowered = &prepared.inner.lowered;
+    if lowered.fatigue.is_empty() {
+        eprintln!("error: `{}` has no `fatigue` block", args.file.display());
+        return Err(EXIT_USAGE);
+    }
+    let params = lowered.system.default_params();
+    let record = execute(cx, &prepared, args, &params, true)?;
+    let results = evaluate_fatigue(cx, &prepared, &record, &params)?;
+    Ok((prepared, results))
+}
+
+/// The fatigue blocks of a run evaluated; a failure is printed as a located diagnostic and
+/// the error is the exit status.
+pub fn evaluate_fatigue(
+    cx: &Context,
+    prepared: &Prepared,
+    record: &RunRecord,
+    params: &[f64],
+) -> Result<Vec<BlockResult>, u8> {
+    evaluate(&prepared.inner.lowered, record, params).map_err(|e| {
+        let d = Diagnostic::new(Problem::RunFailed { message: e.message }, e.span);
+        print_diagnostics(&prepared.sources, &[d], cx.short);
+        EXIT_MODEL_ERROR
+    })
 }
 
 /// The fatigue results as JSON: `{"fatigue": {BLOCK: {"critical", "cases": {CASE: {...}}}}}`.

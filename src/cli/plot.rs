@@ -8,11 +8,9 @@
 use std::path::PathBuf;
 
 use super::atomic::write_file;
-use super::fatigue::{MethodChoice, ResidueChoice, rainflow_options};
-use super::render::print_diagnostics;
+use super::fatigue::{MethodChoice, ResidueChoice, rainflow_options, run_fatigue};
 use super::run::{RunArgs, execute, prepare};
 use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
-use crate::diag::{Diagnostic, Problem};
 use crate::fatigue::{self, Material};
 use crate::ir::System;
 use crate::plot::{
@@ -372,28 +370,11 @@ fn plot_fatigue(cx: &Context, args: &RunArgs, figure_args: &FigureArgs) -> u8 {
     if let Err(status) = target(figure_args) {
         return status;
     }
-    let prepared = match prepare(cx, args) {
-        Ok(p) => p,
+    let (prepared, results) = match run_fatigue(cx, args) {
+        Ok(r) => r,
         Err(status) => return status,
     };
     let lowered = &prepared.inner.lowered;
-    if lowered.fatigue.is_empty() {
-        eprintln!("error: `{}` has no `fatigue` block", args.file.display());
-        return EXIT_USAGE;
-    }
-    let params = lowered.system.default_params();
-    let record = match execute(cx, &prepared, args, &params, true) {
-        Ok(r) => r,
-        Err(status) => return status,
-    };
-    let results = match crate::run::fatigue::evaluate(lowered, &record, &params) {
-        Ok(r) => r,
-        Err(e) => {
-            let d = Diagnostic::new(Problem::RunFailed { message: e.message }, e.span);
-            print_diagnostics(&prepared.sources, &[d], cx.short);
-            return EXIT_MODEL_ERROR;
-        }
-    };
     let title = figure_args
         .title
         .clone()

@@ -9,12 +9,12 @@
 use std::path::Path;
 
 use super::atomic::write_file;
+use super::fatigue::evaluate_fatigue;
 use super::fs::FsLoader;
 use super::plot::{damage_figure, time_history};
-use super::render::print_diagnostics;
 use super::run::{BackendChoice, RunArgs, execute, overrides, prepare};
 use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
-use crate::diag::{Diagnostic, Problem, SourceMap};
+use crate::diag::SourceMap;
 use crate::ir::display::fmt_num;
 use crate::motion::{Motion, mount};
 use crate::plot::{MaterialFigure, render_svg};
@@ -49,17 +49,9 @@ pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> u8 {
         Ok(r) => r,
         Err(status) => return status,
     };
-    let results = if lowered.fatigue.is_empty() {
-        Vec::new()
-    } else {
-        match crate::run::fatigue::evaluate(lowered, &record, &params) {
-            Ok(r) => r,
-            Err(e) => {
-                let d = Diagnostic::new(Problem::RunFailed { message: e.message }, e.span);
-                print_diagnostics(&prepared.sources, &[d], cx.short);
-                return EXIT_MODEL_ERROR;
-            }
-        }
+    let results = match evaluate_fatigue(cx, &prepared, &record, &params) {
+        Ok(r) => r,
+        Err(status) => return status,
     };
     let mut page = Report {
         scenario: system.name.clone(),

@@ -13,9 +13,9 @@ use plotters::style::text_anchor::{HPos, VPos};
 
 use super::axis::{extent, tick};
 use super::canvas::{Figure, Format};
-use super::draw::{draw_legend, text_at};
+use super::draw::{captioned, draw_legend, styled_mesh, text_at};
 use super::error::PlotError;
-use super::style::{self, EVENT, GRID, LABEL_SIZE, NOTE_SIZE, TICK_SIZE, series_style};
+use super::style::{EVENT, NOTE_SIZE, TICK_SIZE, series_style};
 
 /// One case of a block.
 #[derive(Debug, Clone, PartialEq)]
@@ -115,24 +115,14 @@ where
     }
     // Room above the tallest bar for its labels, and the failure line in view when near.
     let top = (if high > 0.0 { high * 1.5 } else { 1.0 }).max(if high > 0.6 { 1.2 } else { 0.0 });
-    let mut chart = ChartBuilder::on(area)
-        .caption(block_caption(block, "damage per duty cycle"), style::text(LABEL_SIZE + 2.0))
-        .margin(14)
-        .x_label_area_size(64)
-        .y_label_area_size(96)
+    let mut chart = captioned(area, block_caption(block, "damage per duty cycle"), 96)
         .build_cartesian_2d(-0.5..(n_cases as f64 - 0.5), 0.0..top)?;
-    chart
-        .configure_mesh()
+    styled_mesh(&mut chart)
         .disable_x_mesh()
         .x_labels(0)
-        .light_line_style(WHITE)
-        .bold_line_style(GRID)
-        .axis_style(style::AXIS)
         .x_desc("case")
         .y_desc("damage per duty cycle [-]")
         .y_label_formatter(&|v| tick(*v))
-        .label_style(style::text(TICK_SIZE))
-        .axis_desc_style(style::text(LABEL_SIZE))
         .draw()?;
     for l in 0..n_locations {
         let s = series_style(2 * l + 1);
@@ -196,24 +186,14 @@ where
     });
     let high = extent(finite).map_or(1.0, |(_, h)| h).max(1.0);
     let top = high * 1.5;
-    let mut chart = ChartBuilder::on(area)
-        .caption(format!("life at {}", block.critical), style::text(LABEL_SIZE + 2.0))
-        .margin(14)
-        .x_label_area_size(64)
-        .y_label_area_size(96)
+    let mut chart = captioned(area, format!("life at {}", block.critical), 96)
         .build_cartesian_2d(-0.5..(n_cases as f64 - 0.5), 0.0..top)?;
-    chart
-        .configure_mesh()
+    styled_mesh(&mut chart)
         .disable_x_mesh()
         .x_labels(0)
-        .light_line_style(WHITE)
-        .bold_line_style(GRID)
-        .axis_style(style::AXIS)
         .x_desc("case")
         .y_desc("life [duty cycles]")
         .y_label_formatter(&|v| tick(*v))
-        .label_style(style::text(TICK_SIZE))
-        .axis_desc_style(style::text(LABEL_SIZE))
         .draw()?;
     let s = series_style(5);
     let fill = s.color;

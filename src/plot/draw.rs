@@ -1,16 +1,17 @@
 //! Drawing helpers every figure shares: a styled curve with its markers and legend entry,
 //! the legend itself, category labels under a bar chart, and text placed in pixels.
 
+use plotters::chart::MeshStyle;
 use plotters::coord::Shift;
 use plotters::coord::cartesian::Cartesian2d;
-use plotters::coord::ranged1d::Ranged;
+use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::element::{ComposedElement, DashedPathElement, EmptyElement, PathElement, Polygon, Text};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::canvas::Format;
 use super::error::PlotError;
-use super::style::{self, LEGEND_SIZE, SeriesStyle};
+use super::style::{self, LABEL_SIZE, LEGEND_SIZE, SeriesStyle, TICK_SIZE};
 
 /// Markers along a smooth curve.
 const MARKERS_PER_CURVE: usize = 7;
@@ -114,6 +115,41 @@ where
         chart.draw_series(marks.map(|p| style::marker_element(p, &s, 13)))?;
     }
     Ok(())
+}
+
+/// The chart builder of a captioned panel: its caption, and the margin and label areas the
+/// panels of every figure share (`y_label_area` px for the value axis).
+pub fn captioned<'a, 'b, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: impl AsRef<str>,
+    y_label_area: u32,
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut builder = ChartBuilder::on(area);
+    builder
+        .caption(caption, style::text(LABEL_SIZE + 2.0))
+        .margin(14)
+        .x_label_area_size(64)
+        .y_label_area_size(y_label_area);
+    builder
+}
+
+/// The mesh every panel draws: white minor lines, the grey grid, the axis style and the
+/// text sizes. Callers add their descriptions and tick formats, then `draw`.
+pub fn styled_mesh<'a, 'b, DB, XT, YT, X, Y>(
+    chart: &'b mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+) -> MeshStyle<'a, 'b, X, Y, DB>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = XT> + ValueFormatter<XT>,
+    Y: Ranged<ValueType = YT> + ValueFormatter<YT>,
+{
+    let mut mesh = chart.configure_mesh();
+    mesh.light_line_style(WHITE)
+        .bold_line_style(style::GRID)
+        .axis_style(style::AXIS)
+        .label_style(style::text(TICK_SIZE))
+        .axis_desc_style(style::text(LABEL_SIZE));
+    mesh
 }
 
 /// Draws the legend of a chart at `position`.

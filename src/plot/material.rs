@@ -12,9 +12,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axis::{decades, log_tick, tick};
 use super::canvas::{Figure, Format};
-use super::draw::{draw_curve, draw_legend};
+use super::draw::{captioned, draw_curve, draw_legend, styled_mesh};
 use super::error::PlotError;
-use super::style::{self, EVENT, GRID, LABEL_SIZE, LEGEND_SIZE, TICK_SIZE, series_style};
+use super::style::{self, EVENT, LABEL_SIZE, LEGEND_SIZE, series_style};
 use crate::fatigue::{Material, cyclic_stress, strain_amplitude, swt_parameter};
 
 /// Points per curve: smooth at any size.
@@ -86,23 +86,13 @@ impl MaterialFigure {
                 (strain * 100.0, strain * m.modulus / 1e6)
             })
             .collect();
-        let mut chart = ChartBuilder::on(area)
-            .caption("Cyclic stress–strain", style::text(LABEL_SIZE + 2.0))
-            .margin(14)
-            .x_label_area_size(64)
-            .y_label_area_size(96)
+        let mut chart = captioned(area, "Cyclic stress–strain", 96)
             .build_cartesian_2d(0.0..STRAIN_MAX * 100.0, 0.0..stress_max)?;
-        chart
-            .configure_mesh()
-            .light_line_style(WHITE)
-            .bold_line_style(GRID)
-            .axis_style(style::AXIS)
+        styled_mesh(&mut chart)
             .x_desc("strain amplitude εa [%]")
             .y_desc("stress amplitude σa [MPa]")
             .x_label_formatter(&|v| tick(*v))
             .y_label_formatter(&|v| tick(*v))
-            .label_style(style::text(TICK_SIZE))
-            .axis_desc_style(style::text(LABEL_SIZE))
             .draw()?;
         draw_curve(&mut chart, &cyclic, series_style(0), "cyclic curve (Ramberg–Osgood)")?;
         draw_curve(&mut chart, &elastic, series_style(1), "elastic, σ = E·ε")?;
@@ -124,23 +114,13 @@ impl MaterialFigure {
         let y = decades(low, high, "the strain amplitudes")?;
         // The plastic part falls far below the total at long lives: clip it at the axis.
         let plastic: Vec<(f64, f64)> = plastic.into_iter().filter(|p| p.1 >= y.0).collect();
-        let mut chart = ChartBuilder::on(area)
-            .caption("Strain–life (Coffin–Manson–Basquin)", style::text(LABEL_SIZE + 2.0))
-            .margin(14)
-            .x_label_area_size(64)
-            .y_label_area_size(96)
+        let mut chart = captioned(area, "Strain–life (Coffin–Manson–Basquin)", 96)
             .build_cartesian_2d((1.0..REVERSALS_MAX).log_scale(), (y.0..y.1).log_scale())?;
-        chart
-            .configure_mesh()
-            .light_line_style(WHITE)
-            .bold_line_style(GRID)
-            .axis_style(style::AXIS)
+        styled_mesh(&mut chart)
             .x_desc("reversals to failure 2N")
             .y_desc("strain amplitude εa [-]")
             .x_label_formatter(&|v| log_tick(*v))
             .y_label_formatter(&|v| log_tick(*v))
-            .label_style(style::text(TICK_SIZE))
-            .axis_desc_style(style::text(LABEL_SIZE))
             .draw()?;
         draw_curve(&mut chart, &total, series_style(0), "total εa")?;
         draw_curve(&mut chart, &elastic, series_style(1), "elastic (σ'f/E)(2N)^b")?;
@@ -160,23 +140,13 @@ impl MaterialFigure {
         let low = curve.last().map_or(1e-3, |p| p.1) * 0.5;
         let high = curve.first().map_or(1.0, |p| p.1);
         let y = decades(low, high, "the SWT parameter")?;
-        let mut chart = ChartBuilder::on(area)
-            .caption("Smith–Watson–Topper", style::text(LABEL_SIZE + 2.0))
-            .margin(14)
-            .x_label_area_size(64)
-            .y_label_area_size(96)
+        let mut chart = captioned(area, "Smith–Watson–Topper", 96)
             .build_cartesian_2d((1.0..REVERSALS_MAX).log_scale(), (y.0..y.1).log_scale())?;
-        chart
-            .configure_mesh()
-            .light_line_style(WHITE)
-            .bold_line_style(GRID)
-            .axis_style(style::AXIS)
+        styled_mesh(&mut chart)
             .x_desc("reversals to failure 2N")
             .y_desc("σmax·εa [MPa]")
             .x_label_formatter(&|v| log_tick(*v))
             .y_label_formatter(&|v| log_tick(*v))
-            .label_style(style::text(TICK_SIZE))
-            .axis_desc_style(style::text(LABEL_SIZE))
             .draw()?;
         draw_curve(&mut chart, &curve, series_style(0), "σmax·εa = (σ'f²/E)(2N)^2b + σ'f ε'f (2N)^(b+c)")?;
         self.draw_endurance(&mut chart, y)?;

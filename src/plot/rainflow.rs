@@ -12,7 +12,7 @@ use plotters::style::text_anchor::{HPos, VPos};
 
 use super::axis::{padded, round_ticks, tick};
 use super::canvas::{Figure, Format};
-use super::draw::{draw_legend, text_at};
+use super::draw::{captioned, draw_legend, styled_mesh, text_at};
 use super::error::PlotError;
 use super::style::{self, GRID, LABEL_SIZE, NOTE_SIZE, TICK_SIZE};
 use crate::fatigue::{BinEdges, Cycle, RangeHistogram, RangeMeanMatrix};
@@ -110,23 +110,12 @@ impl RainflowFigure {
         let counts = h.counts();
         let top = counts.iter().copied().fold(0.0, f64::max).max(0.5) * 1.15;
         let x = (edges[0], edges[edges.len() - 1]);
-        let mut chart = ChartBuilder::on(area)
-            .caption("Range histogram", style::text(LABEL_SIZE + 2.0))
-            .margin(14)
-            .x_label_area_size(64)
-            .y_label_area_size(90)
-            .build_cartesian_2d(x.0..x.1, 0.0..top)?;
-        chart
-            .configure_mesh()
-            .light_line_style(WHITE)
-            .bold_line_style(GRID)
-            .axis_style(style::AXIS)
+        let mut chart = captioned(area, "Range histogram", 90).build_cartesian_2d(x.0..x.1, 0.0..top)?;
+        styled_mesh(&mut chart)
             .x_desc(format!("range of {}", self.quantity))
             .y_desc("cycles")
             .x_label_formatter(&|v| tick(*v))
             .y_label_formatter(&|v| tick(*v))
-            .label_style(style::text(TICK_SIZE))
-            .axis_desc_style(style::text(LABEL_SIZE))
             .draw()?;
         let fill = style::series_style(5).color;
         let total: f64 = counts.iter().sum();
@@ -176,22 +165,14 @@ impl RainflowFigure {
         let n_range = m.range_bins().n_bins();
         let n_mean = m.mean_bins().n_bins();
         let largest = m.counts().iter().copied().fold(0.0, f64::max);
-        let mut chart = ChartBuilder::on(&plot_area)
-            .caption("Range–mean matrix", style::text(LABEL_SIZE + 2.0))
-            .margin(14)
-            .x_label_area_size(64)
-            .y_label_area_size(100)
+        let mut chart = captioned(&plot_area, "Range–mean matrix", 100)
             .build_cartesian_2d(means[0]..means[n_mean], ranges[0]..ranges[n_range])?;
-        chart
-            .configure_mesh()
+        styled_mesh(&mut chart)
             .disable_mesh()
-            .axis_style(style::AXIS)
             .x_desc(format!("mean of {}", self.quantity))
             .y_desc(format!("range of {}", self.quantity))
             .x_label_formatter(&|v| tick(*v))
             .y_label_formatter(&|v| tick(*v))
-            .label_style(style::text(TICK_SIZE))
-            .axis_desc_style(style::text(LABEL_SIZE))
             .draw()?;
         let cell = |r: usize, c: usize| [(means[c], ranges[r]), (means[c + 1], ranges[r + 1])];
         let cells: Vec<(usize, usize, f64)> = (0..n_range)

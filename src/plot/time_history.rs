@@ -20,7 +20,7 @@ use super::canvas::{Figure, Format};
 use super::decimate::min_max_decimate;
 use super::draw;
 use super::error::PlotError;
-use super::style::{self, EVENT, GRID, LABEL_SIZE, TICK_SIZE, series_style};
+use super::style::{self, EVENT, series_style};
 
 /// With at most this many events in the window they are drawn as vertical lines; with more,
 /// as ticks along the top edge.
@@ -183,17 +183,11 @@ impl TimeHistoryFigure {
             .build_cartesian_2d(window.0..window.1, y.0..y.1)?;
         let unit = if panel.unit.is_empty() { "-" } else { panel.unit };
         let y_desc = format!("{} [{unit}]", quantity(&names));
-        chart
-            .configure_mesh()
-            .light_line_style(WHITE)
-            .bold_line_style(GRID)
-            .axis_style(style::AXIS)
+        draw::styled_mesh(&mut chart)
             .x_desc(if place.bottom { "time [s]" } else { "" })
             .y_desc(y_desc)
             .x_label_formatter(&|v| tick(*v))
             .y_label_formatter(&|v| tick(*v))
-            .label_style(style::text(TICK_SIZE))
-            .axis_desc_style(style::text(LABEL_SIZE))
             .x_labels(10)
             .y_labels(6)
             .draw()?;
