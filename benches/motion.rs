@@ -49,7 +49,7 @@ fn reading(criterion: &mut Criterion) {
     let canonical = canonical_csv(1_000_000);
     group.bench_function("canonical_1M_rows", |bencher| {
         bencher.iter(|| {
-            read_motion(black_box(&canonical[..]), "bench.csv", &Layout::Canonical, &ReadOptions::default())
+            read_motion(black_box(&canonical[..]), "bench.csv", &Layout::default(), &ReadOptions::default())
                 .expect("valid")
         })
     });

@@ -247,8 +247,10 @@ pub enum Problem {
     SelfConnection { element: &'static str, particle: String },
     /// A contact naming a particle of another cargo.
     ForeignParticle { particle: String, cargo: String },
-    /// A restitution outside [0, 1].
-    RestitutionRange { value: f64 },
+    /// A range written with its larger end first where the order matters.
+    ReversedRange { what: String, lo: String, hi: String },
+    /// A value outside the range it must lie in (a restitution outside [0, 1]).
+    OutsideRange { what: String, value: String, range: &'static str },
     /// An output name that no element provides.
     UnknownOutput { cargo: String, name: String, choices: Vec<String>, suggestion: Option<String> },
     /// A particle with no path through springs and dampers to any contact (warning).
@@ -257,12 +259,14 @@ pub enum Problem {
     TooManyContacts { count: usize, limit: usize },
     /// A mount normal of zero length.
     ZeroNormal,
+    /// An output that is infinite or NaN at some samples of a run (warning).
+    NonFiniteOutput { output: String, count: usize, total: usize, time: String, operation: String },
     /// `until = end` without a motion table to end with.
     EndWithoutTable,
     /// An explicit start that leaves a particle out.
     MissingStartValue { particle: String },
     /// A strain-life exponent that is not negative.
-    NotNegativeExponent { what: String, value: f64 },
+    NotNegativeExponent { what: String, value: String },
     /// The scenario has no `simulate` block, cargo or vehicle it needs.
     MissingItem { what: &'static str },
     /// A data file a model refers to does not exist (a warning for `check`).
@@ -339,7 +343,8 @@ impl Problem {
             Negative { .. } => "E0402",
             SelfConnection { .. } => "E0403",
             ForeignParticle { .. } => "E0404",
-            RestitutionRange { .. } => "E0405",
+            OutsideRange { .. } => "E0405",
+            ReversedRange { .. } => "E0414",
             UnknownOutput { .. } => "E0406",
             Unsupported { .. } => "W0407",
             ZeroNormal => "E0408",
@@ -353,6 +358,7 @@ impl Problem {
             Motion { .. } => "E0503",
             Spike { .. } => "W0504",
             RunFailed { .. } => "E0701",
+            NonFiniteOutput { .. } => "W0702",
             UnknownSetTarget { .. } => "E0601",
             BadSetValue { .. } => "E0602",
             UnusedParameter { .. } => "W0603",
@@ -448,7 +454,8 @@ impl Problem {
             ForeignParticle { particle, cargo } => {
                 format!("`{particle}` belongs to the cargo `{cargo}`, not to this one")
             }
-            RestitutionRange { value } => format!("a restitution must lie in [0, 1], but it is {value}"),
+            OutsideRange { what, value, range } => format!("{what} must lie in {range}, but it is {value}"),
+            ReversedRange { what, lo, hi } => format!("the range of {what} `{lo} .. {hi}` is reversed"),
             UnknownOutput { cargo, name, .. } => {
                 format!("the cargo `{cargo}` has no output, particle or contact `{name}`")
             }
@@ -460,6 +467,9 @@ impl Problem {
             Motion { message } => message.clone(),
             Spike { message } => message.clone(),
             RunFailed { message } => message.clone(),
+            NonFiniteOutput { output, count, total, time, .. } => format!(
+                "the output `{output}` is infinite or NaN at {count} of its {total} samples, first at t = {time} s"
+            ),
             UnknownSetTarget { name, .. } => format!("`--set {name}=...` matches no parameter"),
             BadSetValue { name, message } => {
                 format!("the value given to `--set {name}` is invalid: {message}")
@@ -525,7 +535,8 @@ impl Problem {
             Negative { .. } => "negative".into(),
             SelfConnection { .. } => "same particle at both ends".into(),
             ForeignParticle { .. } => "particle of another cargo".into(),
-            RestitutionRange { .. } => "outside [0, 1]".into(),
+            OutsideRange { range, .. } => format!("outside {range}"),
+            ReversedRange { .. } => "larger end first".into(),
             UnknownOutput { .. } => "unknown output".into(),
             Unsupported { .. } => "no spring or damper path to a contact".into(),
             ZeroNormal => "zero vector".into(),
@@ -534,6 +545,7 @@ impl Problem {
                 "referred to here".into()
             }
             RunFailed { .. } => "the element involved".into(),
+            NonFiniteOutput { operation, .. } => format!("{operation} is not finite here"),
             UnknownSetTarget { .. } | BadSetValue { .. } => String::new(),
             UnusedParameter { .. } => "declared here".into(),
             UnitShadowsValue { name, .. } => format!("the unit `{name}`"),
@@ -596,7 +608,14 @@ impl Problem {
                 Some("give every particle a height, or use `drop(h)` or `settled`".into())
             }
             MissingDataFile { .. } => Some("`check` goes on without it, but `run` needs it".into()),
-            Spike { .. } => Some("the run goes on; check the sensor log if this is not a real impact".into()),
+            Spike { .. } => Some(
+                "the run goes on; check the sensor log if these are not real impacts \
+                 (`table(..., spike_threshold = 12)` tunes the detector, `spike_threshold = off` silences it)"
+                    .into(),
+            ),
+            NonFiniteOutput { .. } => Some(
+                "its maximum, minimum, mean and RMS are over the finite samples; a fatigue case or a sweep refuses it".into(),
+            ),
             UnitShadowsValue { name, .. } => Some(format!(
                 "after a unit, `*` or `/` and a unit name continue the unit; to use the value `{name}`, \
                  put the quantity before it in parentheses (as in `(10 N) / g`), or rename the value"
@@ -604,7 +623,8 @@ impl Problem {
             UnusedParameter { .. } => {
                 Some("remove it, or refer to it where it should act (setting it changes nothing)".into())
             }
-            RestitutionRange { .. } => {
+            ReversedRange { hi, lo, .. } => Some(format!("write the smaller end first: `{hi} .. {lo}`")),
+            OutsideRange { what, .. } if what.contains("restitution") => {
                 Some("0 is perfectly inelastic (the paper), 1 perfectly elastic".into())
             }
             _ => None,
@@ -796,6 +816,30 @@ impl Diagnostics {
         self.list
     }
 
+    /// Drops every diagnostic after `range` that repeats the code and place of one in
+    /// `range` (a problem of a model found when the model is checked on its own, and again,
+    /// with the cargo's name in its message, when a cargo instantiates it unchanged).
+    pub fn drop_repeats_of(&mut self, range: std::ops::Range<usize>) {
+        let end = range.end.min(self.list.len());
+        let first: std::collections::HashSet<(Span, &'static str)> =
+            self.list[range.start.min(end)..end].iter().map(|d| (d.span, d.problem.code())).collect();
+        let mut index = 0;
+        self.list.retain(|d| {
+            index += 1;
+            index <= end || !first.contains(&(d.span, d.problem.code()))
+        });
+    }
+
+    /// The number of diagnostics reported so far.
+    pub fn len(&self) -> usize {
+        self.list.len()
+    }
+
+    /// Whether nothing was reported.
+    pub fn is_empty(&self) -> bool {
+        self.list.is_empty()
+    }
+
     /// Everything reported so far.
     pub fn as_slice(&self) -> &[Diagnostic] {
         &self.list
@@ -811,6 +855,17 @@ impl fmt::Display for Problem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "error[{}]: {}", self.code(), self.message())
     }
+}
+
+/// A number as messages show it: the shortest text that reads back to the same value, in
+/// exponent form when it is very large or very small (`1e17`, `2.5e-9`), so that no
+/// message prints a number of 300 digits.
+pub fn number(v: f64) -> String {
+    if v.is_infinite() {
+        return if v > 0.0 { "inf".into() } else { "-inf".into() };
+    }
+    let a = v.abs();
+    if a != 0.0 && !(1e-4..1e9).contains(&a) { format!("{v:e}") } else { format!("{v}") }
 }
 
 /// The closest candidate to `name` by edit distance, if it is close enough to be a likely typo.

@@ -21,5 +21,5 @@ fn read(text: &str, layout: &Layout) -> Result<MotionTable, DataError> {
 }
 
 fn read_canonical(text: &str) -> Result<MotionTable, DataError> {
-    read(text, &Layout::Canonical)
+    read(text, &Layout::default())
 }

@@ -122,7 +122,10 @@ fn a_variant_the_model_cannot_run_is_a_row_with_its_error() {
     let text = csv_of(&prepared, &jit, &plan, &[0, 1], 1, 1.0);
     let lines: Vec<&str> = text.lines().collect();
     assert!(lines[1].ends_with(','), "the first runs: {}", lines[1]);
-    assert_eq!(lines[2], "1,1.5,,,,,,,,,,,,,the mass of `bag.upper` is -45.5 kg: it must be positive");
+    assert_eq!(
+        lines[2],
+        "1,1.5,,,,,,,,,,,,,\"the mass of particle `upper` of `bag` must be positive, but it is -45.5\""
+    );
 }
 
 fn stow(args: &[&str]) -> Output {

@@ -8,7 +8,7 @@ use stow::motion::{ImuLayout, KinematicsLayout, Layout, ReadOptions, read_motion
 fuzz_target!(|data: &[u8]| {
     let Some((&selector, csv)) = data.split_first() else { return };
     let layout = match selector % 3 {
-        0 => Layout::Canonical,
+        0 => Layout::default(),
         1 => Layout::Imu(ImuLayout::default()),
         _ => Layout::Kinematics(KinematicsLayout::default()),
     };

@@ -282,6 +282,24 @@ pub fn material(
             return EXIT_USAGE;
         }
     };
+    // An amplitude is a size: a negative or NaN one is a mistake, not an infinite life.
+    if let Some(ea) = strain_amplitude
+        && !(ea >= 0.0 && ea.is_finite())
+    {
+        eprintln!(
+            "error: `--strain-amplitude {ea}`: a strain amplitude must be a finite number of at least 0"
+        );
+        return EXIT_USAGE;
+    }
+    if let Some(p) = swt_value
+        && !(p >= 0.0)
+    {
+        eprintln!(
+            "error: `--swt`: the Smith–Watson–Topper parameter σmax·εa must be at least 0, not {} Pa",
+            crate::diag::number(p)
+        );
+        return EXIT_USAGE;
+    }
     let life_at_strain = strain_amplitude.map(|ea| curve.life_from_strain_amplitude(ea));
     let life_at_swt = swt_value.map(|p| curve.life_swt(p, 1.0));
     if json_out {

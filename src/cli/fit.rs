@@ -212,6 +212,15 @@ fn setup(
         let v = spec::value(&t, value).map_err(|e| e.to_string())?;
         held.push((t, v));
     }
+    // The held values, then each fitted parameter's bounds, must be physical: a fit never
+    // searches, or returns, values that `stow run` refuses.
+    let base: Vec<(usize, f64)> = held.iter().map(|(t, v)| (t.index, *v)).collect();
+    crate::study::scenario::parameters(system, &base)?;
+    for (t, p) in &targets {
+        if let fit::Bounds::Interval { lo, hi } = p.bounds {
+            crate::study::scenario::check_bounds(system, &base, t.index, lo, hi)?;
+        }
+    }
     let output_name =
         args.output.clone().unwrap_or_else(|| reference::split_header(&column.header).0.to_string());
     let Some((output_index, output)) = system.visible_outputs().find(|(_, o)| o.name == output_name) else {

@@ -15,7 +15,7 @@ use super::plot::{damage_figure, time_history};
 use super::run::{BackendChoice, RunArgs, execute, overrides, prepare};
 use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
 use crate::diag::SourceMap;
-use crate::ir::display::fmt_num;
+use crate::diag::number as fmt_num;
 use crate::motion::{Motion, mount};
 use crate::plot::{MaterialFigure, render_svg};
 use crate::report::{FatigueRow, MountRow, ParamRow, Report, ReportFigure, SignalRow, render_html};

@@ -9,9 +9,9 @@ use super::atomic::FileSet;
 use super::fs::FsLoader;
 use super::render::{print_diagnostics, print_stdout};
 use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
-use crate::diag::SourceMap;
+use crate::diag::number as fmt_num;
+use crate::diag::{Diagnostic, SourceMap};
 use crate::ir::System;
-use crate::ir::display::fmt_num;
 use crate::pipeline::{self, BackendKind, Preparation};
 use crate::run::{RunOptions, RunRecord, summarize};
 use crate::sema::Override;
@@ -129,7 +129,19 @@ pub fn execute(
         pipeline::run_with_progress(&prepared.inner, kind, params, &options, &mut |t| progress.update(t));
     progress.finish();
     match result {
-        Ok((record, _)) => Ok(record),
+        Ok((record, _)) => {
+            let system = &prepared.inner.lowered.system;
+            let warnings: Vec<Diagnostic> = record
+                .non_finite
+                .iter()
+                .map(|n| {
+                    let (problem, span) = crate::run::explain_non_finite(system, &record, params, n);
+                    Diagnostic::new(problem, span)
+                })
+                .collect();
+            print_diagnostics(&prepared.sources, &warnings, cx.short);
+            Ok(record)
+        }
         Err(d) => {
             print_diagnostics(&prepared.sources, &[*d], cx.short);
             Err(EXIT_MODEL_ERROR)
@@ -172,10 +184,11 @@ pub fn summary_json(system: &System, record: &RunRecord, compile_s: f64) -> Json
     let mut outputs = Map::new();
     for (i, name) in record.names.iter().enumerate() {
         let s = summarize(&record.times, &record.series[i]);
-        outputs.insert(
-            name.clone(),
-            json!({"unit": record.units[i], "max": s.max, "t_max": s.t_max, "min": s.min, "t_min": s.t_min, "mean": s.mean, "rms": s.rms}),
-        );
+        let mut entry = json!({"unit": record.units[i], "max": s.max, "t_max": s.t_max, "min": s.min, "t_min": s.t_min, "mean": s.mean, "rms": s.rms});
+        if s.non_finite > 0 {
+            entry["non_finite_samples"] = json!(s.non_finite);
+        }
+        outputs.insert(name.clone(), entry);
     }
     let counts: Map<String, Json> =
         record.event_counts(system).into_iter().map(|(n, c)| (n, json!(c))).collect();

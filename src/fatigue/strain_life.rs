@@ -243,10 +243,14 @@ impl StrainLife {
     }
 
     /// Life (cycles) at strain amplitude `strain_amplitude`, no mean-stress correction.
-    /// Infinite for an amplitude ≤ 0.
+    /// Infinite for an amplitude of 0 (no cycle); NaN for a negative or NaN amplitude, which
+    /// no cycle has, so that a bad input cannot pass for an infinite life.
     #[inline]
     pub fn life_from_strain_amplitude(&self, strain_amplitude: f64) -> f64 {
-        if strain_amplitude.is_nan() || strain_amplitude <= 0.0 {
+        if !(strain_amplitude >= 0.0) {
+            return f64::NAN;
+        }
+        if strain_amplitude == 0.0 {
             return f64::INFINITY;
         }
         let inverse_reversals = match self.fast_plain.as_ref().and_then(|t| t.evaluate(strain_amplitude)) {
@@ -260,7 +264,10 @@ impl StrainLife {
     /// mean stress `stress_mean` (Pa).
     #[inline]
     pub fn life_morrow(&self, strain_amplitude: f64, stress_mean: f64) -> f64 {
-        if strain_amplitude.is_nan() || strain_amplitude <= 0.0 {
+        if !(strain_amplitude >= 0.0) || stress_mean.is_nan() {
+            return f64::NAN;
+        }
+        if strain_amplitude == 0.0 {
             return f64::INFINITY;
         }
         if stress_mean == 0.0 {
@@ -285,9 +292,13 @@ impl StrainLife {
 
     /// Life (cycles) with the Smith–Watson–Topper parameter for maximum stress
     /// `stress_max` (Pa) and strain amplitude `strain_amplitude`. Infinite if
-    /// `σmax ≤ 0` or `εa ≤ 0`.
+    /// `σmax ≤ 0` or `εa = 0` (SWT predicts no damage); NaN for a NaN input or a negative
+    /// amplitude.
     #[inline]
     pub fn life_swt(&self, stress_max: f64, strain_amplitude: f64) -> f64 {
+        if stress_max.is_nan() || !(strain_amplitude >= 0.0) {
+            return f64::NAN;
+        }
         if !(stress_max > 0.0 && strain_amplitude > 0.0) {
             return f64::INFINITY;
         }

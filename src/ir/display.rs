@@ -8,6 +8,7 @@ use std::fmt::Write as _;
 
 use super::expr::{ExprId, Func1, Func2, Node};
 use super::system::{StartHow, System};
+use crate::diag::number as fmt_num;
 
 /// The listing of a system.
 pub fn listing(system: &System) -> String {
@@ -105,15 +106,6 @@ pub fn listing(system: &System) -> String {
     }
     out.push_str(&body);
     out
-}
-
-/// Formats a number the shortest way that reads back exactly.
-pub fn fmt_num(v: f64) -> String {
-    if v.is_infinite() {
-        return if v > 0.0 { "inf".into() } else { "-inf".into() };
-    }
-    let a = v.abs();
-    if a != 0.0 && !(1e-4..1e9).contains(&a) { format!("{v:e}") } else { format!("{v}") }
 }
 
 struct Printer<'a> {
@@ -234,5 +226,37 @@ impl<'a> Printer<'a> {
                 format!("if {c} {{ {a} }} else {{ {b} }}")
             }
         }
+    }
+}
+
+/// What a node computes, as a message names it: "this division", "this logarithm".
+pub fn operation_name(node: Node) -> &'static str {
+    match node {
+        Node::Unary(f, _) => match f {
+            Func1::Neg => "this negation",
+            Func1::Abs => "this absolute value",
+            Func1::Sqrt => "this square root",
+            Func1::Exp => "this exponential",
+            Func1::Ln => "this logarithm",
+            Func1::Sin => "this sine",
+            Func1::Cos => "this cosine",
+            Func1::Tan => "this tangent",
+            Func1::Not => "this negated condition",
+        },
+        Node::Binary(f, _, _) => match f {
+            Func2::Add => "this sum",
+            Func2::Sub => "this difference",
+            Func2::Mul => "this product",
+            Func2::Div => "this division",
+            Func2::Pow => "this power",
+            Func2::Min => "this minimum",
+            Func2::Max => "this maximum",
+            Func2::Lt | Func2::Le | Func2::Eq | Func2::Ne => "this comparison",
+        },
+        Node::Select(..) => "this choice",
+        Node::State(_) => "this state",
+        Node::Input(_) => "this input",
+        Node::Param(_) => "this parameter",
+        _ => "this value",
     }
 }

@@ -363,6 +363,38 @@ impl ExprPool {
         memo.get(&id).copied()
     }
 
+    /// Where a non-finite value of `id` comes from: the node whose value is infinite or NaN
+    /// while the operands it uses are finite (a division by zero, the logarithm of zero), or
+    /// a non-finite leaf. `None` when the value is finite or cannot be evaluated.
+    pub fn origin_of_non_finite(
+        &self,
+        id: ExprId,
+        leaf: &mut dyn FnMut(Node) -> Option<f64>,
+    ) -> Option<ExprId> {
+        let mut memo = HashMap::new();
+        if self.eval_with(id, &mut memo, leaf)?.is_finite() {
+            return None;
+        }
+        let bad = |c: ExprId| memo.get(&c).is_some_and(|v| !v.is_finite());
+        let mut e = id;
+        loop {
+            let next = match self.node(e) {
+                Node::Unary(_, a) => bad(a).then_some(a),
+                Node::Binary(_, a, b) => [a, b].into_iter().find(|&c| bad(c)),
+                // Only the branch taken counts.
+                Node::Select(c, a, b) => {
+                    let chosen = if memo.get(&c).is_some_and(|&v| v != 0.0) { a } else { b };
+                    [c, chosen].into_iter().find(|&x| bad(x))
+                }
+                _ => None,
+            };
+            match next {
+                Some(n) => e = n,
+                None => return Some(e),
+            }
+        }
+    }
+
     /// Rebuilds an expression with every leaf mapped by `f` (which returns the replacement
     /// node id for a leaf, or `None` to keep it), folding and sharing as it goes.
     pub fn map_leaves(

@@ -53,8 +53,19 @@ struct ShelfExprs {
 
 /// Lowers a scenario. Reports what cannot be lowered (too many contacts).
 pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
-    let Scenario { name, mut pool, params, vehicles, mounts, cargos, signals, outputs, simulate, fatigue } =
-        scenario;
+    let Scenario {
+        name,
+        mut pool,
+        params,
+        vehicles,
+        mounts,
+        cargos,
+        signals,
+        outputs,
+        simulate,
+        fatigue,
+        constraints,
+    } = scenario;
     let n_contacts: usize = cargos.iter().map(|c| c.contacts.len()).sum();
     if n_contacts > MAX_CONTACTS {
         let span =
@@ -391,6 +402,7 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
         outputs: system_outputs,
         starts,
         simulate,
+        constraints,
     };
     Some(Lowered { system, fatigue, fatigue_outputs })
 }

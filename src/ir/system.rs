@@ -12,9 +12,9 @@
 //! `y` holds the states, `u` the input channels (nine per vehicle, see [`CHANNELS`]), `p` the
 //! runtime parameters, `mode` one bit per contact (set: in contact).
 
-use crate::diag::Span;
+use crate::diag::{Problem, Span};
 use crate::ir::expr::{ExprId, ExprPool};
-use crate::sema::scenario::{MotionSpec, ParamDef, Simulate};
+use crate::sema::scenario::{Constraint, MotionSpec, ParamDef, Simulate};
 use crate::sema::units::Dim;
 
 /// The nine input channels of a vehicle, in order: specific force, angular velocity and
@@ -51,6 +51,25 @@ pub struct System {
     pub starts: Vec<StartBlock>,
     /// The integrator settings.
     pub simulate: Simulate,
+    /// The physical constraints every parameter vector must meet (checked for the compiled
+    /// values already; [`System::check_parameters`] checks them for others).
+    pub constraints: Vec<Constraint>,
+}
+
+/// A parameter vector that breaks a physical constraint: the problem (worded as the checker
+/// words it) and where the constrained value is written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Violation {
+    /// What is wrong.
+    pub problem: Problem,
+    /// The value in the model.
+    pub span: Span,
+}
+
+impl std::fmt::Display for Violation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.problem.message())
+    }
 }
 
 /// One state variable.
@@ -238,6 +257,33 @@ impl System {
             p.push(value);
         }
         Ok(p)
+    }
+
+    /// Checks a parameter vector against every physical constraint of the model, as the
+    /// checker does for the compiled values: every parameter finite, masses positive,
+    /// dampings not negative, restitutions in [0, 1], and the rest. The first violation, in
+    /// declaration order, is the error.
+    pub fn check_parameters(&self, params: &[f64]) -> Result<(), Violation> {
+        for (def, &value) in self.params.iter().zip(params) {
+            if !value.is_finite() {
+                let what = format!("the parameter `{}`", def.name);
+                return Err(Violation { problem: Problem::NonFinite { what }, span: def.span });
+            }
+        }
+        let mut memo = std::collections::HashMap::new();
+        for c in &self.constraints {
+            let value = self
+                .pool
+                .eval_with(c.value, &mut memo, &mut |node| match node {
+                    super::expr::Node::Param(i) => params.get(i as usize).copied(),
+                    _ => None,
+                })
+                .unwrap_or(f64::NAN);
+            if let Some(problem) = c.violation(value) {
+                return Err(Violation { problem, span: c.span });
+            }
+        }
+        Ok(())
     }
 
     /// The index of a parameter by its full name.

@@ -37,6 +37,10 @@ pub struct KinematicsLayout {
     pub angular_velocity: [ColumnSpec; 3],
     /// Gravitational acceleration g_n, m/s² (default [`STANDARD_GRAVITY`]).
     pub gravity: f64,
+    /// The point whose acceleration the file gives, relative to the centre of mass, hull
+    /// axes, m (default the centre of mass); its specific force is moved to the centre of
+    /// mass as an IMU's is.
+    pub position: [f64; 3],
 }
 
 impl Default for KinematicsLayout {
@@ -47,6 +51,7 @@ impl Default for KinematicsLayout {
             attitude: [ColumnSpec::new("roll"), ColumnSpec::new("pitch"), ColumnSpec::new("yaw")],
             angular_velocity: [ColumnSpec::new("wx"), ColumnSpec::new("wy"), ColumnSpec::new("wz")],
             gravity: STANDARD_GRAVITY,
+            position: [0.0; 3],
         }
     }
 }
@@ -110,6 +115,16 @@ pub(crate) fn convert(bytes: &[u8], name: &str, layout: &KinematicsLayout) -> Re
             channels
         })
         .collect();
+    let mut rows: Vec<[f64; CHANNEL_COUNT]> = rows;
+    if layout.position.iter().any(|value| !value.is_finite()) {
+        return Err(DataError::InvalidOption {
+            name: name.to_string(),
+            option: "offset".to_string(),
+            value: format!("{:?}", layout.position),
+            requirement: "finite in every component",
+        });
+    }
+    super::canonical::move_to_centre_of_mass(&mut rows, layout.position);
     Ok(Converted { times, rows, parsed })
 }
 

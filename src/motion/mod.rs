@@ -46,7 +46,7 @@ pub mod table;
 pub mod vehicle;
 pub mod writer;
 
-pub use canonical::TIME_COLUMN;
+pub use canonical::{CanonicalLayout, TIME_COLUMN};
 pub use course::CourseSpec;
 pub use derivative::differentiate;
 pub use error::DataError;

@@ -24,6 +24,7 @@
 
 use std::io::Read;
 
+use super::canonical::CanonicalLayout;
 use super::columns::{LineCounter, ParsedColumns, line_of_offset};
 use super::error::DataError;
 use super::imu::ImuLayout;
@@ -54,17 +55,23 @@ impl ColumnSpec {
 }
 
 /// Which columns an input has and how they map to the canonical channels.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Layout {
     /// `t,fx,fy,fz,wx,wy,wz[,alpha_x,alpha_y,alpha_z]` in SI units, already canonical
     /// (see [`super::canonical`]).
-    #[default]
-    Canonical,
+    Canonical(CanonicalLayout),
     /// An IMU log: time, gyro, accelerometer (see [`super::imu`]).
     Imu(ImuLayout),
     /// Multibody kinematics: inertial acceleration, attitude, body rates (see
     /// [`super::kinematics`]).
     Kinematics(KinematicsLayout),
+}
+
+impl Default for Layout {
+    /// The canonical layout as `stow course` writes it.
+    fn default() -> Self {
+        Layout::Canonical(CanonicalLayout::default())
+    }
 }
 
 /// What to do with the motion after conversion; the default keeps it as read.
@@ -130,7 +137,7 @@ pub fn read_motion_bytes(
 ) -> Result<MotionRead, DataError> {
     validate_options(name, options)?;
     let converted = match layout {
-        Layout::Canonical => super::canonical::convert(bytes, name)?,
+        Layout::Canonical(canonical) => super::canonical::convert(bytes, name, canonical)?,
         Layout::Imu(imu) => super::imu::convert(bytes, name, imu)?,
         Layout::Kinematics(kinematics) => super::kinematics::convert(bytes, name, kinematics)?,
     };

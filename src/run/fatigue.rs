@@ -192,6 +192,15 @@ fn evaluate_block(
                 message: format!("case `{}` of `{}`: {e}", case.name, block.name),
                 span: case.span,
             })?;
+            if report.damage.is_nan() {
+                return Err(FatigueEvalError {
+                    message: format!(
+                        "case `{}` of `{}`: the damage is not a number (a cycle's life could not be computed)",
+                        case.name, block.name
+                    ),
+                    span: case.span,
+                });
+            }
             per_location.push(report.damage * block.repeats);
             count = report.cycle_count;
         }

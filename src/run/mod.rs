@@ -21,7 +21,7 @@ use std::time::Instant;
 
 pub use inputs::{Inputs, breakpoints, end_of_motion};
 pub use motions::{LoadedMotions, MotionError, load_motions};
-pub use record::{EventKind, EventRecord, OutputSummary, RunRecord, summarize};
+pub use record::{EventKind, EventRecord, NonFiniteOutput, OutputSummary, RunRecord, summarize};
 
 use crate::diag::Span;
 use crate::ir::{Backend, System, start};
@@ -37,6 +37,10 @@ pub const PROGRESS_EVERY_SAMPLES: usize = 2000;
 
 /// The most output values (samples × outputs) a run stores without `--force`.
 pub const MAX_OUTPUT_VALUES: usize = 100_000_000;
+
+/// The most output samples a run may have, even with `--force` (a sample interval or an end
+/// time that would need more is refused before the run, with the numbers).
+pub const MAX_SAMPLES: usize = 1 << 30;
 
 /// How to run, beyond what the system says.
 #[derive(Debug, Clone)]
@@ -127,8 +131,12 @@ impl<B: Backend> Observer for Recorder<'_, B> {
         let u = self.inputs.at(t);
         self.backend.outputs(t, y, u, self.params, mode, &mut self.values);
         self.record.times.push(t);
-        for (series, &c) in self.record.series.iter_mut().zip(&self.columns) {
-            series.push(self.values[c]);
+        for (column, (series, &c)) in self.record.series.iter_mut().zip(&self.columns).enumerate() {
+            let value = self.values[c];
+            if !value.is_finite() {
+                note_non_finite(&mut self.record.non_finite, column, t, y, u, mode);
+            }
+            series.push(value);
         }
         self.samples_since_progress += 1;
         if self.samples_since_progress >= PROGRESS_EVERY_SAMPLES {
@@ -152,6 +160,55 @@ impl<B: Backend> Observer for Recorder<'_, B> {
             velocity_after: e.state_after[v as usize],
         });
     }
+}
+
+/// Counts a non-finite sample of a column, keeping the state of the first (cold path).
+#[cold]
+fn note_non_finite(list: &mut Vec<NonFiniteOutput>, column: usize, t: f64, y: &[f64], u: &[f64], mode: Mode) {
+    match list.iter_mut().find(|n| n.column == column) {
+        Some(n) => n.count += 1,
+        None => list.push(NonFiniteOutput {
+            column,
+            count: 1,
+            time: t,
+            state: y.to_vec(),
+            inputs: u.to_vec(),
+            mode,
+        }),
+    }
+}
+
+/// What made a recorded output infinite or NaN: the problem (the output, how often, when
+/// first) at the operation that gave the non-finite value, or at the output.
+pub fn explain_non_finite(
+    system: &System,
+    record: &RunRecord,
+    params: &[f64],
+    n: &NonFiniteOutput,
+) -> (crate::diag::Problem, Span) {
+    let output = &system.outputs[record.columns[n.column]];
+    let mut leaf = |node: crate::ir::expr::Node| -> Option<f64> {
+        use crate::ir::expr::Node;
+        match node {
+            Node::Time => Some(n.time),
+            Node::Param(i) => params.get(i as usize).copied(),
+            Node::Input(i) => n.inputs.get(i as usize).copied(),
+            Node::State(i) => n.state.get(i as usize).copied(),
+            Node::Mode(bit) => Some(if bit < 64 && (n.mode >> bit) & 1 == 1 { 1.0 } else { 0.0 }),
+            _ => None,
+        }
+    };
+    let origin = system.pool.origin_of_non_finite(output.expr, &mut leaf);
+    let operation = origin.map(|e| crate::ir::display::operation_name(system.pool.node(e)));
+    let span = origin.map_or(output.span, |e| system.pool.span(e));
+    let problem = crate::diag::Problem::NonFiniteOutput {
+        output: output.name.clone(),
+        count: n.count,
+        total: record.times.len(),
+        time: crate::diag::number(n.time),
+        operation: operation.unwrap_or("its value").to_string(),
+    };
+    (problem, span)
 }
 
 /// The end time of a run: `--until`, else `simulate { until }`, where `end` is the end of the
@@ -200,7 +257,29 @@ pub fn simulate_with_progress<B: Backend>(
         });
     }
     let dt = system.simulate.sample_dt;
-    let count = (t_end / dt * (1.0 + 1e-12)).floor() as usize + 1;
+    let count = sample_count(t_end, dt).ok_or_else(|| RunError {
+        message: format!(
+            "sampling {} s every {} s needs {} samples; the limit is {MAX_SAMPLES}: sample less often or shorten the run",
+            crate::diag::number(t_end),
+            crate::diag::number(dt),
+            crate::diag::number((t_end / dt).floor() + 1.0),
+        ),
+        span: Some(system.simulate.span),
+    })?;
+    let s = &system.simulate;
+    let min_steps = t_end / s.max_step;
+    let step_limit = Options::default().max_steps;
+    if min_steps > step_limit as f64 {
+        return Err(RunError {
+            message: format!(
+                "`max_step = {} s` over {} s needs at least {} steps; the limit is {step_limit}: raise `max_step` or shorten the run",
+                crate::diag::number(s.max_step),
+                crate::diag::number(t_end),
+                crate::diag::number(min_steps.ceil()),
+            ),
+            span: Some(s.span),
+        });
+    }
     let columns: Vec<usize> = system
         .outputs
         .iter()
@@ -228,18 +307,25 @@ pub fn simulate_with_progress<B: Backend>(
     let breakpoints = breakpoints(motions);
     let bits: Vec<u32> = system.guards.iter().map(|g| g.bit).collect();
     let mut driven = Driven { backend: backend.clone(), inputs: Inputs::new(motions), params, bits };
+    let record = RunRecord::new(system, &columns, count).ok_or_else(|| RunError {
+        message: format!(
+            "there is not enough memory for {count} samples of {} outputs ({} MB)",
+            columns.len(),
+            count.saturating_mul(columns.len() + 1) / 125_000
+        ),
+        span: Some(system.simulate.span),
+    })?;
     let mut recorder = Recorder {
         backend: backend.clone(),
         inputs: Inputs::new(motions),
         params,
         values: vec![0.0; system.outputs.len()],
-        record: RunRecord::new(system, &columns, count),
+        record,
         columns,
         system,
         progress,
         samples_since_progress: 0,
     };
-    let s = &system.simulate;
     let mut solver_options = Options::with_tolerances(s.rtol, s.atol);
     solver_options.max_step = s.max_step;
     // The inputs are continuous at their sample times (only their slopes jump), so the
@@ -268,6 +354,18 @@ pub fn simulate_with_progress<B: Backend>(
         }
         Err(e) => Err(explain(system, &e)),
     }
+}
+
+/// The number of output samples from 0 to `t_end` every `dt` (both ends included, with a
+/// relative slack of 1e-12 so that rounding does not drop the last one), or `None` when
+/// it is not finite or above [`MAX_SAMPLES`].
+pub fn sample_count(t_end: f64, dt: f64) -> Option<usize> {
+    let intervals = (t_end / dt * (1.0 + 1e-12)).floor();
+    // Compared as floats first: a cast of a huge or NaN value to `usize` saturates or gives 0.
+    if !(intervals.is_finite() && intervals >= 0.0 && intervals < MAX_SAMPLES as f64) {
+        return None;
+    }
+    Some(intervals as usize + 1)
 }
 
 /// Says what a solver error means in the author's terms, with the element's span.

@@ -6,7 +6,8 @@ use std::fmt;
 use crate::diag::Span;
 use crate::ir::System;
 use crate::motion::{
-    self, ColumnSpec, ImuLayout, KinematicsLayout, Layout, Motion, ReadOptions, RoadClass, SpikeWarning,
+    self, CHANNEL_NAMES, CanonicalLayout, ColumnSpec, ImuLayout, KinematicsLayout, Layout, Motion,
+    ReadOptions, RoadClass, SpikeWarning,
 };
 use crate::sema::scenario::{CourseSpec, MotionSpec, TableFormat, TableSpec};
 use crate::sema::{LoadError, Loader};
@@ -40,8 +41,9 @@ pub fn load_motions(system: &System, loader: &mut dyn Loader) -> Result<LoadedMo
             MotionSpec::Stationary { g } => Motion::Stationary { g: *g },
             MotionSpec::Table(spec) => {
                 let (m, warnings) = read_table(spec, loader)?;
-                let file = spec.path.display();
-                spikes.extend(warnings.into_iter().map(|w| (spec.span, format!("{file}: {w}"))));
+                if let Some(message) = spike_summary(&spec.path.display().to_string(), &warnings) {
+                    spikes.push((spec.span, message));
+                }
                 m
             }
             MotionSpec::Course(spec) => generate_course(spec)?,
@@ -49,6 +51,31 @@ pub fn load_motions(system: &System, loader: &mut dyn Loader) -> Result<LoadedMo
         motions.push(m);
     }
     Ok((motions, spikes))
+}
+
+/// The spike warnings of one table as one message: how many, and the largest few by
+/// line and column (a recorded log can have dozens; one line each drowned every command's
+/// output).
+fn spike_summary(file: &str, warnings: &[SpikeWarning]) -> Option<String> {
+    /// Spikes named in the message; the rest are counted.
+    const LISTED: usize = 3;
+    if warnings.is_empty() {
+        return None;
+    }
+    let mut largest: Vec<&SpikeWarning> = warnings.iter().collect();
+    largest.sort_by(|a, b| b.deviation.total_cmp(&a.deviation).then(a.line.cmp(&b.line)));
+    let listed: Vec<String> = largest.iter().take(LISTED).map(|w| w.to_string()).collect();
+    let more = warnings.len().saturating_sub(LISTED);
+    let count = warnings.len();
+    let mut message = if count == 1 {
+        format!("{file}: one sample looks like a spike: {}", listed[0])
+    } else {
+        format!("{file}: {count} samples look like spikes; the largest: {}", listed.join("; "))
+    };
+    if more > 0 {
+        message.push_str(&format!("; and {more} more"));
+    }
+    Some(message)
 }
 
 fn read_table(spec: &TableSpec, loader: &mut dyn Loader) -> Result<(Motion, Vec<SpikeWarning>), MotionError> {
@@ -66,21 +93,27 @@ fn read_table(spec: &TableSpec, loader: &mut dyn Loader) -> Result<(Motion, Vec<
         let scale = spec.units.iter().find(|(c, _)| c == channel).map_or(1.0, |(_, f)| *f);
         ColumnSpec::scaled(name, scale)
     };
+    // The model gives the offset from the measuring point to the centre of mass; the readers
+    // want the measuring point's position relative to the centre of mass.
+    let position = spec.offset.map(|x| -x);
     let layout = match spec.format {
-        TableFormat::Canonical => Layout::Canonical,
+        TableFormat::Canonical => Layout::Canonical(CanonicalLayout {
+            time: column(motion::TIME_COLUMN),
+            channels: CHANNEL_NAMES.map(column),
+            position,
+        }),
         TableFormat::Imu => Layout::Imu(ImuLayout {
             time: column("time"),
             gyro: [column("wx"), column("wy"), column("wz")],
             accelerometer: [column("ax"), column("ay"), column("az")],
-            // The model gives the offset from the IMU to the centre of mass; the reader wants
-            // the IMU's position relative to the centre of mass.
-            imu_position: spec.offset.map(|x| -x),
+            imu_position: position,
         }),
         TableFormat::Kinematics => Layout::Kinematics(KinematicsLayout {
             time: column("time"),
             acceleration: [column("ax"), column("ay"), column("az")],
             attitude: [column("roll"), column("pitch"), column("yaw")],
             angular_velocity: [column("wx"), column("wy"), column("wz")],
+            position,
             ..KinematicsLayout::default()
         }),
     };
@@ -89,7 +122,7 @@ fn read_table(spec: &TableSpec, loader: &mut dyn Loader) -> Result<(Motion, Vec<
         to: spec.to,
         repeat: spec.repeat as usize,
         scale: spec.scale,
-        ..ReadOptions::default()
+        spike_threshold: spec.spike_threshold,
     };
     let name = spec.path.display().to_string();
     let read =

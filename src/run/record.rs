@@ -66,24 +66,56 @@ pub struct RunRecord {
     pub t_end: f64,
     /// Wall time of the integration, s.
     pub solve_s: f64,
+    /// The recorded outputs that were infinite or NaN at some sample, in column order.
+    pub non_finite: Vec<NonFiniteOutput>,
+}
+
+/// A recorded output that was infinite or NaN at some samples: how often, and the state at
+/// the first such sample, from which [`super::explain_non_finite`] finds the operation that
+/// made it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NonFiniteOutput {
+    /// The record's column.
+    pub column: usize,
+    /// How many samples were not finite.
+    pub count: usize,
+    /// The time of the first, s.
+    pub time: f64,
+    /// The states there.
+    pub state: Vec<f64>,
+    /// The inputs there.
+    pub inputs: Vec<f64>,
+    /// The mode there.
+    pub mode: u64,
 }
 
 impl RunRecord {
-    /// An empty record for the given output columns, with room for `count` samples.
-    pub fn new(system: &System, columns: &[usize], count: usize) -> RunRecord {
-        RunRecord {
+    /// An empty record for the given output columns, with room for `count` samples; `None`
+    /// when the memory for them cannot be had (an error for the caller to report, where a
+    /// plain allocation would abort the process).
+    pub fn new(system: &System, columns: &[usize], count: usize) -> Option<RunRecord> {
+        let room = || {
+            let mut v: Vec<f64> = Vec::new();
+            v.try_reserve_exact(count).ok().map(|()| v)
+        };
+        let mut series = Vec::with_capacity(columns.len());
+        for _ in columns {
+            series.push(room()?);
+        }
+        Some(RunRecord {
             names: columns.iter().map(|&c| system.outputs[c].name.clone()).collect(),
             units: columns.iter().map(|&c| system.outputs[c].unit.clone()).collect(),
             columns: columns.to_vec(),
-            times: Vec::with_capacity(count),
-            series: columns.iter().map(|_| Vec::with_capacity(count)).collect(),
+            times: room()?,
+            series,
             events: Vec::new(),
             stats: Stats::default(),
             initial_state: Vec::new(),
             initial_mode: 0,
             t_end: 0.0,
             solve_s: 0.0,
-        }
+            non_finite: Vec::new(),
+        })
     }
 
     /// The series of the output with this system output index, if it was recorded.
@@ -111,7 +143,8 @@ impl RunRecord {
     }
 }
 
-/// Summary numbers of one output.
+/// Summary numbers of one output, over its finite samples (an output that is infinite or
+/// NaN at some samples is reported with a warning; see [`NonFiniteOutput`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct OutputSummary {
     /// Largest sample.
@@ -126,9 +159,12 @@ pub struct OutputSummary {
     pub mean: f64,
     /// Root mean square of the samples.
     pub rms: f64,
+    /// The number of samples that were not finite (left out of the numbers above).
+    pub non_finite: usize,
 }
 
-/// The summary of a series sampled at `times`.
+/// The summary of a series sampled at `times`, over its finite values. With none, every
+/// number is NaN.
 pub fn summarize(times: &[f64], values: &[f64]) -> OutputSummary {
     let mut s = OutputSummary {
         max: f64::NEG_INFINITY,
@@ -137,12 +173,17 @@ pub fn summarize(times: &[f64], values: &[f64]) -> OutputSummary {
         t_min: 0.0,
         mean: 0.0,
         rms: 0.0,
+        non_finite: 0,
     };
     if values.is_empty() {
         return OutputSummary { max: 0.0, min: 0.0, ..s };
     }
-    let (mut sum, mut sum_sq) = (0.0, 0.0);
+    let (mut sum, mut sum_sq, mut finite) = (0.0, 0.0, 0usize);
     for (&t, &v) in times.iter().zip(values) {
+        if !v.is_finite() {
+            s.non_finite += 1;
+            continue;
+        }
         if v > s.max {
             s.max = v;
             s.t_max = t;
@@ -153,8 +194,13 @@ pub fn summarize(times: &[f64], values: &[f64]) -> OutputSummary {
         }
         sum += v;
         sum_sq += v * v;
+        finite += 1;
     }
-    let n = values.len() as f64;
+    if finite == 0 {
+        let nan = f64::NAN;
+        return OutputSummary { max: nan, t_max: nan, min: nan, t_min: nan, mean: nan, rms: nan, ..s };
+    }
+    let n = finite as f64;
     s.mean = sum / n;
     s.rms = (sum_sq / n).sqrt();
     s

@@ -14,7 +14,7 @@ use super::units::{Dim, STANDARD_GRAVITY};
 use super::value::{CallArg, Ref, Value};
 use super::{Checker, Loaded, Purpose};
 use crate::diag::{Diagnostic, Problem, Span, suggest};
-use crate::ir::expr::{ExprId, Func1, Node};
+use crate::ir::expr::{ExprId, Func1, Func2, Node};
 use crate::syntax::ast::{self, ItemKind};
 
 impl Checker<'_> {
@@ -22,6 +22,8 @@ impl Checker<'_> {
     pub(super) fn check_definitions(&mut self, root: &Loaded) {
         let params_before = self.params.len();
         let signals_before = self.signals.len();
+        let constraints_before = self.constraints.len();
+        let diagnostics_before = self.diags.len();
         for item in &root.ast.items {
             match &item.kind {
                 ItemKind::Model(m) => {
@@ -37,8 +39,12 @@ impl Checker<'_> {
                 _ => {}
             }
         }
+        // The problems found here are found again in each cargo that uses the definitions
+        // unchanged: the scenario's check drops those repeats.
+        self.definition_problems = diagnostics_before..self.diags.len();
         // The stand-alone checks leave nothing behind in the scenario.
         self.params.truncate(params_before);
+        self.constraints.truncate(constraints_before);
         for s in self.signals.drain(signals_before..) {
             self.signal_ids.remove(&s);
         }
@@ -171,6 +177,7 @@ impl Checker<'_> {
             outputs,
             simulate,
             fatigue,
+            constraints: std::mem::take(&mut self.constraints),
         })
     }
 
@@ -255,7 +262,18 @@ impl Checker<'_> {
     }
 
     fn table(&mut self, args: Vec<CallArg>, span: Span) -> Option<TableSpec> {
-        let params = ["path", "format", "columns", "units", "offset", "repeat", "from", "to", "scale"];
+        let params = [
+            "path",
+            "format",
+            "columns",
+            "units",
+            "offset",
+            "repeat",
+            "from",
+            "to",
+            "scale",
+            "spike_threshold",
+        ];
         let mut a = self.call_props("table", &params, args, span);
         // Every argument is checked, so one bad value does not hide the next.
         let written = match a.take("path") {
@@ -280,16 +298,36 @@ impl Checker<'_> {
                     _ => TableFormat::Canonical,
                 }),
         };
+        // The channels a layout reads, with their dimensions: `columns` and `units` may name
+        // only these, and a unit must have its channel's dimension.
+        let channels = table_channels(format.unwrap_or(TableFormat::Canonical));
+        let channel_names: Vec<&str> = channels.iter().map(|(n, _)| *n).collect();
+        let unknown_channel = |this: &mut Self, what: &str, channel: &str, span: Span| {
+            let suggestion = suggest(channel, channel_names.iter().copied());
+            this.report(
+                Problem::UnknownField {
+                    base: what.to_string(),
+                    field: channel.to_string(),
+                    choices: channel_names.iter().map(|n| n.to_string()).collect(),
+                    suggestion,
+                },
+                span,
+            );
+        };
         let mut columns = Vec::new();
         if let Some((v, s)) = a.take("columns") {
             match v {
                 Value::Record(entries) => {
-                    for (channel, value, _) in entries {
+                    for (channel, value, vspan) in entries {
+                        if !channel_names.contains(&channel.as_str()) {
+                            unknown_channel(self, "`columns`", &channel, vspan);
+                            continue;
+                        }
                         match value {
                             Value::Str(col) => columns.push((channel, col)),
                             Value::Symbol(col) => columns.push((channel, col)),
                             other => {
-                                self.type_mismatch("a column name", "a string", &other, s);
+                                self.type_mismatch("a column name", "a string", &other, vspan);
                             }
                         }
                     }
@@ -305,15 +343,44 @@ impl Checker<'_> {
             match v {
                 Value::Record(entries) => {
                     for (channel, value, vspan) in entries {
+                        let Some(&(_, want)) = channels.iter().find(|(n, _)| *n == channel) else {
+                            unknown_channel(self, "`units`", &channel, vspan);
+                            continue;
+                        };
                         // A unit is written as a quantity of one: `1 gn`, `1 deg/s`, or a bare
                         // unit name, which the grammar reads as a name: `gn`.
                         let factor = match &value {
-                            Value::Symbol(word) => super::units::unit(word).map(|u| u.factor),
-                            Value::Num { .. } => self.const_number(&value, vspan, "a unit factor", None),
+                            Value::Symbol(word) => match super::units::unit(word) {
+                                Some(u) if u.dim == want => Some(u.factor),
+                                Some(u) => {
+                                    self.report(
+                                        Problem::DimensionMismatch {
+                                            context: format!("the unit of `{channel}`"),
+                                            expected: want.describe(),
+                                            found: u.dim.describe(),
+                                        },
+                                        vspan,
+                                    );
+                                    continue;
+                                }
+                                None => None,
+                            },
+                            Value::Num { .. } => {
+                                match self.const_number(&value, vspan, "a column unit", Some(want)) {
+                                    Some(f) => Some(f),
+                                    // Reported (a wrong dimension): not again as a bad kind.
+                                    None => continue,
+                                }
+                            }
                             _ => None,
                         };
                         match factor {
-                            Some(f) => units.push((channel, f)),
+                            Some(f) if f.is_finite() && f != 0.0 => units.push((channel, f)),
+                            Some(f) => {
+                                let value = crate::diag::number(f);
+                                let what = format!("the unit of `{channel}`");
+                                self.report(Problem::NotPositive { what, value }, vspan);
+                            }
                             None => {
                                 self.type_mismatch(
                                     "a column unit",
@@ -345,6 +412,13 @@ impl Checker<'_> {
                 Some(u32::try_from(n).unwrap_or(u32::MAX))
             }),
         };
+        // `spike_threshold = off` silences W0504 for this table; a number (robust standard
+        // deviations) tunes it.
+        let spike_threshold = match a.take("spike_threshold") {
+            None => Some(Some(crate::motion::DEFAULT_SPIKE_THRESHOLD)),
+            Some((Value::Symbol(w), _)) if w == "off" => Some(None),
+            Some((v, s)) => self.positive_const(&v, s, "`spike_threshold`", Dim::NONE).map(Some),
+        };
         let mut optional = |name: &str, what: &'static str, dim: Dim| match a.take(name) {
             None => Some(None),
             Some((v, s)) => self.const_number(&v, s, what, Some(dim)).map(Some),
@@ -367,6 +441,7 @@ impl Checker<'_> {
             from: from?,
             to: to?,
             scale: scale?.unwrap_or(1.0),
+            spike_threshold: spike_threshold?,
             span,
         })
     }
@@ -463,24 +538,26 @@ impl Checker<'_> {
         };
         let normal = match props.take("normal") {
             Some((v, s)) => match self.param_vector3(v, s, "the normal of a mount", Dim::NONE) {
-                Some(n) => self.normalised(n, s),
+                Some(n) => self.normalised(n, &name.name, s),
                 None => [zero, zero, one],
             },
             None => [zero, zero, one],
         };
         let shelf = match props.take("shelf") {
             None => Shelf::Rigid,
-            Some((v, s)) => self.shelf(v, s),
+            Some((v, s)) => self.shelf(v, &name.name, s),
         };
         Mount { name: name.name.clone(), vehicle, at, normal, shelf, span }
     }
 
-    /// The normal divided by its length; reports a zero vector.
-    fn normalised(&mut self, n: [ExprId; 3], span: Span) -> [ExprId; 3] {
-        let squares: Vec<ExprId> = n.iter().map(|&c| self.pool.mul(c, c, span)).collect();
-        let sum = self.pool.add(squares[0], squares[1], span);
-        let sum = self.pool.add(sum, squares[2], span);
-        if let Some(v) = self.eval_now(sum)
+    /// The normal divided by its length; reports a zero vector. The components are first
+    /// divided by the largest of their sizes, so that a normal such as `(1e300, 1e300, 0)`
+    /// does not overflow to an infinite length (and a normal of zeros).
+    fn normalised(&mut self, n: [ExprId; 3], mount: &str, span: Span) -> [ExprId; 3] {
+        let sizes = n.map(|c| self.pool.unary(Func1::Abs, c, span));
+        let largest = self.pool.binary(Func2::Max, sizes[0], sizes[1], span);
+        let largest = self.pool.binary(Func2::Max, largest, sizes[2], span);
+        if let Some(v) = self.eval_now(largest)
             && v == 0.0
         {
             self.report(Problem::ZeroNormal, span);
@@ -488,11 +565,22 @@ impl Checker<'_> {
             let one = self.pool.constant(1.0, span);
             return [zero, zero, one];
         }
+        // A normal that a parameter vector of a study makes zero is refused there.
+        self.constraints.push(Constraint {
+            value: largest,
+            rule: Rule::Positive,
+            what: format!("the length of the normal of mount `{mount}`"),
+            span,
+        });
+        let scaled = n.map(|c| self.pool.div(c, largest, span));
+        let squares: Vec<ExprId> = scaled.iter().map(|&c| self.pool.mul(c, c, span)).collect();
+        let sum = self.pool.add(squares[0], squares[1], span);
+        let sum = self.pool.add(sum, squares[2], span);
         let norm = self.pool.unary(Func1::Sqrt, sum, span);
-        n.map(|c| self.pool.div(c, norm, span))
+        scaled.map(|c| self.pool.div(c, norm, span))
     }
 
-    fn shelf(&mut self, v: Value, span: Span) -> Shelf {
+    fn shelf(&mut self, v: Value, mount: &str, span: Span) -> Shelf {
         let (name, args) = match v {
             Value::Symbol(s) => (s, Vec::new()),
             Value::Call { name, args } => (name, args),
@@ -511,9 +599,10 @@ impl Checker<'_> {
                 let damping = self.num_prop(&mut a, "damping", "flexible shelf", Dim::DAMPING, Some(0.0));
                 match (mass, stiffness, damping) {
                     (Some(mass), Some(stiffness), Some(damping)) => {
-                        self.check_positive(mass, "the mass of a flexible shelf", span, true);
-                        self.check_positive(stiffness, "the stiffness of a flexible shelf", span, true);
-                        self.check_positive(damping, "the damping of a flexible shelf", span, false);
+                        let of = format!("the flexible shelf of mount `{mount}`");
+                        self.constrain(mass, Rule::Positive, &format!("the mass of {of}"), span);
+                        self.constrain(stiffness, Rule::Positive, &format!("the stiffness of {of}"), span);
+                        self.constrain(damping, Rule::NonNegative, &format!("the damping of {of}"), span);
                         Shelf::Flexible { mass, stiffness, damping, span }
                     }
                     _ => Shelf::Rigid,
@@ -669,7 +758,8 @@ impl Checker<'_> {
                         Some((h, hs)) => {
                             match self.expect_param_expr(h, hs, "the height of a drop", Dim::LENGTH) {
                                 Some(h) => {
-                                    self.check_positive(h, "the height of a drop", hs, false);
+                                    let what = format!("the drop height of `{}`", self.cargos[c].name);
+                                    self.constrain(h, Rule::NonNegative, &what, hs);
                                     Start::Drop(h)
                                 }
                                 None => Start::Settled,
@@ -726,10 +816,12 @@ impl Checker<'_> {
         let n = self.cargos[c].particles.len();
         let zero = self.pool.constant(0.0, span);
         let mut values = vec![None; n];
+        let mut spans = vec![span; n];
         let what = if dim == Dim::LENGTH { "a start height" } else { "a start velocity" };
         for (name, value, s) in entries {
             if let Some(i) = self.cargos[c].particles.iter().position(|p| p.name == name) {
                 values[i] = self.expect_param_expr(value, s, what, dim);
+                spans[i] = s;
                 continue;
             }
             let prefix = format!("{name}[");
@@ -764,6 +856,7 @@ impl Checker<'_> {
             };
             for (i, value) in elements.into_iter().zip(per_element) {
                 values[i] = self.expect_param_expr(value, s, what, dim);
+                spans[i] = s;
             }
         }
         if dim == Dim::LENGTH {
@@ -771,6 +864,24 @@ impl Checker<'_> {
                 if v.is_none() {
                     let name = self.cargos[c].particles[i].name.clone();
                     self.report(Problem::MissingStartValue { particle: name }, span);
+                }
+            }
+            // A particle with a contact that starts below the shelf is inside it, in the free
+            // mode: its gap never crosses zero downwards, so it would fall through unseen.
+            // Refused like `drop(-h)`.
+            let mut has_contact = vec![false; n];
+            for k in &self.cargos[c].contacts {
+                if let Some(slot) = has_contact.get_mut(k.particle) {
+                    *slot = true;
+                }
+            }
+            for (i, v) in values.iter().enumerate() {
+                if let Some(e) = *v
+                    && has_contact[i]
+                {
+                    let cargo = &self.cargos[c];
+                    let what = format!("the start height of `{}.{}`", cargo.name, cargo.particles[i].name);
+                    self.constrain(e, Rule::NonNegative, &what, spans[i]);
                 }
             }
         }
@@ -865,7 +976,22 @@ impl Checker<'_> {
     fn positive_const(&mut self, v: &Value, span: Span, what: &'static str, dim: Dim) -> Option<f64> {
         let x = self.const_number(v, span, what, Some(dim))?;
         if x <= 0.0 {
-            self.report(Problem::NotPositive { what: what.into(), value: x.to_string() }, span);
+            self.report(Problem::NotPositive { what: what.into(), value: crate::diag::number(x) }, span);
+            return None;
+        }
+        Some(x)
+    }
+
+    /// A safety factor on life: a constant of at least 1 (a factor below 1 would lengthen
+    /// the life it is meant to make safe).
+    fn safety_factor(&mut self, v: &Value, span: Span) -> Option<f64> {
+        let x = self.const_number(v, span, "a safety factor", Some(Dim::NONE))?;
+        if !(x >= 1.0) {
+            let value = crate::diag::number(x);
+            self.report(
+                Problem::OutsideRange { what: "a safety factor".into(), value, range: "[1, inf)" },
+                span,
+            );
             return None;
         }
         Some(x)
@@ -908,11 +1034,18 @@ impl Checker<'_> {
         let safety = match props.take("safety") {
             None => Some(None),
             Some((Value::Range(lo, hi), s)) => {
-                let lo = self.positive_const(&lo, s, "a safety factor", Dim::NONE);
-                let hi = self.positive_const(&hi, s, "a safety factor", Dim::NONE);
-                lo.zip(hi).map(|(lo, hi)| Some((lo.min(hi), lo.max(hi))))
+                let lo = self.safety_factor(&lo, s);
+                let hi = self.safety_factor(&hi, s);
+                match lo.zip(hi) {
+                    Some((lo, hi)) if lo > hi => {
+                        let (lo, hi) = (crate::diag::number(lo), crate::diag::number(hi));
+                        self.report(Problem::ReversedRange { what: "safety factors".into(), lo, hi }, s);
+                        None
+                    }
+                    pair => pair.map(Some),
+                }
             }
-            Some((v, s)) => self.positive_const(&v, s, "a safety factor", Dim::NONE).map(|x| Some((x, x))),
+            Some((v, s)) => self.safety_factor(&v, s).map(|x| Some((x, x))),
         };
         let miner = match props.take("miner") {
             None => Some(Miner::Elementary),
@@ -1277,22 +1410,52 @@ impl Checker<'_> {
     }
 
     fn check_material_signs(&mut self, m: &MaterialDef) {
-        for (e, what) in [
-            (m.modulus, "the modulus"),
-            (m.sigma_f, "sigma_f"),
-            (m.eps_f, "eps_f"),
-            (m.k_cyclic, "k_cyclic"),
-            (m.n_cyclic, "n_cyclic"),
-            (m.endurance, "the endurance"),
+        for (e, what, rule) in [
+            (m.modulus, "the modulus", Rule::Positive),
+            (m.sigma_f, "sigma_f", Rule::Positive),
+            (m.eps_f, "eps_f", Rule::Positive),
+            (m.k_cyclic, "k_cyclic", Rule::Positive),
+            (m.n_cyclic, "n_cyclic", Rule::Positive),
+            (m.endurance, "the endurance", Rule::Positive),
+            (m.b, "the exponent b", Rule::Negative),
+            (m.c, "the exponent c", Rule::Negative),
         ] {
-            self.check_positive(e, what, m.span, true);
+            self.constrain(e, rule, &format!("{what} of `{}`", m.written), m.span);
         }
-        for (e, what) in [(m.b, "the exponent b"), (m.c, "the exponent c")] {
-            if let Some(v) = self.eval_now(e)
-                && v >= 0.0
-            {
-                self.report(Problem::NotNegativeExponent { what: what.into(), value: v }, m.span);
-            }
+    }
+}
+
+/// The channels a table layout reads (the keys `columns` and `units` may name), with the
+/// dimension of each.
+fn table_channels(format: TableFormat) -> Vec<(&'static str, Dim)> {
+    let angular_velocity = Dim::FREQUENCY;
+    let angular_acceleration = Dim::FREQUENCY.pow(2).unwrap_or(Dim::FREQUENCY);
+    let gyro = [("wx", angular_velocity), ("wy", angular_velocity), ("wz", angular_velocity)];
+    let acceleration = [("ax", Dim::ACCELERATION), ("ay", Dim::ACCELERATION), ("az", Dim::ACCELERATION)];
+    match format {
+        TableFormat::Canonical => {
+            let mut c = vec![("t", Dim::TIME)];
+            c.extend([("fx", Dim::ACCELERATION), ("fy", Dim::ACCELERATION), ("fz", Dim::ACCELERATION)]);
+            c.extend(gyro);
+            c.extend([
+                ("alpha_x", angular_acceleration),
+                ("alpha_y", angular_acceleration),
+                ("alpha_z", angular_acceleration),
+            ]);
+            c
+        }
+        TableFormat::Imu => {
+            let mut c = vec![("time", Dim::TIME)];
+            c.extend(gyro);
+            c.extend(acceleration);
+            c
+        }
+        TableFormat::Kinematics => {
+            let mut c = vec![("time", Dim::TIME)];
+            c.extend(acceleration);
+            c.extend([("roll", Dim::NONE), ("pitch", Dim::NONE), ("yaw", Dim::NONE)]);
+            c.extend(gyro);
+            c
         }
     }
 }

@@ -81,6 +81,8 @@ pub fn check(
     let root = checker.load_root(path, &display);
     let result = root.and_then(|root| checker.check_root(root, path));
     checker.report_unused_overrides();
+    let definitions = checker.definition_problems.clone();
+    checker.diags.drop_repeats_of(definitions);
     let has_errors = checker.diags.has_errors();
     let diags = std::mem::take(&mut checker.diags);
     (if has_errors { None } else { result }, diags)
@@ -162,6 +164,10 @@ pub(crate) struct Checker<'a> {
     vehicles: Vec<Vehicle>,
     mounts: Vec<Mount>,
     cargos: Vec<Cargo>,
+    /// The physical constraints on parameter values found so far.
+    constraints: Vec<scenario::Constraint>,
+    /// The diagnostics found by checking the root file's definitions on their own.
+    definition_problems: std::ops::Range<usize>,
     /// Names in the scope currently being checked, for suggestions.
     current_scope_names: Vec<String>,
     /// Folders of the files being checked, innermost last (data paths are relative to them).
@@ -196,6 +202,8 @@ impl<'a> Checker<'a> {
             vehicles: Vec::new(),
             mounts: Vec::new(),
             cargos: Vec::new(),
+            constraints: Vec::new(),
+            definition_problems: 0..0,
             current_scope_names: Vec::new(),
             base_dirs: Vec::new(),
         }

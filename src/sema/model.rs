@@ -7,7 +7,7 @@
 
 use super::Checker;
 use super::eval::{Scope, describe, dims_agree, found_text};
-use super::scenario::{Cargo, Contact, ContactLaw, Link, Output, Particle, Start};
+use super::scenario::{Cargo, Constraint, Contact, ContactLaw, Link, Output, Particle, Rule, Start};
 use super::units::Dim;
 use super::value::{CallArg, Ref, Value};
 use crate::diag::{Diagnostic, Problem, Span, suggest};
@@ -420,12 +420,16 @@ impl Checker<'_> {
                         self.report(Problem::SelfConnection { element: kind, particle }, a.span.to(b.span));
                         continue;
                     }
-                    let what = format!("the {prop} of this {kind}");
-                    if is_spring {
-                        self.check_positive(coefficient, &what, body.span, true);
-                    } else {
-                        self.check_positive(coefficient, &what, body.span, false);
-                    }
+                    let what = format!(
+                        "the {prop} of the {kind} `{} -- {}` of {}",
+                        self.particle_name(c, pa),
+                        self.particle_name(c, pb),
+                        self.owner(c)
+                    );
+                    // Zero is allowed for both: the paper's first identification stage holds
+                    // the spring and the damper at zero, and a fit must be able to return
+                    // what `stow run` accepts.
+                    self.constrain(coefficient, Rule::NonNegative, &what, body.span);
                     let link = Link { a: pa, b: pb, coefficient, span: element.span };
                     if is_spring {
                         self.cargos[c].springs.push(link);
@@ -542,7 +546,8 @@ impl Checker<'_> {
             self.declare_particles(c, scope, name, count, None, body.span);
             return;
         };
-        self.check_positive(mass, "the mass of a particle", body.span, true);
+        let what = format!("the mass of particle `{}` of {}", name.name, self.owner(c));
+        self.constrain(mass, Rule::Positive, &what, body.span);
         self.declare_particles(c, scope, name, count, Some(mass), body.span);
     }
 
@@ -680,20 +685,17 @@ impl Checker<'_> {
                     _ => ContactLaw::CompressionOnly,
                 }),
         };
-        if let Some(k) = stiffness {
-            self.check_positive(k, "the stiffness of a contact", body.span, true);
-        }
-        if let Some(d) = damping {
-            self.check_positive(d, "the damping of a contact", body.span, false);
-        }
-        if let Some(m) = shelf_mass {
-            self.check_positive(m, "the shelf mass of a contact", body.span, false);
-        }
-        if let Some(e) = restitution
-            && let Some(v) = self.eval_now(e)
-            && !(0.0..=1.0).contains(&v)
-        {
-            self.report(Problem::RestitutionRange { value: v }, body.span);
+        let element = format!("contact `{}` of {}", name.name, self.owner(c));
+        let checks = [
+            (stiffness, Rule::Positive, "stiffness"),
+            (damping, Rule::NonNegative, "damping"),
+            (shelf_mass, Rule::NonNegative, "shelf mass"),
+            (restitution, Rule::UnitInterval, "restitution"),
+        ];
+        for (value, rule, property) in checks {
+            if let Some(e) = value {
+                self.constrain(e, rule, &format!("the {property} of {element}"), body.span);
+            }
         }
         if self.cargos[c].contacts.iter().any(|k| k.name == name.name) {
             self.report(Problem::Duplicate { kind: "contact", name: name.name.clone() }, name.span);
@@ -724,30 +726,34 @@ impl Checker<'_> {
         }
     }
 
-    /// Reports a parameter expression that is not positive (`strict`) or is negative.
-    pub(super) fn check_positive(&mut self, e: ExprId, what: &str, span: Span, strict: bool) {
-        let Some(v) = self.eval_now(e) else { return };
-        if v.is_nan() {
-            return;
+    /// Whose element a message names: the cargo (`` `bag` ``), or the model when it is
+    /// checked on its own (`` model `sand_bag` ``).
+    pub(super) fn owner(&self, c: usize) -> String {
+        let cargo = &self.cargos[c];
+        if cargo.mount == usize::MAX {
+            format!("model `{}`", cargo.model)
+        } else {
+            format!("`{}`", cargo.name)
         }
-        if v.is_infinite() {
-            self.report(Problem::NonFinite { what: what.to_string() }, span);
-            return;
-        }
-        let bad = if strict { v <= 0.0 } else { v < 0.0 };
-        if bad {
-            let value = format!("{v}");
-            let problem = if strict {
-                Problem::NotPositive { what: what.to_string(), value }
-            } else {
-                Problem::Negative { what: what.to_string(), value }
-            };
+    }
+
+    /// Records a physical constraint on a parameter expression, and reports it now if the
+    /// compiled values break it. The same constraint is checked again by every study for
+    /// each parameter vector (see [`Constraint`]).
+    pub(super) fn constrain(&mut self, e: ExprId, rule: Rule, what: &str, span: Span) {
+        let constraint = Constraint { value: e, rule, what: what.to_string(), span };
+        // A value in error is a NaN placeholder, reported already.
+        if let Some(v) = self.eval_now(e)
+            && !v.is_nan()
+            && let Some(problem) = constraint.violation(v)
+        {
             let mut diagnostic = crate::diag::Diagnostic::new(problem, span);
             for (at, label) in self.overrides_behind(e) {
                 diagnostic = diagnostic.with_related(at, label);
             }
             self.diags.push(diagnostic);
         }
+        self.constraints.push(constraint);
     }
 
     /// The `--set` overrides among the parameters `e` depends on, as (the parameter's

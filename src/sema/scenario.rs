@@ -9,7 +9,7 @@
 
 use std::path::PathBuf;
 
-use crate::diag::Span;
+use crate::diag::{Problem, Span};
 use crate::ir::expr::{ExprId, ExprPool};
 use crate::sema::units::Dim;
 
@@ -36,6 +36,61 @@ pub struct Scenario {
     pub simulate: Simulate,
     /// The fatigue evaluations.
     pub fatigue: Vec<FatigueBlock>,
+    /// The physical constraints on parameter values that every run needs (masses positive,
+    /// restitutions in [0, 1], ...): checked here for the compiled values, and again by
+    /// every study for each new parameter vector.
+    pub constraints: Vec<Constraint>,
+}
+
+/// A physical constraint on a value that depends on runtime parameters.
+///
+/// The checker evaluates it on the values it compiles with; `sweep`, `fit` and Monte Carlo
+/// samples evaluate the same list for each parameter vector, so a value is refused with the
+/// same words wherever it comes from.
+#[derive(Debug, Clone)]
+pub struct Constraint {
+    /// The constrained value, over parameters only.
+    pub value: ExprId,
+    /// What it must satisfy.
+    pub rule: Rule,
+    /// What it is, as a message names it: "the damping of contact `floor` of `bag`".
+    pub what: String,
+    /// Where the value is written.
+    pub span: Span,
+}
+
+/// What a constrained value must satisfy.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Rule {
+    /// `> 0`.
+    Positive,
+    /// `>= 0`.
+    NonNegative,
+    /// In `[0, 1]` (a restitution).
+    UnitInterval,
+    /// `< 0` (a strain-life exponent).
+    Negative,
+}
+
+impl Constraint {
+    /// The problem with `value`, if it breaks the rule. A value that is not finite breaks
+    /// every rule.
+    pub fn violation(&self, value: f64) -> Option<Problem> {
+        let what = self.what.clone();
+        if !value.is_finite() {
+            return Some(Problem::NonFinite { what });
+        }
+        let text = crate::diag::number(value);
+        match self.rule {
+            Rule::Positive if value <= 0.0 => Some(Problem::NotPositive { what, value: text }),
+            Rule::NonNegative if value < 0.0 => Some(Problem::Negative { what, value: text }),
+            Rule::UnitInterval if !(0.0..=1.0).contains(&value) => {
+                Some(Problem::OutsideRange { what, value: text, range: "[0, 1]" })
+            }
+            Rule::Negative if value >= 0.0 => Some(Problem::NotNegativeExponent { what, value: text }),
+            _ => None,
+        }
+    }
 }
 
 /// A runtime parameter: a top-level `param` or a cargo's model argument.
@@ -115,6 +170,8 @@ pub struct TableSpec {
     pub to: Option<f64>,
     /// Severity scale.
     pub scale: f64,
+    /// The spike detector's threshold in robust standard deviations (`None`: off).
+    pub spike_threshold: Option<f64>,
     /// Where it is written.
     pub span: Span,
 }

@@ -20,58 +20,36 @@ pub struct Scenario<'a> {
     pub options: RunOptions,
 }
 
-/// The checks the checker makes on the compiled values that a new parameter vector could
-/// break, and without which a run means nothing: masses positive, stiffnesses not negative,
-/// every parameter finite. (Dampings and restitutions are not checked here.)
+/// The checks the checker makes on the compiled values, for another parameter vector: the
+/// model's physical constraints ([`System::check_parameters`]), worded as `stow run` words
+/// them.
 pub fn check_parameters(system: &System, params: &[f64]) -> Result<(), String> {
-    if let Some((def, v)) = system.params.iter().zip(params).find(|(_, v)| !v.is_finite()) {
-        return Err(format!("`{}` is {v}", def.name));
-    }
-    let value = |e| system.pool.eval_params(e, params).unwrap_or(f64::NAN);
-    let element = |state: u32| {
-        let name = &system.states[state as usize].name;
-        name.strip_suffix(".q").unwrap_or(name).to_string()
-    };
-    for block in &system.starts {
-        for p in &block.particles {
-            let m = value(p.mass);
-            if m.is_nan() || m <= 0.0 {
-                return Err(format!("the mass of `{}` is {m} kg: it must be positive", element(p.q)));
-            }
-        }
-        for &(a, b, k) in &block.springs {
-            let k = value(k);
-            if k.is_nan() || k < 0.0 {
-                let (a, b) = (element(block.particles[a].q), element(block.particles[b].q));
-                return Err(format!(
-                    "the spring `{a} -- {b}` has stiffness {k} N/m: it must not be negative"
-                ));
-            }
-        }
-        for c in &block.contacts {
-            let k = value(c.stiffness);
-            if k.is_nan() || k < 0.0 {
-                let name = element(block.particles[c.particle].q);
-                return Err(format!(
-                    "the contact of `{name}` has stiffness {k} N/m: it must not be negative"
-                ));
-            }
-            let m = value(c.shelf_mass);
-            if m.is_nan() || m < 0.0 {
-                return Err(format!(
-                    "the shelf mass of the contact of `{}` is {m} kg: it must not be negative",
-                    element(block.particles[c.particle].q)
-                ));
-            }
-        }
-        if let Some(shelf) = &block.shelf {
-            let (m, k) = (value(shelf.mass), value(shelf.stiffness));
-            if !(m > 0.0 && k > 0.0) {
-                return Err(format!(
-                    "the shelf of `{}` has mass {m} kg and stiffness {k} N/m: both must be positive",
-                    block.mount
-                ));
-            }
+    system.check_parameters(params).map_err(|v| v.to_string())
+}
+
+/// Checks that a fitted parameter's bounds stay in the physical range: the model's
+/// constraints hold just inside both ends of `lo .. hi` (the fit's transform never reaches
+/// the ends themselves), with the parameters of `base` set and the others at their
+/// defaults. The error says which end and why, in the words of `stow run`.
+pub fn check_bounds(
+    system: &System,
+    base: &[(usize, f64)],
+    index: usize,
+    lo: f64,
+    hi: f64,
+) -> Result<(), String> {
+    let inside = 1e-6 * (hi - lo);
+    for (end, value) in [("lower", lo + inside), ("upper", hi - inside)] {
+        let mut set = base.to_vec();
+        set.push((index, value));
+        let params = system.params_with(&set)?;
+        if let Err(v) = system.check_parameters(&params) {
+            let name = &system.params[index].name;
+            let bound = if end == "lower" { lo } else { hi };
+            return Err(format!(
+                "the {end} bound of `{name}` ({}) leaves the physical range: near it, {v}",
+                crate::diag::number(bound)
+            ));
         }
     }
     Ok(())

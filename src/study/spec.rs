@@ -15,6 +15,8 @@ use std::fmt;
 use super::fit::{Bounds, FitParameter};
 use super::sample::Distribution;
 use crate::ir::System;
+use crate::ir::expr::Node;
+use crate::sema::scenario::Rule;
 use crate::sema::units::Dim;
 
 /// A runtime parameter named on the command line.
@@ -188,6 +190,9 @@ pub fn fit_parameters(system: &System, specs: &[String]) -> Result<Vec<(Target, 
         };
         let t = target(system, name)?;
         let bounds = match bounds {
+            // A parameter that must lie in [0, 1] (a restitution) is searched inside it;
+            // any other is searched over the positive numbers.
+            None if is_unit_interval(system, t.index) => Bounds::Interval { lo: 0.0, hi: 1.0 },
             None => Bounds::Positive,
             Some(text) => {
                 let (lo, hi) = range(&t, text, FORM)?;
@@ -205,6 +210,14 @@ pub fn fit_parameters(system: &System, specs: &[String]) -> Result<Vec<(Target, 
     }
     check_twice(out.iter().map(|(t, _)| t.name.as_str()))?;
     Ok(out)
+}
+
+/// Whether the model constrains parameter `index` itself to `[0, 1]`.
+fn is_unit_interval(system: &System, index: usize) -> bool {
+    system
+        .constraints
+        .iter()
+        .any(|c| c.rule == Rule::UnitInterval && system.pool.node(c.value) == Node::Param(index as u32))
 }
 
 /// Parses a grid axis `NAME=LO..HI:N`.

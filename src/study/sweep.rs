@@ -296,6 +296,12 @@ pub fn measure<B: Backend>(
     let system = &scenario.lowered.system;
     let record = simulate(system, backend, scenario.motions, params, &scenario.options, workspace)
         .map_err(|e| e.message)?;
+    // An output that is not finite somewhere is this variant's error: a row of numbers over
+    // the finite samples only would read as a valid result.
+    if let Some(n) = record.non_finite.first() {
+        let (problem, _) = crate::run::explain_non_finite(system, &record, params, n);
+        return Err(problem.message());
+    }
     let outputs = columns
         .outputs
         .iter()

@@ -41,7 +41,7 @@ fn writer_round_trips_bit_identically() {
     let mut text = Vec::new();
     write_canonical(&table, &mut text).expect("writing to memory");
     assert!(text.starts_with(b"t,fx,fy,fz,wx,wy,wz,alpha_x,alpha_y,alpha_z\n"));
-    let back = read_motion(&text[..], "course.csv", &Layout::Canonical, &ReadOptions::default())
+    let back = read_motion(&text[..], "course.csv", &Layout::default(), &ReadOptions::default())
         .expect("own output");
     assert_eq!(back.table.times().len(), table.times().len());
     for (a, b) in back.table.times().iter().zip(table.times()) {
@@ -83,7 +83,7 @@ fn writer_reports_io_errors() {
 fn read_options_window_scale_and_repeat_compose() {
     let options =
         ReadOptions { from: Some(0.005), to: Some(0.02), repeat: 3, scale: 2.0, spike_threshold: None };
-    let read = read_motion(GOOD.as_bytes(), NAME, &Layout::Canonical, &options).expect("valid");
+    let read = read_motion(GOOD.as_bytes(), NAME, &Layout::default(), &options).expect("valid");
     let table = read.table;
     // Window [0.005, 0.02] has 3 rows (one interpolated); three copies of it.
     assert_eq!(table.len(), 9);

@@ -160,7 +160,7 @@ fn ragged_rows_give_the_counts() {
 fn window_outside_the_data_is_an_error() {
     let options = ReadOptions { from: Some(-1.0), ..ReadOptions::default() };
     let error =
-        read_motion(GOOD.as_bytes(), NAME, &Layout::Canonical, &options).expect_err("starts before the data");
+        read_motion(GOOD.as_bytes(), NAME, &Layout::default(), &options).expect_err("starts before the data");
     assert_eq!(
         error,
         DataError::WindowOutsideData { name: NAME.into(), from: -1.0, to: 0.02, start: 0.0, end: 0.02 }
@@ -172,7 +172,7 @@ fn window_outside_the_data_is_an_error() {
     );
     let options = ReadOptions { from: Some(0.02), ..ReadOptions::default() };
     assert!(matches!(
-        read_motion(GOOD.as_bytes(), NAME, &Layout::Canonical, &options),
+        read_motion(GOOD.as_bytes(), NAME, &Layout::default(), &options),
         Err(DataError::WindowOutsideData { .. })
     ));
 }
@@ -188,11 +188,11 @@ fn invalid_options_are_errors_before_any_reading() {
     ];
     for options in cases {
         // Even unparseable input reports the option first.
-        let error = read_motion(&b"garbage"[..], NAME, &Layout::Canonical, &options);
+        let error = read_motion(&b"garbage"[..], NAME, &Layout::default(), &options);
         assert!(matches!(error, Err(DataError::InvalidOption { .. })), "{options:?}");
     }
     let error =
-        read_motion(&b""[..], NAME, &Layout::Canonical, &ReadOptions { repeat: 0, ..ReadOptions::default() })
+        read_motion(&b""[..], NAME, &Layout::default(), &ReadOptions { repeat: 0, ..ReadOptions::default() })
             .expect_err("repeat 0");
     assert_eq!(error.to_string(), "input.csv: option `repeat` is 0, but it must be at least 1");
     let layout = ImuLayout { time: ColumnSpec::scaled("time", 0.0), ..ImuLayout::default() };
@@ -208,7 +208,7 @@ fn an_io_error_while_reading_is_unreadable() {
         }
     }
     let error =
-        read_motion(Failing, NAME, &Layout::Canonical, &ReadOptions::default()).expect_err("io error");
+        read_motion(Failing, NAME, &Layout::default(), &ReadOptions::default()).expect_err("io error");
     assert!(matches!(error, DataError::Unreadable { ref name, .. } if name == NAME));
     assert!(error.to_string().starts_with("input.csv: could not be read: "));
     // The caller's own error for a file it could not open.
