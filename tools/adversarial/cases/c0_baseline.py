@@ -435,3 +435,52 @@ add(dict(id="base.run.fix_zero_spring_documented", cat="0", expect="runs", timeo
          pre=[["stow", "run", "m.stow", "-q", "--out", "ref"]],
          cmd=["stow", "fit", "m.stow", "--reference", "ref/timeseries.csv", "--column", "contact", "--fix", "bag.ratio=0.99",
               "--fix", "bag.k=0 N/m", "--fix", "bag.c=0 N*s/m", "--vary", "bag.k_contact,bag.c_contact", "--max-evaluations", "30"]))
+
+# --- A flexible shelf carries bag and plate: contact 91 g, shelf load (91 + 12.6) g. ---------
+FLEX = """use cargo.sand_bag
+vehicle ground { motion = stationary(g = 9.81 m/s^2) }
+mount box on ground { at = (0, 0, 0) m; shelf = flexible(mass = 12.6 kg, stiffness = 5 MN/m, damping = 500 N*s/m) }
+cargo bag = sand_bag() in box
+output contact = bag.force
+output shelf = box.shelf.force
+output q = box.shelf.q
+simulate { until = 0.5 s }
+"""
+add(dict(id="base.flexible_shelf.settled", cat="0", expect="runs", files={"m.stow": FLEX},
+         cmd=["stow", "run", "m.stow", "--json"],
+         checks=[json_close("outputs.contact.mean", 91 * 9.81, rel=1e-6), json_close("outputs.shelf.mean", 103.6 * 9.81, rel=1e-6),
+                 json_close("outputs.q.mean", -103.6 * 9.81 / 5e6, rel=1e-6)]))
+add(dict(id="base.particle_column.settled", cat="0", expect="runs",
+         files={"m.stow": settled_model(bag="particle_column(n = 20)").replace("use cargo.sand_bag", "use cargo.particle_column")},
+         cmd=["stow", "run", "m.stow", "--json"], checks=[json_close("outputs.contact.mean", SETTLED_BAG, rel=1e-6)]))
+add(dict(id="base.free_fall_no_contact", cat="0", expect="runs",
+         files={"m.stow": "model m() { particle p { mass = 1 kg } }\nvehicle g { motion = stationary(g = 9.81 m/s^2) }\nmount b on g { at = (0, 0, 0) m }\ncargo c = m() in b { start = { p = 0 m }; velocity = { p = 3 m/s } }\noutput q = c.p.q\nsimulate { until = 1 s }\n"},
+         cmd=["stow", "run", "m.stow", "--json"],
+         checks=[json_close("outputs.q.max", 9 / (2 * 9.81), rel=1e-6), json_close("outputs.q.min", 3 - 0.5 * 9.81, rel=1e-6)],
+         why="thrown up at 3 m/s: apex v^2/2g, q(1 s) = 3 - g/2"))
+add(dict(id="base.contacts_limit_65", cat="0", expect="refused",
+         files={"m.stow": "model w() {\n    particle p { mass = 1 kg }\n    contact f: p on shelf { stiffness = 1 MN/m }\n}\nvehicle g { motion = stationary }\nmount b on g { at = (0, 0, 0) m }\n"
+                + "".join(f"cargo c{i} = w() in b\n" for i in range(65)) + "simulate { until = 0.1 s }\n"},
+         cmd=["stow", "run", "m.stow"], checks=[stderr_has(r"E0413|64", "the 64-contact limit")]))
+
+
+# --- The JIT and the interpreter agree to the bit (ARCHITECTURE.md), on odd expressions too. ---
+def same_outputs(r):
+    a, b = r.json["outputs"], r.other.json["outputs"]
+    return a == b or {k: (a[k], b.get(k)) for k in a if a[k] != b.get(k)}
+
+
+for name, out in [("min_max", "output x = min(bag.force, 1 kN) + max(bag.force, 2 kN)"),
+                  ("abs_neg", "output x = abs(-bag.lower.v) * 1 kg"),
+                  ("pow_int", "output x = (bag.lower.q / 1 m) ^ 3 * 1 m"),
+                  ("trig", "output x = sin(bag.lower.q / 1 mm) + cos(bag.lower.v / 1 m*s^-1) + tan(bag.lower.q / 1 m)"),
+                  ("exp_ln", "output x = exp(-bag.force / 1 kN) + ln(1 + bag.force / 1 N)"),
+                  ("if_runtime", "output x = if bag.force > 1 kN { bag.force } else { 0 N - bag.force }"),
+                  ("sqrt_neg_nan", "output x = sqrt(bag.lower.q / 1 m)"),
+                  ("div_zero", "output x = 1 / (bag.force / 1 N)"),
+                  ("min_nan", "output x = min(sqrt(bag.lower.q / 1 m), 1)"),
+                  ("chain", "output x = ((bag.force / 1 N) ^ 2 - (bag.force / 1 N) * (bag.force / 1 N)) / (1 + abs(bag.lower.q / 1 m))")]:
+    add(dict(id=f"base.backend_equal.{name}", cat="0", expect="clean",
+             files={"m.stow": drop_model(outputs=f"output contact = bag.force\n{out}", sim="until = 0.5 s")},
+             cmd=["stow", "run", "m.stow", "--json"], cmd2=["stow", "run", "m.stow", "--json", "--backend", "interp"],
+             checks=[pred(same_outputs, "JIT and interpreter give the same summary")]))

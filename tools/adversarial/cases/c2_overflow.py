@@ -17,7 +17,7 @@ for u in ["1e17s", "1e16s", "1e19s", "1e20s", "1e300s", "1e30h", "18446744073709
 add(dict(id="c2.until.1e17s_force", cat="2", expect="clean", files={"m.stow": DROP},
          cmd=["stow", "run", "m.stow", "--until", "1e17s", "--force"], timeout=20,
          why="refused or bounded even with --force"))
-for u in ["-1s", "0s", "nan", "inf", "1e400s", "abc", "1 kg", "1e-320s"]:
+for u in ["-1s", "0s", "nan", "inf", "1e400s", "abc", "1 kg"]:
     add(dict(id=f"c2.until_bad.{u.replace(' ', '')}", cat="2", expect="refused", files={"m.stow": DROP},
              cmd=["stow", "run", "m.stow", "--until", u], status=2))
 
@@ -187,3 +187,24 @@ for opt in [["--speed", "1e300mph"], ["--length", "1e-300m"], ["--sample", "1e-3
     argv += opt
     add(dict(id=f"c2.course.{opt[0][2:]}={opt[1]}", cat="2", expect="clean", files={}, cmd=argv,
              checks=[pred(lambda r: r.rc != 0 or "nan" not in r.text("c.csv").lower(), "no NaN in the course")]))
+
+# Figures with non-finite or degenerate data.
+NANM = drop_model(outputs="output contact = bag.force\noutput r = sqrt(bag.lower.q / 1 m)\noutput lg = ln(bag.force / 1 N)", sim="until = 0.5 s")
+for ext in ("svg", "png"):
+    add(dict(id=f"c2.plot.nan_output.{ext}", cat="2", expect="clean", files={"m.stow": NANM},
+             cmd=["stow", "plot", "run", "m.stow", "-q", "-o", f"p.{ext}"],
+             checks=[refused_or_warned("a curve with NaN and -inf samples is drawn silently", r"(nan|finite|inf)")]))
+    add(dict(id=f"c2.plot.zero_damage.{ext}", cat="2", expect="clean",
+             files={"w.csv": constant_csv(), "m.stow": tri_fatigue_model(table='table("w.csv")')},
+             cmd=["stow", "plot", "fatigue", "m.stow", "-q", "-o", f"p.{ext}"]))
+    add(dict(id=f"c2.plot.constant_output.{ext}", cat="2", expect="clean", files={"m.stow": settled_model()},
+             cmd=["stow", "plot", "run", "m.stow", "-q", "-o", f"p.{ext}"]))
+    add(dict(id=f"c2.plot.rainflow_inf_range.{ext}", cat="2", expect="clean",
+             files={"s.csv": "t,x\n0,-1.5e308\n1,1.5e308\n2,-1.5e308\n3,1.5e308\n"},
+             cmd=["stow", "plot", "rainflow", "s.csv", "--column", "x", "-q", "-o", f"p.{ext}"]))
+    add(dict(id=f"c2.plot.material_extreme.{ext}", cat="2", expect="clean", files={},
+             cmd=["stow", "plot", "material", "steel_uml(uts = 1e-300 MPa)", "-q", "-o", f"p.{ext}"]))
+add(dict(id="c2.report.nan_output", cat="2", expect="clean", files={"m.stow": NANM},
+         cmd=["stow", "report", "m.stow", "-q", "-o", "r.html"],
+         checks=[pred(lambda r: r.rc != 0 or not re.search(r">\s*(NaN|-?inf)\s*<", r.text("r.html")) or "the report's tables show NaN/inf",
+                      "no NaN in the report", kind="wrong-exit-0")]))

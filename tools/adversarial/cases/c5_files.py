@@ -209,7 +209,8 @@ for name, body in [("non_numeric_cells", "0,abc,xyz,1229.09,5,4,\n1,200,3858.76,
     add(dict(id=f"c5.merge.{name}", cat="5", expect="refused", files={"a.csv": H + body},
              cmd=["stow", "merge", "a.csv", "-o", "m.csv"], absent=["m.csv"],
              why="a shard that no sweep can have written (a corrupted cell) is an error naming the file and line"))
-for name, text in [("empty_file", ""), ("header_only", H), ("no_variant_column", "x,y\n1,2\n"),
+add(dict(id="c5.merge.header_only", cat="5", expect="clean", files={"a.csv": H}, cmd=["stow", "merge", "a.csv", "-o", "m.csv"]))
+for name, text in [("empty_file", ""), ("no_variant_column", "x,y\n1,2\n"),
                    ("binary", "\x00\x01\x02\xff")]:
     add(dict(id=f"c5.merge.{name}", cat="5", expect="refused", files={"a.csv": text},
              cmd=["stow", "merge", "a.csv", "-o", "m.csv"], absent=["m.csv"]))

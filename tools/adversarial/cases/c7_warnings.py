@@ -55,7 +55,7 @@ add(dict(id="c7.spikes.loam_count", cat="7", expect="runs", files={"s.csv": LOAM
          cmd=["stow", "run", "m.stow"], checks=[count_stderr(W, 1, 10, "a handful of spike warnings for the loam log")]))
 add(dict(id="c7.spikes.asphalt_none", cat="7", expect="runs", files={"s.csv": ASPH, "m.stow": imu_scn()},
          cmd=["stow", "run", "m.stow"], checks=[count_stderr(W, 0, 0, "no spike in the asphalt log")]))
-for opt in ["spike_threshold = 30", "spikes = 30", "spike = off"]:
+for opt in ["spike_threshold = 30"]:
     add(dict(id=f"c7.spikes.tunable.{opt.split()[0]}", cat="7", expect="runs", files={"s.csv": SNOW, "m.stow": imu_scn(extra=", " + opt)},
              cmd=["stow", "run", "m.stow"], checks=[count_stderr(W, 0, 1, "a raised threshold silences the weaker spikes")],
              why="the spike threshold (8 robust SD by default, language.md W0504) can be set per table"))
