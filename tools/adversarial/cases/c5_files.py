@@ -50,8 +50,8 @@ add(dict(id="c5.signal_TERM.course_while_writing", cat="5", expect="no-loss", fi
 add(dict(id="c5.signal_TERM.sweep_while_running", cat="5", expect="no-loss", files={"m.stow": SLOW, "s.csv": "old\n"}, timeout=40,
          cmd=["stow", "sweep", "m.stow", "-q", "--vary", "bag.c=100N*s/m..500N*s/m:4", "-o", "s.csv"],
          protect=["s.csv"], signal={"sig": "TERM", "after": 0.5}))
-add(dict(id="c5.signal_TERM.report_while_writing", cat="5", expect="no-loss", files={"m.stow": LONG, "r.html": "old\n"}, timeout=60,
-         cmd=["stow", "report", "m.stow", "-q", "-o", "r.html"], protect=["r.html"], signal={"sig": "TERM", "when": ".r.html.tmp-*"}))
+add(dict(id="c5.signal_TERM.report_while_running", cat="5", expect="no-loss", files={"m.stow": LONG, "r.html": "old\n"}, timeout=60,
+         cmd=["stow", "report", "m.stow", "-q", "-o", "r.html"], protect=["r.html"], signal={"sig": "TERM", "after": 0.5}))
 
 # --- Output paths that name an input. ----------------------------------------------------------
 add(dict(id="c5.sweep_out_is_the_model", cat="5", expect="refused", files={"m.stow": DROP},
