@@ -12,6 +12,7 @@
 
 pub mod cli;
 pub mod codegen;
+pub mod data;
 pub mod diag;
 pub mod fatigue;
 pub mod ir;
