@@ -70,6 +70,9 @@ pub const WRITTEN_PTS_PER_FRAME: usize = 1024;
 /// example file and in FEDEM's and nCode's output).
 pub const WRITTEN_PTS_PER_GROUP: usize = 2048;
 
+/// The largest scale factor for which every 16-bit count times the scale is finite.
+const LARGEST_INT16_SCALE: f64 = f64::MAX / 32768.0;
+
 /// Longest name or unit the writer accepts, in bytes: a header value holds 96 bytes
 /// including its NUL terminator.
 pub const MAX_TEXT_BYTES: usize = 95;
@@ -298,6 +301,14 @@ pub enum Rpc3Error {
         /// Its largest magnitude.
         largest: f64,
     },
+    /// A channel's largest magnitude is so close to `f64::MAX` that its 16-bit scale would
+    /// exceed what a reader can multiply by without overflow.
+    TooLargeForInt16 {
+        /// Name of the channel.
+        channel: String,
+        /// Its largest magnitude.
+        largest: f64,
+    },
     /// A channel name or unit cannot be stored in a header value.
     InvalidText {
         /// Name of the channel (as given).
@@ -434,6 +445,12 @@ impl fmt::Display for Rpc3Error {
                 formatter,
                 "the largest magnitude of channel `{channel}` is {largest:?}, too small for a \
                  16-bit scale factor; write it as 32-bit floats instead"
+            ),
+            Rpc3Error::TooLargeForInt16 { channel, largest } => write!(
+                formatter,
+                "the largest magnitude of channel `{channel}` is {largest:?}, too large for a \
+                 16-bit scale factor (whose products with every count must stay finite, so at \
+                 most about 1.796e308)"
             ),
             Rpc3Error::InvalidText { channel, field, reason } => write!(
                 formatter,

@@ -14,7 +14,9 @@
 //! input's length.
 
 use super::header::{Header, KEYWORD_BYTES, Record, field_text, parse_header};
-use super::{MAX_CHANNELS, MAX_POINTS_PER_CHANNEL, Rpc3, Rpc3Channel, Rpc3Encoding, Rpc3Error};
+use super::{
+    LARGEST_INT16_SCALE, MAX_CHANNELS, MAX_POINTS_PER_CHANNEL, Rpc3, Rpc3Channel, Rpc3Encoding, Rpc3Error,
+};
 
 /// Whether `bytes` starts like an RPC III file: its first keyword is `FORMAT`.
 pub fn looks_like_rpc3(bytes: &[u8]) -> bool {
@@ -66,9 +68,6 @@ struct Layout {
 /// Per-channel keywords; one of these for channel 0 or beyond `CHANNELS` is an error.
 const CHANNEL_KEYWORD_PREFIXES: [&str; 6] =
     ["DESC.CHAN_", "UNITS.CHAN_", "SCALE.CHAN_", "LOWER_LIMIT.CHAN_", "UPPER_LIMIT.CHAN_", "MAP.CHAN_"];
-
-/// The largest scale for which every 16-bit value times the scale is finite.
-const LARGEST_SCALE: f64 = f64::MAX / 32768.0;
 
 impl Layout {
     fn from_header(header: &Header, file_length: usize) -> Result<Layout, Rpc3Error> {
@@ -271,7 +270,7 @@ fn channel_header(
             let scale_keyword = format!("SCALE.CHAN_{number}");
             let record = header.find(&scale_keyword)?.ok_or_else(|| missing(scale_keyword.clone()))?;
             let scale = record.number()?;
-            if scale.abs() > LARGEST_SCALE {
+            if scale.abs() > LARGEST_INT16_SCALE {
                 return Err(
                     record.out_of_range("at most 5.4e303 in magnitude, so that every scaled value is finite")
                 );

@@ -676,6 +676,14 @@ fn writer_refuses_what_it_cannot_write() {
          32-bit floats instead"
     );
     assert_eq!(
+        error(write(0.001, &[("a", "g", &[f64::MAX])], Rpc3Encoding::Int16)),
+        "the largest magnitude of channel `a` is 1.7976931348623157e308, too large for a 16-bit scale \
+         factor (whose products with every count must stay finite, so at most about 1.796e308)"
+    );
+    // Just inside that limit the file is written and read back.
+    let large = [LARGEST_INT16_SCALE * 32000.0];
+    assert!(read(&write(0.001, &[("a", "g", &large)], Rpc3Encoding::Int16).expect("large")).is_ok());
+    assert_eq!(
         error(write(0.001, &[("a", "ω", &good)], float32)),
         "the unit of channel `a` cannot be written to an RPC III header: it has a character outside \
          Latin-1, and RPC III headers hold 8-bit text"

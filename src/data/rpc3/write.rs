@@ -21,8 +21,8 @@ use std::io::Write;
 
 use super::header::{BLOCK_BYTES, KEYWORD_BYTES, RECORDS_PER_BLOCK, VALUE_BYTES};
 use super::{
-    INT_FULL_SCALE, MAX_CHANNELS, MAX_POINTS_PER_CHANNEL, MAX_TEXT_BYTES, Rpc3Encoding, Rpc3Error,
-    WRITTEN_PTS_PER_FRAME, WRITTEN_PTS_PER_GROUP,
+    INT_FULL_SCALE, LARGEST_INT16_SCALE, MAX_CHANNELS, MAX_POINTS_PER_CHANNEL, MAX_TEXT_BYTES, Rpc3Encoding,
+    Rpc3Error, WRITTEN_PTS_PER_FRAME, WRITTEN_PTS_PER_GROUP,
 };
 
 /// Writes `channels` (name, unit, values in engineering units, all of one length) sampled
@@ -255,6 +255,9 @@ fn plan_channel<'a>(
             } else if !scale.is_normal() {
                 // A subnormal scale has too few bits to put the largest value at full scale.
                 return Err(Rpc3Error::TooSmallForInt16 { channel: name.to_string(), largest });
+            } else if scale > LARGEST_INT16_SCALE {
+                // Readers (this one too) refuse a scale whose product with a count overflows.
+                return Err(Rpc3Error::TooLargeForInt16 { channel: name.to_string(), largest });
             } else {
                 scale
             }
