@@ -82,6 +82,11 @@ impl SourceMap {
         &self.files[id.0 as usize]
     }
 
+    /// Every file, in the order added.
+    pub fn files(&self) -> &[SourceFile] {
+        &self.files
+    }
+
     /// The id of the file with this display name, if it was added.
     pub fn find(&self, name: &str) -> Option<FileId> {
         self.files.iter().position(|f| f.name == name).map(|i| FileId(i as u32))
@@ -247,6 +252,8 @@ pub enum Problem {
     SelfConnection { element: &'static str, particle: String },
     /// A contact naming a particle of another cargo.
     ForeignParticle { particle: String, cargo: String },
+    /// A tolerance loose enough to change the results (warning).
+    LooseTolerance { what: String, value: String, limit: String },
     /// A range written with its larger end first where the order matters.
     ReversedRange { what: String, lo: String, hi: String },
     /// A value outside the range it must lie in (a restitution outside [0, 1]).
@@ -280,7 +287,7 @@ pub enum Problem {
     /// The run failed (the message says when and why).
     RunFailed { message: String },
     /// A scenario parameter no `--set` target matches.
-    UnknownSetTarget { name: String, suggestion: Option<String> },
+    UnknownSetTarget { name: String, suggestion: Option<String>, known: Vec<String> },
     /// A `--set` value that is not a valid expression.
     BadSetValue { name: String, message: String },
     /// A parameter declared but never used (warning).
@@ -345,6 +352,7 @@ impl Problem {
             ForeignParticle { .. } => "E0404",
             OutsideRange { .. } => "E0405",
             ReversedRange { .. } => "E0414",
+            LooseTolerance { .. } => "W0416",
             UnknownOutput { .. } => "E0406",
             Unsupported { .. } => "W0407",
             ZeroNormal => "E0408",
@@ -456,6 +464,11 @@ impl Problem {
             }
             OutsideRange { what, value, range } => format!("{what} must lie in {range}, but it is {value}"),
             ReversedRange { what, lo, hi } => format!("the range of {what} `{lo} .. {hi}` is reversed"),
+            LooseTolerance { what, value, limit } => {
+                format!(
+                    "{what} = {value} is loose (above {limit}): impacts may gain or lose energy the model does not have"
+                )
+            }
             UnknownOutput { cargo, name, .. } => {
                 format!("the cargo `{cargo}` has no output, particle or contact `{name}`")
             }
@@ -537,6 +550,7 @@ impl Problem {
             ForeignParticle { .. } => "particle of another cargo".into(),
             OutsideRange { range, .. } => format!("outside {range}"),
             ReversedRange { .. } => "larger end first".into(),
+            LooseTolerance { .. } => "loose".into(),
             UnknownOutput { .. } => "unknown output".into(),
             Unsupported { .. } => "no spring or damper path to a contact".into(),
             ZeroNormal => "zero vector".into(),
@@ -579,7 +593,23 @@ impl Problem {
             | UnknownFunction { suggestion, .. }
             | UnknownArgument { suggestion, .. }
             | UnknownParticle { suggestion, .. }
-            | UnknownSetTarget { suggestion, .. } => did_you_mean(suggestion),
+            => did_you_mean(suggestion),
+            UnknownSetTarget { suggestion, known, .. } => {
+                /// Parameters listed in the hint; the rest are counted.
+                const LISTED: usize = 20;
+                let list = if known.is_empty() {
+                    "the scenario has no parameters to set".to_string()
+                } else {
+                    let more = known.len().saturating_sub(LISTED);
+                    let names = known.iter().take(LISTED).map(|k| format!("`{k}`")).collect::<Vec<_>>();
+                    let more = if more > 0 { format!(" and {more} more") } else { String::new() };
+                    format!("the parameters are {}{more}", names.join(", "))
+                };
+                Some(match did_you_mean(suggestion) {
+                    Some(d) => format!("{d} {list}"),
+                    None => list,
+                })
+            }
             UnknownField { suggestion, choices, .. } | UnknownOutput { suggestion, choices, .. } => {
                 did_you_mean(suggestion).or_else(|| {
                     (!choices.is_empty()).then(|| format!("the choices are {}", list_choices(choices)))
@@ -624,6 +654,9 @@ impl Problem {
                 Some("remove it, or refer to it where it should act (setting it changes nothing)".into())
             }
             ReversedRange { hi, lo, .. } => Some(format!("write the smaller end first: `{hi} .. {lo}`")),
+            LooseTolerance { .. } => Some(
+                "the results should not change when it is made ten times smaller; check that before trusting them".into(),
+            ),
             OutsideRange { what, .. } if what.contains("restitution") => {
                 Some("0 is perfectly inelastic (the paper), 1 perfectly elastic".into())
             }
@@ -830,6 +863,11 @@ impl Diagnostics {
         });
     }
 
+    /// Keeps only the diagnostics `keep` accepts.
+    pub fn retain(&mut self, keep: impl FnMut(&Diagnostic) -> bool) {
+        self.list.retain(keep);
+    }
+
     /// The number of diagnostics reported so far.
     pub fn len(&self) -> usize {
         self.list.len()
@@ -866,6 +904,17 @@ pub fn number(v: f64) -> String {
     }
     let a = v.abs();
     if a != 0.0 && !(1e-4..1e9).contains(&a) { format!("{v:e}") } else { format!("{v}") }
+}
+
+/// An estimate as messages show it: three significant digits (`1e15`, `3.3e-15`, `2.94e4`),
+/// so that a rounded figure does not pass for an exact one.
+pub fn approx(v: f64) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return number(v);
+    }
+    let text = format!("{v:.2e}");
+    // Shortest form of the rounded value: `1.00e15` is `1e15`.
+    text.parse::<f64>().map_or(text, number)
 }
 
 /// The closest candidate to `name` by edit distance, if it is close enough to be a likely typo.

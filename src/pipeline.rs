@@ -147,6 +147,20 @@ pub fn run_with_progress(
     }
 }
 
+/// The warnings of a completed run: every output that was infinite or NaN at some samples
+/// (W0702), at the operation that made it so.
+pub fn run_warnings(prepared: &Prepared, record: &RunRecord, params: &[f64]) -> Vec<Diagnostic> {
+    let system = &prepared.lowered.system;
+    record
+        .non_finite
+        .iter()
+        .map(|n| {
+            let (problem, span) = run::explain_non_finite(system, record, params, n);
+            Diagnostic::new(problem, span)
+        })
+        .collect()
+}
+
 /// Runs a prepared scenario on a given backend.
 pub fn run_on<B: Backend>(
     prepared: &Prepared,

@@ -241,7 +241,10 @@ fn fit_usage_errors_say_what_is_wrong() {
             "`bag.nothing` is not a runtime parameter; the scenario has: ",
         ),
         (&["--column", "contact", "--vary", "bag.k=1N/m..x"], "the value `x` of `bag.k`"),
-        (&["--column", "force", "--vary", "bag.k"], "no column `force`; the columns are: t [s], contact [N]"),
+        (
+            &["--column", "force", "--vary", "bag.k"],
+            "there is no column `force`; the columns are t [s], contact [N]",
+        ),
         (
             &["--column", "contact", "--vary", "bag.k", "--fix", "bag.k=1N/m"],
             "`bag.k` is both fitted (`--vary`) and held (`--fix`)",

@@ -102,12 +102,12 @@ fn a_failed_run_leaves_the_previous_results() {
     let o = stow(&["run", "models/drop_test.stow", "--out", &dir.to_string_lossy()], &crate_root());
     assert_eq!(o.status.code(), Some(0));
     let before = std::fs::read(dir.join("timeseries.csv")).expect("written");
-    // The same output folder, but a run that cannot start.
+    // The same output folder, but a run that cannot start (a bad `--set`: a usage error).
     let o = stow(
         &["run", "models/drop_test.stow", "--set", "height=2 kg", "--out", &dir.to_string_lossy()],
         &crate_root(),
     );
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     assert_eq!(std::fs::read(dir.join("timeseries.csv")).expect("still there"), before);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -35,6 +35,7 @@ fn run_with(loader: &mut dyn stow::sema::Loader, file: &Path, backend: BackendKi
         let params = prepared.lowered.system.default_params();
         match pipeline::run(&prepared, backend, &params, &RunOptions::default()) {
             Ok((record, _)) => {
+                diagnostics.extend(pipeline::run_warnings(&prepared, &record, &params));
                 let mut text = format!("t_end {} s, {} events\n", round(record.t_end), record.events.len());
                 for (name, series) in record.names.iter().zip(&record.series) {
                     let max = series.iter().copied().fold(f64::NEG_INFINITY, f64::max);

@@ -48,7 +48,8 @@ fn csv_of<B: stow::ir::Backend + Sync>(
 ) -> String {
     let rows = sweep::run(&scenario(prepared, until), backend, plan, variants, jobs, &|| {}).unwrap();
     let header = table::header(&plan.targets(), &Columns::of(&prepared.lowered));
-    table::csv(&header, &rows)
+    let study = table::Study { fingerprint: "0123456789abcdef".into(), variants: plan.len() };
+    table::csv(&header, &rows, &study)
 }
 
 fn grid(prepared: &Prepared) -> Plan {
@@ -74,7 +75,8 @@ fn a_sweep_is_the_same_bytes_on_any_number_of_jobs_and_shards() {
         one.lines().next().unwrap(),
         "variant,bag.ratio [-],bag.k [N/m],contact.max [N],contact.rms [N],gload.max [-],gload.rms [-],quasi_static.max [N],quasi_static.rms [N],\
 bag.floor.touchdown,bag.floor.lift_off,bolt_hole.quasi_static.damage,\
-bolt_hole.quasi_static.life [duty cycles],bolt_hole.particle.damage,bolt_hole.particle.life [duty cycles],error"
+bolt_hole.quasi_static.life [duty cycles],bolt_hole.particle.damage,bolt_hole.particle.life [duty cycles],error,\
+study,variants"
     );
     // The grid's fifth variant (from 0: the middle of both axes) is the paper's bag, and
     // its damages are those of a plain run and fatigue evaluation (the sweep keeps its
@@ -85,7 +87,7 @@ bolt_hole.quasi_static.life [duty cycles],bolt_hole.particle.damage,bolt_hole.pa
     let options = RunOptions { until: Some(4.0), ..RunOptions::default() };
     let (record, _) = pipeline::run(&prepared, pipeline::BackendKind::Jit, &params, &options).unwrap();
     let blocks = stow::run::fatigue::evaluate(&prepared.lowered, &record, &params).unwrap();
-    let damages: Vec<String> = blocks[0].cases.iter().map(|c| c.damage.to_string()).collect();
+    let damages: Vec<String> = blocks[0].cases.iter().map(|c| stow::diag::number(c.damage)).collect();
     assert_eq!([row[11], row[13]], [damages[0].as_str(), damages[1].as_str()]);
     for count in [2, 3, 4] {
         let shards: Vec<(String, String)> = (1..=count)
@@ -121,10 +123,10 @@ fn a_variant_the_model_cannot_run_is_a_row_with_its_error() {
     let plan = Plan::grid(axes).unwrap();
     let text = csv_of(&prepared, &jit, &plan, &[0, 1], 1, 1.0);
     let lines: Vec<&str> = text.lines().collect();
-    assert!(lines[1].ends_with(','), "the first runs: {}", lines[1]);
+    assert!(lines[1].ends_with(",,0123456789abcdef,2"), "the first runs: {}", lines[1]);
     assert_eq!(
         lines[2],
-        "1,1.5,,,,,,,,,,,,,\"the mass of particle `upper` of `bag` must be positive, but it is -45.5\""
+        "1,1.5,,,,,,,,,,,,,\"the mass of particle `upper` of `bag` must be positive, but it is -45.5\",0123456789abcdef,2"
     );
 }
 
@@ -183,7 +185,7 @@ fn sharded_monte_carlo_merged_by_the_command_equals_the_unsharded_file() {
     assert_eq!(o.status.code(), Some(1));
     assert_eq!(
         String::from_utf8_lossy(&o.stderr),
-        "error: 3 variants are missing (found 7 rows): 2, 5, 8; a shard was left out\n"
+        "error: 3 variants of the study are missing (found 7 rows): 2, 5, 8; a shard was left out\n"
     );
     let o = stow(&["merge", &shards[0], &shards[0], &shards[1], &shards[2], "-o", &bad]);
     assert_eq!(o.status.code(), Some(1));

@@ -39,7 +39,7 @@ pub fn check(cx: &Context, files: &[PathBuf], json: bool) -> u8 {
             reports.push(file_json(file, &sources, &diags, checked.as_ref(), errors, warnings));
             continue;
         }
-        print_diagnostics(&sources, &diags, cx.short);
+        print_diagnostics(cx, &sources, &diags);
         match checked {
             Some(Checked::Scenario(s)) => {
                 let particles: usize = s.cargos.iter().map(|c| c.particles.len()).sum();
@@ -120,10 +120,10 @@ pub fn emit(cx: &Context, file: &Path, ast: bool, ir: bool, clif: bool) -> u8 {
         eprintln!("error: say which stage to emit: --ast, --ir or --clif");
         return EXIT_USAGE;
     }
-    let bytes = match super::fs::read_file(file) {
+    let bytes = match super::fs::read_file(file, super::fs::MAX_DATA_BYTES) {
         Ok(b) => b,
         Err(e) => {
-            eprintln!("error: cannot read `{}`: {e:?}", file.display());
+            eprintln!("error: cannot read `{}`: {e}", file.display());
             return EXIT_USAGE;
         }
     };
@@ -133,7 +133,7 @@ pub fn emit(cx: &Context, file: &Path, ast: bool, ir: bool, clif: bool) -> u8 {
     let id = sources.add(file.display().to_string(), text.clone());
     let tree = syntax::parse_file(id, &text, &mut diags);
     let diags = diags.into_vec();
-    print_diagnostics(&sources, &diags, cx.short);
+    print_diagnostics(cx, &sources, &diags);
     if diags.iter().any(|d| d.severity() == Severity::Error) {
         return EXIT_MODEL_ERROR;
     }
@@ -177,7 +177,7 @@ fn emit_lowered(cx: &Context, file: &Path, clif: bool) -> u8 {
     let lowered = match checked {
         Some(Checked::Scenario(s)) => crate::ir::lower(*s, &mut diags),
         Some(Checked::Library) => {
-            print_diagnostics(&sources, &diags.into_vec(), cx.short);
+            print_diagnostics(cx, &sources, &diags.into_vec());
             eprintln!(
                 "error: `{}` is a library (models and materials only): there is no system to emit",
                 file.display()
@@ -186,7 +186,7 @@ fn emit_lowered(cx: &Context, file: &Path, clif: bool) -> u8 {
         }
         None => None,
     };
-    print_diagnostics(&sources, &diags.into_vec(), cx.short);
+    print_diagnostics(cx, &sources, &diags.into_vec());
     match lowered {
         Some(l) if clif => match crate::codegen::clif_text(&l.system) {
             Ok(text) => {

@@ -3,12 +3,19 @@
 use std::path::Path;
 
 use super::EXIT_USAGE;
-use super::atomic::write_file;
+use super::atomic::{OutputPath, write_file};
 use crate::motion::{self, RoadClass};
 use crate::sema::{self, units::Dim};
 
 /// `stow course --class E --speed 21mph --length 300m --seed 1 -o FILE`.
 pub fn course(class: char, speed: &str, length: &str, seed: u64, rate: Option<&str>, out: &Path) -> u8 {
+    let target = match OutputPath::check(out, &[]) {
+        Ok(t) => t,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_USAGE;
+        }
+    };
     let Some(class) = RoadClass::from_letter(class.to_ascii_uppercase()) else {
         eprintln!("error: `--class {class}` is not an ISO 8608 road class (A to H)");
         return EXIT_USAGE;
@@ -47,7 +54,7 @@ pub fn course(class: char, speed: &str, length: &str, seed: u64, rate: Option<&s
         eprintln!("error: {e}");
         return EXIT_USAGE;
     }
-    if let Err(m) = write_file(out, &bytes) {
+    if let Err(m) = write_file(&target, &bytes) {
         return super::interrupt::write_failed(&m);
     }
     eprintln!(

@@ -50,7 +50,7 @@ pub fn evaluate_fatigue(
 ) -> Result<Vec<BlockResult>, u8> {
     evaluate(&prepared.inner.lowered, record, params).map_err(|e| {
         let d = Diagnostic::new(Problem::RunFailed { message: e.message }, e.span);
-        print_diagnostics(&prepared.sources, &[d], cx.short);
+        print_diagnostics(cx, &prepared.sources, &[d]);
         EXIT_MODEL_ERROR
     })
 }
@@ -197,9 +197,9 @@ pub fn rainflow(args: &RainflowArgs) -> u8 {
     }
     let values = match super::data::read_column(&args.file, &args.column) {
         Ok(v) => v,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_MODEL_ERROR;
+        Err(e) => {
+            eprintln!("error: {}", e.message());
+            return e.status();
         }
     };
     let options = rainflow_options(args.method, args.residue, args.hysteresis);
@@ -292,7 +292,7 @@ pub fn material(
         return EXIT_USAGE;
     }
     if let Some(p) = swt_value
-        && !(p >= 0.0)
+        && (p.is_nan() || p < 0.0)
     {
         eprintln!(
             "error: `--swt`: the Smith–Watson–Topper parameter σmax·εa must be at least 0, not {} Pa",

@@ -99,7 +99,10 @@ struct Setup {
 
 /// `stow fit`.
 pub fn fit(cx: &Context, args: &FitArgs) -> u8 {
-    let text = match std::fs::read_to_string(&args.reference) {
+    let text = super::fs::read_file(&args.reference, super::fs::MAX_DATA_BYTES)
+        .map_err(|e| e.to_string())
+        .and_then(|b| String::from_utf8(b).map_err(|_| "it is not UTF-8 text".to_string()));
+    let text = match text {
         Ok(t) => t,
         Err(e) => {
             eprintln!("error: cannot read `{}`: {e}", args.reference.display());
@@ -110,7 +113,13 @@ pub fn fit(cx: &Context, args: &FitArgs) -> u8 {
         Ok(c) => c,
         Err(e) => {
             eprintln!("error: `{}`: {e}", args.reference.display());
-            return EXIT_USAGE;
+            // The column asked for is not there: the command line is wrong. Anything else is
+            // a data file with errors, as for a motion table.
+            let usage = matches!(
+                e,
+                reference::ReferenceError::NoColumn { .. } | reference::ReferenceError::TimeColumn
+            );
+            return if usage { EXIT_USAGE } else { EXIT_MODEL_ERROR };
         }
     };
     let prepared = match prepare(cx, &args.run) {
@@ -138,9 +147,13 @@ pub fn fit(cx: &Context, args: &FitArgs) -> u8 {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: `{}`: {e}", args.reference.display());
-            return EXIT_USAGE;
+            return EXIT_MODEL_ERROR;
         }
     };
+    if args.max_evaluations == 0 {
+        eprintln!("error: `--max-evaluations` must be at least 1");
+        return EXIT_USAGE;
+    }
     let output = setup.output;
     let scenario = Scenario {
         lowered,

@@ -7,63 +7,98 @@ use std::path::{Path, PathBuf};
 use crate::sema::loader::embedded_stdlib;
 use crate::sema::{LoadError, Loader};
 
-/// The largest file read into memory (model or data), so a wrong path to a huge file gives
-/// an error instead of exhausting memory.
-const MAX_READ_BYTES: u64 = 1 << 30;
+/// The largest data file (motion table, reference, hot-spot table, CSV column, shard)
+/// read into memory, so that a wrong path to a huge file gives an error instead of
+/// exhausting memory.
+pub const MAX_DATA_BYTES: u64 = 1 << 30;
 
-/// Reads files from disk.
+/// The largest model file read: one byte more than the parser takes, so that a larger file
+/// is reported by its size (E0106) without reading it all.
+const MAX_MODEL_READ_BYTES: u64 = crate::syntax::MAX_FILE_BYTES as u64 + 1;
+
+/// Reads files from disk, and remembers which: a command's outputs may not overwrite them.
 #[derive(Debug, Default)]
 pub struct FsLoader {
     /// `--stdlib DIR`, replacing the embedded stdlib.
     pub stdlib_dir: Option<PathBuf>,
+    /// Every file read so far, in order.
+    pub read: Vec<PathBuf>,
 }
 
 impl FsLoader {
     /// A loader using the given stdlib folder, or the embedded stdlib.
     pub fn new(stdlib_dir: Option<PathBuf>) -> FsLoader {
-        FsLoader { stdlib_dir }
+        FsLoader { stdlib_dir, read: Vec::new() }
+    }
+
+    fn read(&mut self, path: &Path, limit: u64) -> Result<Vec<u8>, LoadError> {
+        let bytes = read_file(path, limit)?;
+        self.read.push(path.to_path_buf());
+        Ok(bytes)
     }
 }
 
-/// Reads a whole file, refusing folders and files larger than the limit.
-pub fn read_file(path: &Path) -> Result<Vec<u8>, LoadError> {
-    let meta = std::fs::metadata(path).map_err(|e| match e.kind() {
+/// Reads a whole regular file of at most `limit` bytes. Folders, devices, FIFOs, sockets and
+/// symlink loops are refused at once, before anything is read (a FIFO would block for
+/// ever, `/dev/zero` never ends); the size the file system reports is checked first and
+/// the read itself stops one byte past the limit, so a file that grows, or one whose
+/// reported size is wrong, cannot make it read more. The buffer is reserved fallibly: too
+/// little memory is an error, not an abort.
+pub fn read_file(path: &Path, limit: u64) -> Result<Vec<u8>, LoadError> {
+    let unreadable = |e: std::io::Error| match e.kind() {
         std::io::ErrorKind::NotFound => LoadError::NotFound,
         _ => LoadError::Unreadable(e.to_string()),
+    };
+    let meta = std::fs::metadata(path).map_err(unreadable)?;
+    check_regular(&meta)?;
+    if meta.len() > limit {
+        return Err(LoadError::TooLarge { bytes: meta.len(), limit });
+    }
+    let file = std::fs::File::open(path).map_err(unreadable)?;
+    // The file opened may not be the one looked at (it was replaced in between).
+    check_regular(&file.metadata().map_err(unreadable)?)?;
+    let mut bytes = Vec::new();
+    let expected = usize::try_from(meta.len()).unwrap_or(usize::MAX);
+    bytes.try_reserve_exact(expected.saturating_add(1)).map_err(|_| {
+        LoadError::Unreadable(format!("there is not enough memory to read its {expected} bytes"))
     })?;
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(unreadable)?;
+    if bytes.len() as u64 > limit {
+        return Err(LoadError::TooLarge { bytes: bytes.len() as u64, limit });
+    }
+    Ok(bytes)
+}
+
+/// Refuses anything but a regular file.
+fn check_regular(meta: &std::fs::Metadata) -> Result<(), LoadError> {
     if meta.is_dir() {
         return Err(LoadError::Unreadable("it is a folder".into()));
     }
-    if meta.len() > MAX_READ_BYTES {
-        return Err(LoadError::Unreadable(format!("it is larger than {} GiB", MAX_READ_BYTES >> 30)));
+    if !meta.is_file() {
+        return Err(LoadError::Unreadable("it is not a regular file (a device, a FIFO or a socket)".into()));
     }
-    let mut bytes = Vec::with_capacity(meta.len() as usize);
-    std::fs::File::open(path)
-        .and_then(|mut f| f.read_to_end(&mut bytes))
-        .map_err(|e| LoadError::Unreadable(e.to_string()))?;
-    Ok(bytes)
+    Ok(())
 }
 
 impl Loader for FsLoader {
     fn stdlib(&mut self, relative: &str) -> Option<Vec<u8>> {
         match &self.stdlib_dir {
-            Some(dir) => read_file(&dir.join(relative)).ok(),
+            Some(dir) => self.read(&dir.join(relative), MAX_MODEL_READ_BYTES).ok(),
             None => embedded_stdlib(relative).map(|t| t.as_bytes().to_vec()),
         }
     }
 
     fn model_file(&mut self, path: &Path) -> Result<Vec<u8>, LoadError> {
-        read_file(path)
+        self.read(path, MAX_MODEL_READ_BYTES)
     }
 
     fn data_file(&mut self, path: &Path) -> Result<Vec<u8>, LoadError> {
-        read_file(path)
+        self.read(path, MAX_DATA_BYTES)
     }
 
     fn data_file_exists(&mut self, path: &Path) -> Result<(), LoadError> {
         match std::fs::metadata(path) {
-            Ok(m) if m.is_file() => Ok(()),
-            Ok(_) => Err(LoadError::Unreadable("it is not a file".into())),
+            Ok(m) => check_regular(&m),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(LoadError::NotFound),
             Err(e) => Err(LoadError::Unreadable(e.to_string())),
         }

@@ -1,5 +1,6 @@
-//! Ctrl-C: a run in progress stops at once with exit status 130, and results being written
-//! are either written whole or not at all.
+//! Ctrl-C, SIGTERM and SIGHUP (a closed terminal, a cluster's time limit) alike: a run in
+//! progress stops at once with exit status 130, and results being written are either
+//! written whole or not at all.
 //!
 //! Nothing is on disk while a scenario runs (results are written only after it ends), so an
 //! interrupt then simply ends the process. While a [`FileSet`](super::atomic::FileSet) is

@@ -45,9 +45,13 @@ pub struct Cli {
     /// Diagnostics one per line (`file:line:col: error[CODE]: message`).
     #[arg(long, global = true)]
     short: bool,
-    /// No progress bar and no `wrote FILE` notes on stderr (errors are still printed).
+    /// No progress bar and no `wrote FILE` notes on stderr (errors and warnings are still
+    /// printed).
     #[arg(short, long, global = true)]
     quiet: bool,
+    /// Do not print warnings (errors are still printed).
+    #[arg(long, global = true)]
+    no_warnings: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -220,7 +224,12 @@ pub fn main() -> ExitCode {
         }
     };
     interrupt::install();
-    let context = Context { stdlib: cli.stdlib.clone(), short: cli.short, quiet: cli.quiet };
+    let context = Context {
+        stdlib: cli.stdlib.clone(),
+        short: cli.short,
+        quiet: cli.quiet,
+        no_warnings: cli.no_warnings,
+    };
     let status = match cli.command {
         Command::Check { files, json } => check::check(&context, &files, json),
         Command::Emit { ast, ir, clif, file } => check::emit(&context, &file, ast, ir, clif),
@@ -265,4 +274,6 @@ pub struct Context {
     pub short: bool,
     /// `--quiet`.
     pub quiet: bool,
+    /// `--no-warnings`.
+    pub no_warnings: bool,
 }

@@ -7,7 +7,7 @@
 
 use std::path::PathBuf;
 
-use super::atomic::write_file;
+use super::atomic::{OutputPath, write_file};
 use super::fatigue::{MethodChoice, ResidueChoice, rainflow_options, run_fatigue};
 use super::run::{RunArgs, execute, prepare};
 use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
@@ -113,8 +113,16 @@ pub fn plot(cx: &Context, command: &PlotCommand) -> u8 {
     }
 }
 
-/// Checks the output path and size before any work: `Err` is the exit status.
-fn target(figure: &FigureArgs) -> Result<(Format, Option<(u32, u32)>), u8> {
+/// Where and how a figure is written: checked before any work.
+pub struct FigureTarget {
+    format: Format,
+    size: Option<(u32, u32)>,
+    output: OutputPath,
+}
+
+/// Checks the output's format, size and path (see [`OutputPath::check`]; `inputs` are the
+/// files the command reads) before any work: `Err` is the exit status.
+fn target(figure: &FigureArgs, inputs: &[PathBuf]) -> Result<FigureTarget, u8> {
     let name = figure.output.to_string_lossy();
     let Some(format) = Format::from_file_name(&name) else {
         eprintln!("error: `{name}`: the figure's file name must end in `.svg` or `.png`");
@@ -127,7 +135,11 @@ fn target(figure: &FigureArgs) -> Result<(Format, Option<(u32, u32)>), u8> {
             return Err(EXIT_USAGE);
         }
     };
-    Ok((format, size))
+    let output = OutputPath::check(&figure.output, inputs).map_err(|m| {
+        eprintln!("error: {m}");
+        EXIT_USAGE
+    })?;
+    Ok(FigureTarget { format, size, output })
 }
 
 /// Parses `1600x900`.
@@ -139,23 +151,19 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
 }
 
 /// Renders and writes a figure; the exit status.
-fn write_figure<F: Figure>(cx: &Context, figure: &F, args: &FigureArgs) -> u8 {
-    let (format, size) = match target(args) {
-        Ok(t) => t,
-        Err(status) => return status,
-    };
-    let bytes = match render(figure, format, size) {
+fn write_figure<F: Figure>(cx: &Context, figure: &F, target: &FigureTarget) -> u8 {
+    let bytes = match render(figure, target.format, target.size) {
         Ok(b) => b,
         Err(e) => {
             eprintln!("error: {e}");
             return EXIT_MODEL_ERROR;
         }
     };
-    if let Err(m) = write_file(&args.output, &bytes) {
+    if let Err(m) = write_file(&target.output, &bytes) {
         return super::interrupt::write_failed(&m);
     }
     if !cx.quiet {
-        eprintln!("wrote {}", args.output.display());
+        eprintln!("wrote {}", target.output.given.display());
     }
     0
 }
@@ -247,7 +255,7 @@ fn plot_run(
     to: &Option<String>,
     figure_args: &FigureArgs,
 ) -> u8 {
-    if let Err(status) = target(figure_args) {
+    if let Err(status) = target(figure_args, std::slice::from_ref(&args.file)) {
         return status;
     }
     let (from, to) = match (parse_time("--from", from), parse_time("--to", to)) {
@@ -256,6 +264,10 @@ fn plot_run(
     };
     let prepared = match prepare(cx, args) {
         Ok(p) => p,
+        Err(status) => return status,
+    };
+    let target = match target(figure_args, &prepared.inputs) {
+        Ok(t) => t,
         Err(status) => return status,
     };
     let system = &prepared.inner.lowered.system;
@@ -276,7 +288,7 @@ fn plot_run(
         (f, t) => Some((f.unwrap_or(0.0), t.unwrap_or(record.t_end))),
     };
     let title = figure_args.title.clone().unwrap_or_else(|| format!("{}: {}", system.name, names.join(", ")));
-    write_figure(cx, &time_history(&record, &names, title, window), figure_args)
+    write_figure(cx, &time_history(&record, &names, title, window), &target)
 }
 
 /// The material figure of a material written as in a fatigue block; `Err` is the message.
@@ -288,11 +300,12 @@ pub fn material_figure(cx: &Context, text: &str, title: Option<String>) -> Resul
 }
 
 fn plot_material(cx: &Context, text: &str, figure_args: &FigureArgs) -> u8 {
-    if let Err(status) = target(figure_args) {
-        return status;
-    }
+    let target = match target(figure_args, &[]) {
+        Ok(t) => t,
+        Err(status) => return status,
+    };
     match material_figure(cx, text, figure_args.title.clone()) {
-        Ok(figure) => write_figure(cx, &figure, figure_args),
+        Ok(figure) => write_figure(cx, &figure, &target),
         Err(rendered) => {
             eprint!("{rendered}");
             EXIT_MODEL_ERROR
@@ -308,9 +321,10 @@ fn plot_rainflow(
     options: &fatigue::RainflowOptions,
     figure_args: &FigureArgs,
 ) -> u8 {
-    if let Err(status) = target(figure_args) {
-        return status;
-    }
+    let target = match target(figure_args, &[file.to_path_buf()]) {
+        Ok(t) => t,
+        Err(status) => return status,
+    };
     if bins == 0 {
         eprintln!("error: `--bins` must be at least 1");
         return EXIT_USAGE;
@@ -321,9 +335,9 @@ fn plot_rainflow(
     }
     let values = match super::data::read_column(file, column) {
         Ok(v) => v,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_MODEL_ERROR;
+        Err(e) => {
+            eprintln!("error: {}", e.message());
+            return e.status();
         }
     };
     let cycles = match fatigue::rainflow(&values, options) {
@@ -338,7 +352,7 @@ fn plot_rainflow(
         format!("Rainflow cycles of {column} ({name})")
     });
     let figure = RainflowFigure { title, quantity: column.to_string(), cycles, bins };
-    write_figure(cx, &figure, figure_args)
+    write_figure(cx, &figure, &target)
 }
 
 /// The damage figure of evaluated fatigue blocks.
@@ -367,11 +381,16 @@ pub fn damage_figure(results: &[BlockResult], title: String) -> DamageFigure {
 }
 
 fn plot_fatigue(cx: &Context, args: &RunArgs, figure_args: &FigureArgs) -> u8 {
-    if let Err(status) = target(figure_args) {
+    if let Err(status) = target(figure_args, std::slice::from_ref(&args.file)) {
         return status;
     }
     let (prepared, results) = match run_fatigue(cx, args) {
         Ok(r) => r,
+        Err(status) => return status,
+    };
+    // Checked again with every file the run read (its tables): none may be replaced.
+    let target = match target(figure_args, &prepared.inputs) {
+        Ok(t) => t,
         Err(status) => return status,
     };
     let lowered = &prepared.inner.lowered;
@@ -379,5 +398,5 @@ fn plot_fatigue(cx: &Context, args: &RunArgs, figure_args: &FigureArgs) -> u8 {
         .title
         .clone()
         .unwrap_or_else(|| format!("{}: fatigue damage and life", lowered.system.name));
-    write_figure(cx, &damage_figure(&results, title), figure_args)
+    write_figure(cx, &damage_figure(&results, title), &target)
 }

@@ -4,30 +4,74 @@ use std::io::IsTerminal;
 
 use codespan_reporting::term::termcolor::{ColorChoice, StandardStream};
 
-use crate::diag::{self, Diagnostic, SourceMap, Style};
+use super::Context;
+use crate::diag::{self, Diagnostic, Severity, SourceMap, Style};
+
+/// The most diagnostics printed in full; the rest are counted (a file with thousands of the
+/// same mistake, on a line thousands of characters long, would otherwise print gigabytes).
+/// `stow check --json` lists them all.
+pub const MAX_PRINTED_DIAGNOSTICS: usize = 100;
 
 /// Whether colour may be used on stderr.
 pub fn stderr_color() -> bool {
     std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()) && std::io::stderr().is_terminal()
 }
 
-/// Prints diagnostics to stderr.
-pub fn print_diagnostics(sources: &SourceMap, diagnostics: &[Diagnostic], short: bool) {
-    if diagnostics.is_empty() {
+/// Prints diagnostics to stderr: at most [`MAX_PRINTED_DIAGNOSTICS`], then a count of the
+/// rest; without the warnings under `--no-warnings`. Control characters from the files
+/// (an escape sequence in a comment) are shown escaped, never sent to the terminal.
+pub fn print_diagnostics(cx: &Context, sources: &SourceMap, diagnostics: &[Diagnostic]) {
+    let shown: Vec<Diagnostic> = diagnostics
+        .iter()
+        .filter(|d| !(cx.no_warnings && d.severity() == Severity::Warning))
+        .cloned()
+        .collect();
+    if shown.is_empty() {
         return;
     }
-    if short {
-        eprint!("{}", diag::render(sources, diagnostics, Style::Short));
-        return;
-    }
-    if stderr_color() {
+    let (printed, rest) = shown.split_at(shown.len().min(MAX_PRINTED_DIAGNOSTICS));
+    let style = if cx.short { Style::Short } else { Style::Plain };
+    let mut done = false;
+    if !cx.short && stderr_color() && !printed.iter().any(|d| has_control_characters(sources, d)) {
         let stream = StandardStream::stderr(ColorChoice::Always);
         let mut lock = stream.lock();
-        if diag::emit_colored(sources, diagnostics, &mut lock).is_ok() {
-            return;
-        }
+        done = diag::emit_colored(sources, printed, &mut lock).is_ok();
     }
-    eprint!("{}", diag::render(sources, diagnostics, Style::Plain));
+    if !done {
+        eprint!("{}", escape_control(&diag::render(sources, printed, style)));
+    }
+    if !rest.is_empty() {
+        let errors = rest.iter().filter(|d| d.severity() == Severity::Error).count();
+        let warnings = rest.len() - errors;
+        eprintln!(
+            "... and {errors} more error{} and {warnings} more warning{} (the first {MAX_PRINTED_DIAGNOSTICS} are shown; `stow check --json` lists them all)",
+            if errors == 1 { "" } else { "s" },
+            if warnings == 1 { "" } else { "s" }
+        );
+    }
+}
+
+/// Whether a diagnostic's message or source lines hold control characters.
+fn has_control_characters(sources: &SourceMap, d: &Diagnostic) -> bool {
+    let text = &sources.file(d.span.file).text;
+    let control = |s: &str| s.chars().any(|c| c.is_control() && c != '\n' && c != '\t' && c != '\r');
+    control(&d.problem.message()) || control(text)
+}
+
+/// Text with every control character but line breaks and tabs written as `\u{1b}`.
+pub fn escape_control(text: &str) -> String {
+    if !text.chars().any(|c| c.is_control() && c != '\n' && c != '\t') {
+        return text.to_string();
+    }
+    text.chars()
+        .map(|c| {
+            if c.is_control() && c != '\n' && c != '\t' {
+                c.escape_unicode().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 /// Writes to stdout. A closed pipe (`stow run --json | head`) is not an error worth a panic:

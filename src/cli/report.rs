@@ -8,7 +8,7 @@
 
 use std::path::Path;
 
-use super::atomic::write_file;
+use super::atomic::{OutputPath, write_file};
 use super::fatigue::evaluate_fatigue;
 use super::fs::FsLoader;
 use super::plot::{damage_figure, time_history};
@@ -37,6 +37,13 @@ pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> u8 {
     let prepared = match prepare(cx, args) {
         Ok(p) => p,
         Err(status) => return status,
+    };
+    let target = match OutputPath::check(output, &prepared.inputs) {
+        Ok(t) => t,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_USAGE;
+        }
     };
     let Some(scenario) = checked_scenario(cx, args) else {
         eprintln!("error: `{}` could not be checked a second time", args.file.display());
@@ -78,7 +85,7 @@ pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> u8 {
         return EXIT_MODEL_ERROR;
     }
     let html = render_html(&page);
-    if let Err(m) = write_file(output, html.as_bytes()) {
+    if let Err(m) = write_file(&target, html.as_bytes()) {
         return super::interrupt::write_failed(&m);
     }
     if !cx.quiet {

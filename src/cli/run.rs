@@ -5,12 +5,12 @@ use std::path::{Path, PathBuf};
 
 use serde_json::{Map, Value as Json, json};
 
-use super::atomic::FileSet;
+use super::atomic::{FileSet, OutputPath, check_result_folder, create_result_folder};
 use super::fs::FsLoader;
 use super::render::{print_diagnostics, print_stdout};
 use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
+use crate::diag::SourceMap;
 use crate::diag::number as fmt_num;
-use crate::diag::{Diagnostic, SourceMap};
 use crate::ir::System;
 use crate::pipeline::{self, BackendKind, Preparation};
 use crate::run::{RunOptions, RunRecord, summarize};
@@ -51,6 +51,8 @@ pub struct Prepared {
     pub sources: SourceMap,
     /// The scenario and its motions.
     pub inner: pipeline::Prepared,
+    /// Every file read to prepare it (model, imports, tables): no output may replace one.
+    pub inputs: Vec<PathBuf>,
 }
 
 /// Parses `--set NAME=VALUE` arguments.
@@ -78,14 +80,24 @@ pub fn prepare(cx: &Context, args: &RunArgs) -> Result<Prepared, u8> {
     let mut loader = FsLoader::new(cx.stdlib.clone());
     let mut sources = SourceMap::new();
     let (preparation, diags) = pipeline::prepare(&args.file, &mut loader, &mut sources, &overrides);
-    print_diagnostics(&sources, &diags, cx.short);
+    print_diagnostics(cx, &sources, &diags);
     match preparation {
-        Preparation::Ready(inner) => Ok(Prepared { sources, inner: *inner }),
+        Preparation::Ready(inner) => Ok(Prepared { sources, inner: *inner, inputs: loader.read }),
         Preparation::Library => {
             eprintln!(
                 "error: `{}` is a library (models and materials only): there is nothing to run",
                 args.file.display()
             );
+            Err(EXIT_USAGE)
+        }
+        // Errors only of the command line (`--set` naming nothing, or a bad value there) are
+        // usage errors; any in the model or its data makes it a model error.
+        Preparation::Failed
+            if diags
+                .iter()
+                .filter(|d| d.severity() == crate::diag::Severity::Error)
+                .all(|d| d.problem.code().starts_with("E06")) =>
+        {
             Err(EXIT_USAGE)
         }
         Preparation::Failed => Err(EXIT_MODEL_ERROR),
@@ -130,20 +142,12 @@ pub fn execute(
     progress.finish();
     match result {
         Ok((record, _)) => {
-            let system = &prepared.inner.lowered.system;
-            let warnings: Vec<Diagnostic> = record
-                .non_finite
-                .iter()
-                .map(|n| {
-                    let (problem, span) = crate::run::explain_non_finite(system, &record, params, n);
-                    Diagnostic::new(problem, span)
-                })
-                .collect();
-            print_diagnostics(&prepared.sources, &warnings, cx.short);
+            let warnings = pipeline::run_warnings(&prepared.inner, &record, params);
+            print_diagnostics(cx, &prepared.sources, &warnings);
             Ok(record)
         }
         Err(d) => {
-            print_diagnostics(&prepared.sources, &[*d], cx.short);
+            print_diagnostics(cx, &prepared.sources, &[*d]);
             Err(EXIT_MODEL_ERROR)
         }
     }
@@ -155,6 +159,14 @@ pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, json: bool) -> u8 {
         Ok(p) => p,
         Err(status) => return status,
     };
+    // Where the results go is checked before the run, not after it.
+    let targets = match out.map(|dir| check_result_folder(dir, &RESULT_FILES, &prepared.inputs)).transpose() {
+        Ok(t) => t,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_USAGE;
+        }
+    };
     let system = &prepared.inner.lowered.system;
     let params = system.default_params();
     let record = match execute(cx, &prepared, args, &params, false) {
@@ -162,8 +174,8 @@ pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, json: bool) -> u8 {
         Err(status) => return status,
     };
     let summary = summary_json(system, &record, prepared.inner.compile_s);
-    if let Some(dir) = out
-        && let Err(m) = write_results(dir, system, &record, &summary)
+    if let (Some(dir), Some(targets)) = (out, &targets)
+        && let Err(m) = write_results(dir, targets, system, &record, &summary)
     {
         return super::interrupt::write_failed(&m);
     }
@@ -178,6 +190,9 @@ pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, json: bool) -> u8 {
     }
     0
 }
+
+/// The files `run --out DIR` writes, in the order they are put in place.
+pub const RESULT_FILES: [&str; 3] = ["timeseries.csv", "events.csv", "summary.json"];
 
 /// The summary as JSON.
 pub fn summary_json(system: &System, record: &RunRecord, compile_s: f64) -> Json {
@@ -334,12 +349,19 @@ pub fn events_csv(system: &System, record: &RunRecord) -> String {
     out
 }
 
-fn write_results(dir: &Path, system: &System, record: &RunRecord, summary: &Json) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create `{}`: {e}", dir.display()))?;
-    let mut set = FileSet::new();
-    set.add(&dir.join("timeseries.csv"), timeseries_csv(record).as_bytes())?;
-    set.add(&dir.join("events.csv"), events_csv(system, record).as_bytes())?;
+fn write_results(
+    dir: &Path,
+    targets: &[OutputPath],
+    system: &System,
+    record: &RunRecord,
+    summary: &Json,
+) -> Result<(), String> {
+    create_result_folder(dir)?;
     let text = serde_json::to_string_pretty(summary).map_err(|e| e.to_string())? + "\n";
-    set.add(&dir.join("summary.json"), text.as_bytes())?;
+    let contents = [timeseries_csv(record), events_csv(system, record), text];
+    let mut set = FileSet::new();
+    for (target, bytes) in targets.iter().zip(&contents) {
+        set.add(target, bytes.as_bytes())?;
+    }
     set.commit()
 }

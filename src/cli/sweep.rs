@@ -15,18 +15,27 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{Value as Json, json};
 
-use super::atomic::write_file;
+use super::atomic::{OutputPath, write_file};
 use super::render::print_stdout;
 use super::run::{BackendChoice, RunArgs, prepare, table, until};
 use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
 use crate::codegen::Jit;
 use crate::ir::Interpreter;
+use crate::motion::Motion;
 use crate::run::RunOptions;
+use crate::study::fingerprint::Fingerprint;
 use crate::study::reliability::Proportion;
 use crate::study::scenario::Scenario;
 use crate::study::spec;
 use crate::study::sweep::{self, Plan, Row, Shard};
-use crate::study::table::{self as sweep_table};
+use crate::study::table::{self as sweep_table, Study};
+
+/// The most worker threads `--jobs` takes.
+pub const MAX_JOBS: usize = 256;
+
+/// The most variants one `stow sweep` runs (its rows are held in memory until the CSV is
+/// written); a larger study is split with `--shard`.
+pub const MAX_VARIANTS_PER_RUN: usize = 1_000_000;
 
 /// The options of `stow sweep`.
 #[derive(Debug, Clone, clap::Args)]
@@ -45,15 +54,18 @@ pub struct SweepArgs {
     /// How many Monte Carlo variants.
     #[arg(long, value_name = "N")]
     pub samples: Option<usize>,
-    /// The Monte Carlo seed: variant i draws from the stream i of ChaCha20 seeded with it.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// Worker threads (default: the machine's cores).
+    /// The Monte Carlo seed: variant i draws from the stream i of ChaCha20 seeded with it
+    /// (default 1; a grid has no seed).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads, 1 to 256 (default: the machine's cores; never more than the
+    /// variants).
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
     /// Run only every N-th variant, starting at the I-th: I counts from 1 (`--shard 1/4` ..
     /// `--shard 4/4`, as a Slurm array `--array=1-4` numbers its tasks); join the shards'
-    /// files with `stow merge`.
+    /// files with `stow merge`. One run takes at most 1,000,000 variants: split a larger
+    /// study.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
     /// The CSV file to write.
@@ -92,6 +104,19 @@ pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
         eprintln!("error: `--samples` counts Monte Carlo variants: give the distributions with `--sample`");
         return EXIT_USAGE;
     }
+    if args.sample.is_empty() && args.seed.is_some() {
+        eprintln!("error: `--seed` seeds a Monte Carlo sample (`--sample`); a grid (`--vary`) draws nothing");
+        return EXIT_USAGE;
+    }
+    // A parameter both set and varied would be set for nothing: the sweep's value wins.
+    let varied =
+        args.vary.iter().chain(&args.sample).filter_map(|v| v.split_once('=').map(|(n, _)| n.trim()));
+    for name in varied {
+        if args.run.set.iter().any(|s| s.split_once('=').is_some_and(|(n, _)| n.trim() == name)) {
+            eprintln!("error: `{name}` is both set (`--set`) and varied: drop one");
+            return EXIT_USAGE;
+        }
+    }
     let shard = match args.shard.as_deref().map(Shard::parse).transpose() {
         Ok(s) => s.unwrap_or(Shard::ALL),
         Err(e) => {
@@ -100,8 +125,8 @@ pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
         }
     };
     let jobs = match args.jobs {
-        Some(0) => {
-            eprintln!("error: `--jobs` must be at least 1");
+        Some(n) if n == 0 || n > MAX_JOBS => {
+            eprintln!("error: `--jobs {n}`: the number of worker threads must be 1 to {MAX_JOBS}");
             return EXIT_USAGE;
         }
         Some(n) => n,
@@ -110,6 +135,13 @@ pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
     let prepared = match prepare(cx, &args.run) {
         Ok(p) => p,
         Err(status) => return status,
+    };
+    let target = match OutputPath::check(&args.out, &prepared.inputs) {
+        Ok(t) => t,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_USAGE;
+        }
     };
     let until = match until(&args.run) {
         Ok(u) => u,
@@ -123,7 +155,7 @@ pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
             .and_then(|a| Plan::grid(a).map_err(|e| e.to_string()))
     } else {
         spec::sample_axes(system, &args.sample).map_err(|e| e.to_string()).and_then(|a| {
-            Plan::monte_carlo(a, args.samples.unwrap_or(0), args.seed).map_err(|e| e.to_string())
+            Plan::monte_carlo(a, args.samples.unwrap_or(0), args.seed.unwrap_or(1)).map_err(|e| e.to_string())
         })
     };
     let plan = match plan {
@@ -133,7 +165,20 @@ pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
             return EXIT_USAGE;
         }
     };
+    // The rows of one run are held in memory until the file is written: a study larger than
+    // that is split across runs.
+    let in_this_run = plan.len().div_ceil(shard.count);
+    if in_this_run > MAX_VARIANTS_PER_RUN {
+        let shards = plan.len().div_ceil(MAX_VARIANTS_PER_RUN);
+        eprintln!(
+            "error: this run would have {in_this_run} of the study's {} variants; one `stow sweep` runs at most {MAX_VARIANTS_PER_RUN}: split it with `--shard I/{shards}` (or more shards) and join the files with `stow merge`",
+            plan.len()
+        );
+        return EXIT_USAGE;
+    }
     let variants: Vec<usize> = shard.variants(plan.len()).collect();
+    // More threads than variants would only wait.
+    let jobs = jobs.min(variants.len().max(1));
     let scenario = Scenario {
         lowered,
         motions: &prepared.inner.motions,
@@ -167,10 +212,10 @@ pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
         }
     };
     let header = sweep_table::header(&plan.targets(), &sweep::Columns::of(lowered));
-    let text = sweep_table::csv(&header, &rows);
-    if let Err(m) = write_file(&args.out, text.as_bytes()) {
-        eprintln!("error: {m}");
-        return EXIT_USAGE;
+    let study = Study { fingerprint: fingerprint(&prepared, args, &plan), variants: plan.len() };
+    let text = sweep_table::csv(&header, &rows, &study);
+    if let Err(m) = write_file(&target, text.as_bytes()) {
+        return super::interrupt::write_failed(&m);
     }
     report_failures(&rows);
     let reliability = sweep_table::reliability(&args.out.display().to_string(), &text).unwrap_or_default();
@@ -193,6 +238,34 @@ pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
         print_stdout(&summary.text());
     }
     if failed > 0 && failed == rows.len() { EXIT_MODEL_ERROR } else { 0 }
+}
+
+/// The study's fingerprint (see `study::fingerprint`): the model's sources, the overrides,
+/// `--until`, the hull motions and the plan. Not the shard, the jobs or the backend (both
+/// backends give the same bits), so every shard of one study has the same.
+fn fingerprint(prepared: &super::run::Prepared, args: &SweepArgs, plan: &Plan) -> String {
+    let mut f = Fingerprint::new();
+    for file in prepared.sources.files() {
+        f.add(file.name.as_bytes()).add(file.text.as_bytes());
+    }
+    for set in &args.run.set {
+        f.add(set.as_bytes());
+    }
+    f.add(args.run.until.as_deref().unwrap_or("").as_bytes());
+    for motion in &prepared.inner.motions {
+        match motion {
+            Motion::Stationary { g } => f.add(b"stationary").add_numbers(&[*g]),
+            Motion::Table(table) => {
+                f.add(b"table").add_numbers(table.times());
+                for row in table.rows() {
+                    f.add_numbers(row);
+                }
+                &mut f
+            }
+        };
+    }
+    f.add(format!("{plan:?}").as_bytes());
+    f.hex()
 }
 
 /// A bar on stderr when it is a terminal; hidden otherwise (logs, pipes, batch jobs).
@@ -336,9 +409,19 @@ fn reliability_json(reliability: &[(String, Proportion)]) -> Json {
 
 /// `stow merge`.
 pub fn merge(args: &MergeArgs) -> u8 {
+    let target = match OutputPath::check(&args.output, &args.files) {
+        Ok(t) => t,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_USAGE;
+        }
+    };
     let mut files = Vec::with_capacity(args.files.len());
     for path in &args.files {
-        match std::fs::read_to_string(path) {
+        let text = super::fs::read_file(path, super::fs::MAX_DATA_BYTES)
+            .map_err(|e| e.to_string())
+            .and_then(|b| String::from_utf8(b).map_err(|_| "it is not UTF-8 text".to_string()));
+        match text {
             Ok(text) => files.push((path.display().to_string(), text)),
             Err(e) => {
                 eprintln!("error: cannot read `{}`: {e}", path.display());
@@ -353,7 +436,7 @@ pub fn merge(args: &MergeArgs) -> u8 {
             return EXIT_MODEL_ERROR;
         }
     };
-    if let Err(m) = write_file(&args.output, merged.as_bytes()) {
+    if let Err(m) = write_file(&target, merged.as_bytes()) {
         eprintln!("error: {m}");
         return EXIT_USAGE;
     }

@@ -247,7 +247,7 @@ impl StrainLife {
     /// no cycle has, so that a bad input cannot pass for an infinite life.
     #[inline]
     pub fn life_from_strain_amplitude(&self, strain_amplitude: f64) -> f64 {
-        if !(strain_amplitude >= 0.0) {
+        if strain_amplitude.is_nan() || strain_amplitude < 0.0 {
             return f64::NAN;
         }
         if strain_amplitude == 0.0 {
@@ -264,7 +264,7 @@ impl StrainLife {
     /// mean stress `stress_mean` (Pa).
     #[inline]
     pub fn life_morrow(&self, strain_amplitude: f64, stress_mean: f64) -> f64 {
-        if !(strain_amplitude >= 0.0) || stress_mean.is_nan() {
+        if strain_amplitude.is_nan() || strain_amplitude < 0.0 || stress_mean.is_nan() {
             return f64::NAN;
         }
         if strain_amplitude == 0.0 {
@@ -296,7 +296,7 @@ impl StrainLife {
     /// amplitude.
     #[inline]
     pub fn life_swt(&self, stress_max: f64, strain_amplitude: f64) -> f64 {
-        if stress_max.is_nan() || !(strain_amplitude >= 0.0) {
+        if stress_max.is_nan() || strain_amplitude.is_nan() || strain_amplitude < 0.0 {
             return f64::NAN;
         }
         if !(stress_max > 0.0 && strain_amplitude > 0.0) {

@@ -70,7 +70,11 @@ pub(crate) fn convert(bytes: &[u8], name: &str, layout: &CanonicalLayout) -> Res
             .clone()
             .find(|&slot| parsed.columns[slot].is_none())
             .expect("some but not all alpha columns are present");
-        return Err(DataError::MissingColumn { name: name.to_string(), column: specs[missing].name.clone() });
+        return Err(DataError::MissingColumn {
+            name: name.to_string(),
+            column: specs[missing].name.clone(),
+            hint: Some("the `alpha` columns come as all three or none".into()),
+        });
     }
     let times = parsed.times();
     let channels = if present == 3 { 9 } else { 6 };

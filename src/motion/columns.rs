@@ -84,7 +84,18 @@ pub(crate) fn parse_columns(
     if headers.iter().all(|header| !header.is_empty() && header.parse::<f64>().is_ok()) {
         return Err(DataError::MissingHeader { name: name.to_string() });
     }
-    let positions = find_positions(name, &headers, requests)?;
+    let positions = find_positions(name, &headers, requests).map_err(|e| match e {
+        DataError::MissingColumn { name, column, .. } => {
+            // A header that is another column the layout reads is not a misspelling of this one.
+            let others: Vec<&str> = requests.iter().map(|r| r.spec.name.as_str()).collect();
+            let candidates = headers.iter().map(String::as_str).filter(|h| !others.contains(h));
+            let close = crate::diag::suggest(&column, candidates)
+                .map(|s| format!("did you mean `{s}`? (the names are matched exactly)"));
+            let hint = crate::data::csv::separator_hint(bytes).or(close);
+            DataError::MissingColumn { name, column, hint }
+        }
+        other => other,
+    })?;
     let rows = RowParser { bytes, name, width: headers.len(), requests, positions: &positions };
     let data_start = (reader.position().byte() as usize).min(bytes.len());
     let parsed = rows.parse_fast(data_start)?;
@@ -163,6 +174,7 @@ fn find_positions(
             return Err(DataError::MissingColumn {
                 name: name.to_string(),
                 column: request.spec.name.clone(),
+                hint: None,
             });
         }
         positions.push(first);

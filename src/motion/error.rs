@@ -40,6 +40,8 @@ pub enum DataError {
         name: String,
         /// The column name that was looked for.
         column: String,
+        /// What may be wrong (a close header, another separator), if anything.
+        hint: Option<String>,
     },
     /// A column the layout reads appears twice in the header row.
     DuplicateColumn {
@@ -248,8 +250,12 @@ impl fmt::Display for DataError {
                 "{name}: a header row naming the columns is required (the input is empty or its \
                  first line holds only numbers)"
             ),
-            DataError::MissingColumn { name, column } => {
-                write!(formatter, "{name}: the header row has no column named `{column}`")
+            DataError::MissingColumn { name, column, hint } => {
+                write!(formatter, "{name}: the header row has no column named `{column}`")?;
+                match hint {
+                    Some(h) => write!(formatter, "; {h}"),
+                    None => Ok(()),
+                }
             }
             DataError::DuplicateColumn { name, column, first_index, second_index } => write!(
                 formatter,

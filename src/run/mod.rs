@@ -162,6 +162,47 @@ impl<B: Backend> Observer for Recorder<'_, B> {
     }
 }
 
+/// The stability limit of the explicit integrator: its step is stable while `h ρ` is below
+/// about this (DOPRI5's stability region reaches about 3.3 along the negative real axis).
+const EXPLICIT_STABILITY: f64 = 3.3;
+
+/// Refuses, before the run, a model whose fastest motion (the spectral radius of its
+/// Jacobian at the start, estimated in the start's mode and with every contact closed) keeps
+/// the explicit integrator's step so small that the run would need more steps than the
+/// limit: an absurd damping or stiffness (`c = 1e300`), or days of simulated time on a
+/// stiff contact. Without this the run would only stop at the step limit, minutes later.
+fn check_stiffness<B: Backend>(
+    system: &System,
+    driven: &mut Driven<'_, B>,
+    y0: &[f64],
+    mode0: Mode,
+    t_end: f64,
+) -> Result<(), RunError> {
+    let closed = system.guards.iter().fold(mode0, |m, g| m | (1u64 << g.bit));
+    let rho = [mode0, closed]
+        .into_iter()
+        .map(|mode| solve::stiffness::spectral_radius(driven, 0.0, y0, mode))
+        .fold(0.0, f64::max);
+    let limit = Options::default().max_steps as f64;
+    let steps = t_end * rho / EXPLICIT_STABILITY;
+    // A right-hand side that is not finite at the start is the integrator's to report: it
+    // names the state and the time.
+    if steps > limit && rho.is_finite() {
+        return Err(RunError {
+            message: format!(
+                "the fastest motion of this model (about {} rad/s at the start, from its stiffest or most damped element on its lightest mass) keeps the explicit integrator's step below {} s: {} s would take about {} steps, more than the limit of {}; check the stiffnesses, dampings and masses, or shorten the run",
+                crate::diag::approx(rho),
+                crate::diag::approx(EXPLICIT_STABILITY / rho),
+                crate::diag::number(t_end),
+                crate::diag::approx(steps),
+                crate::diag::number(limit),
+            ),
+            span: Some(system.simulate.span),
+        });
+    }
+    Ok(())
+}
+
 /// Counts a non-finite sample of a column, keeping the state of the first (cold path).
 #[cold]
 fn note_non_finite(list: &mut Vec<NonFiniteOutput>, column: usize, t: f64, y: &[f64], u: &[f64], mode: Mode) {
@@ -214,16 +255,31 @@ pub fn explain_non_finite(
 /// The end time of a run: `--until`, else `simulate { until }`, where `end` is the end of the
 /// shortest motion table.
 pub fn end_time(system: &System, motions: &[Motion], options: &RunOptions) -> Result<f64, RunError> {
-    if let Some(t) = options.until {
-        return Ok(t);
-    }
-    match system.simulate.until {
-        Until::Time(t) => Ok(t),
-        Until::End => end_of_motion(motions).ok_or_else(|| RunError {
-            message: "`until = end` needs a vehicle whose motion is a table or a course".into(),
+    let end = end_of_motion(motions);
+    let t = match (options.until, system.simulate.until) {
+        (Some(t), _) | (None, Until::Time(t)) => t,
+        (None, Until::End) => {
+            return end.ok_or_else(|| RunError {
+                message: "`until = end` needs a vehicle whose motion is a table or a course".into(),
+                span: Some(system.simulate.span),
+            });
+        }
+    };
+    // Past the end of a table its last sample would be held: a motion nobody recorded.
+    // (The slack is the rounding of a table's last time.)
+    if let Some(end) = end
+        && t > end * (1.0 + 1e-12)
+    {
+        return Err(RunError {
+            message: format!(
+                "the run would go on to t = {} s, after the end of its motion at {} s; stop at `until = end`, or lengthen the motion with `repeat`",
+                crate::diag::number(t),
+                crate::diag::number(end)
+            ),
             span: Some(system.simulate.span),
-        }),
+        });
     }
+    Ok(t)
 }
 
 /// Runs the system with the given backend, motions (one per vehicle) and parameters.
@@ -262,7 +318,7 @@ pub fn simulate_with_progress<B: Backend>(
             "sampling {} s every {} s needs {} samples; the limit is {MAX_SAMPLES}: sample less often or shorten the run",
             crate::diag::number(t_end),
             crate::diag::number(dt),
-            crate::diag::number((t_end / dt).floor() + 1.0),
+            crate::diag::approx((t_end / dt).floor() + 1.0),
         ),
         span: Some(system.simulate.span),
     })?;
@@ -275,7 +331,7 @@ pub fn simulate_with_progress<B: Backend>(
                 "`max_step = {} s` over {} s needs at least {} steps; the limit is {step_limit}: raise `max_step` or shorten the run",
                 crate::diag::number(s.max_step),
                 crate::diag::number(t_end),
-                crate::diag::number(min_steps.ceil()),
+                crate::diag::approx(min_steps),
             ),
             span: Some(s.span),
         });
@@ -307,6 +363,7 @@ pub fn simulate_with_progress<B: Backend>(
     let breakpoints = breakpoints(motions);
     let bits: Vec<u32> = system.guards.iter().map(|g| g.bit).collect();
     let mut driven = Driven { backend: backend.clone(), inputs: Inputs::new(motions), params, bits };
+    check_stiffness(system, &mut driven, &y0, mode0, t_end)?;
     let record = RunRecord::new(system, &columns, count).ok_or_else(|| RunError {
         message: format!(
             "there is not enough memory for {count} samples of {} outputs ({} MB)",

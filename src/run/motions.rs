@@ -9,8 +9,8 @@ use crate::motion::{
     self, CHANNEL_NAMES, CanonicalLayout, ColumnSpec, ImuLayout, KinematicsLayout, Layout, Motion,
     ReadOptions, RoadClass, SpikeWarning,
 };
+use crate::sema::Loader;
 use crate::sema::scenario::{CourseSpec, MotionSpec, TableFormat, TableSpec};
-use crate::sema::{LoadError, Loader};
 
 /// A motion that could not be made.
 #[derive(Debug, Clone, PartialEq)]
@@ -80,14 +80,9 @@ fn spike_summary(file: &str, warnings: &[SpikeWarning]) -> Option<String> {
 
 fn read_table(spec: &TableSpec, loader: &mut dyn Loader) -> Result<(Motion, Vec<SpikeWarning>), MotionError> {
     let fail = |message: String| MotionError { message, span: spec.span };
-    let bytes = loader.data_file(&spec.path).map_err(|e| match e {
-        LoadError::NotFound => {
-            fail(format!("cannot read the motion table `{}`: no such file", spec.path.display()))
-        }
-        LoadError::Unreadable(r) => {
-            fail(format!("cannot read the motion table `{}`: {r}", spec.path.display()))
-        }
-    })?;
+    let bytes = loader
+        .data_file(&spec.path)
+        .map_err(|e| fail(format!("cannot read the motion table `{}`: {e}", spec.path.display())))?;
     let column = |channel: &str| {
         let name = spec.columns.iter().find(|(c, _)| c == channel).map_or(channel, |(_, n)| n.as_str());
         let scale = spec.units.iter().find(|(c, _)| c == channel).map_or(1.0, |(_, f)| *f);

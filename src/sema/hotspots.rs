@@ -3,7 +3,7 @@
 //! `NAME [UNIT]`. Values are returned in SI with their dimension; errors name the line and
 //! the column.
 
-use super::units::{self, Dim};
+use super::units::Dim;
 
 /// One location's unit stresses.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,7 +40,8 @@ pub fn parse(bytes: &[u8], file: &str) -> Result<Vec<HotspotRow>, String> {
         if columns.iter().any(|(n, _, _)| n == name) {
             return Err(format!("line 1, column {}: the column `{name}` appears twice", i + 1));
         }
-        let (factor, dim) = unit_of(unit).map_err(|m| format!("line 1, column {} (`{h}`): {m}", i + 1))?;
+        let (factor, dim) = crate::data::csv::unit_factor(unit)
+            .map_err(|m| format!("line 1, column {} (`{h}`): {m}", i + 1))?;
         columns.push((name.to_string(), factor, dim));
     }
     if columns.is_empty() {
@@ -77,37 +78,6 @@ pub fn parse(bytes: &[u8], file: &str) -> Result<Vec<HotspotRow>, String> {
         return Err(format!("the table `{file}` has no locations"));
     }
     Ok(rows)
-}
-
-/// The factor and dimension of a unit written as in a column header: `MPa/N`, `N*s/m`,
-/// `m/s^2`; empty for a plain number.
-fn unit_of(text: &str) -> Result<(f64, Dim), String> {
-    if text.is_empty() {
-        return Ok((1.0, Dim::NONE));
-    }
-    let mut factors = Vec::new();
-    let mut sign = 1;
-    let mut rest = text;
-    loop {
-        let end = rest.find(['*', '/']).unwrap_or(rest.len());
-        let part = rest[..end].trim();
-        let (name, power) = match part.split_once('^') {
-            Some((n, p)) => {
-                (n.trim(), p.trim().parse::<i32>().map_err(|_| format!("`{p}` is not a whole-number power"))?)
-            }
-            None => (part, 1),
-        };
-        if units::unit(name).is_none() {
-            return Err(format!("`{name}` is not a unit"));
-        }
-        factors.push((name.to_string(), sign * power));
-        if end == rest.len() {
-            break;
-        }
-        sign = if rest.as_bytes()[end] == b'/' { -1 } else { 1 };
-        rest = &rest[end + 1..];
-    }
-    units::resolve(&factors).map_err(|name| format!("`{name}` is not a unit"))
 }
 
 #[cfg(test)]

@@ -166,6 +166,7 @@ impl Checker<'_> {
         }
         self.check_scenario_completeness(root, &simulate);
         let simulate = simulate?;
+        self.param_names = self.params.iter().map(|p| p.name.clone()).collect();
         Some(Scenario {
             name,
             pool: std::mem::take(&mut self.pool),
@@ -320,7 +321,7 @@ impl Checker<'_> {
                 Value::Record(entries) => {
                     for (channel, value, vspan) in entries {
                         if !channel_names.contains(&channel.as_str()) {
-                            unknown_channel(self, "`columns`", &channel, vspan);
+                            unknown_channel(self, "columns", &channel, vspan);
                             continue;
                         }
                         match value {
@@ -344,7 +345,7 @@ impl Checker<'_> {
                 Value::Record(entries) => {
                     for (channel, value, vspan) in entries {
                         let Some(&(_, want)) = channels.iter().find(|(n, _)| *n == channel) else {
-                            unknown_channel(self, "`units`", &channel, vspan);
+                            unknown_channel(self, "units", &channel, vspan);
                             continue;
                         };
                         // A unit is written as a quantity of one: `1 gn`, `1 deg/s`, or a bare
@@ -448,10 +449,7 @@ impl Checker<'_> {
 
     fn check_data_file(&mut self, path: &Path, written: &str, span: Span) {
         if let Err(e) = self.loader.data_file_exists(path) {
-            let reason = match e {
-                super::LoadError::NotFound => "no such file".to_string(),
-                super::LoadError::Unreadable(r) => r,
-            };
+            let reason = e.to_string();
             let problem = Problem::MissingDataFile { path: written.to_string(), reason: reason.clone() };
             match self.purpose {
                 Purpose::Check => self.report(problem, span),
@@ -963,6 +961,12 @@ impl Checker<'_> {
         let rtol = positive("rtol", 1e-6, "`rtol`", Dim::NONE);
         let atol = positive("atol", 1e-9, "`atol`", Dim::NONE);
         let max_step = positive("max_step", f64::INFINITY, "`max_step`", Dim::TIME);
+        let rtol_span =
+            body.properties.iter().find(|p| p.name.name == "rtol").map_or(body.span, |p| p.value.span);
+        let atol_span =
+            body.properties.iter().find(|p| p.name.name == "atol").map_or(body.span, |p| p.value.span);
+        let rtol = rtol.and_then(|r| self.tolerance(r, "`rtol`", RTOL_RANGE, RTOL_WARN, rtol_span));
+        let atol = atol.and_then(|a| self.tolerance(a, "`atol`", ATOL_RANGE, ATOL_WARN, atol_span));
         Some(Simulate {
             until: until?,
             sample_dt: sample_dt?,
@@ -971,6 +975,36 @@ impl Checker<'_> {
             max_step: max_step?,
             span: body.span,
         })
+    }
+
+    /// A tolerance inside the range the integrator can honour (refused outside it), with a
+    /// warning above the value where results stop being trustworthy (a loose tolerance lets
+    /// an impact create energy).
+    fn tolerance(
+        &mut self,
+        value: f64,
+        what: &str,
+        range: (f64, f64),
+        warn_above: f64,
+        span: Span,
+    ) -> Option<f64> {
+        let shown = crate::diag::number(value);
+        if !(range.0..=range.1).contains(&value) {
+            let range = if what == "`rtol`" { "[1e-13, 0.1]" } else { "(0, 1e-3]" };
+            self.report(Problem::OutsideRange { what: what.into(), value: shown, range }, span);
+            return None;
+        }
+        if value > warn_above {
+            self.report(
+                Problem::LooseTolerance {
+                    what: what.into(),
+                    value: shown,
+                    limit: crate::diag::number(warn_above),
+                },
+                span,
+            );
+        }
+        Some(value)
     }
 
     fn positive_const(&mut self, v: &Value, span: Span, what: &'static str, dim: Dim) -> Option<f64> {
@@ -986,7 +1020,7 @@ impl Checker<'_> {
     /// the life it is meant to make safe).
     fn safety_factor(&mut self, v: &Value, span: Span) -> Option<f64> {
         let x = self.const_number(v, span, "a safety factor", Some(Dim::NONE))?;
-        if !(x >= 1.0) {
+        if x.is_nan() || x < 1.0 {
             let value = crate::diag::number(x);
             self.report(
                 Problem::OutsideRange { what: "a safety factor".into(), value, range: "[1, inf)" },
@@ -1171,10 +1205,7 @@ impl Checker<'_> {
         let bytes = match self.loader.data_file(&path) {
             Ok(b) => b,
             Err(e) => {
-                let reason = match e {
-                    super::LoadError::NotFound => "no such file".to_string(),
-                    super::LoadError::Unreadable(r) => r,
-                };
+                let reason = e.to_string();
                 // As for a motion table: `check` goes on without it (the block is left out).
                 let problem = match self.purpose {
                     Purpose::Check => Problem::MissingDataFile { path: written, reason },
@@ -1459,3 +1490,15 @@ fn table_channels(format: TableFormat) -> Vec<(&'static str, Dim)> {
         }
     }
 }
+
+/// The relative tolerances the integrator takes: below 1e-13 the step size underflows
+/// against double precision; above 0.1 the result is not a solution.
+pub const RTOL_RANGE: (f64, f64) = (1e-13, 0.1);
+/// Relative tolerances above this are warned about (W0416).
+pub const RTOL_WARN: f64 = 1e-3;
+/// The absolute tolerances (m for heights, m/s for velocities) the integrator takes: above
+/// 1 mm a contact's whole deflection is within it.
+pub const ATOL_RANGE: (f64, f64) = (0.0, 1e-3);
+/// Absolute tolerances above this are warned about (W0416): 10 µm, a few percent of a
+/// typical cargo's static deflection on its contact.
+pub const ATOL_WARN: f64 = 1e-5;

@@ -19,8 +19,31 @@ pub const STDLIB: &[(&str, &str)] = &[
 pub enum LoadError {
     /// There is no such file.
     NotFound,
-    /// It exists but could not be read.
+    /// It exists but could not be read (a folder, a device, a FIFO, a symlink loop, no
+    /// permission): why.
     Unreadable(String),
+    /// It is larger than the limit for its kind, bytes.
+    TooLarge {
+        /// Its size, or at least how much was read of it.
+        bytes: u64,
+        /// The limit.
+        limit: u64,
+    },
+}
+
+impl std::fmt::Display for LoadError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LoadError::NotFound => f.write_str("no such file"),
+            LoadError::Unreadable(reason) => f.write_str(reason),
+            LoadError::TooLarge { bytes, limit } => write!(
+                f,
+                "it is {:.1} MiB, more than the {:.0} MiB a file of this kind may have",
+                *bytes as f64 / (1u64 << 20) as f64,
+                *limit as f64 / (1u64 << 20) as f64
+            ),
+        }
+    }
 }
 
 /// Supplies the files a compilation needs.

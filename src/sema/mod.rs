@@ -83,6 +83,11 @@ pub fn check(
     checker.report_unused_overrides();
     let definitions = checker.definition_problems.clone();
     checker.diags.drop_repeats_of(definitions);
+    // A model or function the failed import would have defined is unknown because of it: one
+    // mistake, reported once, at the `use`.
+    if checker.failed_imports {
+        checker.diags.retain(|d| !matches!(d.problem, Problem::UnknownFunction { .. }));
+    }
     let has_errors = checker.diags.has_errors();
     let diags = std::mem::take(&mut checker.diags);
     (if has_errors { None } else { result }, diags)
@@ -168,6 +173,11 @@ pub(crate) struct Checker<'a> {
     constraints: Vec<scenario::Constraint>,
     /// The diagnostics found by checking the root file's definitions on their own.
     definition_problems: std::ops::Range<usize>,
+    /// The names of the scenario's parameters, kept for messages after the scenario took them.
+    param_names: Vec<String>,
+    /// Whether an import could not be loaded: the names it would have defined are then
+    /// unknown, which is not a mistake of its own.
+    failed_imports: bool,
     /// Names in the scope currently being checked, for suggestions.
     current_scope_names: Vec<String>,
     /// Folders of the files being checked, innermost last (data paths are relative to them).
@@ -204,6 +214,8 @@ impl<'a> Checker<'a> {
             cargos: Vec::new(),
             constraints: Vec::new(),
             definition_problems: 0..0,
+            failed_imports: false,
+            param_names: Vec::new(),
             current_scope_names: Vec::new(),
             base_dirs: Vec::new(),
         }
@@ -256,14 +268,14 @@ impl<'a> Checker<'a> {
                 // A missing root file is a usage error, reported by the caller as such; here it
                 // still needs a place: an empty file of that name.
                 let file = self.sources.add(display, "");
-                let reason = match e {
-                    LoadError::NotFound => "no such file".to_string(),
-                    LoadError::Unreadable(r) => r,
+                let problem = match e {
+                    LoadError::TooLarge { bytes, limit } => Problem::FileTooLarge {
+                        bytes: usize::try_from(bytes).unwrap_or(usize::MAX),
+                        limit: usize::try_from(limit.saturating_sub(1)).unwrap_or(usize::MAX),
+                    },
+                    other => Problem::UnreadableFile { path: display.to_string(), reason: other.to_string() },
                 };
-                self.report(
-                    Problem::UnreadableFile { path: display.to_string(), reason },
-                    Span::new(file, 0..0),
-                );
+                self.report(problem, Span::new(file, 0..0));
                 None
             }
         }
@@ -295,10 +307,18 @@ impl<'a> Checker<'a> {
                         let next_dir = local.parent().map(Path::to_path_buf).unwrap_or_default();
                         (local.display().to_string(), bytes, next_dir)
                     }
-                    Err(_) => {
+                    Err(LoadError::NotFound) => {
                         let searched =
                             vec![format!("`<stdlib>/{relative}`"), format!("`{}`", local.display())];
                         self.report(Problem::UnknownImport { path: module, searched }, item.span);
+                        self.failed_imports = true;
+                        continue;
+                    }
+                    // It is there but cannot be used (a folder, a device, too large): say so.
+                    Err(e) => {
+                        let path = local.display().to_string();
+                        self.report(Problem::UnreadableFile { path, reason: e.to_string() }, item.span);
+                        self.failed_imports = true;
                         continue;
                     }
                 }
@@ -483,12 +503,17 @@ impl<'a> Checker<'a> {
         if unused.is_empty() {
             return;
         }
-        let names: Vec<String> = self.params.iter().map(|p| p.name.clone()).collect();
+        // The scenario has taken the parameters by now: their names were kept.
+        let names: Vec<String> = if self.params.is_empty() {
+            self.param_names.clone()
+        } else {
+            self.params.iter().map(|p| p.name.clone()).collect()
+        };
         for o in unused {
             let file = self.sources.add(format!("--set {}", o.name), format!("{}={}", o.name, o.value));
             let suggestion = crate::diag::suggest(&o.name, names.iter().map(String::as_str));
             self.report(
-                Problem::UnknownSetTarget { name: o.name.clone(), suggestion },
+                Problem::UnknownSetTarget { name: o.name.clone(), suggestion, known: names.clone() },
                 Span::new(file, 0..o.name.len()),
             );
         }

@@ -324,6 +324,10 @@ impl Checker<'_> {
             }
         }
         let mut iterations = 0;
+        // The names offered as suggestions: the model's parameters, then each name as an
+        // element binds it (recomputing them from the scope for every element made a model
+        // of many named particles take quadratic time).
+        self.current_scope_names = scope.names().into_iter().map(String::from).collect();
         self.elaborate(cargo_index, &model.body, &mut scope, false, &mut iterations);
     }
 
@@ -374,6 +378,19 @@ impl Checker<'_> {
                 self.report(problem, span);
                 Value::Error
             }
+            // A bare word for a number (`nan`, `inf`, a typo): it would be looked up where the
+            // parameter is used, deep in a library model, as an unknown name.
+            (Value::Num { .. }, Value::Symbol(word)) => {
+                let problem = Problem::BadSetValue {
+                    name: o.name.clone(),
+                    message: format!(
+                        "`{word}` is not a number: give a finite value with its unit, as its default has ({})",
+                        found_text(&original)
+                    ),
+                };
+                self.report(problem, span);
+                Value::Error
+            }
             _ => new,
         }
     }
@@ -388,7 +405,6 @@ impl Checker<'_> {
         iterations: &mut usize,
     ) {
         for element in body {
-            self.current_scope_names = scope.names().into_iter().map(String::from).collect();
             match &element.kind {
                 ElementKind::Particle { name, len, body } => {
                     if in_loop {
@@ -468,7 +484,9 @@ impl Checker<'_> {
                 }
                 ElementKind::Let { name, value } => {
                     let v = self.eval(scope, value);
-                    if !scope.bind(&name.name, v) {
+                    if scope.bind(&name.name, v) {
+                        self.current_scope_names.push(name.name.clone());
+                    } else {
                         self.report(Problem::Duplicate { kind: "name", name: name.name.clone() }, name.span);
                     }
                 }
@@ -491,12 +509,15 @@ impl Checker<'_> {
                     }
                     *iterations += count;
                     let errors_before = self.diags.error_count();
+                    let names_before = self.current_scope_names.len();
                     for i in lo_i..hi_i {
                         scope.push();
                         let value = Value::num(self.pool.constant(i as f64, var.span), Dim::NONE);
                         scope.bind(&var.name, value);
+                        self.current_scope_names.push(var.name.clone());
                         self.elaborate(c, body, scope, true, iterations);
                         scope.pop();
+                        self.current_scope_names.truncate(names_before);
                         // One mistake in a loop body is one mistake, not one per iteration.
                         if self.diags.error_count() > errors_before {
                             break;
@@ -572,6 +593,7 @@ impl Checker<'_> {
             self.report(Problem::Duplicate { kind: "name", name: name.name.clone() }, name.span);
             return;
         }
+        self.current_scope_names.push(name.name.clone());
         match count {
             None => {
                 self.cargos[c].particles.push(Particle { name: name.name.clone(), mass, span: name.span })
@@ -721,7 +743,9 @@ impl Checker<'_> {
             restitution: restitution.unwrap_or(placeholder),
             span,
         });
-        if !scope.bind(&name.name, Value::Ref(Ref::Contact { cargo: c, index })) {
+        if scope.bind(&name.name, Value::Ref(Ref::Contact { cargo: c, index })) {
+            self.current_scope_names.push(name.name.clone());
+        } else {
             self.report(Problem::Duplicate { kind: "name", name: name.name.clone() }, name.span);
         }
     }

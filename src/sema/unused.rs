@@ -36,15 +36,15 @@ pub(super) fn unused_parameters(file: &File) -> Vec<(String, Span)> {
     }
     // A name declared twice is an error of its own (E0202); which of the two a use meant
     // is not this pass's to say.
-    let top_level: Vec<&str> = file
-        .items
-        .iter()
-        .filter_map(|item| match &item.kind {
-            ItemKind::Param { name, .. } => Some(name.name.as_str()),
-            _ => None,
-        })
-        .collect();
-    let declared_once = |name: &str| top_level.iter().filter(|n| **n == name).count() == 1;
+    // Counted once, in a map: counting by a scan per parameter made a file of many
+    // parameters take quadratic time.
+    let mut declared: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+    for item in &file.items {
+        if let ItemKind::Param { name, .. } = &item.kind {
+            *declared.entry(name.name.as_str()).or_default() += 1;
+        }
+    }
+    let declared_once = |name: &str| declared.get(name) == Some(&1);
     for item in &file.items {
         match &item.kind {
             ItemKind::Param { name, .. } if !declared_once(&name.name) => {}

@@ -176,6 +176,7 @@ mod grid;
 mod integrator;
 mod observer;
 mod options;
+pub mod stiffness;
 mod system;
 mod workspace;
 

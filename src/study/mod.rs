@@ -14,6 +14,7 @@
 //! scenario is compiled once by the caller; every evaluation only changes the parameter
 //! vector.
 
+pub mod fingerprint;
 pub mod fit;
 pub mod reference;
 pub mod reliability;

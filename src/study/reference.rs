@@ -4,12 +4,16 @@
 //! logger.
 //!
 //! A column is found by its whole header or by the header's name before a ` [unit]` suffix
-//! (`contact` finds `contact [N]`); the unit, when there is one, is returned for the caller
-//! to convert. Times must increase strictly; values must be finite. Text in, values out.
+//! (`contact` finds `contact [N]`), as every reader finds one (`data::csv`); the unit, when
+//! there is one, is returned for the caller to convert. The time column's unit is honoured
+//! (`t [ms]`; seconds without one). Times must increase strictly; values must be finite.
+//! Text in, values out.
 
 use std::fmt;
 
 use super::signal::Series;
+use crate::data::csv::{Header, factor_to, find_column, line_of_record};
+use crate::sema::units::Dim;
 
 /// A reference signal as read.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,12 +34,17 @@ pub enum ReferenceError {
         /// Why.
         reason: String,
     },
-    /// No column of that name.
+    /// No column of that name (or two).
     NoColumn {
-        /// The name asked for.
-        name: String,
-        /// The columns there are.
-        columns: Vec<String>,
+        /// Why, with the columns there are.
+        reason: String,
+    },
+    /// The time column's unit is not a time.
+    TimeUnit {
+        /// The time column's header.
+        header: String,
+        /// Why.
+        reason: String,
     },
     /// The named column is the time column.
     TimeColumn,
@@ -68,8 +77,9 @@ impl fmt::Display for ReferenceError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ReferenceError::Csv { reason } => write!(f, "not a CSV table: {reason}"),
-            ReferenceError::NoColumn { name, columns } => {
-                write!(f, "no column `{name}`; the columns are: {}", columns.join(", "))
+            ReferenceError::NoColumn { reason } => f.write_str(reason),
+            ReferenceError::TimeUnit { header, reason } => {
+                write!(f, "the first column `{header}` must be the time: {reason}")
             }
             ReferenceError::TimeColumn => write!(f, "the first column is the time; name a signal column"),
             ReferenceError::Number { line, column, text } => {
@@ -88,52 +98,55 @@ impl fmt::Display for ReferenceError {
     }
 }
 
-/// The name of a header without its ` [unit]`, and the unit.
-pub fn split_header(header: &str) -> (&str, Option<&str>) {
-    let h = header.trim();
-    match h.strip_suffix(']').and_then(|rest| rest.rsplit_once('[')) {
-        Some((name, unit)) => (name.trim_end(), Some(unit.trim())),
-        None => (h, None),
-    }
-}
+pub use crate::data::csv::split_header;
 
-/// Reads the column `column` of a reference CSV.
+/// Reads the column `column` of a reference CSV. Its times are converted to seconds by the
+/// time column's unit (`t [ms]`); the signal's unit is returned for the caller to convert.
 pub fn read(text: &str, column: &str) -> Result<ReferenceColumn, ReferenceError> {
+    let bytes = text.as_bytes();
     let mut reader =
-        csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(text.as_bytes());
-    let headers: Vec<String> = reader
+        csv::ReaderBuilder::new().has_headers(true).flexible(true).trim(csv::Trim::All).from_reader(bytes);
+    let headers: Vec<Header> = reader
         .headers()
         .map_err(|e| ReferenceError::Csv { reason: e.to_string() })?
         .iter()
-        .map(str::to_string)
+        .map(Header::parse)
         .collect();
-    let wanted = column.trim();
-    let index = headers
-        .iter()
-        .position(|h| h == wanted)
-        .or_else(|| headers.iter().position(|h| split_header(h).0 == wanted))
-        .ok_or_else(|| ReferenceError::NoColumn { name: wanted.to_string(), columns: headers.clone() })?;
+    let index = find_column(&headers, column, bytes)
+        .map_err(|e| ReferenceError::NoColumn { reason: e.to_string() })?;
     if index == 0 {
         return Err(ReferenceError::TimeColumn);
     }
-    let header = headers[index].clone();
-    let unit = split_header(&header).1.map(str::to_string);
+    let time_scale = factor_to(headers[0].unit.as_deref(), Dim::TIME)
+        .map_err(|reason| ReferenceError::TimeUnit { header: headers[0].text.clone(), reason })?;
+    let header = headers[index].text.clone();
+    let unit = headers[index].unit.clone();
     let (mut times, mut values) = (Vec::new(), Vec::new());
-    for (i, record) in reader.records().enumerate() {
-        let line = i + 2;
+    for record in reader.records() {
         let record = record.map_err(|e| ReferenceError::Csv { reason: e.to_string() })?;
+        // Found only for a message: a scan per row would take quadratic time.
+        let line = || record.position().map_or(0, |p| line_of_record(bytes, p.byte() as usize));
+        if record.len() != headers.len() {
+            let reason =
+                format!("line {}: {} cells, but the header row has {}", line(), record.len(), headers.len());
+            return Err(ReferenceError::Csv { reason });
+        }
         let number = |c: usize| -> Result<f64, ReferenceError> {
             let text = record.get(c).unwrap_or("");
             match text.parse::<f64>() {
                 Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(ReferenceError::Number { line, column: headers[c].clone(), text: text.to_string() }),
+                _ => Err(ReferenceError::Number {
+                    line: line(),
+                    column: headers[c].text.clone(),
+                    text: text.to_string(),
+                }),
             }
         };
-        let (t, v) = (number(0)?, number(index)?);
+        let (t, v) = (number(0)? * time_scale, number(index)?);
         if let Some(&before) = times.last()
             && t <= before
         {
-            return Err(ReferenceError::Time { line, time: t, before });
+            return Err(ReferenceError::Time { line: line(), time: t, before });
         }
         times.push(t);
         values.push(v);
@@ -168,6 +181,9 @@ mod tests {
             ReferenceError::Number { line: 3, column: "contact [N]".into(), text: "x".into() }
         );
         assert!(matches!(read(text, "force").unwrap_err(), ReferenceError::NoColumn { .. }));
+        let ms = read("t [ms],f\n0,1\n2.5,2\n", "f").unwrap();
+        assert_eq!(ms.series.times, vec![0.0, 0.0025]);
+        assert!(matches!(read("t [kg],f\n0,1\n1,2\n", "f").unwrap_err(), ReferenceError::TimeUnit { .. }));
         assert_eq!(read(text, "t").unwrap_err(), ReferenceError::TimeColumn);
         let backwards = "t,f\n0,1\n0.002,1\n0.001,1\n";
         assert_eq!(

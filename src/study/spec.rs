@@ -233,6 +233,16 @@ pub fn grid_axis(system: &System, spec: &str) -> Result<GridAxis, SpecError> {
         _ => return Err(SpecError::Count { name: t.name.clone(), text: count_text.trim().into() }),
     };
     let values = if count == 1 {
+        // One value is a range of one point: `LO..HI:1` with two ends would drop `HI`
+        // unseen.
+        if lo != hi {
+            return Err(SpecError::Range {
+                name: t.name.clone(),
+                reason: format!(
+                    "one value (`:1`) needs equal ends, not {lo} and {hi}; give a count of 2 or more"
+                ),
+            });
+        }
         vec![lo]
     } else {
         // The last value is `hi` exactly, not `lo + (hi - lo)` rounded.

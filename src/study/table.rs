@@ -5,19 +5,32 @@
 //! `NAME [unit]` (SI); per visible output `NAME.max [unit]` and `NAME.rms [unit]`; per
 //! contact and event kind the count `CONTACT.touchdown` and `CONTACT.lift_off`; per
 //! fatigue case `BLOCK.CASE.damage` (per duty cycle) and
-//! `BLOCK.CASE.life [duty cycles]`; last `error`, empty unless the variant failed (then its
-//! measures are empty). Numbers are written in Rust's shortest form that reads back to the
-//! same bits (`inf` for an infinite life), so equal runs give equal bytes.
+//! `BLOCK.CASE.life [duty cycles]`; then `error`, empty unless the variant failed (then its
+//! measures are empty); last `study`, the study's fingerprint (see `fingerprint`), and
+//! `variants`, how many the whole study has, the same in every row. Numbers are written in
+//! the shortest form that reads back to the same bits, in exponent form when very large or
+//! small (`1.1e41`, `inf` for an infinite life), so equal runs give equal bytes.
 //!
-//! Merging checks that every shard has the same header, that no variant appears twice, and
-//! that the variants are `0 .. n` without a gap, then writes the rows in variant order.
-//! Text in, text out: reading and writing the files is the caller's.
+//! Merging checks that every shard has the same header and study and study size, that no
+//! variant appears twice, that the variants are `0 .. variants` without a gap (the last
+//! shard too), and that every cell is what its column holds (numbers, whole counts, measures
+//! empty exactly when the row has an error), then writes the rows in variant order. Text in,
+//! text out: reading and writing the files is the caller's.
 
 use std::fmt;
 
 use super::reliability::{Proportion, failure_probability};
 use super::spec::Target;
 use super::sweep::{Columns, EVENT_KINDS, Row};
+
+/// What every row of a study carries: its fingerprint and its size.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Study {
+    /// The fingerprint, 16 hexadecimal digits.
+    pub fingerprint: String,
+    /// The number of variants of the whole study (all shards).
+    pub variants: usize,
+}
 
 /// The header of a sweep's CSV.
 pub fn header(targets: &[&Target], columns: &Columns) -> Vec<String> {
@@ -39,32 +52,41 @@ pub fn header(targets: &[&Target], columns: &Columns) -> Vec<String> {
         h.push(format!("{case}.life [duty cycles]"));
     }
     h.push("error".into());
+    h.push("study".into());
+    h.push("variants".into());
     h
 }
 
+/// A number as the CSV writes it: see the module docs.
+fn number(v: f64) -> String {
+    crate::diag::number(v)
+}
+
 /// The fields of one row.
-pub fn fields(row: &Row, width: usize) -> Vec<String> {
+pub fn fields(row: &Row, width: usize, study: &Study) -> Vec<String> {
     let mut f = Vec::with_capacity(width);
     f.push(row.variant.to_string());
-    f.extend(row.values.iter().map(|v| v.to_string()));
+    f.extend(row.values.iter().map(|&v| number(v)));
     match &row.outcome {
         Ok(m) => {
-            for (max, rms) in &m.outputs {
-                f.push(max.to_string());
-                f.push(rms.to_string());
+            for &(max, rms) in &m.outputs {
+                f.push(number(max));
+                f.push(number(rms));
             }
             f.extend(m.events.iter().map(|c| c.to_string()));
-            for (damage, life) in &m.fatigue {
-                f.push(damage.to_string());
-                f.push(life.to_string());
+            for &(damage, life) in &m.fatigue {
+                f.push(number(damage));
+                f.push(number(life));
             }
             f.push(String::new());
         }
         Err(message) => {
-            f.resize(width.saturating_sub(1).max(f.len()), String::new());
+            f.resize(width.saturating_sub(3).max(f.len()), String::new());
             f.push(message.clone());
         }
     }
+    f.push(study.fingerprint.clone());
+    f.push(study.variants.to_string());
     f
 }
 
@@ -80,8 +102,8 @@ fn write_records<'a>(records: impl Iterator<Item = Vec<&'a str>>) -> String {
 }
 
 /// The CSV of a sweep's rows.
-pub fn csv(header: &[String], rows: &[Row]) -> String {
-    let bodies: Vec<Vec<String>> = rows.iter().map(|r| fields(r, header.len())).collect();
+pub fn csv(header: &[String], rows: &[Row], study: &Study) -> String {
+    let bodies: Vec<Vec<String>> = rows.iter().map(|r| fields(r, header.len(), study)).collect();
     write_records(
         std::iter::once(header.iter().map(String::as_str).collect())
             .chain(bodies.iter().map(|b| b.iter().map(String::as_str).collect())),
@@ -136,6 +158,22 @@ pub enum MergeError {
         /// And again.
         second: String,
     },
+    /// Two files are of different studies (another model, plan, seed, size, overrides or
+    /// motion), or of another size.
+    Study {
+        /// The file that differs.
+        file: String,
+        /// Its line.
+        line: usize,
+        /// The first file.
+        first: String,
+        /// What differs.
+        what: &'static str,
+        /// The first file's value.
+        expected: String,
+        /// This file's.
+        found: String,
+    },
     /// Variants are missing.
     Missing {
         /// The first few missing.
@@ -160,6 +198,10 @@ impl fmt::Display for MergeError {
                 "`{file}` is from another study than `{first}`: column {column} is `{found}`, not `{expected}`"
             ),
             MergeError::Row { file, line, reason } => write!(f, "`{file}` line {line}: {reason}"),
+            MergeError::Study { file, line, first, what, expected, found } => write!(
+                f,
+                "`{file}` line {line} is from another study than `{first}`: its {what} is `{found}`, not `{expected}` (the model, the plan, the seed, the overrides or the motion differ)"
+            ),
             MergeError::Duplicate { variant, first, second } => {
                 write!(
                     f,
@@ -169,9 +211,10 @@ impl fmt::Display for MergeError {
             MergeError::Missing { variants, count, found } => {
                 let list: Vec<String> = variants.iter().map(|v| v.to_string()).collect();
                 let more = if *count > variants.len() { ", ..." } else { "" };
+                let (s, are) = if *count == 1 { ("", "is") } else { ("s", "are") };
                 write!(
                     f,
-                    "{count} variants are missing (found {found} rows): {}{more}; a shard was left out",
+                    "{count} variant{s} of the study {are} missing (found {found} rows): {}{more}; a shard was left out",
                     list.join(", ")
                 )
             }
@@ -182,12 +225,62 @@ impl fmt::Display for MergeError {
 /// A file's header and rows, checked.
 struct Parsed {
     header: Vec<String>,
-    rows: Vec<(usize, Vec<String>)>,
+    /// (variant, line, fields).
+    rows: Vec<(usize, usize, Vec<String>)>,
+    /// The study's fingerprint and size, from the first row (`None` without rows).
+    study: Option<(String, usize, usize)>,
+}
+
+/// What a column of a sweep's CSV holds.
+#[derive(Clone, Copy, PartialEq)]
+enum Column {
+    Variant,
+    /// A varied parameter's value: always a number.
+    Parameter,
+    /// A measure: a number, empty when the row has an error.
+    Measure,
+    /// An event count: a whole number, empty when the row has an error.
+    Count,
+    Error,
+    Study,
+    Variants,
+}
+
+fn columns(header: &[String]) -> Vec<Column> {
+    let measure = |h: &str| {
+        h.contains(".max [")
+            || h.contains(".rms [")
+            || h.ends_with(".damage")
+            || h.ends_with(".life [duty cycles]")
+    };
+    let count = |h: &str| EVENT_KINDS.iter().any(|k| h.ends_with(&format!(".{}", k.name())));
+    let mut in_parameters = true;
+    header
+        .iter()
+        .enumerate()
+        .map(|(i, h)| match h.as_str() {
+            _ if i == 0 => Column::Variant,
+            "error" => Column::Error,
+            "study" => Column::Study,
+            "variants" => Column::Variants,
+            h if count(h) => {
+                in_parameters = false;
+                Column::Count
+            }
+            h if measure(h) => {
+                in_parameters = false;
+                Column::Measure
+            }
+            _ if in_parameters => Column::Parameter,
+            _ => Column::Measure,
+        })
+        .collect()
 }
 
 fn parse(name: &str, text: &str) -> Result<Parsed, MergeError> {
     let unreadable = |reason: String| MergeError::Unreadable { file: name.to_string(), reason };
-    let mut reader = csv::ReaderBuilder::new().has_headers(true).from_reader(text.as_bytes());
+    // Flexible: a row of another width is reported below with its line, not as a CSV error.
+    let mut reader = csv::ReaderBuilder::new().has_headers(true).flexible(true).from_reader(text.as_bytes());
     let header: Vec<String> =
         reader.headers().map_err(|e| unreadable(e.to_string()))?.iter().map(str::to_string).collect();
     if header.is_empty() || header.iter().all(String::is_empty) {
@@ -196,20 +289,78 @@ fn parse(name: &str, text: &str) -> Result<Parsed, MergeError> {
     if header[0] != "variant" {
         return Err(MergeError::NotASweep { file: name.to_string() });
     }
+    let n = header.len();
+    if n < 4 || header[n - 3..] != ["error", "study", "variants"] {
+        return Err(unreadable(
+            "its last columns are not `error`, `study` and `variants` (a file of an older stow, or edited)"
+                .into(),
+        ));
+    }
+    let kinds = columns(&header);
     let mut rows = Vec::new();
-    for (i, record) in reader.records().enumerate() {
-        let line = i + 2;
+    let mut study: Option<(String, usize, usize)> = None;
+    for record in reader.records() {
+        let record = record.map_err(|e| unreadable(e.to_string()))?;
+        let line = record.position().map_or(0, |p| p.line() as usize);
         let row_error = |reason: String| MergeError::Row { file: name.to_string(), line, reason };
-        let record = record.map_err(|e| row_error(e.to_string()))?;
-        if record.len() != header.len() {
-            return Err(row_error(format!("{} fields where the header has {}", record.len(), header.len())));
+        if record.len() != n {
+            return Err(row_error(format!("{} fields where the header has {n}", record.len())));
         }
+        let total: usize = record[n - 1]
+            .parse()
+            .map_err(|_| row_error(format!("the study size `{}` is not a whole number", &record[n - 1])))?;
         let variant: usize = record[0]
             .parse()
             .map_err(|_| row_error(format!("the variant `{}` is not a whole number", &record[0])))?;
-        rows.push((variant, record.iter().map(str::to_string).collect()));
+        if variant >= total {
+            return Err(row_error(format!("variant {variant} is outside the study of {total} variants")));
+        }
+        match &study {
+            None => study = Some((record[n - 2].to_string(), total, line)),
+            Some((fingerprint, size, _)) => {
+                let (what, expected, found) = if record[n - 2] != *fingerprint {
+                    ("fingerprint", fingerprint.clone(), record[n - 2].to_string())
+                } else if total != *size {
+                    ("size", size.to_string(), total.to_string())
+                } else {
+                    ("", String::new(), String::new())
+                };
+                if !what.is_empty() {
+                    return Err(MergeError::Study {
+                        file: name.to_string(),
+                        line,
+                        first: name.to_string(),
+                        what,
+                        expected,
+                        found,
+                    });
+                }
+            }
+        }
+        let failed = !record[n - 3].is_empty();
+        for (c, (cell, kind)) in record.iter().zip(&kinds).enumerate() {
+            let column = &header[c];
+            let check = match kind {
+                Column::Parameter => cell.parse::<f64>().is_ok_and(|v| !v.is_nan()),
+                Column::Measure if failed => cell.is_empty(),
+                Column::Measure => cell.parse::<f64>().is_ok(),
+                Column::Count if failed => cell.is_empty(),
+                Column::Count => cell.parse::<u64>().is_ok(),
+                _ => true,
+            };
+            if !check {
+                let expected = match (kind, failed) {
+                    (Column::Parameter, _) => "a number",
+                    (_, true) => "empty (the row has an error)",
+                    (Column::Count, false) => "a whole number of events",
+                    _ => "a number",
+                };
+                return Err(row_error(format!("the cell `{cell}` of `{column}` must be {expected}")));
+            }
+        }
+        rows.push((variant, line, record.iter().map(str::to_string).collect()));
     }
-    Ok(Parsed { header, rows })
+    Ok(Parsed { header, rows, study })
 }
 
 /// Merges shards (`(name, text)`, the name for messages) into one CSV in variant order;
@@ -217,6 +368,8 @@ fn parse(name: &str, text: &str) -> Result<Parsed, MergeError> {
 pub fn merge(files: &[(String, String)]) -> Result<(String, usize), MergeError> {
     let Some((first_name, _)) = files.first() else { return Err(MergeError::NoFiles) };
     let mut header: Option<Vec<String>> = None;
+    // The first shard with rows sets the study: (file, fingerprint, size).
+    let mut study: Option<(String, String, usize)> = None;
     // (variant, file index, fields).
     let mut all: Vec<(usize, usize, Vec<String>)> = Vec::new();
     for (file_index, (name, text)) in files.iter().enumerate() {
@@ -239,7 +392,28 @@ pub fn merge(files: &[(String, String)]) -> Result<(String, usize), MergeError> 
             }
             Some(_) => {}
         }
-        all.extend(parsed.rows.into_iter().map(|(v, f)| (v, file_index, f)));
+        if let Some((fingerprint, size, line)) = parsed.study {
+            match &study {
+                None => study = Some((name.clone(), fingerprint, size)),
+                Some((first, f, n)) if *f != fingerprint || *n != size => {
+                    let (what, expected, found) = if *f != fingerprint {
+                        ("fingerprint", f.clone(), fingerprint)
+                    } else {
+                        ("size", n.to_string(), size.to_string())
+                    };
+                    return Err(MergeError::Study {
+                        file: name.clone(),
+                        line,
+                        first: first.clone(),
+                        what,
+                        expected,
+                        found,
+                    });
+                }
+                Some(_) => {}
+            }
+        }
+        all.extend(parsed.rows.into_iter().map(|(v, _, f)| (v, file_index, f)));
     }
     // A stable sort by variant keeps file order among duplicates, for the message.
     all.sort_by_key(|(v, _, _)| *v);
@@ -252,19 +426,19 @@ pub fn merge(files: &[(String, String)]) -> Result<(String, usize), MergeError> 
             });
         }
     }
-    let expected = all.last().map_or(0, |(v, _, _)| v + 1);
-    if expected != all.len() {
+    // Every variant of the study, 0 .. size: the rows are distinct and below the size, so
+    // they are all there exactly when there are `size` of them.
+    let size = study.as_ref().map_or(0, |(_, _, n)| *n);
+    if all.len() != size {
+        /// Missing variants named in the message.
+        const LISTED: usize = 10;
         let mut missing = Vec::new();
         let mut next = 0;
-        for (v, _, _) in &all {
-            missing.extend(next..*v);
+        for v in all.iter().map(|(v, _, _)| *v).chain(std::iter::once(size)) {
+            missing.extend((next..v).take(LISTED.saturating_sub(missing.len())));
             next = v + 1;
         }
-        return Err(MergeError::Missing {
-            count: missing.len(),
-            variants: missing.into_iter().take(10).collect(),
-            found: all.len(),
-        });
+        return Err(MergeError::Missing { count: size - all.len(), variants: missing, found: all.len() });
     }
     let header = header.unwrap_or_default();
     let text = write_records(
@@ -284,7 +458,7 @@ pub fn reliability(name: &str, text: &str) -> Result<Vec<(String, Proportion)>, 
         .enumerate()
         .filter_map(|(c, h)| h.strip_suffix(".damage").map(|case| (c, case)))
         .map(|(c, case)| {
-            let damages = parsed.rows.iter().map(|(_, f)| f[c].parse::<f64>().unwrap_or(f64::NAN));
+            let damages = parsed.rows.iter().map(|(_, _, f)| f[c].parse::<f64>().unwrap_or(f64::NAN));
             (case.to_string(), failure_probability(damages))
         })
         .collect())
@@ -306,6 +480,8 @@ mod tests {
             "b.x.damage",
             "b.x.life [duty cycles]",
             "error",
+            "study",
+            "variants",
         ]
         .iter()
         .map(|s| s.to_string())
@@ -329,11 +505,15 @@ mod tests {
         (header, rows)
     }
 
+    fn of(rows: &[Row]) -> Study {
+        Study { fingerprint: "0123456789abcdef".into(), variants: rows.len() }
+    }
+
     fn shards(header: &[String], rows: &[Row], count: usize) -> Vec<(String, String)> {
         (1..=count)
             .map(|n| {
                 let mine: Vec<Row> = rows.iter().filter(|r| r.variant % count == n - 1).cloned().collect();
-                (format!("shard{n}.csv"), csv(header, &mine))
+                (format!("shard{n}.csv"), csv(header, &mine, &of(rows)))
             })
             .collect()
     }
@@ -341,20 +521,23 @@ mod tests {
     #[test]
     fn rows_are_written_whole_and_failed_rows_keep_the_width() {
         let (header, rows) = study();
-        let text = csv(&header, &rows);
+        let text = csv(&header, &rows, &of(&rows));
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines[0], header.join(","));
-        assert_eq!(lines[1], "0,1000,0,0.5,0,0,0,inf,");
-        assert_eq!(lines[3], "2,1000.2,2,0.5,2,2,0.5,2,");
+        assert_eq!(lines[1], "0,1000,0,0.5,0,0,0,inf,,0123456789abcdef,7");
+        assert_eq!(lines[3], "2,1000.2,2,0.5,2,2,0.5,2,,0123456789abcdef,7");
         // The message has a comma, so it is quoted.
-        assert_eq!(lines[4], "3,1000.3,,,,,,,\"the state `bag.lower.q` became infinite, at t = 1.5 s\"");
+        assert_eq!(
+            lines[4],
+            "3,1000.3,,,,,,,\"the state `bag.lower.q` became infinite, at t = 1.5 s\",0123456789abcdef,7"
+        );
         assert_eq!(lines.len(), 8);
     }
 
     #[test]
     fn merged_shards_equal_the_whole() {
         let (header, rows) = study();
-        let whole = csv(&header, &rows);
+        let whole = csv(&header, &rows, &of(&rows));
         for count in 1..=9 {
             let mut parts = shards(&header, &rows, count);
             assert_eq!(merge(&parts).unwrap(), (whole.clone(), rows.len()), "{count} shards");
@@ -377,7 +560,7 @@ mod tests {
         assert!(matches!(merge(&parts).unwrap_err(), MergeError::Duplicate { variant: 1, .. }));
         let mut other = header.clone();
         other[1] = "c [N*s/m]".into();
-        let foreign = ("other.csv".to_string(), csv(&other, &rows[..1]));
+        let foreign = ("other.csv".to_string(), csv(&other, &rows[..1], &of(&rows)));
         let parts = vec![shards(&header, &rows, 1).remove(0), foreign];
         assert_eq!(
             merge(&parts).unwrap_err(),
@@ -392,12 +575,46 @@ mod tests {
         assert_eq!(merge(&[]).unwrap_err(), MergeError::NoFiles);
         let not_sweep = vec![("x.csv".to_string(), "t [s],f [N]\n0,1\n".to_string())];
         assert_eq!(merge(&not_sweep).unwrap_err(), MergeError::NotASweep { file: "x.csv".into() });
-        let bad_row = vec![("x.csv".to_string(), "variant,a\nfirst,1\n".to_string())];
+        let head = "variant,a [m],error,study,variants\n";
+        let bad_row = vec![("x.csv".to_string(), format!("{head}first,1,,f,2\n"))];
         assert!(matches!(merge(&bad_row).unwrap_err(), MergeError::Row { line: 2, .. }));
-        let short_row = vec![("x.csv".to_string(), "variant,a\n0\n".to_string())];
+        let short_row = vec![("x.csv".to_string(), format!("{head}0\n"))];
         assert!(matches!(merge(&short_row).unwrap_err(), MergeError::Row { line: 2, .. }));
         let empty = vec![("x.csv".to_string(), String::new())];
         assert!(matches!(merge(&empty).unwrap_err(), MergeError::Unreadable { .. }));
+        let old = vec![("x.csv".to_string(), "variant,a [m],error\n0,1,\n".to_string())];
+        assert!(matches!(merge(&old).unwrap_err(), MergeError::Unreadable { .. }));
+    }
+
+    /// The last shard left out, shards of two studies, corrupted variant numbers and cells.
+    #[test]
+    fn merge_refuses_a_missing_last_shard_other_studies_and_bad_cells() {
+        let (header, rows) = study();
+        let mut parts = shards(&header, &rows, 4);
+        parts.pop();
+        // Shard 4 holds variant 3 only: a gap at the end of the numbering.
+        assert_eq!(merge(&parts).unwrap_err(), MergeError::Missing { variants: vec![3], count: 1, found: 6 });
+        let mut parts = shards(&header, &rows, 2);
+        let other = Study { fingerprint: "fedcba9876543210".into(), variants: rows.len() };
+        let odd: Vec<Row> = rows.iter().filter(|r| r.variant % 2 == 1).cloned().collect();
+        parts[1] = ("other.csv".into(), csv(&header, &odd, &other));
+        assert!(matches!(merge(&parts).unwrap_err(), MergeError::Study { what: "fingerprint", .. }));
+        let bigger = Study { fingerprint: "0123456789abcdef".into(), variants: 9 };
+        parts[1] = ("other.csv".into(), csv(&header, &odd, &bigger));
+        assert!(matches!(merge(&parts).unwrap_err(), MergeError::Study { what: "size", .. }));
+        let whole = csv(&header, &rows, &of(&rows));
+        let corrupt = |from: &str, to: &str| {
+            let text = whole.replacen(from, to, 1);
+            assert_ne!(text, whole, "{from}");
+            merge(&[("x.csv".to_string(), text)]).unwrap_err()
+        };
+        assert!(matches!(corrupt("\n1,", "\n99999999999999,"), MergeError::Row { .. }));
+        assert!(matches!(corrupt("\n1,", "\n18446744073709551616,"), MergeError::Row { .. }));
+        assert!(matches!(corrupt("1000.1", "abc"), MergeError::Row { .. }));
+        assert!(matches!(corrupt("1000.1", "NaN"), MergeError::Row { .. }));
+        assert!(matches!(corrupt("1,1000.1,1,0.5,1,1,", "1,1000.1,1,0.5,1.5,1,"), MergeError::Row { .. }));
+        assert!(matches!(corrupt("1,1000.1,1,0.5", "1,1000.1,,0.5"), MergeError::Row { .. }));
+        assert!(matches!(corrupt("3,1000.3,,", "3,1000.3,1,"), MergeError::Row { .. }));
     }
 
     proptest::proptest! {
@@ -418,7 +635,7 @@ mod tests {
                     outcome: Ok(Measures { outputs: vec![(damages[v], 1.0)], events: vec![v, v], fatigue: vec![(damages[v], 1.0 / damages[v])] }),
                 })
                 .collect();
-            let whole = csv(&header, &rows);
+            let whole = csv(&header, &rows, &of(&rows));
             let mut parts = shards(&header, &rows, count);
             parts.rotate_left(rotate % count);
             proptest::prop_assert_eq!(merge(&parts).unwrap(), (whole, n));
@@ -428,7 +645,7 @@ mod tests {
     #[test]
     fn reliability_counts_damage_columns() {
         let (header, rows) = study();
-        let r = reliability("s.csv", &csv(&header, &rows)).unwrap();
+        let r = reliability("s.csv", &csv(&header, &rows, &of(&rows))).unwrap();
         assert_eq!(r.len(), 1);
         assert_eq!(r[0].0, "b.x");
         // Damages 0, 0.25, 0.5, (failed), 1, 1.25, 1.5: 3 of 6 reach 1.

@@ -8,7 +8,7 @@ use super::{GOOD, NAME, read, read_canonical};
 #[test]
 fn missing_column_names_the_file_and_the_column() {
     let error = read_canonical("t,fx,fy,fz,wx,wy\n0,0,0,9.81,0,0\n1,0,0,9.81,0,0\n").expect_err("no wz");
-    assert_eq!(error, DataError::MissingColumn { name: NAME.into(), column: "wz".into() });
+    assert!(matches!(error, DataError::MissingColumn { ref column, .. } if column == "wz"), "{error:?}");
     assert_eq!(error.to_string(), "input.csv: the header row has no column named `wz`");
 }
 
@@ -16,7 +16,7 @@ fn missing_column_names_the_file_and_the_column() {
 fn some_but_not_all_alpha_columns_is_a_missing_column() {
     let error = read_canonical("t,fx,fy,fz,wx,wy,wz,alpha_x\n0,0,0,9.81,0,0,0,0\n1,0,0,9.81,0,0,0,0\n")
         .expect_err("partial alpha");
-    assert_eq!(error, DataError::MissingColumn { name: NAME.into(), column: "alpha_y".into() });
+    assert!(matches!(error, DataError::MissingColumn { ref column, .. } if column == "alpha_y"), "{error:?}");
 }
 
 #[test]

@@ -1,0 +1,254 @@
+//! The CSV conventions every reader of `stow` shares: motion tables, fit references, hot-spot
+//! tables, sweep files and the columns `stow rainflow` counts.
+//!
+//! - **Headers** are `name` or `name [unit]`; a column is found by its whole header or, when
+//!   that is unique, by its name alone (`contact` finds `contact [N]`), with a suggestion
+//!   when neither matches.
+//! - **Units** in headers are parsed by the language's own unit parser (`MPa/N`, `m/s^2`,
+//!   `1/s`), so a header unit means what it means in a model file.
+//! - **Lines** are numbered as a text editor numbers them, the header being line 1 and
+//!   blank lines counted.
+//! - **Separators**: `stow` reads commas and a decimal point. A file whose header has no
+//!   comma but a semicolon, a tab or a bar gets a hint saying so, instead of "no column".
+//!
+//! Bytes in, values out: this file opens no files and knows no channel.
+
+use std::fmt;
+
+use crate::sema::units::{self, Dim};
+
+/// A column header, split into its name and unit.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Header {
+    /// The header as written (trimmed).
+    pub text: String,
+    /// The name before ` [unit]`.
+    pub name: String,
+    /// The unit inside `[...]`, if any.
+    pub unit: Option<String>,
+}
+
+impl Header {
+    /// Splits `name [unit]`.
+    pub fn parse(text: &str) -> Header {
+        let (name, unit) = split_header(text);
+        Header { text: text.trim().to_string(), name: name.to_string(), unit: unit.map(str::to_string) }
+    }
+}
+
+/// The name of a header without its ` [unit]`, and the unit.
+pub fn split_header(header: &str) -> (&str, Option<&str>) {
+    let h = header.trim();
+    match h.strip_suffix(']').and_then(|rest| rest.rsplit_once('[')) {
+        Some((name, unit)) => (name.trim_end(), Some(unit.trim())),
+        None => (h, None),
+    }
+}
+
+/// Why a column cannot be found.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ColumnError {
+    /// No header is the name, or has it before its unit.
+    Missing {
+        /// The name asked for.
+        name: String,
+        /// The headers there are.
+        headers: Vec<String>,
+        /// A close header, if one is.
+        suggestion: Option<String>,
+        /// Why the file may not be what it seems (another separator).
+        hint: Option<String>,
+    },
+    /// Two headers match.
+    Twice {
+        /// The name asked for.
+        name: String,
+        /// The 1-based columns of the first two matches.
+        columns: (usize, usize),
+    },
+}
+
+impl fmt::Display for ColumnError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ColumnError::Missing { name, headers, suggestion, hint } => {
+                write!(f, "there is no column `{name}`; the columns are {}", headers.join(", "))?;
+                if let Some(s) = suggestion {
+                    write!(f, " (did you mean `{s}`?)")?;
+                }
+                if let Some(h) = hint {
+                    write!(f, "; {h}")?;
+                }
+                Ok(())
+            }
+            ColumnError::Twice { name, columns: (a, b) } => {
+                write!(f, "the column `{name}` appears twice, as columns {a} and {b}")
+            }
+        }
+    }
+}
+
+/// The index of the column `wanted`: the header that is `wanted` exactly, else the one whose
+/// name (before ` [unit]`) is `wanted`. `bytes` is the file, for the separator hint.
+pub fn find_column(headers: &[Header], wanted: &str, bytes: &[u8]) -> Result<usize, ColumnError> {
+    let wanted = wanted.trim();
+    let exact: Vec<usize> = (0..headers.len()).filter(|&i| headers[i].text == wanted).collect();
+    let matches = if exact.is_empty() {
+        (0..headers.len()).filter(|&i| headers[i].name == wanted).collect()
+    } else {
+        exact
+    };
+    match matches.as_slice() {
+        [one] => Ok(*one),
+        [a, b, ..] => Err(ColumnError::Twice { name: wanted.to_string(), columns: (a + 1, b + 1) }),
+        [] => {
+            let candidates = headers.iter().flat_map(|h| [h.text.as_str(), h.name.as_str()]);
+            Err(ColumnError::Missing {
+                name: wanted.to_string(),
+                headers: headers.iter().map(|h| h.text.clone()).collect(),
+                suggestion: crate::diag::suggest(wanted, candidates),
+                hint: separator_hint(bytes),
+            })
+        }
+    }
+}
+
+/// A hint when the first line looks separated by something else than commas (`;`, a tab or
+/// `|`, as spreadsheets in many locales write), or numbers have a decimal comma.
+pub fn separator_hint(bytes: &[u8]) -> Option<String> {
+    let text = String::from_utf8_lossy(&bytes[..bytes.len().min(1 << 16)]);
+    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+    let first = lines.next()?;
+    let second = lines.next().unwrap_or("");
+    let named = |c: char| match c {
+        ';' => "semicolons",
+        '\t' => "tabs",
+        _ => "bars (`|`)",
+    };
+    if !first.contains(',') {
+        let separator = [';', '\t', '|'].into_iter().find(|&c| first.contains(c))?;
+        let decimal_comma = second.split(separator).any(|cell| {
+            let cell = cell.trim();
+            cell.contains(',') && cell.replace(',', ".").parse::<f64>().is_ok()
+        });
+        let numbers = if decimal_comma { " and its numbers have a decimal comma" } else { "" };
+        return Some(format!(
+            "the file seems to separate its fields with {}{numbers}: stow reads commas between fields and a decimal point (`0.5`)",
+            named(separator)
+        ));
+    }
+    None
+}
+
+/// The factor to SI and the dimension of a unit written as in a column header (`MPa/N`,
+/// `N*s/m`, `m/s^2`, `1/s`), with the language's units; empty or `-` is a plain number.
+pub fn unit_factor(text: &str) -> Result<(f64, Dim), String> {
+    let text = text.trim();
+    if text.is_empty() || text == "-" {
+        return Ok((1.0, Dim::NONE));
+    }
+    let mut factors = Vec::new();
+    let mut sign = 1;
+    let mut rest = text;
+    loop {
+        let end = rest.find(['*', '/']).unwrap_or(rest.len());
+        let part = rest[..end].trim();
+        let (name, power) = match part.split_once('^') {
+            Some((n, p)) => {
+                (n.trim(), p.trim().parse::<i32>().map_err(|_| format!("`{p}` is not a whole-number power"))?)
+            }
+            None => (part, 1),
+        };
+        // `1/s`: a leading `1` is no unit.
+        if name != "1" || power != 1 {
+            if units::unit(name).is_none() {
+                return Err(format!("`{name}` is not a unit"));
+            }
+            factors.push((name.to_string(), sign * power));
+        }
+        if end == rest.len() {
+            break;
+        }
+        sign = if rest.as_bytes()[end] == b'/' { -1 } else { 1 };
+        rest = &rest[end + 1..];
+    }
+    units::resolve(&factors).map_err(|name| format!("`{name}` is not a unit"))
+}
+
+/// The factor that converts a header's unit to the SI unit of `dim` (1 without a unit): an
+/// error names both when the dimensions differ.
+pub fn factor_to(unit: Option<&str>, dim: Dim) -> Result<f64, String> {
+    let Some(unit) = unit else { return Ok(1.0) };
+    let (factor, found) = unit_factor(unit)?;
+    if found != dim {
+        return Err(format!("`{unit}` is {}, not {}", found.describe(), dim.describe()));
+    }
+    Ok(factor)
+}
+
+/// The 1-based line of a byte offset, as an editor counts (blank lines included).
+pub fn line_of_offset(bytes: &[u8], offset: usize) -> usize {
+    1 + bytes[..offset.min(bytes.len())].iter().filter(|&&b| b == b'\n').count()
+}
+
+/// The line of the record the csv reader began reading at `offset`: the reader's offset is
+/// before any blank lines it skipped, so they are skipped here too. It scans from the start:
+/// call it for a message, not for every row.
+pub fn line_of_record(bytes: &[u8], offset: usize) -> usize {
+    let mut position = offset.min(bytes.len());
+    while matches!(bytes.get(position), Some(b'\n' | b'\r')) {
+        position += 1;
+    }
+    line_of_offset(bytes, position)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn headers(texts: &[&str]) -> Vec<Header> {
+        texts.iter().map(|t| Header::parse(t)).collect()
+    }
+
+    #[test]
+    fn a_column_is_found_by_header_or_by_name() {
+        let h = headers(&["t [s]", "contact [N]", "gload [-]"]);
+        assert_eq!(find_column(&h, "contact [N]", b""), Ok(1));
+        assert_eq!(find_column(&h, "contact", b""), Ok(1));
+        assert_eq!(find_column(&h, " gload ", b""), Ok(2));
+        let e = find_column(&h, "contakt", b"").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "there is no column `contakt`; the columns are t [s], contact [N], gload [-] (did you mean `contact`?)"
+        );
+        let twice = headers(&["f [N]", "f [kN]"]);
+        assert_eq!(
+            find_column(&twice, "f", b"").unwrap_err().to_string(),
+            "the column `f` appears twice, as columns 1 and 2"
+        );
+    }
+
+    #[test]
+    fn other_separators_get_a_hint() {
+        let semicolons = b"t;fz\n0;9,81\n";
+        let hint = separator_hint(semicolons).unwrap();
+        assert!(hint.contains("semicolons and its numbers have a decimal comma"), "{hint}");
+        assert!(separator_hint(b"t\tfz\n0\t9.81\n").unwrap().contains("tabs"));
+        assert_eq!(separator_hint(b"t,fz\n0,9.81\n"), None);
+        let h = headers(&["t;fz"]);
+        assert!(find_column(&h, "fz", semicolons).unwrap_err().to_string().contains("semicolons"));
+    }
+
+    #[test]
+    fn header_units_are_the_languages() {
+        assert_eq!(unit_factor("MPa/N").unwrap(), (1e6, Dim { length: -2, mass: 0, time: 0 }));
+        assert_eq!(unit_factor("ms").unwrap(), (1e-3, Dim::TIME));
+        assert_eq!(unit_factor("1/s").unwrap(), (1.0, Dim::FREQUENCY));
+        assert_eq!(unit_factor("").unwrap(), (1.0, Dim::NONE));
+        assert!(unit_factor("furlongs").unwrap_err().contains("`furlongs` is not a unit"));
+        assert_eq!(factor_to(Some("min"), Dim::TIME).unwrap(), 60.0);
+        assert!(factor_to(Some("kg"), Dim::TIME).unwrap_err().contains("a mass"));
+        assert_eq!(line_of_offset(b"a\n\nb\n", 3), 3);
+        assert_eq!(line_of_record(b"a\n\nb\n", 2), 3);
+    }
+}
