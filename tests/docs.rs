@@ -125,6 +125,14 @@ fn the_limits_are_the_implementations() {
     assert_eq!(value("particles per cargo"), stow::sema::MAX_PARTICLES.to_string());
     assert_eq!(value("loop iterations per model"), stow::sema::MAX_ITERATIONS.to_string());
     assert_eq!(value("nested imports"), stow::sema::MAX_IMPORT_DEPTH.to_string());
+    assert_eq!(value("output samples per run"), stow::run::MAX_SAMPLES.to_string());
+    assert_eq!(value("output values per run without `--force`"), stow::run::MAX_OUTPUT_VALUES.to_string());
+    assert_eq!(value("integration steps per run"), stow::solve::Options::default().max_steps.to_string());
+    assert_eq!(value("motion table samples"), stow::motion::MAX_TABLE_SAMPLES.to_string());
+    assert_eq!(
+        value("samples a channel needs for spike detection"),
+        stow::motion::spikes::MIN_SPIKE_SAMPLES.to_string()
+    );
 }
 
 /// The messages shown for the codes without a `stow` example (they need more than one file

@@ -73,8 +73,11 @@ pub fn fatigue_json(results: &[BlockResult]) -> Json {
                 }),
             );
         }
-        blocks
-            .insert(b.name.clone(), json!({"critical": b.critical, "material": b.material, "cases": cases}));
+        let kind = if b.miner { "miner" } else { "pseudo_damage" };
+        blocks.insert(
+            b.name.clone(),
+            json!({"critical": b.critical, "material": b.material, "damage": kind, "cases": cases}),
+        );
     }
     json!({ "fatigue": blocks })
 }
@@ -89,9 +92,10 @@ pub fn fatigue_text(results: &[BlockResult]) -> String {
     for b in results {
         let material = b.material.as_deref().map_or(String::new(), |m| format!(", {m}"));
         let _ = writeln!(out, "fatigue {}{material}: critical location `{}`\n", b.name, b.critical);
+        let damage = if b.miner { "damage / duty cycle" } else { "pseudo-damage Σn·ΔS^m / duty cycle" };
         let mut rows = vec![vec![
             "case".to_string(),
-            "damage / duty cycle".into(),
+            damage.into(),
             "life [duty cycles]".into(),
             "life with safety".into(),
             "change".into(),
@@ -125,7 +129,16 @@ pub fn fatigue_text(results: &[BlockResult]) -> String {
 }
 
 fn life_text(v: f64) -> String {
-    if v.is_infinite() { "infinite".into() } else { format!("{v:.3}") }
+    if v.is_infinite() {
+        "infinite".into()
+    } else if v.is_nan() {
+        // A pseudo-damage has no life.
+        "-".into()
+    } else if v != 0.0 && !(1e-3..1e9).contains(&v.abs()) {
+        crate::diag::approx(v)
+    } else {
+        format!("{v:.3}")
+    }
 }
 
 /// The options of `stow rainflow`.
@@ -139,7 +152,7 @@ pub struct RainflowArgs {
     /// Print the cycles and totals as JSON.
     #[arg(long)]
     pub json: bool,
-    /// Bins of the range histogram.
+    /// Bins of the range histogram, 1 to 10,000.
     #[arg(long, default_value_t = 10)]
     pub bins: usize,
     /// The counting method.
@@ -189,8 +202,15 @@ pub fn rainflow_options(method: MethodChoice, residue: ResidueChoice, hysteresis
     }
 }
 
+/// The most bins of `stow rainflow`'s range histogram.
+pub const MAX_BINS: usize = 10_000;
+
 /// `stow rainflow FILE.csv --column NAME`.
 pub fn rainflow(args: &RainflowArgs) -> u8 {
+    if args.bins == 0 || args.bins > MAX_BINS {
+        eprintln!("error: `--bins {}`: the histogram takes 1 to {MAX_BINS} bins", args.bins);
+        return EXIT_USAGE;
+    }
     if let Err(m) = super::check::readable(&args.file) {
         eprintln!("error: {m}");
         return EXIT_USAGE;
@@ -231,7 +251,7 @@ pub fn rainflow(args: &RainflowArgs) -> u8 {
         sig(pseudo)
     );
     let max_range = cycles.iter().map(|c| c.range).fold(0.0, f64::max);
-    if args.bins > 0 && max_range > 0.0 {
+    if max_range > 0.0 {
         match RangeHistogram::uniform(args.bins, max_range, &cycles) {
             Ok(h) => {
                 let mut rows = vec![vec!["range from".to_string(), "to".into(), "cycles".into()]];

@@ -60,7 +60,7 @@ pub enum PlotCommand {
         /// The column to count.
         #[arg(long)]
         column: String,
-        /// Bins of the histogram and of each matrix axis.
+        /// Bins of the histogram and of each matrix axis, 1 to 200.
         #[arg(long, default_value_t = 12)]
         bins: usize,
         /// The counting method.
@@ -112,6 +112,9 @@ pub fn plot(cx: &Context, command: &PlotCommand) -> u8 {
         PlotCommand::Fatigue { args, figure } => plot_fatigue(cx, args, figure),
     }
 }
+
+/// The most bins of `stow plot rainflow`'s histogram and of each axis of its matrix.
+pub const MAX_PLOT_BINS: usize = 200;
 
 /// Where and how a figure is written: checked before any work.
 pub struct FigureTarget {
@@ -325,8 +328,10 @@ fn plot_rainflow(
         Ok(t) => t,
         Err(status) => return status,
     };
-    if bins == 0 {
-        eprintln!("error: `--bins` must be at least 1");
+    if bins == 0 || bins > MAX_PLOT_BINS {
+        eprintln!(
+            "error: `--bins {bins}`: the figure takes 1 to {MAX_PLOT_BINS} bins (the range–mean matrix has their square)"
+        );
         return EXIT_USAGE;
     }
     if let Err(m) = super::check::readable(file) {

@@ -40,7 +40,8 @@ pub struct RunArgs {
     /// The backend.
     #[arg(long, value_enum, default_value_t = BackendChoice::Jit)]
     pub backend: BackendChoice,
-    /// Run even if the results would be very large.
+    /// Run even if the results would hold more than 100,000,000 output values (a run never
+    /// has more than 2^30 samples, nor more than 100,000,000 integration steps).
     #[arg(long)]
     pub force: bool,
 }
@@ -147,7 +148,15 @@ pub fn execute(
             Ok(record)
         }
         Err(d) => {
-            print_diagnostics(cx, &prepared.sources, &[*d]);
+            // A run that fails with values the command line set: show them beside it.
+            let mut d = *d;
+            for o in overrides(&args.set).unwrap_or_default() {
+                if let Some(file) = prepared.sources.find(&format!("--set {}", o.name)) {
+                    let span = crate::diag::Span::new(file, 0..prepared.sources.file(file).text.len());
+                    d = d.with_related(span, format!("this run sets `{}` from the command line", o.name));
+                }
+            }
+            print_diagnostics(cx, &prepared.sources, &[d]);
             Err(EXIT_MODEL_ERROR)
         }
     }

@@ -430,6 +430,11 @@ pub fn rainflow_into(
     let mut sink = |cycle: Cycle| cycles.push(cycle);
     counter.push_slice(signal, &mut sink)?;
     counter.finish(&mut sink);
+    // Finite samples can still span more than a double holds (±1.5e308): a range or mean
+    // that overflowed would count as an infinite cycle.
+    if cycles.iter().any(|c| !(c.range.is_finite() && c.mean.is_finite())) {
+        return Err(FatigueError::NumericalOverflow);
+    }
     Ok(())
 }
 

@@ -16,7 +16,10 @@
 //! `h`: a candidate extreme is confirmed as a reversal only once the signal has moved back
 //! from it by at least `h`. This is the classic peak–valley filter with hysteresis, and
 //! on fatpack's racetrack test series it keeps exactly the reversals fatpack's racetrack
-//! filter keeps. The first and last samples still count as reversals under the gate.
+//! filter keeps. Under the gate the first sample counts as a reversal, and the last only
+//! when it is the signal's running extreme: an end that turns back by less than the gate,
+//! or a history that never moves by the gate, is an excursion smaller than it, dropped
+//! whatever the gate's size.
 //!
 //! This file does not count cycles (see `rainflow.rs`) and does not discretise values
 //! into classes (fatpack's `k` load classes): values are kept exactly as given.
@@ -274,13 +277,12 @@ impl ReversalExtractor {
     pub fn finish(&mut self, on_reversal: &mut impl FnMut(Reversal)) {
         if self.started {
             if self.threshold > 0.0 {
+                // The running extreme is at least the gate away from the reversal before
+                // it; the last sample, if it has turned back from it by less than the
+                // gate (else the extreme would be confirmed already), is an excursion
+                // smaller than the gate, and so is a whole history that never moved by it.
                 if self.direction != Direction::Unknown {
                     on_reversal(self.candidate);
-                    if self.latest.value != self.candidate.value {
-                        on_reversal(self.latest);
-                    }
-                } else if self.latest.value != self.first_value {
-                    on_reversal(self.latest);
                 }
             } else if self.slope != 0.0 {
                 on_reversal(self.candidate);
@@ -365,14 +367,21 @@ mod tests {
     }
 
     #[test]
-    fn the_gate_drops_small_wiggles_but_keeps_the_end_points() {
+    fn the_gate_drops_every_excursion_smaller_than_it_the_last_one_too() {
+        // The end turns back from -1 by 0.2 only: an excursion below the gate of 1.
         let signal = [0.0, 0.5, 0.2, 3.0, 2.5, 2.9, -1.0, -0.8];
         let (values, indices) = values_and_indices(&signal, 1.0);
-        assert_eq!(values, vec![0.0, 3.0, -1.0, -0.8]);
-        assert_eq!(indices, vec![0, 3, 6, 7]);
-        // A history that never moves by the threshold keeps its first and last point.
+        assert_eq!(values, vec![0.0, 3.0, -1.0]);
+        assert_eq!(indices, vec![0, 3, 6]);
+        // An end that is the running extreme stays.
+        let (values, _) = values_and_indices(&[0.0, 3.0, -1.0, 2.0], 1.0);
+        assert_eq!(values, vec![0.0, 3.0, -1.0, 2.0]);
+        // A history that never moves by the gate has no excursion: its first point only,
+        // so no cycle, whatever the gate's size.
         let (values, _) = values_and_indices(&[0.0, 0.3, -0.2, 0.1], 1.0);
-        assert_eq!(values, vec![0.0, 0.1]);
+        assert_eq!(values, vec![0.0]);
+        let (values, _) = values_and_indices(&[0.0, 13.0, 2.0, 16.0], 1e6);
+        assert_eq!(values, vec![0.0]);
     }
 
     #[test]

@@ -32,6 +32,14 @@ pub enum StartError {
         /// Why.
         reason: &'static str,
     },
+    /// Nothing presses the cargo onto its shelf at the start: the normal specific force is
+    /// zero or negative (the shelf is in free fall, upside down, or the hull is weightless).
+    NoWeight {
+        /// The mount.
+        mount: String,
+        /// The normal specific force at the start, m/s².
+        specific_force: f64,
+    },
 }
 
 impl fmt::Display for StartError {
@@ -43,6 +51,12 @@ impl fmt::Display for StartError {
             StartError::NoEquilibrium { mount, reason } => {
                 write!(f, "the cargo on `{mount}` has no static equilibrium to settle in: {reason}")
             }
+            StartError::NoWeight { mount, specific_force } => write!(
+                f,
+                "the cargo on `{mount}` cannot settle: its g-load at t = 0 is {} (a normal specific force of {} m/s²), so nothing presses it onto the shelf; `settled` needs a g-load above 0 at the start",
+                crate::diag::approx(specific_force / crate::sema::units::STANDARD_GRAVITY),
+                crate::diag::approx(*specific_force)
+            ),
         }
     }
 }
@@ -97,6 +111,11 @@ fn solve_block(
     let shelf = block.shelf.as_ref().map(|sh| (eval(sh.mass), eval(sh.stiffness)));
     if !s.is_finite() || masses.iter().any(|m| !m.is_finite()) {
         return Err(non_finite());
+    }
+    // Without weight towards the shelf a settled particle rests on nothing, which the
+    // linear solve would report as a particle held by no spring: say what is wrong instead.
+    if s <= 0.0 && block.particles.iter().any(|p| matches!(p.how, StartHow::Settled)) {
+        return Err(StartError::NoWeight { mount: block.mount.clone(), specific_force: s });
     }
 
     // Known heights, and the unknowns in an order that keeps the matrix banded (shelf first,

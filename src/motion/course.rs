@@ -127,11 +127,13 @@ impl CourseSpec {
         self.truck.validate()?;
         let samples = (self.length * self.sample_rate / self.speed).round();
         if samples.is_nan() || samples < 2.0 || samples > MAX_TABLE_SAMPLES as f64 {
-            return Err(DataError::InvalidArgument {
-                argument: "length",
-                value: self.length,
-                requirement: "between two samples and the table limit long at this speed \
-                              and sample rate",
+            // Length, speed and rate together make the sample count: name all three.
+            return Err(DataError::CourseSize {
+                length: self.length,
+                speed: self.speed,
+                sample_rate: self.sample_rate,
+                samples,
+                limit: if samples < 2.0 { 2.0 } else { MAX_TABLE_SAMPLES as f64 },
             });
         }
         let samples = samples as usize;
@@ -139,12 +141,7 @@ impl CourseSpec {
             ((MIN_STEP_RATE / self.sample_rate).ceil().max(1.0) as usize).saturating_mul(substep_factor);
         let steps = samples.saturating_mul(substeps);
         if steps > MAX_STEPS_PER_LAP {
-            return Err(DataError::InvalidArgument {
-                argument: "length",
-                value: self.length,
-                requirement: "at most 4,194,304 integration steps of at most 1 ms per lap \
-                              (70 minutes of driving)",
-            });
+            return Err(DataError::CourseDuration { length: self.length, speed: self.speed });
         }
         Ok(Plan {
             samples,
@@ -283,7 +280,7 @@ mod tests {
         assert!(matches!(spec.generate(), Err(DataError::InvalidArgument { argument: "speed", .. })));
         let mut spec = paper_course(1);
         spec.length = 0.001;
-        assert!(matches!(spec.generate(), Err(DataError::InvalidArgument { argument: "length", .. })));
+        assert!(matches!(spec.generate(), Err(DataError::CourseSize { samples, .. }) if samples < 2.0));
         let mut spec = paper_course(1);
         spec.sample_rate = f64::NAN;
         assert!(spec.generate().is_err());

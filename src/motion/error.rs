@@ -228,6 +228,26 @@ pub enum DataError {
         /// What it requires.
         requirement: &'static str,
     },
+    /// A course whose length, speed and sample rate give too few or too many samples.
+    CourseSize {
+        /// Length, m.
+        length: f64,
+        /// Speed, m/s.
+        speed: f64,
+        /// Sample rate, Hz.
+        sample_rate: f64,
+        /// The samples they give.
+        samples: f64,
+        /// The limit passed: 2 (too few) or the table limit (too many).
+        limit: f64,
+    },
+    /// A course that takes too long to drive (more integration steps than the limit).
+    CourseDuration {
+        /// Length, m.
+        length: f64,
+        /// Speed, m/s.
+        speed: f64,
+    },
     /// A mount's shelf normal `c3` is the zero vector (or not finite), so it has no direction.
     ZeroNormal {
         /// The vector given.
@@ -331,6 +351,29 @@ impl fmt::Display for DataError {
             DataError::InvalidArgument { argument, value, requirement } => {
                 write!(formatter, "`{argument}` is {value}, but it must be {requirement}")
             }
+            DataError::CourseSize { length, speed, sample_rate, samples, limit } => {
+                let (comparison, advice) = if samples < limit {
+                    ("fewer than", "lengthen the course, slow down or sample more often")
+                } else {
+                    ("more than", "shorten the course, speed up or sample less often")
+                };
+                write!(
+                    formatter,
+                    "a course of {} m at {} m/s sampled at {} Hz would have {} samples, {comparison} the {} a table may have: {advice}",
+                    crate::diag::number(*length),
+                    crate::diag::number(*speed),
+                    crate::diag::number(*sample_rate),
+                    crate::diag::approx(*samples),
+                    crate::diag::number(*limit)
+                )
+            }
+            DataError::CourseDuration { length, speed } => write!(
+                formatter,
+                "a course of {} m at {} m/s takes {} s to drive; a lap may take at most 4,194,304 integration steps of 1 ms (70 minutes): shorten the course or speed up",
+                crate::diag::number(*length),
+                crate::diag::number(*speed),
+                crate::diag::approx(length / speed)
+            ),
             DataError::ZeroNormal { normal } => write!(
                 formatter,
                 "the shelf normal ({}, {}, {}) has no direction: it must be a finite, \

@@ -16,9 +16,12 @@
 //! in the *same* direction, after removing the local trend `m`: `x_i − x_{i−1} − m` and
 //! `x_i − x_{i+1} + m` have the same sign and both exceed the limit (σ is the largest of the
 //! sample's block and its two neighbours, so that a change of regime inside a block does
-//! not flag its lively part). The first and last samples have one neighbour and are tested
-//! against it alone. A step to a new level (one large difference) is not a spike, and
-//! neither is each sample of a glitch that lasts two or more samples. The default threshold of 8 is
+//! not flag its lively part). The first and last samples have one neighbour, so a jump
+//! there cannot be told from a step: they are not tested (testing the last sample against
+//! a spike just before it flagged the ordinary last sample too). A step to a new level (one
+//! large difference) is not a spike, and neither is each sample of a glitch that lasts two
+//! or more samples. A channel of fewer than [`MIN_SPIKE_SAMPLES`] samples (a short window)
+//! has too few differences for a robust scale, and is not tested either. The default threshold of 8 is
 //! far beyond Gaussian noise (a single false alarm needs a sample about 11 standard
 //! deviations off its neighbours) but catches the BorealTC snow log's −88 m/s² sample.
 //!
@@ -34,6 +37,10 @@ pub const DEFAULT_SPIKE_THRESHOLD: f64 = 8.0;
 /// Number of first differences per block over which the robust scale is estimated
 /// (2.56 s of a 100 Hz log, 0.256 s at 1 kHz).
 pub const SPIKE_BLOCK_LENGTH: usize = 256;
+
+/// The fewest samples a channel needs for spike detection: with fewer differences the robust
+/// scale of a few noise samples makes ordinary samples look like spikes.
+pub const MIN_SPIKE_SAMPLES: usize = 32;
 
 /// Scale factor from the median absolute deviation to the standard deviation (Gaussian).
 const MAD_TO_SIGMA: f64 = 1.482_6;
@@ -136,14 +143,14 @@ fn block_statistics(values: &[f64]) -> Vec<(f64, f64)> {
 /// A threshold that is not a positive finite number finds nothing.
 pub fn find_spikes(values: &[f64], threshold: f64) -> Vec<Spike> {
     let mut spikes = Vec::new();
-    if values.len() < 2 || !threshold.is_finite() || threshold <= 0.0 {
+    if values.len() < MIN_SPIKE_SAMPLES || !threshold.is_finite() || threshold <= 0.0 {
         return spikes;
     }
     let statistics = block_statistics(values);
     let block_of =
         |difference: usize| statistics[(difference / SPIKE_BLOCK_LENGTH).min(statistics.len() - 1)];
     let last = values.len() - 1;
-    for index in 0..=last {
+    for index in 1..last {
         // Jumps to each neighbour less the local trend (the block's median difference), so
         // a steady ramp has no jumps at all.
         let jump_from_previous = (index > 0).then(|| {
@@ -271,12 +278,20 @@ mod tests {
     }
 
     #[test]
-    fn end_samples_are_tested_against_their_one_neighbour() {
+    fn end_samples_are_not_tested_and_do_not_echo_a_spike_beside_them() {
+        // A jump at an end cannot be told from a step.
         let mut signal: Vec<f64> = noise(500, 5).iter().map(|n| 0.1 * n).collect();
         signal[0] = 20.0;
         signal[499] = -20.0;
+        assert!(find_spikes(&signal, DEFAULT_SPIKE_THRESHOLD).is_empty());
+        // A spike just before the end is found, and the ordinary last sample beside it is
+        // not (it was, when ends were tested against their one neighbour).
+        let mut signal: Vec<f64> = noise(500, 5).iter().map(|n| 0.1 * n).collect();
+        signal[498] = -20.0;
         let indices: Vec<usize> =
             find_spikes(&signal, DEFAULT_SPIKE_THRESHOLD).iter().map(|spike| spike.index).collect();
-        assert_eq!(indices, vec![0, 499]);
+        assert_eq!(indices, vec![498]);
+        // Too few samples for a robust scale: nothing is tested.
+        assert!(find_spikes(&[0.0, 0.01, 5.0, 0.0, 0.02], DEFAULT_SPIKE_THRESHOLD).is_empty());
     }
 }

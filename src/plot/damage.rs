@@ -250,7 +250,13 @@ where
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 44, y)], EVENT.stroke_width(2)));
     for (i, case) in block.cases.iter().enumerate() {
         text_at(area, &chart, (i as f64, 0.0), (0, 12), &case.name, TICK_SIZE, (HPos::Center, VPos::Top))?;
-        let life = if case.life.is_finite() { tick(case.life) } else { "infinite".into() };
+        let life = if case.life.is_finite() {
+            tick(case.life)
+        } else if case.life.is_nan() {
+            "no life (pseudo-damage)".into()
+        } else {
+            "infinite".into()
+        };
         let text = match case.life_safety {
             Some((a, b)) if a.is_finite() && b.is_finite() => format!("{life} ({} .. {})", tick(a), tick(b)),
             _ => life,

@@ -292,7 +292,14 @@ fn events_section(out: &mut String, r: &Report) {
 }
 
 fn life_text(v: f64) -> String {
-    if v.is_finite() { number(v) } else { "infinite".into() }
+    if v.is_finite() {
+        number(v)
+    } else if v.is_nan() {
+        // A pseudo-damage has no life.
+        "-".into()
+    } else {
+        "infinite".into()
+    }
 }
 
 fn fatigue_section(out: &mut String, r: &Report) {

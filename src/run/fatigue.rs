@@ -23,7 +23,8 @@ pub struct CaseResult {
     pub name: String,
     /// Damage per duty cycle.
     pub damage: f64,
-    /// Life in duty cycles (`1 / damage`; infinite without damage).
+    /// Life in duty cycles (`1 / damage`; infinite without damage; NaN for a pseudo-damage,
+    /// which has no life).
     pub life: f64,
     /// Life divided by the safety factors: `(life / hi, life / lo)`.
     pub life_safety: Option<(f64, f64)>,
@@ -48,6 +49,9 @@ pub struct BlockResult {
     pub cases: Vec<CaseResult>,
     /// The material as written, if any.
     pub material: Option<String>,
+    /// Whether the damage is Miner's (failure at 1, life its inverse); `false` for a
+    /// `pseudo_damage` block, whose Σ n·ΔSᵐ compares cases but has no life.
+    pub miner: bool,
 }
 
 /// A fatigue block that could not be evaluated.
@@ -215,18 +219,19 @@ fn evaluate_block(
         })
         .unwrap_or(0);
     let reference = damage.first().map_or(0.0, |d| d[critical]);
+    let miner = !matches!(block.method, Method::PseudoDamage { .. });
     let cases = block
         .cases
         .iter()
         .enumerate()
         .map(|(i, case)| {
             let d = damage[i][critical];
-            let life = 1.0 / d;
+            let life = if miner { 1.0 / d } else { f64::NAN };
             CaseResult {
                 name: case.name.clone(),
                 damage: d,
                 life,
-                life_safety: block.safety.map(|(lo, hi)| (life / hi, life / lo)),
+                life_safety: block.safety.filter(|_| miner).map(|(lo, hi)| (life / hi, life / lo)),
                 change_pct: (i > 0 && reference > 0.0).then(|| (d / reference - 1.0) * 100.0),
                 cycles: cycles[i],
                 by_location: damage[i].clone(),
@@ -240,5 +245,6 @@ fn evaluate_block(
         locations: block.locations.iter().map(location_name).collect(),
         cases,
         material: block.material.as_ref().map(|m| m.written.clone()),
+        miner,
     })
 }

@@ -162,6 +162,31 @@ impl<B: Backend> Observer for Recorder<'_, B> {
     }
 }
 
+/// Where the start's specific force comes from, for the message of a `settled` start that
+/// has no weight: each vehicle's motion at t = 0.
+fn weight_source(system: &System, motions: &[Motion]) -> String {
+    let mut parts = Vec::new();
+    for (vehicle, motion) in system.vehicles.iter().zip(motions) {
+        let f = motion.at(0.0, &mut 0);
+        let origin = match &vehicle.motion {
+            crate::sema::scenario::MotionSpec::Table(t) => format!("the first row of `{}`", t.written),
+            crate::sema::scenario::MotionSpec::Course(_) => "the course's first sample".to_string(),
+            crate::sema::scenario::MotionSpec::Stationary { .. } => "`stationary`".to_string(),
+        };
+        parts.push(format!(
+            "`{}` starts with f = ({}, {}, {}) m/s² from {origin}",
+            vehicle.name,
+            crate::diag::approx(f[0]),
+            crate::diag::approx(f[1]),
+            crate::diag::approx(f[2])
+        ));
+    }
+    format!(
+        "; {}; a mount normal pointing down (against f) gives a negative g-load too; or start with `drop(h)`",
+        parts.join("; ")
+    )
+}
+
 /// The stability limit of the explicit integrator: its step is stable while `h ρ` is below
 /// about this (DOPRI5's stability region reaches about 3.3 along the negative real axis).
 const EXPLICIT_STABILITY: f64 = 3.3;
@@ -358,8 +383,13 @@ pub fn simulate_with_progress<B: Backend>(
 
     let mut start_inputs = Inputs::new(motions);
     let u0 = start_inputs.at(0.0).to_vec();
-    let (y0, mode0) = start::initial_state(system, params, &u0)
-        .map_err(|e| RunError { message: e.to_string(), span: system.starts.first().map(|b| b.span) })?;
+    let (y0, mode0) = start::initial_state(system, params, &u0).map_err(|e| {
+        let mut message = e.to_string();
+        if matches!(e, start::StartError::NoWeight { .. }) {
+            message.push_str(&weight_source(system, motions));
+        }
+        RunError { message, span: system.starts.first().map(|b| b.span) }
+    })?;
     let breakpoints = breakpoints(motions);
     let bits: Vec<u32> = system.guards.iter().map(|g| g.bit).collect();
     let mut driven = Driven { backend: backend.clone(), inputs: Inputs::new(motions), params, bits };

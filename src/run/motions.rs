@@ -36,13 +36,18 @@ pub type LoadedMotions = (Vec<Motion>, Vec<(Span, String)>);
 pub fn load_motions(system: &System, loader: &mut dyn Loader) -> Result<LoadedMotions, MotionError> {
     let mut motions = Vec::with_capacity(system.vehicles.len());
     let mut spikes = Vec::new();
+    // One warning per file, however many vehicles read it.
+    let mut warned: Vec<&std::path::Path> = Vec::new();
     for v in &system.vehicles {
         let m = match &v.motion {
             MotionSpec::Stationary { g } => Motion::Stationary { g: *g },
             MotionSpec::Table(spec) => {
                 let (m, warnings) = read_table(spec, loader)?;
-                if let Some(message) = spike_summary(&spec.path.display().to_string(), &warnings) {
+                if !warned.contains(&spec.path.as_path())
+                    && let Some(message) = spike_summary(&spec.path.display().to_string(), &warnings)
+                {
                     spikes.push((spec.span, message));
+                    warned.push(&spec.path);
                 }
                 m
             }

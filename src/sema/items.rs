@@ -71,9 +71,13 @@ impl Checker<'_> {
                 }
             }
         }
+        // A motion in error (a bad `table` option) is reported; `until = end` is then not
+        // "without a table" as well.
+        let mut motion_in_error = false;
         for item in items {
             if let ItemKind::Vehicle { name, body } = &item.kind {
                 let motion = self.motion(&scope, body);
+                motion_in_error |= motion.is_none();
                 let index = self.vehicles.len();
                 self.vehicles.push(Vehicle {
                     name: name.name.clone(),
@@ -164,7 +168,7 @@ impl Checker<'_> {
                 }
             }
         }
-        self.check_scenario_completeness(root, &simulate);
+        self.check_scenario_completeness(root, &simulate, motion_in_error);
         let simulate = simulate?;
         self.param_names = self.params.iter().map(|p| p.name.clone()).collect();
         Some(Scenario {
@@ -190,7 +194,12 @@ impl Checker<'_> {
         }
     }
 
-    fn check_scenario_completeness(&mut self, root: &Loaded, simulate: &Option<Simulate>) {
+    fn check_scenario_completeness(
+        &mut self,
+        root: &Loaded,
+        simulate: &Option<Simulate>,
+        motion_in_error: bool,
+    ) {
         let at_start = Span::new(root.file, 0..0);
         if self.vehicles.is_empty() {
             self.report(Problem::MissingItem { what: "`vehicle`" }, at_start);
@@ -205,6 +214,7 @@ impl Checker<'_> {
         }
         if let Some(s) = simulate
             && s.until == Until::End
+            && !motion_in_error
             && !self.vehicles.iter().any(|v| matches!(v.motion, MotionSpec::Table(_) | MotionSpec::Course(_)))
         {
             self.report(Problem::EndWithoutTable, s.span);
@@ -236,7 +246,10 @@ impl Checker<'_> {
                     None => STANDARD_GRAVITY,
                 };
                 if g.is_nan() || g < 0.0 {
-                    self.report(Problem::Negative { what: "the gravity".into(), value: g.to_string() }, span);
+                    self.report(
+                        Problem::Negative { what: "the gravity".into(), value: crate::diag::number(g) },
+                        span,
+                    );
                 }
                 Some(MotionSpec::Stationary { g })
             }

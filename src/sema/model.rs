@@ -295,7 +295,18 @@ impl Checker<'_> {
         for (decl, arg) in model.params.iter().zip(slots) {
             let full = format!("{cargo_name}.{}", decl.name.name);
             let (mut value, span) = match (arg, &decl.default) {
-                (Some(arg), _) => (arg.value, arg.span),
+                (Some(arg), Some(default)) => {
+                    let value = self.argument_like_default(
+                        &model.name.name,
+                        decl,
+                        &scope,
+                        arg.value,
+                        arg.span,
+                        default,
+                    );
+                    (value, arg.span)
+                }
+                (Some(arg), None) => (arg.value, arg.span),
                 (None, Some(default)) => (self.eval(&scope, default), default.span),
                 (None, None) if for_check_only => (
                     Value::Num { e: self.unknown_param(&full, decl.name.span), dim: None, unit: None },
@@ -329,6 +340,42 @@ impl Checker<'_> {
         // of many named particles take quadratic time).
         self.current_scope_names = scope.names().into_iter().map(String::from).collect();
         self.elaborate(cargo_index, &model.body, &mut scope, false, &mut iterations);
+    }
+
+    /// An argument given to a model parameter that has a default must have the default's
+    /// dimension: a wrong unit (`sand_bag(k = 75 kN)`) is reported at the user's call, with
+    /// the default as a secondary label, and not deep inside the library model where the
+    /// parameter is used.
+    fn argument_like_default(
+        &mut self,
+        model: &str,
+        decl: &ast::ParamDecl,
+        scope: &Scope,
+        value: Value,
+        span: Span,
+        default: &ast::Expr,
+    ) -> Value {
+        // The default is evaluated for its dimension only: whatever it reports is not the
+        // user's problem here.
+        let before = self.diags.len();
+        let default_value = self.eval(scope, default);
+        self.diags.truncate(before);
+        match (&default_value, &value) {
+            (Value::Num { dim: Some(want), .. }, Value::Num { dim: Some(have), .. }) if want != have => {
+                let diagnostic = Diagnostic::new(
+                    Problem::DimensionMismatch {
+                        context: format!("the argument `{}` of `{model}`", decl.name.name),
+                        expected: format!("{}, like its default", describe(Some(*want))),
+                        found: found_text(&value),
+                    },
+                    span,
+                )
+                .with_related(default.span, "the default");
+                self.diags.push(diagnostic);
+                Value::Error
+            }
+            _ => value,
+        }
     }
 
     /// A parameter with no value (checking a library model on its own): unknown dimension.

@@ -198,8 +198,9 @@ pub struct Columns {
     pub outputs: Vec<(usize, String, String)>,
     /// The contacts (guard names); each has one count per [`EVENT_KINDS`].
     pub contacts: Vec<String>,
-    /// The fatigue cases: `block.case`.
-    pub cases: Vec<String>,
+    /// The fatigue cases: `block.case`, and whether the block's damage is Miner's (a
+    /// `pseudo_damage` block's has no life and no failure at 1).
+    pub cases: Vec<(String, bool)>,
 }
 
 impl Columns {
@@ -212,7 +213,10 @@ impl Columns {
             cases: lowered
                 .fatigue
                 .iter()
-                .flat_map(|b| b.cases.iter().map(move |c| format!("{}.{}", b.name, c.name)))
+                .flat_map(|b| {
+                    let miner = !matches!(b.method, crate::sema::scenario::Method::PseudoDamage { .. });
+                    b.cases.iter().map(move |c| (format!("{}.{}", b.name, c.name), miner))
+                })
                 .collect(),
         }
     }
@@ -225,8 +229,9 @@ pub struct Measures {
     pub outputs: Vec<(f64, f64)>,
     /// Per contact and event kind: the count.
     pub events: Vec<usize>,
-    /// Per fatigue case: damage per duty cycle and life in duty cycles.
-    pub fatigue: Vec<(f64, f64)>,
+    /// Per fatigue case: damage per duty cycle and life in duty cycles (none for a
+    /// pseudo-damage).
+    pub fatigue: Vec<(f64, Option<f64>)>,
 }
 
 /// One variant's row.
@@ -322,7 +327,8 @@ pub fn measure<B: Backend>(
     let models = fatigue_models.models(scenario.lowered, params).map_err(|e| e.message)?;
     let blocks =
         run_fatigue::evaluate_with_models(scenario.lowered, &record, models).map_err(|e| e.message)?;
-    let fatigue = blocks.iter().flat_map(|b| b.cases.iter().map(|c| (c.damage, c.life))).collect();
+    let fatigue =
+        blocks.iter().flat_map(|b| b.cases.iter().map(|c| (c.damage, b.miner.then_some(c.life)))).collect();
     Ok(Measures { outputs, events, fatigue })
 }
 

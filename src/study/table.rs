@@ -47,9 +47,15 @@ pub fn header(targets: &[&Target], columns: &Columns) -> Vec<String> {
     for contact in &columns.contacts {
         h.extend(EVENT_KINDS.iter().map(|k| format!("{contact}.{}", k.name())));
     }
-    for case in &columns.cases {
-        h.push(format!("{case}.damage"));
-        h.push(format!("{case}.life [duty cycles]"));
+    for (case, miner) in &columns.cases {
+        if *miner {
+            h.push(format!("{case}.damage"));
+            h.push(format!("{case}.life [duty cycles]"));
+        } else {
+            // Σ n·ΔSᵐ: no life, and no failure at 1 (so no `.damage` column for the
+            // reliability).
+            h.push(format!("{case}.pseudo_damage"));
+        }
     }
     h.push("error".into());
     h.push("study".into());
@@ -76,7 +82,9 @@ pub fn fields(row: &Row, width: usize, study: &Study) -> Vec<String> {
             f.extend(m.events.iter().map(|c| c.to_string()));
             for &(damage, life) in &m.fatigue {
                 f.push(number(damage));
-                f.push(number(life));
+                if let Some(life) = life {
+                    f.push(number(life));
+                }
             }
             f.push(String::new());
         }
@@ -497,7 +505,7 @@ mod tests {
                     Ok(Measures {
                         outputs: vec![(v as f64, 0.5)],
                         events: vec![v, v],
-                        fatigue: vec![(damage, 1.0 / damage)],
+                        fatigue: vec![(damage, Some(1.0 / damage))],
                     })
                 },
             })
@@ -632,7 +640,7 @@ mod tests {
                 .map(|v| Row {
                     variant: v,
                     values: vec![damages[v] * 1e5],
-                    outcome: Ok(Measures { outputs: vec![(damages[v], 1.0)], events: vec![v, v], fatigue: vec![(damages[v], 1.0 / damages[v])] }),
+                    outcome: Ok(Measures { outputs: vec![(damages[v], 1.0)], events: vec![v, v], fatigue: vec![(damages[v], Some(1.0 / damages[v]))] }),
                 })
                 .collect();
             let whole = csv(&header, &rows, &of(&rows));

@@ -930,6 +930,8 @@ impl<'t> Cx<'t, '_> {
                 match inner.next() {
                     Some(unit) => {
                         let unit = self.unit(unit);
+                        // Ends where the unit's last token does (not after a comment).
+                        let span = Span { end: unit.span.end, ..span };
                         (Expr { kind: ExprKind::Quantity { value: Box::new(number), unit }, span }, 2)
                     }
                     None => (number, 1),
@@ -957,6 +959,7 @@ impl<'t> Cx<'t, '_> {
                 };
                 match unit {
                     Some(unit) => {
+                        let span = Span { end: unit.span.end, ..span };
                         (Expr { kind: ExprKind::Quantity { value: Box::new(value), unit }, span }, depth + 1)
                     }
                     None => (value, depth),
@@ -1037,17 +1040,34 @@ impl<'t> Cx<'t, '_> {
     }
 
     fn unit(&mut self, pair: Pair<'_, Rule>) -> Unit {
-        let span = self.span(&pair);
-        let text: String = pair.as_str().chars().filter(|c| !c.is_whitespace()).collect();
+        let mut span = self.span(&pair);
+        // The text and the span are built from the unit's own tokens: the pair's text can
+        // end with what pest skipped while looking for one more factor (a `// comment`).
+        let mut text = String::new();
+        let mut end = span.start;
         let mut factors = Vec::new();
         let mut sign = 1;
         for part in pair.into_inner() {
             match part.as_rule() {
-                Rule::unit_op => sign = if part.as_str() == "/" { -1 } else { 1 },
+                Rule::unit_op => {
+                    sign = if part.as_str() == "/" { -1 } else { 1 };
+                    text.push_str(part.as_str());
+                }
                 Rule::unit_factor => {
                     let mut inner = part.into_inner();
-                    let name = inner.next().map_or(String::new(), |p| p.as_str().to_string());
-                    let power = match inner.next() {
+                    let name_pair = inner.next();
+                    let name = name_pair.as_ref().map_or(String::new(), |p| p.as_str().to_string());
+                    text.push_str(&name);
+                    if let Some(p) = &name_pair {
+                        end = end.max(self.span(p).end);
+                    }
+                    let power_pair = inner.next();
+                    if let Some(p) = &power_pair {
+                        text.push('^');
+                        text.push_str(p.as_str());
+                        end = end.max(self.span(p).end);
+                    }
+                    let power = match power_pair {
                         Some(p) => match p.as_str().parse::<i32>() {
                             Ok(v) if v.abs() <= 12 => v,
                             _ => {
@@ -1066,6 +1086,7 @@ impl<'t> Cx<'t, '_> {
                 _ => {}
             }
         }
+        span.end = end.max(span.start);
         Unit { factors, text, span }
     }
 
