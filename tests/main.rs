@@ -25,6 +25,9 @@
 //!   against the particle column on a flexible shelf.
 //! - `sweep`: `stow sweep` and `stow merge`: the same bytes on any number of jobs and
 //!   shards, on both backends.
+//! - `trust`: no silent wrong answer: every class of bad input an adversarial pass found is
+//!   run right or refused, through the binary (constraints, overflow, ignored options,
+//!   bounds, files, messages, warnings).
 
 mod check;
 mod cli;
@@ -47,3 +50,4 @@ mod solve;
 mod support;
 mod sweep;
 mod syntax;
+mod trust;
