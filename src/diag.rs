@@ -254,6 +254,9 @@ pub enum Problem {
     ForeignParticle { particle: String, cargo: String },
     /// A tolerance loose enough to change the results (warning).
     LooseTolerance { what: String, value: String, limit: String },
+    /// A fatigue case whose load is the force of a contact with restitution (warning): the
+    /// impacts' impulses are not in the history.
+    ImpulsiveLoad { case: String, contact: String },
     /// A range written with its larger end first where the order matters.
     ReversedRange { what: String, lo: String, hi: String },
     /// A value outside the range it must lie in (a restitution outside [0, 1]).
@@ -353,6 +356,7 @@ impl Problem {
             OutsideRange { .. } => "E0405",
             ReversedRange { .. } => "E0414",
             LooseTolerance { .. } => "W0416",
+            ImpulsiveLoad { .. } => "W0417",
             UnknownOutput { .. } => "E0406",
             Unsupported { .. } => "W0407",
             ZeroNormal => "E0408",
@@ -469,6 +473,9 @@ impl Problem {
                     "{what} = {value} is loose (above {limit}): impacts may gain or lose energy the model does not have"
                 )
             }
+            ImpulsiveLoad { case, contact } => format!(
+                "the load of the fatigue case `{case}` is the force of `{contact}`, whose restitution is not 0: part of each impact's load is an impulse, which is not in the history"
+            ),
             UnknownOutput { cargo, name, .. } => {
                 format!("the cargo `{cargo}` has no output, particle or contact `{name}`")
             }
@@ -551,6 +558,7 @@ impl Problem {
             OutsideRange { range, .. } => format!("outside {range}"),
             ReversedRange { .. } => "larger end first".into(),
             LooseTolerance { .. } => "loose".into(),
+            ImpulsiveLoad { .. } => "this case's load".into(),
             UnknownOutput { .. } => "unknown output".into(),
             Unsupported { .. } => "no spring or damper path to a contact".into(),
             ZeroNormal => "zero vector".into(),
@@ -657,6 +665,9 @@ impl Problem {
             LooseTolerance { .. } => Some(
                 "the results should not change when it is made ten times smaller; check that before trusting them".into(),
             ),
+            ImpulsiveLoad { contact, .. } => Some(format!(
+                "the impulses are in `events.csv` and the run's summary (`events.impulse` of `{contact}`); a flexible shelf's `force` carries them as a load"
+            )),
             OutsideRange { what, .. } if what.contains("restitution") => {
                 Some("0 is perfectly inelastic (the paper), 1 perfectly elastic".into())
             }

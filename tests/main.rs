@@ -18,6 +18,8 @@
 //! - `motion`: the hull-motion readers, their errors, the BorealTC logs, the synthetic course.
 //! - `solve`: the integrator on hand-written systems, against closed forms.
 //! - `fatigue`: rainflow, materials, strain-life and damage against published values.
+//! - `loads`: the loads fatigue counts, against closed forms: a stiff impact's peak between
+//!   samples, damage independent of `sample`, rebounds that end at the rest speed, impulses.
 //! - `plot`: `stow plot` writes every figure kind as SVG and PNG; both are read back.
 //! - `report`: `stow report` writes one self-contained page; headless Chromium renders it.
 //! - `conventions`: `--json`, `--quiet`, completions and the exit statuses in `--help`.
@@ -40,6 +42,7 @@ mod figures;
 mod fit;
 mod hardening;
 mod ir;
+mod loads;
 mod motion;
 mod plot;
 mod report;

@@ -183,10 +183,11 @@ fn plot_fatigue_draws_damage_and_life_per_case() {
         svg.texts
     );
     assert!(svg.has_text("quasi_static") && svg.has_text("particle"), "{:?}", svg.texts);
-    // The shipped box's quasi-static damage is calibrated to the paper's 0.27 (0.2665).
-    assert!(svg.has_text("0.2665"), "{:?}", svg.texts);
+    // The shipped box's quasi-static damage is calibrated to the paper's 0.27 (0.2730,
+    // counted as a repeated segment).
+    assert!(svg.has_text("0.273"), "{:?}", svg.texts);
     assert!(
-        svg.texts.iter().any(|t| t.starts_with("1.967") && t.ends_with('%')),
+        svg.texts.iter().any(|t| t.starts_with("2.32") && t.ends_with('%')),
         "the particle case's change: {:?}",
         svg.texts
     );

@@ -71,7 +71,10 @@ fn the_stowage_box_report_has_every_section_and_figure() {
     assert!(html.contains("<td>bag.k</td><td>75000.0</td><td class=\"text\">N/m</td>"));
     assert!(html.contains("<td>box.gload</td>"), "the mount's g-load statistics");
     // The fatigue table: the quasi-static reference and the particle case's change.
-    assert!(html.contains("<td class=\"text\">quasi_static</td><td>0.266467</td>"), "the calibrated 0.27");
+    assert!(
+        html.contains("<td class=\"text\">quasi_static</td><td>0.273005</td>"),
+        "the calibrated 0.27, counted as a repeated segment"
+    );
     assert!(html.contains("<span class=\"increase\">+"), "the particle case's increase");
     // Solver statistics and the command.
     assert!(html.contains("right-hand sides") && html.contains("Dormand–Prince"));

@@ -169,3 +169,52 @@ fn hot_spots_report_the_critical_location() {
         assert!(case.by_location[1..].iter().all(|&d| d < case.damage), "{:?}", case.by_location);
     }
 }
+
+/// The stowage box with `extra` inserted after its `repeats`, prepared in a folder of its own
+/// (beside a link to the shipped data).
+fn prepare_box_with(extra: &str) -> Prepared {
+    let folder = tempfile::tempdir().expect("a folder");
+    let text = std::fs::read_to_string(crate_root().join("models/stowage_box.stow")).expect("the box");
+    let anchor = "repeats  = 2682";
+    assert!(text.contains(anchor));
+    let text = text.replace(anchor, &format!("{anchor}\n    {extra}"));
+    std::fs::write(folder.path().join("box.stow"), text).expect("written");
+    std::os::unix::fs::symlink(crate_root().join("models/data"), folder.path().join("data")).expect("linked");
+    let mut loader = FolderLoader::new(folder.path());
+    let mut sources = SourceMap::new();
+    let (preparation, diags) = pipeline::prepare(Path::new("box.stow"), &mut loader, &mut sources, &[]);
+    match preparation {
+        Preparation::Ready(p) => *p,
+        _ => panic!("the box with `{extra}` does not prepare: {diags:?}"),
+    }
+}
+
+fn damages(prepared: &Prepared) -> Vec<f64> {
+    let params = prepared.lowered.system.default_params();
+    let (record, _) =
+        pipeline::run(prepared, BackendKind::Jit, &params, &RunOptions::default()).expect("a run");
+    let results = stow::run::fatigue::evaluate(&prepared.lowered, &record, &params).expect("fatigue");
+    results[0].cases.iter().map(|c| c.damage).collect()
+}
+
+#[test]
+fn a_repeated_segment_is_counted_as_a_repeated_history_by_default() {
+    let default = damages(&prepare("models/stowage_box.stow"));
+    let repeat = damages(&prepare_box_with("residue = repeat"));
+    let half = damages(&prepare_box_with("residue = half"));
+    let discard = damages(&prepare_box_with("residue = discard"));
+    // `repeats = 2682 > 1`: the default is the repeated history.
+    assert_eq!(
+        default.iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+        repeat.iter().map(|d| d.to_bits()).collect::<Vec<_>>()
+    );
+    for case in 0..2 {
+        // Closing the largest loop once per pass adds damage; dropping the residue loses it.
+        assert!(repeat[case] > half[case], "case {case}: repeat {} half {}", repeat[case], half[case]);
+        assert!(half[case] > discard[case], "case {case}: half {} discard {}", half[case], discard[case]);
+    }
+    // The single-pass figures of the shipped box, from before the repeated count: the
+    // quasi-static case calibrated to the paper's 0.27.
+    assert!((half[0] - 0.2665).abs() < 5e-4, "{half:?}");
+    assert!((half[1] / 1.967 - 1.0).abs() < 2e-3, "{half:?}");
+}

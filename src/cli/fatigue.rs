@@ -35,7 +35,8 @@ pub fn run_fatigue(cx: &Context, args: &RunArgs) -> Result<(Prepared, Vec<BlockR
         return Err(EXIT_USAGE);
     }
     let params = lowered.system.default_params();
-    let record = execute(cx, &prepared, args, &params, true)?;
+    // Fatigue needs the reversals, not the samples.
+    let record = execute(cx, &prepared, args, &params, true, false)?;
     let results = evaluate_fatigue(cx, &prepared, &record, &params)?;
     Ok((prepared, results))
 }

@@ -97,6 +97,11 @@ enum Command {
         /// Write timeseries.csv, events.csv and summary.json into this folder.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
+        /// Also write reversals.csv into the --out folder: every output's peaks and valleys
+        /// on the continuous solution (between samples too, and both sides of every event),
+        /// the history fatigue counts, for other fatigue tools.
+        #[arg(long, requires = "out")]
+        reversals: bool,
         /// Print the summary as JSON on stdout.
         #[arg(long)]
         json: bool,
@@ -233,7 +238,9 @@ pub fn main() -> ExitCode {
     let status = match cli.command {
         Command::Check { files, json } => check::check(&context, &files, json),
         Command::Emit { ast, ir, clif, file } => check::emit(&context, &file, ast, ir, clif),
-        Command::Run { args, out, json } => run::run(&context, &args, out.as_deref(), json),
+        Command::Run { args, out, reversals, json } => {
+            run::run(&context, &args, out.as_deref(), reversals, json)
+        }
         Command::Fatigue { args, json } => fatigue::fatigue(&context, &args, json),
         Command::Fit { args } => fit::fit(&context, &args),
         Command::Sweep { args } => sweep::sweep(&context, &args),

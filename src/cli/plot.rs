@@ -282,7 +282,7 @@ fn plot_run(
         }
     };
     let params = system.default_params();
-    let record = match execute(cx, &prepared, args, &params, hidden) {
+    let record = match execute(cx, &prepared, args, &params, hidden, true) {
         Ok(r) => r,
         Err(status) => return status,
     };

@@ -52,7 +52,7 @@ pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> u8 {
     let lowered = &prepared.inner.lowered;
     let system = &lowered.system;
     let params = system.default_params();
-    let record = match execute(cx, &prepared, args, &params, true) {
+    let record = match execute(cx, &prepared, args, &params, true, true) {
         Ok(r) => r,
         Err(status) => return status,
     };
@@ -319,7 +319,7 @@ fn add_figures(
         if record.t_end > 4.0 * ZOOM_HALF_WIDTH_S
             && let Some(first) = record.names.iter().position(|n| *n == visible[0])
         {
-            let peak = crate::run::summarize(&record.times, &record.series[first]).t_max;
+            let peak = record.summary(first).t_max;
             let from = (peak - ZOOM_HALF_WIDTH_S).clamp(0.0, record.t_end - 2.0 * ZOOM_HALF_WIDTH_S);
             let window = (from, from + 2.0 * ZOOM_HALF_WIDTH_S);
             let title = format!("{}: outputs around the largest {}", system.name, visible[0]);

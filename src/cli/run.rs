@@ -13,7 +13,7 @@ use crate::diag::SourceMap;
 use crate::diag::number as fmt_num;
 use crate::ir::System;
 use crate::pipeline::{self, BackendKind, Preparation};
-use crate::run::{RunOptions, RunRecord, summarize};
+use crate::run::{RunOptions, RunRecord};
 use crate::sema::Override;
 
 /// Which backend runs the system.
@@ -129,8 +129,9 @@ pub fn execute(
     args: &RunArgs,
     params: &[f64],
     hidden_outputs: bool,
+    keep_series: bool,
 ) -> Result<RunRecord, u8> {
-    let options = RunOptions { until: until(args)?, force: args.force, hidden_outputs };
+    let options = RunOptions { until: until(args)?, force: args.force, hidden_outputs, keep_series };
     let kind = match args.backend {
         BackendChoice::Jit => BackendKind::Jit,
         BackendChoice::Interp => BackendKind::Interpreter,
@@ -163,13 +164,17 @@ pub fn execute(
 }
 
 /// `stow run`.
-pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, json: bool) -> u8 {
+pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, reversals: bool, json: bool) -> u8 {
     let prepared = match prepare(cx, args) {
         Ok(p) => p,
         Err(status) => return status,
     };
     // Where the results go is checked before the run, not after it.
-    let targets = match out.map(|dir| check_result_folder(dir, &RESULT_FILES, &prepared.inputs)).transpose() {
+    let mut files = RESULT_FILES.to_vec();
+    if reversals {
+        files.push(REVERSALS_FILE);
+    }
+    let targets = match out.map(|dir| check_result_folder(dir, &files, &prepared.inputs)).transpose() {
         Ok(t) => t,
         Err(m) => {
             eprintln!("error: {m}");
@@ -178,7 +183,7 @@ pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, json: bool) -> u8 {
     };
     let system = &prepared.inner.lowered.system;
     let params = system.default_params();
-    let record = match execute(cx, &prepared, args, &params, false) {
+    let record = match execute(cx, &prepared, args, &params, false, true) {
         Ok(r) => r,
         Err(status) => return status,
     };
@@ -195,7 +200,8 @@ pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, json: bool) -> u8 {
     } else if let Some(dir) = out
         && !cx.quiet
     {
-        eprintln!("wrote {}/timeseries.csv, events.csv and summary.json", dir.display());
+        let extra = if reversals { ", reversals.csv" } else { "" };
+        eprintln!("wrote {}/timeseries.csv, events.csv{extra} and summary.json", dir.display());
     }
     0
 }
@@ -203,11 +209,28 @@ pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, json: bool) -> u8 {
 /// The files `run --out DIR` writes, in the order they are put in place.
 pub const RESULT_FILES: [&str; 3] = ["timeseries.csv", "events.csv", "summary.json"];
 
+/// The file `run --out DIR --reversals` writes too.
+pub const REVERSALS_FILE: &str = "reversals.csv";
+
+/// The reversals of every recorded output as CSV, in long form: one row per reversal,
+/// outputs in their order, each in time order.
+pub fn reversals_csv(record: &RunRecord) -> String {
+    let rows: usize = record.reversals.iter().map(Vec::len).sum();
+    let mut out = String::with_capacity(32 * rows + 32);
+    out.push_str("output,time [s],value,unit\n");
+    for ((name, unit), reversals) in record.names.iter().zip(&record.units).zip(&record.reversals) {
+        for &(t, v) in reversals {
+            let _ = writeln!(out, "{name},{t},{v},{unit}");
+        }
+    }
+    out
+}
+
 /// The summary as JSON.
 pub fn summary_json(system: &System, record: &RunRecord, compile_s: f64) -> Json {
     let mut outputs = Map::new();
     for (i, name) in record.names.iter().enumerate() {
-        let s = summarize(&record.times, &record.series[i]);
+        let s = record.summary(i);
         let mut entry = json!({"unit": record.units[i], "max": s.max, "t_max": s.t_max, "min": s.min, "t_min": s.t_min, "mean": s.mean, "rms": s.rms});
         if s.non_finite > 0 {
             entry["non_finite_samples"] = json!(s.non_finite);
@@ -216,11 +239,16 @@ pub fn summary_json(system: &System, record: &RunRecord, compile_s: f64) -> Json
     }
     let counts: Map<String, Json> =
         record.event_counts(system).into_iter().map(|(n, c)| (n, json!(c))).collect();
+    let impulses: Map<String, Json> = record
+        .impulses(system.guards.len())
+        .into_iter()
+        .map(|(g, max, sum)| (system.guards[g].name.clone(), json!({"max": max, "sum": sum})))
+        .collect();
     json!({
         "scenario": system.name,
         "t_end": record.t_end,
         "outputs": outputs,
-        "events": {"count": counts, "first_touchdown": record.first_touchdown()},
+        "events": {"count": counts, "first_touchdown": record.first_touchdown(), "impulse": impulses},
         "stats": {
             "steps": record.stats.steps,
             "rejected": record.stats.rejected_steps,
@@ -253,7 +281,7 @@ pub fn summary_text(system: &System, record: &RunRecord, compile_s: f64) -> Stri
     let header = ["output", "unit", "max", "at t [s]", "min", "at t [s]", "mean", "rms"];
     let mut rows = vec![header.iter().map(|s| s.to_string()).collect::<Vec<_>>()];
     for (i, name) in record.names.iter().enumerate() {
-        let s = summarize(&record.times, &record.series[i]);
+        let s = record.summary(i);
         rows.push(vec![
             name.clone(),
             record.units[i].clone(),
@@ -343,16 +371,18 @@ pub fn timeseries_csv(record: &RunRecord) -> String {
 
 /// The events as CSV.
 pub fn events_csv(system: &System, record: &RunRecord) -> String {
-    let mut out = String::from("t [s],contact,kind,velocity_before [m/s],velocity_after [m/s]\n");
+    let mut out =
+        String::from("t [s],contact,kind,velocity_before [m/s],velocity_after [m/s],impulse [N*s]\n");
     for e in &record.events {
         let _ = writeln!(
             out,
-            "{},{},{},{},{}",
+            "{},{},{},{},{},{}",
             e.time,
             system.guards[e.guard].name,
             e.kind.name(),
             e.velocity_before,
-            e.velocity_after
+            e.velocity_after,
+            e.impulse
         );
     }
     out
@@ -367,7 +397,10 @@ fn write_results(
 ) -> Result<(), String> {
     create_result_folder(dir)?;
     let text = serde_json::to_string_pretty(summary).map_err(|e| e.to_string())? + "\n";
-    let contents = [timeseries_csv(record), events_csv(system, record), text];
+    let mut contents = vec![timeseries_csv(record), events_csv(system, record), text];
+    if targets.len() > RESULT_FILES.len() {
+        contents.push(reversals_csv(record));
+    }
     let mut set = FileSet::new();
     for (target, bytes) in targets.iter().zip(&contents) {
         set.add(target, bytes.as_bytes())?;

@@ -182,7 +182,8 @@ pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
     let scenario = Scenario {
         lowered,
         motions: &prepared.inner.motions,
-        options: RunOptions { until, force: args.run.force, hidden_outputs: true },
+        // A variant's measures need the summaries and the reversals, not the samples.
+        options: RunOptions { until, force: args.run.force, hidden_outputs: true, keep_series: false },
     };
     let bar = progress_bar(variants.len());
     let tick = || bar.inc(1);

@@ -26,7 +26,7 @@ pub fn clif_text(system: &System) -> Result<String, JitError> {
     }
     text.push('\n');
     for (p, &id) in plans.iter().zip(&ids) {
-        module.build(p, id);
+        let _ = module.build(p, id);
         let _ = writeln!(text, "\n; {}", p.name);
         text.push_str(&module.take_text(&p.name));
     }

@@ -16,7 +16,7 @@ use super::module::{SystemModule, plan};
 use crate::ir::backend::Backend;
 use crate::ir::system::System;
 
-/// `rhs`, `guards`, `outputs`: `(t, y, u, p, mode, out)`.
+/// `rhs`, `guards`, `outputs`, `output_rates`: `(t, y, u, p, mode, out)`.
 type EvalFn = unsafe extern "C" fn(f64, *const f64, *const f64, *const f64, u64, *mut f64);
 
 /// A touchdown: `(t, y, u, p, mode) -> stays_in_contact`.
@@ -31,6 +31,9 @@ struct NativeCode {
     guards: EvalFn,
     touchdowns: Vec<TouchdownFn>,
     outputs: EvalFn,
+    output_rates: EvalFn,
+    /// The least length of `u` for `output_rates`: the inputs and their slopes.
+    rates_u_len: usize,
     /// The system's number of states (and of derivatives `rhs` writes).
     n_states: usize,
     /// The least lengths of `y`, `u` and `p` every function can be called with: what the code
@@ -89,14 +92,19 @@ impl Jit {
             }
         }
         // Define.
+        let mut extents = Vec::with_capacity(plans.len());
         for (p, &id) in plans.iter().zip(&ids) {
-            module.build(p, id);
+            extents.push(module.build(p, id));
             if let Err(e) = module.define(p, id) {
                 return Err(module.abandon(e));
             }
         }
         // Finalize.
-        let (module, extent) = module.finalize()?;
+        let (module, _) = module.finalize()?;
+        // Every function but `output_rates` (the last) reads `u` up to the inputs; it reads
+        // their slopes too.
+        let (rates_extent, others) = extents.split_last().expect("the plan has functions");
+        let extent = others.iter().fold(Default::default(), |a: super::translate::Extent, &b| a.max(b));
 
         let eval = |index: usize| -> EvalFn {
             let address = module.get_finalized_function(ids[index]);
@@ -106,7 +114,7 @@ impl Jit {
             unsafe { std::mem::transmute::<*const u8, EvalFn>(address) }
         };
         let n_guards = system.guards.len();
-        let (rhs, guards, outputs) = (eval(0), eval(1), eval(2 + n_guards));
+        let (rhs, guards, outputs, output_rates) = (eval(0), eval(1), eval(2 + n_guards), eval(3 + n_guards));
         let touchdowns = (0..n_guards)
             .map(|k| {
                 let address = module.get_finalized_function(ids[2 + k]);
@@ -121,6 +129,8 @@ impl Jit {
             guards,
             touchdowns,
             outputs,
+            output_rates,
+            rates_u_len: rates_extent.inputs.max(2 * system.inputs.len()),
             n_states: system.rhs.len(),
             y_len: extent.states.max(system.n_states()),
             u_len: extent.inputs.max(system.inputs.len()),
@@ -184,6 +194,20 @@ impl Backend for Jit {
         assert!(out.len() >= self.code.n_outputs, "the JIT writes {} outputs", self.code.n_outputs);
         // SAFETY: as for `rhs`, with `out[..n_outputs]` written.
         unsafe { (self.code.outputs)(t, y.as_ptr(), u.as_ptr(), p.as_ptr(), mode, out.as_mut_ptr()) }
+    }
+
+    fn output_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+        self.check(y.len(), u, p);
+        let c = &self.code;
+        assert!(
+            u.len() >= c.rates_u_len,
+            "the JIT needs {} inputs and slopes, got {}",
+            c.rates_u_len,
+            u.len()
+        );
+        assert!(out.len() >= c.n_outputs, "the JIT writes {} output rates", c.n_outputs);
+        // SAFETY: as for `outputs`, with `u[..rates_u_len]` read (checked above).
+        unsafe { (c.output_rates)(t, y.as_ptr(), u.as_ptr(), p.as_ptr(), mode, out.as_mut_ptr()) }
     }
 
     fn n_states(&self) -> usize {

@@ -57,7 +57,7 @@ pub(super) struct FunctionPlan {
 }
 
 /// The functions of a system, in the order the module declares them: `rhs`, `guards`, one
-/// touchdown per guard, `outputs`.
+/// touchdown per guard, `outputs`, `output_rates`.
 pub(super) fn plan(system: &System) -> Vec<FunctionPlan> {
     let mut plans = Vec::with_capacity(system.guards.len() + 3);
     plans.push(FunctionPlan { name: "rhs".into(), body: Body::Values(system.rhs.clone()) });
@@ -71,6 +71,8 @@ pub(super) fn plan(system: &System) -> Vec<FunctionPlan> {
     }
     let outputs = system.outputs.iter().map(|o| o.expr).collect();
     plans.push(FunctionPlan { name: "outputs".into(), body: Body::Values(outputs) });
+    // Last, because it alone reads the inputs' slopes after the inputs.
+    plans.push(FunctionPlan { name: "output_rates".into(), body: Body::Values(system.output_rates.clone()) });
     plans
 }
 
@@ -151,7 +153,7 @@ impl<'s> SystemModule<'s> {
     }
 
     /// Builds the body of a declared function into the module's context (not yet compiled).
-    pub(super) fn build(&mut self, plan: &FunctionPlan, id: FuncId) {
+    pub(super) fn build(&mut self, plan: &FunctionPlan, id: FuncId) -> Extent {
         let target = self.module.target_config();
         self.context.func.signature = self.signature(&plan.body);
         self.context.func.name = UserFuncName::user(0, id.as_u32());
@@ -210,6 +212,7 @@ impl<'s> SystemModule<'s> {
         }
         tr.builder.finalize(target);
         self.extent = self.extent.max(extent);
+        extent
     }
 
     /// The body built by [`Self::build`], as cranelift IR text under its symbol name

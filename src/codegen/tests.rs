@@ -128,6 +128,13 @@ fn assert_backends_agree(sys: &System, what: &str, cases: usize, special: bool) 
         if let Some(i) = first_difference(&a[..no], &b[..no]) {
             report("outputs", i, &a, &b);
         }
+        // The inputs and, after them, slopes (the inputs reversed: any values will do).
+        let slopes: Vec<f64> = u.iter().copied().chain(u.iter().rev().copied()).collect();
+        interp.output_rates(t, &y, &slopes, &p, mode, &mut a[..no]);
+        jit.output_rates(t, &y, &slopes, &p, mode, &mut b[..no]);
+        if let Some(i) = first_difference(&a[..no], &b[..no]) {
+            report("output_rates", i, &a, &b);
+        }
         for k in 0..ng {
             let (mut ya, mut yb) = (y.clone(), y.clone());
             let stays_a = interp.touchdown(k, t, &mut ya, &u, &p, mode);
@@ -333,6 +340,8 @@ fn system_with_outputs(build: impl FnOnce(&mut System) -> Vec<ExprId>) -> System
         .enumerate()
         .map(|(i, expr)| OutputDef { name: format!("o{i}"), expr, ..template.clone() })
         .collect();
+    let mut rates = crate::ir::derivative::TimeDerivative::new(&sys.rhs, sys.inputs.len());
+    sys.output_rates = sys.outputs.iter().map(|o| rates.of(&mut sys.pool, o.expr)).collect();
     sys
 }
 
@@ -543,7 +552,16 @@ fn each_leaf_is_loaded_once_per_function() {
     let names: Vec<&str> = functions.iter().map(|f| f.lines().next().unwrap_or("")).collect();
     assert_eq!(
         names,
-        ["rhs", "guards", "touchdown_0", "touchdown_1", "touchdown_2", "touchdown_3", "outputs"]
+        [
+            "rhs",
+            "guards",
+            "touchdown_0",
+            "touchdown_1",
+            "touchdown_2",
+            "touchdown_3",
+            "outputs",
+            "output_rates"
+        ]
     );
     // The distinct states, inputs and parameters the right-hand side reads.
     let mut leaves = HashSet::new();
@@ -574,6 +592,7 @@ fn transcendental_functions_are_calls_of_the_interpreters_functions() {
     let sys = compile_text(FUNCTIONS).unwrap().system;
     let text = clif_text(&sys).unwrap();
     let outputs = text.split("\n; outputs").nth(1).unwrap_or_default();
+    let outputs = outputs.split("\n; output_rates").next().unwrap_or_default();
     // exp, ln, sin, cos, tan and one general power: six functions, each called once (`ln` of
     // an absolute value and `abs(a) ^ b` included), declared once.
     assert_eq!(outputs.lines().filter(|l| l.contains(" = call fn")).count(), 7, "{outputs}");
@@ -711,11 +730,12 @@ fn the_clif_text_names_every_function_and_its_signature() {
             "; guards",
             "; touchdown_0",
             "; touchdown_1",
-            "; outputs"
+            "; outputs",
+            "; output_rates"
         ]
     );
     let signatures: Vec<&str> = text.lines().filter(|l| l.starts_with("function ")).collect();
-    assert_eq!(signatures.len(), 5);
+    assert_eq!(signatures.len(), 6);
     assert_eq!(signatures[0], "function %rhs(f64, i64, i64, i64, i64, i64) system_v {");
     assert_eq!(signatures[2], "function %touchdown_0(f64, i64, i64, i64, i64) -> i32 system_v {");
 }

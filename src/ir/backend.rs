@@ -19,6 +19,11 @@ pub trait Backend: Clone + Send {
     /// The outputs, in the system's order.
     fn outputs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]);
 
+    /// The time derivatives of the outputs along the solution, in the system's order: `u`
+    /// holds the input channels, then their slopes (`2 n_inputs` values; see
+    /// [`System::output_rates`](super::System::output_rates)).
+    fn output_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]);
+
     /// The number of states.
     fn n_states(&self) -> usize;
 }

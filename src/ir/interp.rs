@@ -140,6 +140,7 @@ pub struct Tapes {
     touchdowns: Vec<(Tape, Vec<u32>)>,
     stays: Vec<Tape>,
     outputs: Tape,
+    output_rates: Tape,
     n_states: usize,
 }
 
@@ -173,6 +174,7 @@ impl Interpreter {
             touchdowns,
             stays,
             outputs: Tape::new(pool, &outputs),
+            output_rates: Tape::new(pool, &system.output_rates),
             n_states: system.n_states(),
         };
         Interpreter { tapes: Arc::new(tapes), slots: Vec::new(), values: Vec::new() }
@@ -207,6 +209,10 @@ impl Backend for Interpreter {
 
     fn outputs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
         self.tapes.outputs.run(&mut self.slots, t, y, u, p, mode, out);
+    }
+
+    fn output_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+        self.tapes.output_rates.run(&mut self.slots, t, y, u, p, mode, out);
     }
 
     fn n_states(&self) -> usize {

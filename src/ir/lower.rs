@@ -14,7 +14,7 @@
 
 use std::collections::HashMap;
 
-use super::expr::{ExprId, ExprPool, Func2, Node};
+use super::expr::{ExprId, ExprPool, Func1, Func2, Node};
 use super::system::*;
 use crate::diag::{Diagnostics, Problem, Span};
 use crate::sema::Scenario;
@@ -234,6 +234,16 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
             // shelf unseen (kilometres in 30 s of course), where a lift-off too small to see
             // only leaves it in contact, as it physically is.
             let into_contact = pool.constant(1.0, span);
+            // The rest speed: an impact whose rebound would separate the bodies slower
+            // than `rest_speed` (relative speed e |v_rel⁻| after the restitution law) is
+            // plastic, so that a sequence of rebounds ends after finitely many impacts
+            // rather than wherever the tolerances lose it. With e = 0 nothing changes.
+            let rebound = {
+                let speed = pool.unary(Func1::Abs, rate, span);
+                let e_speed = pool.mul(k.restitution, speed, span);
+                let too_slow = pool.binary(Func2::Lt, e_speed, k.rest_speed, span);
+                pool.select(too_slow, zero, k.restitution, span)
+            };
             let (touchdown, stays) = match shelf {
                 None => {
                     // The shelf's effective mass rides with the particle while in contact.
@@ -241,7 +251,7 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
                     let m = mass[v_index as usize];
                     mass[v_index as usize] = pool.add(m, lumped, span);
                     // v⁺ = (m_p − e m_s) / (m_p + m_s) · v⁻
-                    let e_ms = pool.mul(k.restitution, k.shelf_mass, span);
+                    let e_ms = pool.mul(rebound, k.shelf_mass, span);
                     let num = pool.sub(c.particles[k.particle].mass, e_ms, span);
                     let den = pool.add(c.particles[k.particle].mass, k.shelf_mass, span);
                     let ratio = pool.div(num, den, span);
@@ -264,7 +274,7 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
                     let wsh = pool.div(mp, total, span);
                     let pull = pool.mul(wp, rel, span);
                     let common = pool.sub(vp, pull, span);
-                    let e_rel = pool.mul(k.restitution, rel, span);
+                    let e_rel = pool.mul(rebound, rel, span);
                     let dp = pool.mul(wp, e_rel, span);
                     let dsh = pool.mul(wsh, e_rel, span);
                     let vp_new = pool.sub(common, dp, span);
@@ -279,6 +289,7 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
                 touchdown,
                 stays_in_contact: stays,
                 particle_states: (q_index, v_index),
+                particle_mass: c.particles[k.particle].mass,
                 span,
             });
             block.contacts.push(StartContact {
@@ -387,6 +398,9 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
         fatigue_outputs.push(per_case);
     }
 
+    let mut rates = super::derivative::TimeDerivative::new(&rhs, inputs.len());
+    let output_rates = system_outputs.iter().map(|o| rates.of(&mut pool, o.expr)).collect();
+
     let vehicles =
         vehicles.into_iter().map(|v| VehicleInfo { name: v.name, motion: v.motion, span: v.span }).collect();
     let system = System {
@@ -400,6 +414,7 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
         rhs,
         guards,
         outputs: system_outputs,
+        output_rates,
         starts,
         simulate,
         constraints,

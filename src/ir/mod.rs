@@ -4,6 +4,7 @@
 //! Nothing here knows the syntax of the language or how the system is integrated.
 
 pub mod backend;
+pub mod derivative;
 pub mod display;
 pub mod expr;
 pub mod interp;

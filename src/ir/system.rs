@@ -47,6 +47,10 @@ pub struct System {
     pub guards: Vec<Guard>,
     /// The outputs the author named, then the hidden ones fatigue needs.
     pub outputs: Vec<OutputDef>,
+    /// The time derivative of each output along the solution (`ir::derivative`): a function
+    /// of `(t, y, u, p, mode)` where `u` holds the inputs and then their slopes, input `j`'s
+    /// slope at `n_inputs + j`. A run finds the outputs' extrema between samples with it.
+    pub output_rates: Vec<ExprId>,
     /// How each cargo starts.
     pub starts: Vec<StartBlock>,
     /// The integrator settings.
@@ -133,6 +137,9 @@ pub struct Guard {
     pub stays_in_contact: ExprId,
     /// The particle state indices `(q, v)` of the contact's particle (for event records).
     pub particle_states: (u32, u32),
+    /// The contact particle's mass, kg (of the parameters only): a touchdown's impulse is
+    /// `m_p |v⁺ − v⁻|`.
+    pub particle_mass: ExprId,
     /// Where the contact is declared.
     pub span: Span,
 }

@@ -72,6 +72,16 @@ pub const MAX_TABLE_SAMPLES: usize = 1 << 25;
 /// Forward cursor steps tried before an interpolation lookup falls back to binary search.
 const CURSOR_LINEAR_STEPS: usize = 8;
 
+/// Where a time falls in a table.
+enum Place {
+    /// At or before the first sample (or NaN).
+    Before,
+    /// At or after the last sample.
+    After,
+    /// Inside this segment.
+    In(usize),
+}
+
 /// A prescribed hull motion sampled at strictly increasing times, see the module docs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotionTable {
@@ -170,15 +180,35 @@ impl MotionTable {
     /// increase from call to call a lookup costs O(1) amortised, and any time is still
     /// answered correctly (a far jump falls back to binary search).
     pub fn at(&self, t: f64, cursor: &mut usize) -> Channels {
+        match self.place(t, cursor) {
+            Place::Before => self.rows[0],
+            Place::After => self.rows[self.times.len() - 1],
+            Place::In(segment) => self.interpolate_in_segment(segment, t),
+        }
+    }
+
+    /// The rate of change of the channels at time `t`: the slope of the segment holding `t`
+    /// (the later one at a sample time), zero before the first and after the last sample,
+    /// where the channels are held. `cursor` as for [`MotionTable::at`].
+    pub fn slope_at(&self, t: f64, cursor: &mut usize) -> Channels {
+        match self.place(t, cursor) {
+            Place::In(segment) => self.slopes[segment],
+            Place::Before | Place::After => [0.0; 9],
+        }
+    }
+
+    /// Where `t` falls, moving `cursor` to its segment.
+    #[inline]
+    fn place(&self, t: f64, cursor: &mut usize) -> Place {
         let last = self.times.len() - 1;
         // NaN gets the first row too.
         if t.is_nan() || t <= self.times[0] {
             *cursor = 0;
-            return self.rows[0];
+            return Place::Before;
         }
         if t >= self.times[last] {
             *cursor = last - 1;
-            return self.rows[last];
+            return Place::After;
         }
         // Here times[0] < t < times[last], so a segment i with
         // times[i] <= t < times[i + 1] exists and i + 1 <= last.
@@ -200,7 +230,7 @@ impl MotionTable {
             }
         }
         *cursor = segment;
-        self.interpolate_in_segment(segment, t)
+        Place::In(segment)
     }
 
     /// The segment containing `t`, for `times[0] < t < times[last]`.
@@ -359,6 +389,15 @@ impl Motion {
         match self {
             Motion::Stationary { g } => [0.0, 0.0, *g, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             Motion::Table(table) => table.at(t, cursor),
+        }
+    }
+
+    /// The rate of change of the channels at `t` (zero for a stationary hull; see
+    /// [`MotionTable::slope_at`]).
+    pub fn slope_at(&self, t: f64, cursor: &mut usize) -> Channels {
+        match self {
+            Motion::Stationary { .. } => [0.0; 9],
+            Motion::Table(table) => table.slope_at(t, cursor),
         }
     }
 

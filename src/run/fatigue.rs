@@ -180,7 +180,12 @@ fn evaluate_block(
     outputs: &[Vec<usize>],
     record: &RunRecord,
 ) -> Result<BlockResult, FatigueEvalError> {
-    let rainflow = RainflowOptions::default();
+    let residue = match block.residue {
+        scenario::ResidueRule::Repeat => fatigue::Residue::Repeat,
+        scenario::ResidueRule::Half => fatigue::Residue::Half,
+        scenario::ResidueRule::Discard => fatigue::Residue::Discard,
+    };
+    let rainflow = RainflowOptions { residue, ..RainflowOptions::default() };
     // damage[case][location], per duty cycle.
     let mut damage = Vec::with_capacity(block.cases.len());
     let mut cycles = Vec::with_capacity(block.cases.len());
@@ -188,11 +193,14 @@ fn evaluate_block(
         let mut per_location = Vec::with_capacity(case_outputs.len());
         let mut count = 0.0;
         for &o in case_outputs {
-            let series = record.series_of(o).ok_or_else(|| FatigueEvalError {
+            // The history is the stress's reversals on the continuous solution (every peak
+            // between samples, both sides of every event), not its samples.
+            let reversals = record.reversals_of(o).ok_or_else(|| FatigueEvalError {
                 message: format!("the stress of case `{}` was not recorded", case.name),
                 span: case.span,
             })?;
-            let report = model.evaluate(series, &rainflow).map_err(|e| FatigueEvalError {
+            let history: Vec<f64> = reversals.iter().map(|&(_, v)| v).collect();
+            let report = model.evaluate(&history, &rainflow).map_err(|e| FatigueEvalError {
                 message: format!("case `{}` of `{}`: {e}", case.name, block.name),
                 span: case.span,
             })?;

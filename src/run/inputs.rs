@@ -11,12 +11,20 @@ pub struct Inputs<'a> {
     cursors: Vec<usize>,
     u: Vec<f64>,
     last_t: f64,
+    /// The inputs and, after them, their slopes (for the outputs' rates).
+    with_slopes: Vec<f64>,
 }
 
 impl<'a> Inputs<'a> {
     /// Inputs over the given motions (one per vehicle, in the system's order).
     pub fn new(motions: &'a [Motion]) -> Inputs<'a> {
-        Inputs { motions, cursors: vec![0; motions.len()], u: vec![0.0; 9 * motions.len()], last_t: f64::NAN }
+        Inputs {
+            motions,
+            cursors: vec![0; motions.len()],
+            u: vec![0.0; 9 * motions.len()],
+            last_t: f64::NAN,
+            with_slopes: vec![0.0; 18 * motions.len()],
+        }
     }
 
     /// The input vector at time `t`.
@@ -32,6 +40,25 @@ impl<'a> Inputs<'a> {
             self.last_t = t;
         }
         &self.u
+    }
+
+    /// Sets the slopes that [`Inputs::with_slopes_at`] appends: those of the segments
+    /// holding `t` (the middle of a step, which never crosses a sample time).
+    pub fn set_slopes(&mut self, t: f64) {
+        let n = self.u.len();
+        for (v, m) in self.motions.iter().enumerate() {
+            let slope = m.slope_at(t, &mut self.cursors[v]);
+            self.with_slopes[n + 9 * v..n + 9 * v + 9].copy_from_slice(&slope);
+        }
+    }
+
+    /// The inputs at `t`, then the slopes last set.
+    #[inline]
+    pub fn with_slopes_at(&mut self, t: f64) -> &[f64] {
+        let n = self.u.len();
+        self.at(t);
+        self.with_slopes[..n].copy_from_slice(&self.u);
+        &self.with_slopes
     }
 }
 

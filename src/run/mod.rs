@@ -21,14 +21,17 @@ use std::time::Instant;
 
 pub use inputs::{Inputs, breakpoints, end_of_motion};
 pub use motions::{LoadedMotions, MotionError, load_motions};
-pub use record::{EventKind, EventRecord, NonFiniteOutput, OutputSummary, RunRecord, summarize};
+pub use record::{
+    EventKind, EventRecord, NonFiniteOutput, OnlineSummary, OutputSummary, ReversalFilter, RunRecord,
+    summarize,
+};
 
 use crate::diag::Span;
 use crate::ir::{Backend, System, start};
 use crate::motion::Motion;
 use crate::sema::scenario::Until;
 use crate::solve::{
-    self, Direction, Grid, HybridSystem, Mode, Observer, Options, Problem, SolveError, Workspace,
+    self, Direction, Grid, HybridSystem, Mode, Observer, Options, Problem, SolveError, StepView, Workspace,
 };
 
 /// A run's progress is reported every this many output samples (never per step or per
@@ -51,11 +54,14 @@ pub struct RunOptions {
     pub force: bool,
     /// Record the hidden outputs too (fatigue stresses).
     pub hidden_outputs: bool,
+    /// Keep the samples (`RunRecord::times` and `series`). Without them a run keeps only
+    /// the summaries, the reversals and the events: what fatigue and sweeps need.
+    pub keep_series: bool,
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { until: None, force: false, hidden_outputs: true }
+        RunOptions { until: None, force: false, hidden_outputs: true, keep_series: true }
     }
 }
 
@@ -113,7 +119,10 @@ impl<B: Backend> HybridSystem for Driven<'_, B> {
     }
 }
 
-/// Records samples and events as the integrator reports them.
+/// Records samples and events as the integrator reports them, and follows every recorded
+/// output between samples: each accepted step is searched for the outputs' extrema on the
+/// dense output, with the outputs' time derivatives (`System::output_rates`), so that the
+/// summaries and the reversals fatigue counts hold the true peaks (docs/physics.md §9).
 struct Recorder<'a, B: Backend> {
     backend: B,
     inputs: Inputs<'a>,
@@ -124,25 +133,201 @@ struct Recorder<'a, B: Backend> {
     system: &'a System,
     progress: &'a mut dyn FnMut(f64),
     samples_since_progress: usize,
+    /// Each guard's particle mass, kg, for the impulses.
+    particle_masses: Vec<f64>,
+    /// Whether the samples are kept (`RunOptions::keep_series`).
+    keep_series: bool,
+    /// Per recorded column, the turning points seen so far.
+    filters: Vec<ReversalFilter>,
+    /// Scratch: outputs and rates at a step's start and end, and at a trial point.
+    start_values: Vec<f64>,
+    end_values: Vec<f64>,
+    start_rates: Vec<f64>,
+    end_rates: Vec<f64>,
+    trial_rates: Vec<f64>,
+    trial_state: Vec<f64>,
+    /// Extrema found in the current step, `(t, column)`, sorted by time before use.
+    found: Vec<(f64, usize)>,
+}
+
+/// An output's extremum is located to this fraction of its step in time: its value is then
+/// exact to about the square of it, relative to the output's change over the step.
+const EXTREMUM_TIME_TOLERANCE: f64 = 1e-9;
+
+/// The most iterations of the search for one extremum (it converges superlinearly; the
+/// bound only matters for a rate that is not continuous).
+const EXTREMUM_ITERATIONS: usize = 60;
+
+impl<B: Backend> Recorder<'_, B> {
+    /// The values at the start of the run.
+    fn start(&mut self, t: f64, y: &[f64], mode: Mode) {
+        let u = self.inputs.at(t);
+        self.backend.outputs(t, y, u, self.params, mode, &mut self.values);
+        self.take_point(t);
+    }
+
+    /// `self.values` at `t` are a point of the solution: into the summaries and reversals.
+    fn take_point(&mut self, t: f64) {
+        for (k, &c) in self.columns.iter().enumerate() {
+            let v = self.values[c];
+            self.record.summaries[k].point(t, v);
+            self.filters[k].push(t, v, &mut self.record.reversals[k]);
+        }
+    }
+
+    /// The outputs' rates at `t` on the step's dense output, into `trial_rates`.
+    fn rates_at(&mut self, step: &StepView<'_>, t: f64) {
+        step.state_at(t, &mut self.trial_state);
+        let u = self.inputs.with_slopes_at(t);
+        self.backend.output_rates(t, &self.trial_state, u, self.params, step.mode, &mut self.trial_rates);
+    }
+
+    /// The time in `(ta, tb)` where output `c`'s rate, `ra` at `ta` and `rb` at `tb` (of
+    /// opposite signs), is zero: the Illinois variant of regula falsi.
+    fn locate_extremum(
+        &mut self,
+        step: &StepView<'_>,
+        c: usize,
+        (mut ta, mut ra): (f64, f64),
+        (mut tb, mut rb): (f64, f64),
+    ) -> f64 {
+        let tolerance = EXTREMUM_TIME_TOLERANCE * (step.t_end - step.t_start);
+        let mut side = 0i8;
+        let mut t = 0.5 * (ta + tb);
+        for _ in 0..EXTREMUM_ITERATIONS {
+            t = (ta * rb - tb * ra) / (rb - ra);
+            if !(t > ta && t < tb) {
+                t = 0.5 * (ta + tb);
+            }
+            self.rates_at(step, t);
+            let r = self.trial_rates[c];
+            if r == 0.0 || !r.is_finite() {
+                break;
+            }
+            if (r > 0.0) == (ra > 0.0) {
+                (ta, ra) = (t, r);
+                if side == -1 {
+                    rb *= 0.5;
+                }
+                side = -1;
+            } else {
+                (tb, rb) = (t, r);
+                if side == 1 {
+                    ra *= 0.5;
+                }
+                side = 1;
+            }
+            if tb - ta <= tolerance {
+                break;
+            }
+        }
+        t
+    }
+
+    /// Finds the extrema of recorded column `k` (output `c`) inside the step into `found`.
+    fn search_column(&mut self, step: &StepView<'_>, k: usize, c: usize) {
+        let (t0, t1) = (step.t_start, step.t_end);
+        let (a, b) = (self.start_rates[c], self.end_rates[c]);
+        if !(a.is_finite() && b.is_finite()) {
+            return;
+        }
+        if a * b < 0.0 {
+            let t = self.locate_extremum(step, c, (t0, a), (t1, b));
+            self.found.push((t, k));
+            return;
+        }
+        // Same signs at both ends: the cubic through the end values and slopes tells
+        // whether a peak and a valley may lie between; the rate at its turning point
+        // decides.
+        if a == 0.0 || b == 0.0 {
+            return;
+        }
+        let span = t1 - t0;
+        let (o0, o1, m0, m1) = (self.start_values[c], self.end_values[c], a * span, b * span);
+        let qa = 6.0 * o0 + 3.0 * m0 - 6.0 * o1 + 3.0 * m1;
+        let qb = -6.0 * o0 - 4.0 * m0 + 6.0 * o1 - 2.0 * m1;
+        let qc = m0;
+        if qa == 0.0 || qb * qb - 4.0 * qa * qc <= 0.0 {
+            return;
+        }
+        let vertex = -qb / (2.0 * qa);
+        if !(vertex > 0.0 && vertex < 1.0) {
+            return;
+        }
+        let tv = t0 + vertex * span;
+        self.rates_at(step, tv);
+        let rv = self.trial_rates[c];
+        if rv.is_finite() && rv * a < 0.0 {
+            let first = self.locate_extremum(step, c, (t0, a), (tv, rv));
+            let second = self.locate_extremum(step, c, (tv, rv), (t1, b));
+            self.found.extend([(first, k), (second, k)]);
+        }
+    }
 }
 
 impl<B: Backend> Observer for Recorder<'_, B> {
     fn sample(&mut self, t: f64, y: &[f64], mode: Mode) {
         let u = self.inputs.at(t);
         self.backend.outputs(t, y, u, self.params, mode, &mut self.values);
-        self.record.times.push(t);
-        for (column, (series, &c)) in self.record.series.iter_mut().zip(&self.columns).enumerate() {
+        if self.keep_series {
+            self.record.times.push(t);
+        }
+        for (column, &c) in self.columns.iter().enumerate() {
             let value = self.values[c];
             if !value.is_finite() {
                 note_non_finite(&mut self.record.non_finite, column, t, y, u, mode);
             }
-            series.push(value);
+            self.record.summaries[column].sample(t, value);
+            if self.keep_series {
+                self.record.series[column].push(value);
+            }
         }
+        self.record.samples += 1;
         self.samples_since_progress += 1;
         if self.samples_since_progress >= PROGRESS_EVERY_SAMPLES {
             self.samples_since_progress = 0;
             (self.progress)(t);
         }
+    }
+
+    fn wants_dense(&self) -> bool {
+        true
+    }
+
+    fn step(&mut self, step: &StepView<'_>) {
+        let (t0, t1) = (step.t_start, step.t_end);
+        if t1 <= t0 {
+            return;
+        }
+        // A step never crosses a sample time of the motions: one slope per channel.
+        self.inputs.set_slopes(0.5 * (t0 + t1));
+        let (p, mode) = (self.params, step.mode);
+        let u = self.inputs.with_slopes_at(t0);
+        self.backend.outputs(t0, step.start_state(), u, p, mode, &mut self.start_values);
+        self.backend.output_rates(t0, step.start_state(), u, p, mode, &mut self.start_rates);
+        let u = self.inputs.with_slopes_at(t1);
+        self.backend.outputs(t1, step.end_state(), u, p, mode, &mut self.end_values);
+        self.backend.output_rates(t1, step.end_state(), u, p, mode, &mut self.end_rates);
+        self.found.clear();
+        for k in 0..self.columns.len() {
+            self.search_column(step, k, self.columns[k]);
+        }
+        if !self.found.is_empty() {
+            // Each column's extrema in time order, into its own summary and filter only: a
+            // column's history is then the same whatever else is recorded beside it.
+            self.found.sort_by(|a, b| a.0.total_cmp(&b.0));
+            for i in 0..self.found.len() {
+                let (t, k) = self.found[i];
+                step.state_at(t, &mut self.trial_state);
+                let u = self.inputs.at(t);
+                self.backend.outputs(t, &self.trial_state, u, p, mode, &mut self.values);
+                let v = self.values[self.columns[k]];
+                self.record.summaries[k].point(t, v);
+                self.filters[k].push(t, v, &mut self.record.reversals[k]);
+            }
+        }
+        self.values.copy_from_slice(&self.end_values);
+        self.take_point(t1);
     }
 
     fn event(&mut self, e: &solve::EventRecord<'_>) {
@@ -152,13 +337,19 @@ impl<B: Backend> Observer for Recorder<'_, B> {
             Direction::Falling => EventKind::Touchdown,
             _ => EventKind::LiftOff,
         };
+        let (before, after) = (e.state_before[v as usize], e.state_after[v as usize]);
         self.record.events.push(EventRecord {
             time: e.time,
             guard: e.guard_index,
             kind,
-            velocity_before: e.state_before[v as usize],
-            velocity_after: e.state_after[v as usize],
+            velocity_before: before,
+            velocity_after: after,
+            impulse: self.particle_masses[e.guard_index] * (after - before).abs(),
         });
+        // The values after the event (those before it ended the step).
+        let u = self.inputs.at(e.time);
+        self.backend.outputs(e.time, e.state_after, u, self.params, e.mode_after, &mut self.values);
+        self.take_point(e.time);
     }
 }
 
@@ -270,7 +461,7 @@ pub fn explain_non_finite(
     let problem = crate::diag::Problem::NonFiniteOutput {
         output: output.name.clone(),
         count: n.count,
-        total: record.times.len(),
+        total: record.samples,
         time: crate::diag::number(n.time),
         operation: operation.unwrap_or("its value").to_string(),
     };
@@ -369,7 +560,7 @@ pub fn simulate_with_progress<B: Backend>(
         .map(|(i, _)| i)
         .collect();
     let values = count.saturating_mul(columns.len().max(1));
-    if values > MAX_OUTPUT_VALUES && !options.force {
+    if options.keep_series && values > MAX_OUTPUT_VALUES && !options.force {
         return Err(RunError {
             message: format!(
                 "the run would store {count} samples of {} outputs ({} values, about {} MB); sample less often, shorten the run, or pass --force",
@@ -394,7 +585,8 @@ pub fn simulate_with_progress<B: Backend>(
     let bits: Vec<u32> = system.guards.iter().map(|g| g.bit).collect();
     let mut driven = Driven { backend: backend.clone(), inputs: Inputs::new(motions), params, bits };
     check_stiffness(system, &mut driven, &y0, mode0, t_end)?;
-    let record = RunRecord::new(system, &columns, count).ok_or_else(|| RunError {
+    let kept = if options.keep_series { count } else { 0 };
+    let record = RunRecord::new(system, &columns, kept).ok_or_else(|| RunError {
         message: format!(
             "there is not enough memory for {count} samples of {} outputs ({} MB)",
             columns.len(),
@@ -402,17 +594,33 @@ pub fn simulate_with_progress<B: Backend>(
         ),
         span: Some(system.simulate.span),
     })?;
+    let n_outputs = system.outputs.len();
     let mut recorder = Recorder {
         backend: backend.clone(),
         inputs: Inputs::new(motions),
         params,
-        values: vec![0.0; system.outputs.len()],
+        values: vec![0.0; n_outputs],
         record,
+        filters: vec![ReversalFilter::default(); columns.len()],
         columns,
         system,
         progress,
         samples_since_progress: 0,
+        particle_masses: system
+            .guards
+            .iter()
+            .map(|g| system.pool.eval_params(g.particle_mass, params).unwrap_or(f64::NAN))
+            .collect(),
+        keep_series: options.keep_series,
+        start_values: vec![0.0; n_outputs],
+        end_values: vec![0.0; n_outputs],
+        start_rates: vec![0.0; n_outputs],
+        end_rates: vec![0.0; n_outputs],
+        trial_rates: vec![0.0; n_outputs],
+        trial_state: vec![0.0; y0.len()],
+        found: Vec::new(),
     };
+    recorder.start(0.0, &y0, mode0);
     let mut solver_options = Options::with_tolerances(s.rtol, s.atol);
     solver_options.max_step = s.max_step;
     // The inputs are continuous at their sample times (only their slopes jump), so the
@@ -430,6 +638,9 @@ pub fn simulate_with_progress<B: Backend>(
     let result = solve::integrate(&mut driven, &problem, &solver_options, workspace, &mut recorder);
     let solve_s = started.elapsed().as_secs_f64();
     let mut record = recorder.record;
+    for (filter, reversals) in recorder.filters.iter_mut().zip(&mut record.reversals) {
+        filter.finish(reversals);
+    }
     record.initial_state = y0;
     record.initial_mode = mode0;
     record.t_end = t_end;

@@ -39,6 +39,9 @@ pub struct EventRecord {
     pub velocity_before: f64,
     /// ... and just after.
     pub velocity_after: f64,
+    /// The impulse the impact passes between the particle and the shelf, N·s:
+    /// `m_p |v⁺ − v⁻|` (0 for a lift-off, which has no jump).
+    pub impulse: f64,
 }
 
 /// The record of one run.
@@ -50,8 +53,10 @@ pub struct RunRecord {
     pub units: Vec<String>,
     /// Which system outputs were recorded.
     pub columns: Vec<usize>,
-    /// Sample times, s.
+    /// Sample times, s (empty when the run did not keep its samples).
     pub times: Vec<f64>,
+    /// The number of samples taken (kept or not).
+    pub samples: usize,
     /// One series per recorded output.
     pub series: Vec<Vec<f64>>,
     /// Every event, in order.
@@ -68,6 +73,14 @@ pub struct RunRecord {
     pub solve_s: f64,
     /// The recorded outputs that were infinite or NaN at some sample, in column order.
     pub non_finite: Vec<NonFiniteOutput>,
+    /// Per recorded output, the summary of the continuous solution: extremes from every
+    /// local extremum and both sides of every event, mean and rms over the samples.
+    pub summaries: Vec<OnlineSummary>,
+    /// Per recorded output, its reversals in time order (`(t, value)`): the first value,
+    /// every peak and valley of the continuous solution (between samples too, and the
+    /// values on both sides of an event where it jumps), and the last value. What fatigue
+    /// counts (docs/physics.md §9).
+    pub reversals: Vec<Vec<(f64, f64)>>,
 }
 
 /// A recorded output that was infinite or NaN at some samples: how often, and the state at
@@ -107,6 +120,7 @@ impl RunRecord {
             units: columns.iter().map(|&c| system.outputs[c].unit.clone()).collect(),
             columns: columns.to_vec(),
             times: room()?,
+            samples: 0,
             series,
             events: Vec::new(),
             stats: Stats::default(),
@@ -115,7 +129,19 @@ impl RunRecord {
             t_end: 0.0,
             solve_s: 0.0,
             non_finite: Vec::new(),
+            summaries: vec![OnlineSummary::default(); columns.len()],
+            reversals: vec![Vec::new(); columns.len()],
         })
+    }
+
+    /// The reversals of the output with this system output index, if it was recorded.
+    pub fn reversals_of(&self, output: usize) -> Option<&[(f64, f64)]> {
+        self.columns.iter().position(|&c| c == output).map(|i| self.reversals[i].as_slice())
+    }
+
+    /// The summary of recorded column `column`.
+    pub fn summary(&self, column: usize) -> OutputSummary {
+        self.summaries[column].finish()
     }
 
     /// The series of the output with this system output index, if it was recorded.
@@ -135,6 +161,18 @@ impl RunRecord {
         }
         counts.sort();
         counts
+    }
+
+    /// The largest and the summed touchdown impulse of each guard that has touchdowns,
+    /// `(guard, max, sum)` in guard order, N·s.
+    pub fn impulses(&self, n_guards: usize) -> Vec<(usize, f64, f64)> {
+        let mut out: Vec<Option<(f64, f64)>> = vec![None; n_guards];
+        for e in self.events.iter().filter(|e| e.kind == EventKind::Touchdown) {
+            let (max, sum) = out[e.guard].get_or_insert((0.0, 0.0));
+            *max = max.max(e.impulse);
+            *sum += e.impulse;
+        }
+        out.into_iter().enumerate().filter_map(|(g, v)| v.map(|(m, s)| (g, m, s))).collect()
     }
 
     /// The time of the first touchdown, if any.
@@ -204,4 +242,138 @@ pub fn summarize(times: &[f64], values: &[f64]) -> OutputSummary {
     s.mean = sum / n;
     s.rms = (sum_sq / n).sqrt();
     s
+}
+
+/// The summary of one output, built while the run goes: the extremes over every point of the
+/// continuous solution it is shown (samples, extrema, both sides of events), the mean and the
+/// rms over the samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OnlineSummary {
+    max: f64,
+    t_max: f64,
+    min: f64,
+    t_min: f64,
+    sum: f64,
+    sum_sq: f64,
+    samples: usize,
+    non_finite: usize,
+}
+
+impl Default for OnlineSummary {
+    fn default() -> Self {
+        OnlineSummary {
+            max: f64::NEG_INFINITY,
+            t_max: f64::NAN,
+            min: f64::INFINITY,
+            t_min: f64::NAN,
+            sum: 0.0,
+            sum_sq: 0.0,
+            samples: 0,
+            non_finite: 0,
+        }
+    }
+}
+
+impl OnlineSummary {
+    /// A value of the solution at `t` (not a sample: it does not enter mean and rms). The
+    /// first of equal extremes keeps its time.
+    #[inline]
+    pub fn point(&mut self, t: f64, v: f64) {
+        if v > self.max {
+            self.max = v;
+            self.t_max = t;
+        }
+        if v < self.min {
+            self.min = v;
+            self.t_min = t;
+        }
+    }
+
+    /// A sample at `t`.
+    #[inline]
+    pub fn sample(&mut self, t: f64, v: f64) {
+        if !v.is_finite() {
+            self.non_finite += 1;
+            return;
+        }
+        self.point(t, v);
+        self.sum += v;
+        self.sum_sq += v * v;
+        self.samples += 1;
+    }
+
+    /// The summary numbers. With no finite sample every number is NaN.
+    pub fn finish(&self) -> OutputSummary {
+        if self.samples == 0 {
+            let nan = f64::NAN;
+            let non_finite = self.non_finite;
+            return OutputSummary {
+                max: nan,
+                t_max: nan,
+                min: nan,
+                t_min: nan,
+                mean: nan,
+                rms: nan,
+                non_finite,
+            };
+        }
+        let n = self.samples as f64;
+        OutputSummary {
+            max: self.max,
+            t_max: self.t_max,
+            min: self.min,
+            t_min: self.t_min,
+            mean: self.sum / n,
+            rms: (self.sum_sq / n).sqrt(),
+            non_finite: self.non_finite,
+        }
+    }
+}
+
+/// Keeps the turning points of a sequence of values as they come: a peak is kept when the
+/// values fall below it, a valley when they rise above it; values that continue the
+/// current direction replace the running extreme. Non-finite values are skipped (the run
+/// warns of them).
+#[derive(Debug, Clone, Default)]
+pub struct ReversalFilter {
+    /// The running extreme since the last kept reversal.
+    current: Option<(f64, f64)>,
+    /// +1 rising, −1 falling, 0 no direction yet.
+    direction: i8,
+}
+
+impl ReversalFilter {
+    /// Takes the value `v` at `t`, pushing onto `out` the reversal it reveals.
+    #[inline]
+    pub fn push(&mut self, t: f64, v: f64, out: &mut Vec<(f64, f64)>) {
+        if !v.is_finite() {
+            return;
+        }
+        let Some((_, c)) = self.current else {
+            out.push((t, v));
+            self.current = Some((t, v));
+            return;
+        };
+        match self.direction {
+            0 if v != c => {
+                self.direction = if v > c { 1 } else { -1 };
+                self.current = Some((t, v));
+            }
+            1 if v >= c => self.current = Some((t, v)),
+            -1 if v <= c => self.current = Some((t, v)),
+            1 | -1 => {
+                out.extend(self.current);
+                self.direction = -self.direction;
+                self.current = Some((t, v));
+            }
+            _ => {}
+        }
+    }
+
+    /// Ends the sequence: its last value (the running extreme) is the last reversal.
+    pub fn finish(&mut self, out: &mut Vec<(f64, f64)>) {
+        if self.direction != 0 {
+            out.extend(self.current.take());
+        }
+    }
 }

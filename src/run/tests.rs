@@ -255,3 +255,37 @@ fn a_ball_thrown_back_by_every_impact_comes_to_rest_on_the_shelf() {
         assert!(downs > 5 && (downs == ups || downs == ups + 1), "{which:?}: {downs} down, {ups} up");
     }
 }
+
+mod reversal_filter {
+    use super::super::ReversalFilter;
+
+    fn reversals(values: &[f64]) -> Vec<f64> {
+        let mut filter = ReversalFilter::default();
+        let mut out = Vec::new();
+        for (i, &v) in values.iter().enumerate() {
+            filter.push(i as f64, v, &mut out);
+        }
+        filter.finish(&mut out);
+        out.into_iter().map(|(_, v)| v).collect()
+    }
+
+    #[test]
+    fn keeps_the_ends_and_every_turning_point() {
+        assert_eq!(
+            reversals(&[0.0, 1.0, 2.0, 1.5, 1.0, 3.0, 3.0, -1.0, 0.0]),
+            [0.0, 2.0, 1.0, 3.0, -1.0, 0.0]
+        );
+        // Plateaus and a constant history.
+        assert_eq!(reversals(&[1.0, 1.0, 2.0, 2.0, 1.0]), [1.0, 2.0, 1.0]);
+        assert_eq!(reversals(&[5.0, 5.0, 5.0]), [5.0]);
+        assert_eq!(reversals(&[]), Vec::<f64>::new());
+        // Non-finite values are left out.
+        assert_eq!(reversals(&[0.0, f64::NAN, 2.0, f64::INFINITY, 1.0]), [0.0, 2.0, 1.0]);
+    }
+
+    #[test]
+    fn the_reversals_of_reversals_are_themselves() {
+        let first = reversals(&[0.0, 3.0, 1.0, 4.0, 1.0, 5.0, 9.0, 2.0, 6.0]);
+        assert_eq!(reversals(&first), first);
+    }
+}

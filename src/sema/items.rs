@@ -1051,7 +1051,7 @@ impl Checker<'_> {
         body: &ast::Block,
         span: Span,
     ) -> Option<FatigueBlock> {
-        let known = ["material", "method", "stress", "repeats", "safety", "miner", "hotspots"];
+        let known = ["material", "method", "stress", "repeats", "residue", "safety", "miner", "hotspots"];
         // `stress` is evaluated per case, with `load` bound, so it is taken from the AST.
         let stress_ast = body.properties.iter().find(|p| p.name.name == "stress").map(|p| p.value.clone());
         let others = ast::Block {
@@ -1094,6 +1094,19 @@ impl Checker<'_> {
             }
             Some((v, s)) => self.safety_factor(&v, s).map(|x| Some((x, x))),
         };
+        // The residue of the counted history: by default a segment driven `repeats > 1`
+        // times is counted as the repeated history (its largest loop closes once per pass),
+        // a single pass with half cycles at its ends.
+        let residue = match props.take("residue") {
+            None => Some(None),
+            Some((v, s)) => {
+                self.expect_choice(&v, s, "residue", &["repeat", "half", "discard"]).map(|c| match c {
+                    "repeat" => Some(ResidueRule::Repeat),
+                    "discard" => Some(ResidueRule::Discard),
+                    _ => Some(ResidueRule::Half),
+                })
+            }
+        };
         let miner = match props.take("miner") {
             None => Some(Miner::Elementary),
             Some((v, s)) => self
@@ -1109,6 +1122,7 @@ impl Checker<'_> {
             self.missing_property(&props, "fatigue block", "stress");
             return None;
         };
+        let repeats = repeats?;
         // Without its locations the stress cannot be evaluated per location.
         let hotspots = hotspots?;
         let (locations, units): (Vec<String>, Vec<Option<Value>>) = match hotspots {
@@ -1181,7 +1195,8 @@ impl Checker<'_> {
             miner: miner?,
             locations,
             cases,
-            repeats: repeats?,
+            repeats,
+            residue: residue?.unwrap_or(if repeats > 1.0 { ResidueRule::Repeat } else { ResidueRule::Half }),
             safety: safety?,
             span,
         })

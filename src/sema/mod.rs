@@ -11,6 +11,7 @@
 
 mod eval;
 mod hotspots;
+mod impulses;
 mod items;
 pub mod loader;
 mod model;
@@ -417,7 +418,9 @@ impl<'a> Checker<'a> {
         }
         let name =
             path.file_stem().map_or_else(|| "scenario".to_string(), |s| s.to_string_lossy().into_owned());
-        self.check_scenario(&root, name).map(|s| Checked::Scenario(Box::new(s)))
+        let scenario = self.check_scenario(&root, name)?;
+        impulses::warn_impulsive_loads(&scenario, &mut self.diags);
+        Some(Checked::Scenario(Box::new(scenario)))
     }
 
     /// W0603 for every parameter of the root file that nothing refers to. Not after a syntax

@@ -17,6 +17,10 @@ use crate::syntax::ast::{self, ElementKind};
 /// The most loop iterations one model may unroll, in total.
 pub const MAX_ITERATIONS: usize = 1_000_000;
 
+/// A contact's default rest speed, m/s: an impact whose rebound would separate the bodies
+/// slower than this is plastic (docs/physics.md §3).
+pub const DEFAULT_REST_SPEED: f64 = 1e-3;
+
 /// The properties found in a block, taken one by one by the code that knows their meaning.
 pub(super) struct Props {
     entries: Vec<(String, Value, Span, Span)>,
@@ -738,12 +742,18 @@ impl Checker<'_> {
         span: Span,
     ) {
         let p = self.endpoint(c, scope, particle);
-        let mut props =
-            self.props(scope, body, "contact", &["stiffness", "damping", "law", "shelf_mass", "restitution"]);
+        let mut props = self.props(
+            scope,
+            body,
+            "contact",
+            &["stiffness", "damping", "law", "shelf_mass", "restitution", "rest_speed"],
+        );
         let stiffness = self.num_prop(&mut props, "stiffness", "contact", Dim::STIFFNESS, None);
         let damping = self.num_prop(&mut props, "damping", "contact", Dim::DAMPING, Some(0.0));
         let shelf_mass = self.num_prop(&mut props, "shelf_mass", "contact", Dim::MASS, Some(0.0));
         let restitution = self.num_prop(&mut props, "restitution", "contact", Dim::NONE, Some(0.0));
+        let rest_speed =
+            self.num_prop(&mut props, "rest_speed", "contact", Dim::VELOCITY, Some(DEFAULT_REST_SPEED));
         let law = match props.take("law") {
             None => Some(ContactLaw::CompressionOnly),
             Some((v, s)) => self
@@ -760,6 +770,7 @@ impl Checker<'_> {
             (damping, Rule::NonNegative, "damping"),
             (shelf_mass, Rule::NonNegative, "shelf mass"),
             (restitution, Rule::UnitInterval, "restitution"),
+            (rest_speed, Rule::NonNegative, "rest speed"),
         ];
         for (value, rule, property) in checks {
             if let Some(e) = value {
@@ -788,6 +799,7 @@ impl Checker<'_> {
             law: law.unwrap_or(ContactLaw::CompressionOnly),
             shelf_mass: shelf_mass.unwrap_or(placeholder),
             restitution: restitution.unwrap_or(placeholder),
+            rest_speed: rest_speed.unwrap_or(placeholder),
             span,
         });
         if scope.bind(&name.name, Value::Ref(Ref::Contact { cargo: c, index })) {

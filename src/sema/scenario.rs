@@ -305,6 +305,8 @@ pub struct Contact {
     pub shelf_mass: ExprId,
     /// Coefficient of restitution of the touchdown impact.
     pub restitution: ExprId,
+    /// Below this rebound speed (m/s) an impact is plastic (docs/physics.md §3).
+    pub rest_speed: ExprId,
     /// Where it is declared.
     pub span: Span,
 }
@@ -452,6 +454,18 @@ pub enum Method {
     },
 }
 
+/// How a fatigue block counts the residue of its history (MODEL.md §9).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ResidueRule {
+    /// The history is one pass of a repeated sequence: counted as repeating (ASTM E1049
+    /// §5.4.5; the second pass of the local path), so its largest loop closes once per pass.
+    Repeat,
+    /// Half cycles at the ends (one pass).
+    Half,
+    /// The residue is dropped.
+    Discard,
+}
+
 /// Miner's rule variant.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Miner {
@@ -489,6 +503,8 @@ pub struct FatigueBlock {
     pub cases: Vec<FatigueCase>,
     /// Repetitions of the segment in one duty cycle.
     pub repeats: f64,
+    /// How the history's residue is counted.
+    pub residue: ResidueRule,
     /// The safety factor range on life.
     pub safety: Option<(f64, f64)>,
     /// Where it is declared.

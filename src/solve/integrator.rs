@@ -14,7 +14,7 @@ use super::events::{
     resolve_pending, strictly_past,
 };
 use super::grid::Grid;
-use super::observer::{EventRecord, Observer};
+use super::observer::{EventRecord, Observer, StepView};
 use super::options::Options;
 use super::system::{HybridSystem, Mode};
 use super::workspace::{Stats, Workspace};
@@ -254,7 +254,7 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
                 continue;
             }
             self.emit_samples_before(t_new, h_step);
-            self.observer.step(self.t, t_new);
+            self.report_step(h_step, t_new, false);
             self.ws.rk.accept();
             self.t = t_new;
             if lands && t_new < self.t_end {
@@ -427,7 +427,7 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
         }
         // Grid times before the event see the pre-event solution.
         self.emit_samples_before(t_event, h_step);
-        self.observer.step(t_start, t_event);
+        self.report_step(h_step, t_event, true);
 
         self.ws.fired.clear();
         for candidate in 0..self.ws.candidates.len() {
@@ -509,6 +509,19 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
         self.t = t_event;
         self.dense_ready = false;
         self.evaluate_derivative()
+    }
+
+    /// Report the accepted step of size `h_step` from `t` to the observer, up to `t_end`:
+    /// the step's end, or (`at_event`) the event time, whose state is `ws.y_event`.
+    fn report_step(&mut self, h_step: f64, t_end: f64, at_event: bool) {
+        let dense = self.observer.wants_dense();
+        if dense {
+            self.ensure_dense(h_step);
+        }
+        let ws = &*self.ws;
+        let end = if at_event { &ws.y_event } else { &ws.rk.y_new };
+        let view = StepView { t_start: self.t, t_end, mode: self.mode, h: h_step, end, rk: &ws.rk, dense };
+        self.observer.step(&view);
     }
 
     /// Sample every grid time before `t_limit` in the accepted step of size `h_step`

@@ -183,7 +183,7 @@ mod workspace;
 pub use error::SolveError;
 pub use grid::Grid;
 pub use integrator::{Problem, integrate};
-pub use observer::{EventRecord, IgnoreOutput, Observer};
+pub use observer::{EventRecord, IgnoreOutput, Observer, StepView};
 pub use options::{MAX_EVENT_INTERIOR_POINTS, MAX_EVENTS_IN_WINDOW_LIMIT, Options, SolverOption, Tolerance};
 pub use system::{Direction, HybridSystem, Mode};
 pub use workspace::{Stats, Workspace};

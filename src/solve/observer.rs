@@ -7,6 +7,7 @@
 //! only takes samples. This file deliberately stores nothing: recording is the
 //! caller's business.
 
+use super::dopri5::RungeKutta;
 use super::system::{Direction, Mode};
 
 /// One applied event, as reported to [`Observer::event`].
@@ -43,10 +44,62 @@ pub trait Observer {
         let _ = event;
     }
 
-    /// A step from `t_start` to `t_end` was accepted (`t_end` is the event time when
-    /// the step was cut short by an event). Default: ignored.
-    fn step(&mut self, t_start: f64, t_end: f64) {
-        let _ = (t_start, t_end);
+    /// A step was accepted, from `step.t_start` to `step.t_end` (the event time when the
+    /// step was cut short by an event). Called after the samples before `t_end`, and
+    /// before any event at `t_end`. Default: ignored.
+    fn step(&mut self, step: &StepView<'_>) {
+        let _ = step;
+    }
+
+    /// Whether [`Observer::step`] needs the solution inside the step
+    /// ([`StepView::state_at`]); the integrator then prepares the dense output of every
+    /// step, which costs a few vector operations. Default: no.
+    fn wants_dense(&self) -> bool {
+        false
+    }
+}
+
+/// One accepted step as an observer sees it: its span, its mode, and (when the observer
+/// [wants it](Observer::wants_dense)) the continuous solution across it.
+pub struct StepView<'a> {
+    /// Start time.
+    pub t_start: f64,
+    /// End time: the step's end, or the event time that cut it short.
+    pub t_end: f64,
+    /// The mode throughout.
+    pub mode: Mode,
+    /// The full step's size, the scale of the dense output's `θ`.
+    pub(super) h: f64,
+    /// The state at `t_end`, exactly as the integrator continues from it.
+    pub(super) end: &'a [f64],
+    /// The step's buffers, with the dense output prepared when the observer wants it.
+    pub(super) rk: &'a RungeKutta,
+    pub(super) dense: bool,
+}
+
+impl StepView<'_> {
+    /// The state at the start.
+    pub fn start_state(&self) -> &[f64] {
+        &self.rk.y
+    }
+
+    /// The state at the end (before any event there).
+    pub fn end_state(&self) -> &[f64] {
+        self.end
+    }
+
+    /// The continuous solution at `t` in `[t_start, t_end]` into `out` (the integrator's
+    /// 4th-order dense output; exactly the start and end states at the ends). Only for an
+    /// observer that [wants it](Observer::wants_dense); otherwise it panics.
+    pub fn state_at(&self, t: f64, out: &mut [f64]) {
+        assert!(self.dense, "the observer did not ask for the dense output");
+        if t <= self.t_start {
+            out.copy_from_slice(&self.rk.y);
+        } else if t >= self.t_end {
+            out.copy_from_slice(self.end);
+        } else {
+            self.rk.dense_state((t - self.t_start) / self.h, out);
+        }
     }
 }
 

@@ -486,7 +486,7 @@ mod tests {
             .iter()
             .map(|&t| 1000.0 + a * (-d * t).exp() * (2.0 * std::f64::consts::PI * f * t).cos())
             .collect();
-        Series { times, values }
+        Series { times, values, max: None }
     }
 
     fn parameters() -> Vec<FitParameter> {
@@ -573,7 +573,8 @@ mod tests {
             fit(&parameters(), &reference, &options, failing).unwrap_err(),
             FitError::StartFailed { reason: "no".into() }
         );
-        let flat = Reference::new(Series { times: vec![0.0, 1.0], values: vec![1.0, 1.0] }).unwrap();
+        let flat =
+            Reference::new(Series { times: vec![0.0, 1.0], values: vec![1.0, 1.0], max: None }).unwrap();
         let frequency = FitOptions { objective: Objective::Frequency, ..options };
         assert!(matches!(
             fit(&parameters(), &flat, &frequency, model),

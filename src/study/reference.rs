@@ -154,7 +154,7 @@ pub fn read(text: &str, column: &str) -> Result<ReferenceColumn, ReferenceError>
     if times.len() < 2 {
         return Err(ReferenceError::TooShort { samples: times.len() });
     }
-    Ok(ReferenceColumn { series: Series { times, values }, header, unit })
+    Ok(ReferenceColumn { series: Series { times, values, max: None }, header, unit })
 }
 
 #[cfg(test)]

@@ -71,10 +71,16 @@ pub fn signal<B: Backend>(
     workspace: &mut Workspace,
 ) -> Result<Series, String> {
     let system = &scenario.lowered.system;
-    let record = simulate(system, backend, scenario.motions, params, &scenario.options, workspace)
+    let mut record = simulate(system, backend, scenario.motions, params, &scenario.options, workspace)
         .map_err(|e| e.message)?;
     let name = system.outputs.get(output).map_or("?", |o| o.name.as_str());
-    let values =
-        record.series_of(output).ok_or_else(|| format!("the output `{name}` was not recorded"))?.to_vec();
-    Ok(Series { times: record.times, values })
+    let column = record
+        .columns
+        .iter()
+        .position(|&c| c == output)
+        .ok_or_else(|| format!("the output `{name}` was not recorded"))?;
+    let summary = record.summary(column);
+    let max = summary.max.is_finite().then_some((summary.t_max, summary.max));
+    let values = std::mem::take(&mut record.series[column]);
+    Ok(Series { times: record.times, values, max })
 }

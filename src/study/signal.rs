@@ -40,6 +40,9 @@ pub struct Series {
     pub times: Vec<f64>,
     /// One value per time.
     pub values: Vec<f64>,
+    /// The largest value and its time on the continuous solution, when the series is a
+    /// run's output (a peak between samples is still its peak); `None` for sampled data.
+    pub max: Option<(f64, f64)>,
 }
 
 /// Why a signal has no measure.
@@ -123,8 +126,12 @@ pub fn interpolate(series: &Series, t: f64, hint: &mut usize) -> Option<f64> {
     Some(values[i] + w * (values[i + 1] - values[i]))
 }
 
-/// The largest value and its time.
+/// The largest value and its time: the continuous solution's when known, else the
+/// largest sample's.
 pub fn peak(series: &Series) -> Option<(f64, f64)> {
+    if series.max.is_some() {
+        return series.max;
+    }
     series.times.iter().zip(&series.values).fold(None, |best: Option<(f64, f64)>, (&t, &v)| match best {
         Some((_, b)) if v.is_nan() || v <= b => best,
         _ => Some((t, v)),
@@ -341,12 +348,12 @@ mod tests {
         let n = (end / dt).round() as usize + 1;
         let times: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
         let values = times.iter().map(|&t| f(t)).collect();
-        Series { times, values }
+        Series { times, values, max: None }
     }
 
     #[test]
     fn interpolation_is_exact_on_a_line_and_none_outside() {
-        let s = Series { times: vec![0.0, 1.0, 3.0], values: vec![1.0, 3.0, 7.0] };
+        let s = Series { times: vec![0.0, 1.0, 3.0], values: vec![1.0, 3.0, 7.0], max: None };
         let mut hint = 0;
         assert_eq!(interpolate(&s, 0.5, &mut hint), Some(2.0));
         assert_eq!(interpolate(&s, 2.0, &mut hint), Some(5.0));
@@ -416,7 +423,7 @@ mod tests {
         assert!(matches!(settling(&flat), Err(SignalError::TooFewCrossings { crossings: 0, .. })));
         let negative = sampled(1e-3, 1.0, |_| -5.0);
         assert_eq!(settling(&negative), Err(SignalError::NoPositivePeak));
-        assert_eq!(settling(&Series { times: vec![], values: vec![] }), Err(SignalError::Empty));
+        assert_eq!(settling(&Series { times: vec![], values: vec![], max: None }), Err(SignalError::Empty));
     }
 
     #[test]
@@ -448,7 +455,7 @@ mod tests {
     #[test]
     fn comparison_needs_overlap() {
         let reference = Reference::new(sampled(1e-3, 1.0, |t| 1.0 + t)).unwrap();
-        let late = Series { times: vec![2.0, 3.0], values: vec![1.0, 1.0] };
+        let late = Series { times: vec![2.0, 3.0], values: vec![1.0, 1.0], max: None };
         assert!(matches!(reference.compare(&late), Err(CompareError::NoOverlap { .. })));
         let negative = sampled(1e-3, 1.0, |_| -1.0);
         assert_eq!(Reference::new(negative), Err(CompareError::ReferencePeak));

@@ -28,7 +28,7 @@ use super::spec::{GridAxis, SampleAxis, Target};
 use crate::fatigue::{DamageModel, Material};
 use crate::ir::{Backend, Lowered};
 use crate::run::fatigue::{self as run_fatigue, FatigueEvalError};
-use crate::run::{EventKind, simulate, summarize};
+use crate::run::{EventKind, simulate};
 use crate::solve::Workspace;
 
 /// The event kinds a row counts, in column order.
@@ -311,9 +311,12 @@ pub fn measure<B: Backend>(
         .outputs
         .iter()
         .map(|(index, name, _)| {
-            let series =
-                record.series_of(*index).ok_or_else(|| format!("the output `{name}` was not recorded"))?;
-            let s = summarize(&record.times, series);
+            let column = record
+                .columns
+                .iter()
+                .position(|c| c == index)
+                .ok_or_else(|| format!("the output `{name}` was not recorded"))?;
+            let s = record.summary(column);
             Ok((s.max, s.rms))
         })
         .collect::<Result<Vec<_>, String>>()?;

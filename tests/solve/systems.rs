@@ -10,7 +10,7 @@
 
 use stow::solve::{
     Direction, EventRecord, Grid, HybridSystem, Mode, Observer, Options, Problem, SolveError, Stats,
-    Workspace, integrate,
+    StepView, Workspace, integrate,
 };
 
 /// Standard gravity used by MODEL.md's sanity figures, m/s².
@@ -58,8 +58,8 @@ impl Observer for Recorder {
             state_after: event.state_after.to_vec(),
         });
     }
-    fn step(&mut self, t_start: f64, t_end: f64) {
-        self.steps.push((t_start, t_end));
+    fn step(&mut self, step: &StepView<'_>) {
+        self.steps.push((step.t_start, step.t_end));
     }
 }
 

@@ -1,0 +1,203 @@
+//! The loads fatigue counts (docs/physics.md §3, §9), against closed forms: a stiff impact's
+//! peak between samples, damage that does not depend on `sample`, a repeated segment counted
+//! as repeated, rebounds that end at the rest speed, and the impulse of a touchdown.
+
+use std::path::Path;
+
+use stow::diag::SourceMap;
+use stow::pipeline::{self, BackendKind, Preparation, Prepared};
+use stow::run::{EventKind, RunOptions, RunRecord};
+
+use crate::support::{FolderLoader, crate_root};
+
+/// Prepares a model given as text (in a folder of its own, beside a link to the shipped
+/// data), or panics with its diagnostics.
+fn prepare_text(text: &str) -> Prepared {
+    let folder = tempfile::tempdir().expect("a folder");
+    std::fs::write(folder.path().join("m.stow"), text).expect("written");
+    std::os::unix::fs::symlink(crate_root().join("models/data"), folder.path().join("data")).expect("linked");
+    let mut loader = FolderLoader::new(folder.path());
+    let mut sources = SourceMap::new();
+    let (preparation, diags) = pipeline::prepare(Path::new("m.stow"), &mut loader, &mut sources, &[]);
+    match preparation {
+        Preparation::Ready(p) => *p,
+        _ => panic!("the model does not prepare: {diags:?}\n{text}"),
+    }
+}
+
+fn run(prepared: &Prepared, kind: BackendKind) -> RunRecord {
+    let params = prepared.lowered.system.default_params();
+    pipeline::run(prepared, kind, &params, &RunOptions::default()).expect("a run").0
+}
+
+fn damages(prepared: &Prepared, record: &RunRecord) -> Vec<f64> {
+    let params = prepared.lowered.system.default_params();
+    let results = stow::run::fatigue::evaluate(&prepared.lowered, record, &params).expect("fatigue");
+    results.iter().flat_map(|b| b.cases.iter().map(|c| c.damage)).collect()
+}
+
+/// A 1 kg ball dropped 10 mm onto a 1e9 N/m contact, sampled at `sample`.
+fn ball(sample: &str) -> String {
+    format!(
+        "model ball(total = 1 kg) {{
+            particle body {{ mass = total }}
+            contact floor: body on shelf {{ stiffness = 1e9 N/m }}
+        }}
+        vehicle ground {{ motion = stationary(g = 9.81 m/s^2) }}
+        mount tray on ground {{ at = (0, 0, 0) m; normal = (0, 0, 1) }}
+        cargo b = ball() in tray {{ start = drop(10 mm) }}
+        output force = b.floor.force
+        simulate {{ until = 0.08 s; sample = {sample}; rtol = 1e-8 }}
+        fatigue floor {{
+            method = pseudo_damage(m = 3)
+            stress = 1 kPa/N * b.floor.force
+        }}"
+    )
+}
+
+#[test]
+fn a_stiff_impact_between_samples_is_reported_with_its_true_peak() {
+    // Energy: the contact compresses until m g (h + d) = k d² / 2, so the peak force
+    // k d is m g + sqrt((m g)² + 2 k m g h).
+    let (m, g, k, h): (f64, f64, f64, f64) = (1.0, 9.81, 1e9, 0.01);
+    let exact = m * g + ((m * g).powi(2) + 2.0 * k * m * g * h).sqrt();
+    // The impact lasts π sqrt(m/k) ≈ 0.1 ms: a 1 kHz grid is unlikely to hit its peak.
+    let touchdown = (2.0 * h / g).sqrt();
+    let duration = std::f64::consts::PI * (m / k).sqrt();
+    let prepared = prepare_text(&ball("1 kHz"));
+    for kind in [BackendKind::Jit, BackendKind::Interpreter] {
+        let record = run(&prepared, kind);
+        let samples_max = record.series[0].iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        assert!(samples_max < 0.5 * exact, "the samples see {samples_max} N of {exact} N: pick another case");
+        let s = record.summary(0);
+        assert!((s.max / exact - 1.0).abs() < 1e-4, "{kind:?}: peak {} N, exact {exact} N", s.max);
+        let t_peak = touchdown + duration / 2.0;
+        assert!((s.t_max - t_peak).abs() < 1e-3 * duration, "{kind:?}: at {} s, exact {t_peak} s", s.t_max);
+        // The history fatigue counts holds the peak: 0, the peak, 0.
+        let values: Vec<f64> = record.reversals[0].iter().map(|&(_, v)| v).collect();
+        assert!(values.contains(&s.max), "{values:?}");
+    }
+}
+
+#[test]
+fn a_stiff_impacts_damage_does_not_depend_on_the_sample_rate() {
+    let coarse = prepare_text(&ball("1 kHz"));
+    let fine = prepare_text(&ball("1 MHz"));
+    let (a, b) =
+        (damages(&coarse, &run(&coarse, BackendKind::Jit)), damages(&fine, &run(&fine, BackendKind::Jit)));
+    assert!((a[0] / b[0] - 1.0).abs() < 5e-3, "1 kHz {a:?}, 1 MHz {b:?}");
+    // One impact, one cycle from 0 to the peak: Σ ΔS^m with ΔS the peak stress.
+    let (m, g, k, h): (f64, f64, f64, f64) = (1.0, 9.81, 1e9, 0.01);
+    let peak = 1e3 * (m * g + ((m * g).powi(2) + 2.0 * k * m * g * h).sqrt());
+    assert!(a[0] > 0.0 && a[0] <= peak.powi(3) * (1.0 + 1e-4), "{a:?} against {}", peak.powi(3));
+}
+
+#[test]
+fn the_stowage_boxs_damage_is_the_same_at_any_sample_rate() {
+    let text = std::fs::read_to_string(crate_root().join("models/stowage_box.stow")).expect("the box");
+    assert!(text.contains("sample = 1 kHz"));
+    let at = |rate: &str| {
+        let prepared = prepare_text(&text.replace("sample = 1 kHz", &format!("sample = {rate}")));
+        damages(&prepared, &run(&prepared, BackendKind::Jit))
+    };
+    let (slow, reference, fast) = (at("100 Hz"), at("1 kHz"), at("10 kHz"));
+    for case in 0..reference.len() {
+        for other in [&slow, &fast] {
+            assert!(
+                (other[case] / reference[case] - 1.0).abs() < 2e-3,
+                "case {case}: {} against {}",
+                other[case],
+                reference[case]
+            );
+        }
+    }
+}
+
+#[test]
+fn the_maximum_is_never_below_a_sample_and_bounds_a_fine_grid() {
+    // The stowage box's contact force: the reported maximum is a point of the solution, at
+    // least every sample, and a 100 kHz grid comes within its own resolution of it.
+    let text = std::fs::read_to_string(crate_root().join("models/stowage_box.stow")).expect("the box");
+    let fine = prepare_text(
+        &text.replace("sample = 1 kHz", "sample = 100 kHz").replace("until  = end", "until = 10 s"),
+    );
+    let record = run(&fine, BackendKind::Jit);
+    for (i, series) in record.series.iter().enumerate() {
+        let s = record.summary(i);
+        let sampled = series.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let lowest = series.iter().copied().fold(f64::INFINITY, f64::min);
+        assert!(s.max >= sampled && s.min <= lowest, "{}: {} < {sampled}", record.names[i], s.max);
+        let scale = sampled.abs().max(lowest.abs()).max(1e-300);
+        assert!(
+            (s.max - sampled) / scale < 1e-2,
+            "{}: {} against the samples' {sampled}",
+            record.names[i],
+            s.max
+        );
+    }
+}
+
+#[test]
+fn the_first_touchdown_passes_the_impulse_of_a_plastic_impact() {
+    // The drop test: the sand bag's lower particle (0.4 × 91 kg) lands at sqrt(2 g h) on a
+    // shelf of 12.6/9 kg effective mass, and leaves with the common velocity: the impulse is
+    // m_p v m_s / (m_p + m_s).
+    let prepared =
+        prepare_text(&std::fs::read_to_string(crate_root().join("models/drop_test.stow")).unwrap());
+    let record = run(&prepared, BackendKind::Jit);
+    let first = record.events.iter().find(|e| e.kind == EventKind::Touchdown).expect("a touchdown");
+    let (mp, ms, g, h): (f64, f64, f64, f64) = (0.4 * 91.0, 12.6 / 9.0, 9.81, 0.05);
+    let v = (2.0 * g * h).sqrt();
+    let exact = mp * v * ms / (mp + ms);
+    assert!((first.impulse / exact - 1.0).abs() < 1e-6, "{} against {exact}", first.impulse);
+    assert!(record.events.iter().filter(|e| e.kind == EventKind::LiftOff).all(|e| e.impulse == 0.0));
+    let (_, max, sum) = record.impulses(prepared.lowered.system.guards.len())[0];
+    assert_eq!(max, first.impulse, "the first impact is the hardest");
+    assert!(sum > max);
+}
+
+/// A 1 kg ball bouncing with restitution 0.6 on a rigid shelf of 20 kg effective mass (the
+/// contact's damping only acts once the ball rests: every rebound leaves at once).
+fn bouncing(rtol: &str, rest_speed: &str) -> String {
+    format!(
+        "model ball(total = 1 kg) {{
+            particle body {{ mass = total }}
+            contact floor: body on shelf {{
+                stiffness = 1 MN/m; damping = 2 kN*s/m; shelf_mass = 20 kg; restitution = 0.6{rest_speed}
+            }}
+        }}
+        vehicle ground {{ motion = stationary(g = 9.81 m/s^2) }}
+        mount tray on ground {{ at = (0, 0, 0) m; normal = (0, 0, 1) }}
+        cargo b = ball() in tray {{ start = drop(10 mm) }}
+        simulate {{ until = 1 s; sample = 1 kHz; rtol = {rtol} }}"
+    )
+}
+
+#[test]
+fn rebounds_end_at_the_rest_speed_after_the_number_of_impacts_the_closed_form_gives() {
+    let (m, ms, e, g, h): (f64, f64, f64, f64, f64) = (1.0, 20.0, 0.6, 9.81, 0.01);
+    // Each touchdown leaves v⁺ = (m − e m_s)/(m + m_s) v⁻ (upwards here), a free flight
+    // returns it at the same speed; the impact whose rebound would separate slower than
+    // the rest speed, e |v⁻| < v_rest, is plastic and ends the sequence.
+    let ratio = (e * ms - m) / (m + ms);
+    for (rest, written) in [(1e-3, String::new()), (0.02, "; rest_speed = 20 mm/s".to_string())] {
+        let mut v = (2.0 * g * h).sqrt();
+        let mut t = (2.0 * h / g).sqrt();
+        let mut expected = vec![t];
+        while e * v >= rest {
+            v *= ratio;
+            t += 2.0 * v / g;
+            expected.push(t);
+        }
+        for rtol in ["1e-6", "1e-8", "1e-10"] {
+            let prepared = prepare_text(&bouncing(rtol, &written));
+            let record = run(&prepared, BackendKind::Jit);
+            let touchdowns: Vec<f64> =
+                record.events.iter().filter(|e| e.kind == EventKind::Touchdown).map(|e| e.time).collect();
+            assert_eq!(touchdowns.len(), expected.len(), "rtol {rtol}, rest {rest}: {touchdowns:?}");
+            for (a, b) in touchdowns.iter().zip(&expected) {
+                assert!((a - b).abs() < 1e-4 * b, "rtol {rtol}: touchdown at {a} s, exact {b} s");
+            }
+        }
+    }
+}
