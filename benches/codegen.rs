@@ -42,7 +42,7 @@ fn lower(text: &str) -> Lowered {
     }
 }
 
-/// The stowage box's equations, written out by hand (MODEL.md §1–3): the mount transform
+/// The stowage box's equations, written out by hand (docs/physics.md §1–3): the mount transform
 /// from the nine channels, two particles on a spring and damper, the compression-only
 /// contact of the lower one with the shelf mass lumped in contact. Parameters in the
 /// system's order: total, ratio, k, c, k_contact, c_contact, shelf_mass.

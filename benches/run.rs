@@ -6,7 +6,9 @@
 //!   the JIT (target: under 5 ms);
 //! - `solve/drop_test_jit`: the 50 mm drop test of `models/drop_test.stow` at `rtol = 1e-8`
 //!   over 1.5 s, outputs at 10 kHz (target: under 1 ms);
-//! - the same two on the interpreter, for scale.
+//! - the same two on the interpreter, for scale;
+//! - `*_jit_samples_only`: the JIT runs without following the outputs between samples, so
+//!   that the ratio to `*_jit` is the cost of finding the extrema (target: at most 1.3×).
 
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -51,9 +53,17 @@ fn prepare(file: &str) -> Prepared {
 }
 
 fn solve<B: Backend>(prepared: &Prepared, backend: &B, workspace: &mut Workspace) -> usize {
+    solve_with(prepared, backend, workspace, RunOptions { hidden_outputs: false, ..RunOptions::default() })
+}
+
+fn solve_with<B: Backend>(
+    prepared: &Prepared,
+    backend: &B,
+    workspace: &mut Workspace,
+    options: RunOptions,
+) -> usize {
     let system = &prepared.lowered.system;
     let params = system.default_params();
-    let options = RunOptions { hidden_outputs: false, ..RunOptions::default() };
     let record =
         run::simulate(system, backend, &prepared.motions, &params, &options, workspace).expect("a run");
     record.events.len()
@@ -71,6 +81,12 @@ fn benches(c: &mut Criterion) {
         });
         group.bench_function(format!("{name}_interpreter"), |b| {
             b.iter(|| black_box(solve(&prepared, &interp, &mut workspace)))
+        });
+        // The cost of following the outputs between samples: the same run without it.
+        let samples_only =
+            RunOptions { hidden_outputs: false, between_samples: false, ..RunOptions::default() };
+        group.bench_function(format!("{name}_jit_samples_only"), |b| {
+            b.iter(|| black_box(solve_with(&prepared, &jit, &mut workspace, samples_only.clone())))
         });
     }
     group.finish();

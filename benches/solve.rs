@@ -1,4 +1,4 @@
-//! Benchmarks of the hybrid integrator on the hand-written sand bag (MODEL.md §6):
+//! Benchmarks of the hybrid integrator on the hand-written sand bag (docs/physics.md §6):
 //! the 50 mm drop over 1.5 s at rtol 1e-8, and the bag driven by a rough 1 kHz
 //! specific-force input over 32 s (32,000 breakpoints) at rtol 1e-6 with output
 //! sampled at 1 kHz. Run with `cargo bench --bench solve`.

@@ -198,7 +198,7 @@ fn the_drop_test_checks_to_the_papers_numbers() {
     let values: Vec<f64> = s.params.iter().map(|p| p.value).collect();
     let eval = |e| s.pool.eval_params(e, &values).expect("constant");
     let bag = &s.cargos[0];
-    // MODEL.md §6: 91 kg, lower / total = 0.4; k_c = 9 × 59 N/mm; m_s = 12.6 kg / 9.
+    // docs/physics.md §6: 91 kg, lower / total = 0.4; k_c = 9 × 59 N/mm; m_s = 12.6 kg / 9.
     approx::assert_relative_eq!(eval(bag.particles[0].mass), 0.6 * 91.0, max_relative = 1e-15);
     approx::assert_relative_eq!(eval(bag.particles[1].mass), 0.4 * 91.0, max_relative = 1e-15);
     approx::assert_relative_eq!(eval(bag.contacts[0].stiffness), 9.0 * 59.0e3, max_relative = 1e-15);

@@ -201,3 +201,37 @@ fn rebounds_end_at_the_rest_speed_after_the_number_of_impacts_the_closed_form_gi
         }
     }
 }
+
+#[test]
+fn a_rebounding_sand_bag_on_a_flexible_shelf_has_the_same_impacts_at_every_tolerance() {
+    // e = 0.5 on a flexible shelf: after each impact the bag and the shelf part for a few
+    // microseconds, ever shorter; the rest speed ends the sequence, and the gaps' rates find
+    // every parting, however brief, so the count is the model's, not the tolerance's.
+    let model = |rtol: &str| {
+        format!(
+            "use cargo.sand_bag
+            vehicle ground {{ motion = stationary(g = 9.81 m/s^2) }}
+            mount box on ground {{
+                at     = (0, 0, 0) m
+                normal = (0, 0, 1)
+                shelf  = flexible(mass = 5 kg, stiffness = 2 MN/m, damping = 100 N*s/m)
+            }}
+            cargo bag = sand_bag(restitution = 0.5) in box {{ start = drop(50 mm) }}
+            output contact = bag.force
+            simulate {{ until = 1.5 s; sample = 10 kHz; rtol = {rtol} }}"
+        )
+    };
+    let runs: Vec<RunRecord> = ["1e-6", "1e-8", "1e-10"]
+        .iter()
+        .map(|rtol| run(&prepare_text(&model(rtol)), BackendKind::Jit))
+        .collect();
+    let touchdowns = |r: &RunRecord| r.events.iter().filter(|e| e.kind == EventKind::Touchdown).count();
+    let reference = &runs[2];
+    assert!(touchdowns(reference) > 10, "{} touchdowns", touchdowns(reference));
+    for r in &runs[..2] {
+        assert_eq!(touchdowns(r), touchdowns(reference));
+        assert_eq!(r.events.len(), reference.events.len());
+        let (a, b) = (r.summary(0).max, reference.summary(0).max);
+        assert!((a / b - 1.0).abs() < 1e-5, "peak {a} against {b}");
+    }
+}

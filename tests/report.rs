@@ -61,7 +61,7 @@ fn the_stowage_box_report_has_every_section_and_figure() {
         let summary = parse_svg(svg);
         assert!(!summary.texts.is_empty());
     }
-    // The scenario: the mount pose of the paper (MODEL.md §6), the cargo parameters with
+    // The scenario: the mount pose of the paper (docs/physics.md §6), the cargo parameters with
     // their units, and the g-load at the mount.
     assert!(html.contains("(-2.00000, -1.25000, 1.25000)"), "the mount's position");
     assert!(
@@ -97,7 +97,10 @@ fn a_report_without_fatigue_says_so() {
     }
     assert!(html.contains("The scenario has no <code>fatigue</code> block."));
     assert!(html.contains("dropped from 0.05 m"), "the cargo's start");
-    assert!(html.contains("First touchdown at t = 0.100964 s."), "sqrt(2h/g) = 0.10096 s (MODEL.md §6)");
+    assert!(
+        html.contains("First touchdown at t = 0.100964 s."),
+        "sqrt(2h/g) = 0.10096 s (docs/physics.md §6)"
+    );
     assert_eq!(inline_svgs(&html).len(), 1);
 }
 

@@ -158,7 +158,13 @@ pub fn fit(cx: &Context, args: &FitArgs) -> u8 {
     let scenario = Scenario {
         lowered,
         motions: &prepared.inner.motions,
-        options: RunOptions { until, force: args.run.force, hidden_outputs: false, keep_series: true },
+        options: RunOptions {
+            until,
+            force: args.run.force,
+            hidden_outputs: false,
+            keep_series: true,
+            between_samples: true,
+        },
     };
     let options = FitOptions {
         objective: args.objective.objective(),

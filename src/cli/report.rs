@@ -219,7 +219,7 @@ fn signal_row(name: &str, unit: &str, times: &[f64], values: &[f64]) -> SignalRo
     }
 }
 
-/// The g-load `s / g_n` at each mount at the sample times (MODEL.md §1).
+/// The g-load `s / g_n` at each mount at the sample times (docs/physics.md §1).
 fn mount_gloads(scenario: &Scenario, motions: &[Motion], times: &[f64]) -> Vec<SignalRow> {
     scenario
         .mounts

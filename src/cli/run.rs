@@ -131,7 +131,13 @@ pub fn execute(
     hidden_outputs: bool,
     keep_series: bool,
 ) -> Result<RunRecord, u8> {
-    let options = RunOptions { until: until(args)?, force: args.force, hidden_outputs, keep_series };
+    let options = RunOptions {
+        until: until(args)?,
+        force: args.force,
+        hidden_outputs,
+        keep_series,
+        between_samples: true,
+    };
     let kind = match args.backend {
         BackendChoice::Jit => BackendKind::Jit,
         BackendChoice::Interp => BackendKind::Interpreter,

@@ -183,7 +183,13 @@ pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
         lowered,
         motions: &prepared.inner.motions,
         // A variant's measures need the summaries and the reversals, not the samples.
-        options: RunOptions { until, force: args.run.force, hidden_outputs: true, keep_series: false },
+        options: RunOptions {
+            until,
+            force: args.run.force,
+            hidden_outputs: true,
+            keep_series: false,
+            between_samples: true,
+        },
     };
     let bar = progress_bar(variants.len());
     let tick = || bar.inc(1);

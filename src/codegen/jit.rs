@@ -12,11 +12,11 @@ use std::sync::{Arc, Mutex, PoisonError};
 use cranelift_jit::JITModule;
 
 use super::error::JitError;
-use super::module::{SystemModule, plan};
+use super::module::{RATE_FUNCTIONS, SystemModule, plan};
 use crate::ir::backend::Backend;
 use crate::ir::system::System;
 
-/// `rhs`, `guards`, `outputs`, `output_rates`: `(t, y, u, p, mode, out)`.
+/// `rhs`, `guards`, `outputs` and the rate functions: `(t, y, u, p, mode, out)`.
 type EvalFn = unsafe extern "C" fn(f64, *const f64, *const f64, *const f64, u64, *mut f64);
 
 /// A touchdown: `(t, y, u, p, mode) -> stays_in_contact`.
@@ -32,7 +32,8 @@ struct NativeCode {
     touchdowns: Vec<TouchdownFn>,
     outputs: EvalFn,
     output_rates: EvalFn,
-    /// The least length of `u` for `output_rates`: the inputs and their slopes.
+    guard_rates: EvalFn,
+    /// The least length of `u` for the rate functions: the inputs and their slopes.
     rates_u_len: usize,
     /// The system's number of states (and of derivatives `rhs` writes).
     n_states: usize,
@@ -101,10 +102,11 @@ impl Jit {
         }
         // Finalize.
         let (module, _) = module.finalize()?;
-        // Every function but `output_rates` (the last) reads `u` up to the inputs; it reads
-        // their slopes too.
-        let (rates_extent, others) = extents.split_last().expect("the plan has functions");
+        // The functions before the rate functions read `u` up to the inputs; those read
+        // the inputs' slopes too.
+        let (others, rates) = extents.split_at(extents.len() - RATE_FUNCTIONS);
         let extent = others.iter().fold(Default::default(), |a: super::translate::Extent, &b| a.max(b));
+        let rates_extent = rates.iter().fold(extent, |a, &b| a.max(b));
 
         let eval = |index: usize| -> EvalFn {
             let address = module.get_finalized_function(ids[index]);
@@ -114,7 +116,8 @@ impl Jit {
             unsafe { std::mem::transmute::<*const u8, EvalFn>(address) }
         };
         let n_guards = system.guards.len();
-        let (rhs, guards, outputs, output_rates) = (eval(0), eval(1), eval(2 + n_guards), eval(3 + n_guards));
+        let (rhs, guards, outputs) = (eval(0), eval(1), eval(2 + n_guards));
+        let (output_rates, guard_rates) = (eval(3 + n_guards), eval(4 + n_guards));
         let touchdowns = (0..n_guards)
             .map(|k| {
                 let address = module.get_finalized_function(ids[2 + k]);
@@ -130,6 +133,7 @@ impl Jit {
             touchdowns,
             outputs,
             output_rates,
+            guard_rates,
             rates_u_len: rates_extent.inputs.max(2 * system.inputs.len()),
             n_states: system.rhs.len(),
             y_len: extent.states.max(system.n_states()),
@@ -208,6 +212,20 @@ impl Backend for Jit {
         assert!(out.len() >= c.n_outputs, "the JIT writes {} output rates", c.n_outputs);
         // SAFETY: as for `outputs`, with `u[..rates_u_len]` read (checked above).
         unsafe { (c.output_rates)(t, y.as_ptr(), u.as_ptr(), p.as_ptr(), mode, out.as_mut_ptr()) }
+    }
+
+    fn guard_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+        self.check(y.len(), u, p);
+        let c = &self.code;
+        assert!(
+            u.len() >= c.rates_u_len,
+            "the JIT needs {} inputs and slopes, got {}",
+            c.rates_u_len,
+            u.len()
+        );
+        assert!(out.len() >= c.n_guards, "the JIT writes {} guard rates", c.n_guards);
+        // SAFETY: as for `guards`, with `u[..rates_u_len]` read (checked above).
+        unsafe { (c.guard_rates)(t, y.as_ptr(), u.as_ptr(), p.as_ptr(), mode, out.as_mut_ptr()) }
     }
 
     fn n_states(&self) -> usize {

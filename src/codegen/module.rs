@@ -56,8 +56,12 @@ pub(super) struct FunctionPlan {
     pub(super) body: Body,
 }
 
+/// How many functions end the plan that read the inputs' slopes after the inputs (`u` twice
+/// as long): `output_rates` and `guard_rates`.
+pub(super) const RATE_FUNCTIONS: usize = 2;
+
 /// The functions of a system, in the order the module declares them: `rhs`, `guards`, one
-/// touchdown per guard, `outputs`, `output_rates`.
+/// touchdown per guard, `outputs`, then the [`RATE_FUNCTIONS`].
 pub(super) fn plan(system: &System) -> Vec<FunctionPlan> {
     let mut plans = Vec::with_capacity(system.guards.len() + 3);
     plans.push(FunctionPlan { name: "rhs".into(), body: Body::Values(system.rhs.clone()) });
@@ -71,8 +75,9 @@ pub(super) fn plan(system: &System) -> Vec<FunctionPlan> {
     }
     let outputs = system.outputs.iter().map(|o| o.expr).collect();
     plans.push(FunctionPlan { name: "outputs".into(), body: Body::Values(outputs) });
-    // Last, because it alone reads the inputs' slopes after the inputs.
+    // Last, the two that read the inputs' slopes after the inputs (see `RATE_FUNCTIONS`).
     plans.push(FunctionPlan { name: "output_rates".into(), body: Body::Values(system.output_rates.clone()) });
+    plans.push(FunctionPlan { name: "guard_rates".into(), body: Body::Values(system.guard_rates.clone()) });
     plans
 }
 

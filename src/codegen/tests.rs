@@ -135,6 +135,11 @@ fn assert_backends_agree(sys: &System, what: &str, cases: usize, special: bool) 
         if let Some(i) = first_difference(&a[..no], &b[..no]) {
             report("output_rates", i, &a, &b);
         }
+        interp.guard_rates(t, &y, &slopes, &p, mode, &mut a[..ng]);
+        jit.guard_rates(t, &y, &slopes, &p, mode, &mut b[..ng]);
+        if let Some(i) = first_difference(&a[..ng], &b[..ng]) {
+            report("guard_rates", i, &a, &b);
+        }
         for k in 0..ng {
             let (mut ya, mut yb) = (y.clone(), y.clone());
             let stays_a = interp.touchdown(k, t, &mut ya, &u, &p, mode);
@@ -560,7 +565,8 @@ fn each_leaf_is_loaded_once_per_function() {
             "touchdown_2",
             "touchdown_3",
             "outputs",
-            "output_rates"
+            "output_rates",
+            "guard_rates"
         ]
     );
     // The distinct states, inputs and parameters the right-hand side reads.
@@ -731,11 +737,12 @@ fn the_clif_text_names_every_function_and_its_signature() {
             "; touchdown_0",
             "; touchdown_1",
             "; outputs",
-            "; output_rates"
+            "; output_rates",
+            "; guard_rates"
         ]
     );
     let signatures: Vec<&str> = text.lines().filter(|l| l.starts_with("function ")).collect();
-    assert_eq!(signatures.len(), 6);
+    assert_eq!(signatures.len(), 7);
     assert_eq!(signatures[0], "function %rhs(f64, i64, i64, i64, i64, i64) system_v {");
     assert_eq!(signatures[2], "function %touchdown_0(f64, i64, i64, i64, i64) -> i32 system_v {");
 }

@@ -24,6 +24,10 @@ pub trait Backend: Clone + Send {
     /// [`System::output_rates`](super::System::output_rates)).
     fn output_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]);
 
+    /// The time derivatives of the guards (the gaps' rates), with `u` as for
+    /// [`Backend::output_rates`].
+    fn guard_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, g: &mut [f64]);
+
     /// The number of states.
     fn n_states(&self) -> usize;
 }

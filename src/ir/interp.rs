@@ -141,6 +141,7 @@ pub struct Tapes {
     stays: Vec<Tape>,
     outputs: Tape,
     output_rates: Tape,
+    guard_rates: Tape,
     n_states: usize,
 }
 
@@ -175,6 +176,7 @@ impl Interpreter {
             stays,
             outputs: Tape::new(pool, &outputs),
             output_rates: Tape::new(pool, &system.output_rates),
+            guard_rates: Tape::new(pool, &system.guard_rates),
             n_states: system.n_states(),
         };
         Interpreter { tapes: Arc::new(tapes), slots: Vec::new(), values: Vec::new() }
@@ -213,6 +215,10 @@ impl Backend for Interpreter {
 
     fn output_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
         self.tapes.output_rates.run(&mut self.slots, t, y, u, p, mode, out);
+    }
+
+    fn guard_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, g: &mut [f64]) {
+        self.tapes.guard_rates.run(&mut self.slots, t, y, u, p, mode, g);
     }
 
     fn n_states(&self) -> usize {

@@ -1,4 +1,4 @@
-//! Lowering: a checked [`Scenario`] to the hybrid [`System`], exactly per `MODEL.md`.
+//! Lowering: a checked [`Scenario`] to the hybrid [`System`], exactly per `docs/physics.md`.
 //!
 //! - §1: each mount's normal specific force `s = c3 · (f + α × r + ω × (ω × r))` and
 //!   centripetal factor `W² = |ω|² − (ω · c3)²`, built from the hull input channels;
@@ -226,7 +226,7 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
             add_force(&mut pool, &mut force, v_index as usize, gated, span);
             contact_force.insert((ci, ki), gated);
             contact_gap.insert((ci, ki), gap);
-            // MODEL.md §3: after every touchdown, mode := in contact, whatever the velocity
+            // docs/physics.md §3: after every touchdown, mode := in contact, whatever the velocity
             // the impact leaves. A rebound (restitution with a heavy shelf) then leaves
             // contact at the lift-off that follows, as soon as the gap opens. Staying free
             // instead, as a "bounce", failed where the rebounds shrink towards rest: a
@@ -264,7 +264,7 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
                     // velocity v_c = (m_p v_p + m_sh v_sh) / (m_p + m_sh):
                     //   v_p⁺ = v_c − e m_sh/(m_p+m_sh) (v_p − v_sh),
                     //   v_sh⁺ = v_c + e m_p/(m_p+m_sh) (v_p − v_sh),
-                    // which is MODEL.md §4's form rearranged. With e = 0 both are v_c
+                    // which is docs/physics.md §4's form rearranged. With e = 0 both are v_c
                     // exactly, so the relative velocity after is exactly 0 (the form
                     // `v_p − (1+e) w (v_p − v_sh)` left a rounding residue of either sign).
                     let mp = c.particles[k.particle].mass;
@@ -400,6 +400,7 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
 
     let mut rates = super::derivative::TimeDerivative::new(&rhs, inputs.len());
     let output_rates = system_outputs.iter().map(|o| rates.of(&mut pool, o.expr)).collect();
+    let guard_rates = guards.iter().map(|g| rates.of(&mut pool, g.gap)).collect();
 
     let vehicles =
         vehicles.into_iter().map(|v| VehicleInfo { name: v.name, motion: v.motion, span: v.span }).collect();
@@ -415,6 +416,7 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
         guards,
         outputs: system_outputs,
         output_rates,
+        guard_rates,
         starts,
         simulate,
         constraints,
@@ -442,7 +444,7 @@ fn add_force(pool: &mut ExprPool, force: &mut [ExprId], index: usize, f: ExprId,
     force[index] = pool.add(force[index], f, span);
 }
 
-/// The contact force while in contact, by law (MODEL.md §3).
+/// The contact force while in contact, by law (docs/physics.md §3).
 fn law_force(
     pool: &mut ExprPool,
     law: ContactLaw,

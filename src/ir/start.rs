@@ -1,4 +1,4 @@
-//! Start conditions: the state vector and mode bits at the start of a run (MODEL.md §5).
+//! Start conditions: the state vector and mode bits at the start of a run (docs/physics.md §5).
 //!
 //! `drop(h)` and explicit heights are direct. `settled` is the static equilibrium under the
 //! initial normal specific force `s(0)` (the centripetal term ignored), solved as a linear

@@ -51,6 +51,10 @@ pub struct System {
     /// of `(t, y, u, p, mode)` where `u` holds the inputs and then their slopes, input `j`'s
     /// slope at `n_inputs + j`. A run finds the outputs' extrema between samples with it.
     pub output_rates: Vec<ExprId>,
+    /// The time derivative of each guard's gap, as for `output_rates`: the integrator finds
+    /// a gap's extremum between its checks with it, so a rebound too brief to be seen at
+    /// the checks still separates the bodies.
+    pub guard_rates: Vec<ExprId>,
     /// How each cargo starts.
     pub starts: Vec<StartBlock>,
     /// The integrator settings.

@@ -1,4 +1,4 @@
-//! Tests of the lowering against values derived by hand from MODEL.md, through the
+//! Tests of the lowering against values derived by hand from docs/physics.md, through the
 //! interpreter (the reference backend).
 
 use super::backend::Backend;
@@ -123,7 +123,7 @@ fn touchdown_is_a_momentum_balance_with_restitution() {
     assert!(close(v, -(m - 0.5 * ms) / (m + ms), 1e-15), "e = 0.5: {v}");
     assert!(stays);
     // A shelf heavier than the particle with e = 1 throws it back up; the touchdown still
-    // enters contact (MODEL.md §3), and the lift-off that follows lets it go.
+    // enters contact (docs/physics.md §3), and the lift-off that follows lets it go.
     let (v, stays) = touchdown_velocity(1.0, 50.0);
     assert!(close(v, -(m - 50.0) / (m + 50.0), 1e-15));
     assert!(v > 0.0 && stays);
@@ -213,7 +213,7 @@ fn the_settled_bag_matches_the_closed_form() {
     assert!(close(y[2], q_lower, 1e-13), "{} vs {q_lower}", y[2]);
     assert!(close(y[0], q_upper, 1e-13), "{} vs {q_upper}", y[0]);
     assert_eq!(mode, 1, "in contact");
-    // The settled contact force at rest: (91 + 1.4) kg × 9.81 m/s² = 906.4 N (MODEL.md §6).
+    // The settled contact force at rest: (91 + 1.4) kg × 9.81 m/s² = 906.4 N (docs/physics.md §6).
     let mut interp = Interpreter::new(sys);
     let mut out = [0.0];
     interp.outputs(0.0, &y, &u, &sys.default_params(), mode, &mut out);

@@ -12,7 +12,7 @@
 //!
 //! Why not the interpolant's own derivative? Linear interpolation of `ω` has a derivative
 //! that is constant per segment and jumps at every sample; it cannot be stored on the
-//! sample grid and interpolated linearly as MODEL.md requires. The scheme above is
+//! sample grid and interpolated linearly as docs/physics.md §1 describes. The scheme above is
 //! consistent with it on average: on a uniform grid the trapezoidal integral of the
 //! interpolated `α` over the whole record equals `ω_last − ω_first` exactly, so
 //! integrating `α` gives back the recorded change of `ω`.

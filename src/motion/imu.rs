@@ -10,7 +10,7 @@
 //! `ω` as [`super::derivative`] describes; the accelerometer gives the specific force at
 //! the IMU, which is moved to the centre of mass. With `r` the IMU position relative to the
 //! centre of mass (hull axes), rigid-body kinematics give the IMU's reading as
-//! `f_imu = f_cg + α × r + ω × (ω × r)` (the same law as a mount, MODEL.md §1), so
+//! `f_imu = f_cg + α × r + ω × (ω × r)` (the same law as a mount, docs/physics.md §1), so
 //!
 //! ```text
 //! f_cg = f_imu − α × r − ω × (ω × r)

@@ -2,7 +2,7 @@
 //! transform, and a synthetic durability course.
 //!
 //! Everything the cargo model sees of the vehicle is the prescribed hull motion of
-//! MODEL.md §1: per time sample, in hull axes (x forward, y left, z up, ISO 8855), the
+//! docs/physics.md §1: per time sample, in hull axes (x forward, y left, z up, ISO 8855), the
 //! specific force at the centre of mass `f = Cᵀ(a_cg − g)`, the angular velocity `ω` and
 //! the angular acceleration `α`, interpolated linearly between samples.
 //!

@@ -1,4 +1,4 @@
-//! The mount transform, as plain reference functions (MODEL.md §1).
+//! The mount transform, as plain reference functions (docs/physics.md §1).
 //!
 //! For a point P fixed in the hull at `r_P` (hull axes, relative to the centre of mass)
 //! with a unit shelf normal `c3`:

@@ -10,7 +10,7 @@
 //! | 6–8 | `alpha_x alpha_y alpha_z` | angular acceleration α | rad/s² |
 //!
 //! At rest `f = (0, 0, +g)`. Rows are stored row-major so one lookup yields all channels.
-//! Between samples every channel is interpolated linearly (MODEL.md §1), so every sample
+//! Between samples every channel is interpolated linearly (docs/physics.md §1), so every sample
 //! time is a breakpoint the integrator must land on ([`MotionTable::breakpoints`]).
 //!
 //! Outside its time range a table is clamped: before the first sample it returns the

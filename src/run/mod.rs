@@ -57,11 +57,21 @@ pub struct RunOptions {
     /// Keep the samples (`RunRecord::times` and `series`). Without them a run keeps only
     /// the summaries, the reversals and the events: what fatigue and sweeps need.
     pub keep_series: bool,
+    /// Follow the outputs between samples (their extrema on the dense output). Always on
+    /// for results; off only to measure what it costs (`benches/run.rs`): the summaries
+    /// and the fatigue histories then miss every peak between samples.
+    pub between_samples: bool,
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { until: None, force: false, hidden_outputs: true, keep_series: true }
+        RunOptions {
+            until: None,
+            force: false,
+            hidden_outputs: true,
+            keep_series: true,
+            between_samples: true,
+        }
     }
 }
 
@@ -103,6 +113,13 @@ impl<B: Backend> HybridSystem for Driven<'_, B> {
         self.backend.guards(t, y, u, self.params, mode, g);
     }
 
+    fn guard_rates(&mut self, t: f64, y: &[f64], mode: Mode, out: &mut [f64]) -> bool {
+        self.inputs.set_slopes(t);
+        let u = self.inputs.with_slopes_at(t);
+        self.backend.guard_rates(t, y, u, self.params, mode, out);
+        true
+    }
+
     fn guard_direction(&self, i: usize, mode: Mode) -> Option<Direction> {
         // Free: a touchdown is a falling gap. In contact: a lift-off is a rising one.
         if (mode >> self.bits[i]) & 1 == 0 { Some(Direction::Falling) } else { Some(Direction::Rising) }
@@ -137,6 +154,8 @@ struct Recorder<'a, B: Backend> {
     particle_masses: Vec<f64>,
     /// Whether the samples are kept (`RunOptions::keep_series`).
     keep_series: bool,
+    /// Whether the outputs are followed between samples (`RunOptions::between_samples`).
+    between_samples: bool,
     /// Per recorded column, the turning points seen so far.
     filters: Vec<ReversalFilter>,
     /// Scratch: outputs and rates at a step's start and end, and at a trial point.
@@ -291,12 +310,12 @@ impl<B: Backend> Observer for Recorder<'_, B> {
     }
 
     fn wants_dense(&self) -> bool {
-        true
+        self.between_samples
     }
 
     fn step(&mut self, step: &StepView<'_>) {
         let (t0, t1) = (step.t_start, step.t_end);
-        if t1 <= t0 {
+        if t1 <= t0 || !self.between_samples {
             return;
         }
         // A step never crosses a sample time of the motions: one slope per channel.
@@ -612,6 +631,7 @@ pub fn simulate_with_progress<B: Backend>(
             .map(|g| system.pool.eval_params(g.particle_mass, params).unwrap_or(f64::NAN))
             .collect(),
         keep_series: options.keep_series,
+        between_samples: options.between_samples,
         start_values: vec![0.0; n_outputs],
         end_values: vec![0.0; n_outputs],
         start_rates: vec![0.0; n_outputs],

@@ -10,7 +10,7 @@ use crate::solve::Stats;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum EventKind {
-    /// The particle landed: the impact's momentum balance, then contact (MODEL.md §3).
+    /// The particle landed: the impact's momentum balance, then contact (docs/physics.md §3).
     Touchdown,
     /// The particle left the shelf.
     LiftOff,

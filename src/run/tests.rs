@@ -69,7 +69,7 @@ fn the_drop_test_lands_at_the_free_fall_time() {
         let (_, record) = run(&drop_text("50 mm", "1e-8", "1.5 s", ""), which);
         let t = record.first_touchdown().unwrap();
         assert!((t - want).abs() < 1e-9, "{which:?}: {t} vs {want}");
-        assert!((t - 0.10096).abs() < 1e-5, "MODEL.md §6 sanity figure");
+        assert!((t - 0.10096).abs() < 1e-5, "docs/physics.md §6 sanity figure");
     }
 }
 
@@ -93,7 +93,7 @@ fn a_settled_bag_stays_at_the_static_force() {
     for which in BACKENDS {
         let (_, record) = run(&text, which);
         assert!(record.events.is_empty(), "{which:?}: {:?}", record.events);
-        let want = (91.0 + 1.4) * 9.81; // 906.4 N, MODEL.md §6
+        let want = (91.0 + 1.4) * 9.81; // 906.4 N, docs/physics.md §6
         for f in &record.series[0] {
             assert!((f - want).abs() < 1e-6 * want, "{which:?}: {f} vs {want}");
         }
@@ -229,7 +229,7 @@ fn a_particle_array_starts_from_the_heights_named_for_it() {
 
 #[test]
 fn a_ball_thrown_back_by_every_impact_comes_to_rest_on_the_shelf() {
-    // A light ball on a heavy shelf with e = 0.5: every touchdown reverses it (MODEL.md §3:
+    // A light ball on a heavy shelf with e = 0.5: every touchdown reverses it (docs/physics.md §3:
     // v⁺ = (m − e m_s)/(m + m_s) v⁻ = −0.485 v⁻, upwards), enters contact, and lifts off
     // again, ever weaker, until it rests on the contact spring carrying the lumped shelf
     // mass: q = −(m + m_s) g / k. It must never fall through the shelf.

@@ -215,7 +215,7 @@ pub struct Mount {
 pub enum Shelf {
     /// No degree of freedom: contacts lump its effective mass with the particle (paper).
     Rigid,
-    /// A mass on a spring and damper (MODEL.md §4).
+    /// A mass on a spring and damper (docs/physics.md §4).
     Flexible {
         /// Shelf mass, kg.
         mass: ExprId,
@@ -454,7 +454,7 @@ pub enum Method {
     },
 }
 
-/// How a fatigue block counts the residue of its history (MODEL.md §9).
+/// How a fatigue block counts the residue of its history (docs/physics.md §9).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ResidueRule {
     /// The history is one pass of a repeated sequence: counted as repeating (ASTM E1049

@@ -16,7 +16,7 @@ use super::events::{
 use super::grid::Grid;
 use super::observer::{EventRecord, Observer, StepView};
 use super::options::Options;
-use super::system::{HybridSystem, Mode};
+use super::system::{Direction, HybridSystem, Mode};
 use super::workspace::{Stats, Workspace};
 
 /// What to integrate: the span, the initial condition, the breakpoints and the
@@ -129,6 +129,75 @@ fn evaluate_guards<S: HybridSystem>(
         guard_index: first_non_finite(out).unwrap_or(0),
         state: y.to_vec(),
     })
+}
+
+/// The most iterations of the search for a guard's extremum between two checks.
+const HUMP_ITERATIONS: usize = 60;
+
+/// The `θ` of a crossing that comes and goes inside `(lo, hi)`: an armed guard whose rate
+/// turns there towards its uncrossed side (a rising guard's maximum, a falling guard's
+/// minimum; rates in `ws.rate_left` / `ws.rate_right`) is followed to the extremum, where the
+/// guards are evaluated into `ws.g_trial`; if one has crossed there, that is the crossing's
+/// right end. `None` when no guard turns, or none crosses at its turn.
+fn hump_crossing<S: HybridSystem>(
+    system: &mut S,
+    stats: &mut Stats,
+    ws: &mut Workspace,
+    (lo, hi): (f64, f64),
+    (t_start, h_step, t_new): (f64, f64, f64),
+    mode: Mode,
+) -> Result<Option<f64>, SolveError> {
+    let time_at = |theta: f64| if theta >= 1.0 { t_new } else { (t_start + theta * h_step).min(t_new) };
+    for i in 0..ws.directions.len() {
+        let (a, b) = (ws.rate_left[i], ws.rate_right[i]);
+        let turns = match ws.directions[i] {
+            Some(Direction::Rising) => a > 0.0 && b < 0.0,
+            Some(Direction::Falling) => a < 0.0 && b > 0.0,
+            Some(Direction::Either) => a * b < 0.0,
+            None => false,
+        };
+        if !turns {
+            continue;
+        }
+        // Illinois on the rate of guard `i`, in θ.
+        let ((mut ta, mut ra), (mut tb, mut rb)) = ((lo, a), (hi, b));
+        let mut side = 0i8;
+        let mut theta = 0.5 * (lo + hi);
+        for _ in 0..HUMP_ITERATIONS {
+            theta = (ta * rb - tb * ra) / (rb - ra);
+            if !(theta > ta && theta < tb) {
+                theta = 0.5 * (ta + tb);
+            }
+            ws.rk.dense_state(theta, &mut ws.y_eval);
+            system.guard_rates(time_at(theta), &ws.y_eval, mode, &mut ws.rate_trial);
+            let r = ws.rate_trial[i];
+            if r == 0.0 || !r.is_finite() {
+                break;
+            }
+            if (r > 0.0) == (ra > 0.0) {
+                (ta, ra) = (theta, r);
+                if side == -1 {
+                    rb *= 0.5;
+                }
+                side = -1;
+            } else {
+                (tb, rb) = (theta, r);
+                if side == 1 {
+                    ra *= 0.5;
+                }
+                side = 1;
+            }
+            if tb - ta <= 1e-9 * (hi - lo) {
+                break;
+            }
+        }
+        ws.rk.dense_state(theta, &mut ws.y_eval);
+        evaluate_guards(system, stats, time_at(theta), &ws.y_eval, mode, &mut ws.g_trial)?;
+        if any_crossing(&ws.directions, &ws.levels, &ws.g_current, &ws.g_trial) {
+            return Ok(Some(theta));
+        }
+    }
+    Ok(None)
 }
 
 /// The state of one run.
@@ -352,6 +421,15 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
         if points > 0 {
             self.ensure_dense(h_step);
         }
+        // With the guards' rates, an extremum between two checks that crosses and comes
+        // back is found too (see `hump_crossing`).
+        let with_rates = {
+            let ws = &mut *self.ws;
+            self.system.guard_rates(self.t, &ws.rk.y, self.mode, &mut ws.rate_left)
+        };
+        if with_rates {
+            self.ensure_dense(h_step);
+        }
         let ws = &mut *self.ws;
         // `g_current` holds the values at the left end of each sub-interval in turn
         // (copied to `g_lo` only when a crossing is found), so that without events it
@@ -361,17 +439,39 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
         for point in 1..=points + 1 {
             let theta_right = if point == points + 1 {
                 evaluate_guards(self.system, &mut self.stats, t_new, &ws.rk.y_new, self.mode, &mut ws.g_hi)?;
+                if with_rates {
+                    self.system.guard_rates(t_new, &ws.rk.y_new, self.mode, &mut ws.rate_right);
+                }
                 1.0
             } else {
                 let theta = point as f64 * spacing;
                 let time = if theta >= 1.0 { t_new } else { (self.t + theta * h_step).min(t_new) };
                 ws.rk.dense_state(theta, &mut ws.y_eval);
                 evaluate_guards(self.system, &mut self.stats, time, &ws.y_eval, self.mode, &mut ws.g_hi)?;
+                if with_rates {
+                    self.system.guard_rates(time, &ws.y_eval, self.mode, &mut ws.rate_right);
+                }
                 theta
             };
             if any_crossing(&ws.directions, &ws.levels, &ws.g_current, &ws.g_hi) {
                 ws.g_lo.copy_from_slice(&ws.g_current);
                 return Ok(Some(Bracket { lo: theta_left, hi: theta_right }));
+            }
+            if with_rates {
+                let interval = (theta_left, theta_right);
+                if let Some(theta) = hump_crossing(
+                    self.system,
+                    &mut self.stats,
+                    ws,
+                    interval,
+                    (self.t, h_step, t_new),
+                    self.mode,
+                )? {
+                    ws.g_lo.copy_from_slice(&ws.g_current);
+                    std::mem::swap(&mut ws.g_hi, &mut ws.g_trial);
+                    return Ok(Some(Bracket { lo: theta_left, hi: theta }));
+                }
+                std::mem::swap(&mut ws.rate_left, &mut ws.rate_right);
             }
             if point == 1 && self.any_pending {
                 resolve_pending(&ws.directions, &mut ws.levels, &mut ws.pending_levels, &ws.g_hi);

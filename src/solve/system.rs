@@ -57,6 +57,15 @@ pub trait HybridSystem {
     /// guard is not armed in that mode.
     fn guard_direction(&self, guard_index: usize, mode: Mode) -> Option<Direction>;
 
+    /// The guards' time derivatives along the solution at time `t`, state `y`, in `mode`,
+    /// into `out`; `false` (the default) when the system does not provide them. With them
+    /// the integrator also finds a crossing that comes and goes between two of its checks
+    /// (a guard's extremum past its level, located where its rate is zero).
+    fn guard_rates(&mut self, t: f64, y: &[f64], mode: Mode, out: &mut [f64]) -> bool {
+        let _ = (t, y, mode, out);
+        false
+    }
+
     /// Apply guard `guard_index`'s reset at time `t`: update `y` in place and return
     /// the new mode (return `mode` unchanged for a reset that only jumps the state).
     fn reset(&mut self, guard_index: usize, t: f64, y: &mut [f64], mode: Mode) -> Mode;

@@ -39,6 +39,11 @@ pub struct Workspace {
     pub(super) rk: RungeKutta,
     /// Dense-output evaluation scratch.
     pub(super) y_eval: Vec<f64>,
+    /// The guards' rates at the left and right ends of the interval being checked, and
+    /// at a trial point (when the system provides them).
+    pub(super) rate_left: Vec<f64>,
+    pub(super) rate_right: Vec<f64>,
+    pub(super) rate_trial: Vec<f64>,
     /// The state being reset at an event.
     pub(super) y_event: Vec<f64>,
     /// Copy of the state before a reset, for the observer.
@@ -99,9 +104,16 @@ impl Workspace {
         for buffer in [&mut self.y_eval, &mut self.y_event, &mut self.y_before] {
             buffer.resize(n_states, 0.0);
         }
-        for buffer in
-            [&mut self.g_current, &mut self.g_lo, &mut self.g_hi, &mut self.g_trial, &mut self.levels]
-        {
+        for buffer in [
+            &mut self.g_current,
+            &mut self.g_lo,
+            &mut self.g_hi,
+            &mut self.g_trial,
+            &mut self.levels,
+            &mut self.rate_left,
+            &mut self.rate_right,
+            &mut self.rate_trial,
+        ] {
             buffer.clear();
             buffer.resize(n_guards, 0.0);
         }

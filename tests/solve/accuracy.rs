@@ -21,7 +21,7 @@ fn spring_particle(mass: f64, stiffness: f64, gravity: f64, probe_velocity: bool
 fn free_fall_touchdown_is_located_to_a_picosecond() {
     let height = 0.05;
     let exact = (2.0 * height / GRAVITY).sqrt();
-    assert!((exact - 0.10096).abs() < 5e-6, "MODEL.md §6 figure");
+    assert!((exact - 0.10096).abs() < 5e-6, "docs/physics.md §6 figure");
     for relative_tolerance in [1e-6, 1e-10] {
         let mut particle = spring_particle(36.4, 531e3, GRAVITY, false);
         let options = Options::with_tolerances(relative_tolerance, 1e-12);

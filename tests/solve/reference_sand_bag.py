@@ -1,4 +1,4 @@
-# Independent reference for tests/solve/sand_bag.rs: the MODEL.md §6 sand bag dropped
+# Independent reference for tests/solve/sand_bag.rs: the docs/physics.md §6 sand bag dropped
 # from 50 mm, integrated with a fixed-step classical RK4 (h = 2 µs) and bisection on the
 # guard, in plain Python (no solver code shared with the crate). Run:
 #     python3 tests/solve/reference_sand_bag.py      (about 10 s)

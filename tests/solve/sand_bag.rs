@@ -1,5 +1,5 @@
-//! The paper's two-particle sand bag (MODEL.md §6) written by hand: the 50 mm drop
-//! against MODEL.md's sanity figures and an independent reference
+//! The paper's two-particle sand bag (docs/physics.md §6) written by hand: the 50 mm drop
+//! against docs/physics.md §6's figures and an independent reference
 //! (`reference_sand_bag.py`: plain-Python fixed-step RK4, h = 2 µs, bisection on the
 //! guard), and the bag driven by a rough 1 kHz specific-force input.
 
@@ -25,7 +25,7 @@ fn drop_test_matches_the_sanity_figures_and_the_reference() {
         run(&mut bag, 5.0, &SandBag::drop_state(height), 0, &[], Grid::Times(&times), &options);
     result.unwrap();
 
-    // MODEL.md §6: first touchdown at sqrt(2h/g) = 0.10096 s (both particles fall
+    // docs/physics.md §6: first touchdown at sqrt(2h/g) = 0.10096 s (both particles fall
     // together, so this is exact free fall).
     let touchdown = &recorder.events[0];
     assert_eq!((touchdown.direction, touchdown.mode_after), (Direction::Falling, IN_CONTACT));
@@ -48,7 +48,7 @@ fn drop_test_matches_the_sanity_figures_and_the_reference() {
         assert!((force / reference_force - 1.0).abs() < 1e-5, "t {t}: {force} vs {reference_force}");
     }
     // At rest the contact carries the cargo and the lumped shelf mass:
-    // (91 + 1.4) kg × 9.81 m/s² = 906.4 N (MODEL.md §6). At 1.5 s the upper mass is
+    // (91 + 1.4) kg × 9.81 m/s² = 906.4 N (docs/physics.md §6). At 1.5 s the upper mass is
     // still ringing (919.1 N, 1.4% high, in the reference too); by 5 s it is settled.
     let (_, y, mode) = &recorder.samples[2];
     let settled = (91.0 + 1.4) * GRAVITY;

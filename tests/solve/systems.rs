@@ -1,9 +1,9 @@
 //! Hand-written hybrid systems and a recording observer for the solver tests and
 //! benchmarks: a particle on a rigid shelf (contact spring, or an instantaneous impact
-//! law), the two-particle sand bag of MODEL.md §6 (dropped, or driven by a
+//! law), the two-particle sand bag of docs/physics.md §6 (dropped, or driven by a
 //! piecewise-linear specific force), and small systems for single behaviours.
 //!
-//! The equations follow MODEL.md §2–§3 for a vertical mount (`c3 = z`, `W² = 0`).
+//! The equations follow docs/physics.md §2–§3 for a vertical mount (`c3 = z`, `W² = 0`).
 //! Nothing here is used by the library itself.
 
 #![allow(dead_code)]
@@ -13,7 +13,7 @@ use stow::solve::{
     StepView, Workspace, integrate,
 };
 
-/// Standard gravity used by MODEL.md's sanity figures, m/s².
+/// Standard gravity used by docs/physics.md §6's figures, m/s².
 pub const GRAVITY: f64 = 9.81;
 
 /// Mode bit of "contact 0 is in contact".
@@ -83,7 +83,7 @@ pub fn run<S: HybridSystem>(
 /// How a particle meets the shelf.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ContactLaw {
-    /// MODEL.md §3 `compression_only` contact: spring `stiffness`, damper `damping`,
+    /// docs/physics.md §3 `compression_only` contact: spring `stiffness`, damper `damping`,
     /// shelf effective mass `shelf_mass` lumped in contact, touchdown restitution
     /// `restitution` (momentum balance with the shelf).
     Spring { stiffness: f64, damping: f64, shelf_mass: f64, restitution: f64 },
@@ -241,7 +241,7 @@ pub fn rough_specific_force(duration: f64, step: f64) -> SpecificForce {
     SpecificForce::Samples { start: 0.0, step, inverse_step: 1.0 / step, values }
 }
 
-/// The paper's sand bag (MODEL.md §6): two particles joined by a spring and damper,
+/// The paper's sand bag (docs/physics.md §6): two particles joined by a spring and damper,
 /// the lower one in `compression_only` contact with a rigid shelf whose effective mass
 /// is lumped with it in contact. States `[q_upper, v_upper, q_lower, v_lower]`; one
 /// guard `q_lower`.
@@ -262,7 +262,7 @@ pub struct SandBag {
 }
 
 impl SandBag {
-    /// MODEL.md §6 numbers, on a hull at rest (`s = 9.81`).
+    /// docs/physics.md §6 numbers, on a hull at rest (`s = 9.81`).
     pub fn paper() -> Self {
         let total = 91.0;
         let ratio = 0.4;
@@ -286,7 +286,7 @@ impl SandBag {
         [height, 0.0, height, 0.0]
     }
 
-    /// `settled` under `s(0)` (MODEL.md §5), and its mode.
+    /// `settled` under `s(0)` (docs/physics.md §5), and its mode.
     pub fn settled_state(&self) -> ([f64; 4], Mode) {
         let s0 = self.input.at(0.0);
         let lower = -(self.mass_upper + self.mass_lower + self.shelf_mass) * s0 / self.contact_stiffness;
