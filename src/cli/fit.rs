@@ -163,6 +163,7 @@ pub fn fit(cx: &Context, args: &FitArgs) -> u8 {
             force: args.run.force,
             hidden_outputs: false,
             keep_series: true,
+            visible_reversals: false,
             between_samples: true,
         },
     };

@@ -136,6 +136,8 @@ pub fn execute(
         force: args.force,
         hidden_outputs,
         keep_series,
+        // `stow fatigue` needs only the stresses' reversals.
+        visible_reversals: keep_series,
         between_samples: true,
     };
     let kind = match args.backend {

@@ -188,6 +188,7 @@ pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
             force: args.run.force,
             hidden_outputs: true,
             keep_series: false,
+            visible_reversals: false,
             between_samples: true,
         },
     };

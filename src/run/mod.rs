@@ -57,6 +57,10 @@ pub struct RunOptions {
     /// Keep the samples (`RunRecord::times` and `series`). Without them a run keeps only
     /// the summaries, the reversals and the events: what fatigue and sweeps need.
     pub keep_series: bool,
+    /// Keep the reversals of the outputs the author named too (`run --reversals`); those of
+    /// the hidden outputs (the fatigue stresses) are always kept. Their summaries are kept
+    /// either way.
+    pub visible_reversals: bool,
     /// Follow the outputs between samples (their extrema on the dense output). Always on
     /// for results; off only to measure what it costs (`benches/run.rs`): the summaries
     /// and the fatigue histories then miss every peak between samples.
@@ -70,6 +74,7 @@ impl Default for RunOptions {
             force: false,
             hidden_outputs: true,
             keep_series: true,
+            visible_reversals: true,
             between_samples: true,
         }
     }
@@ -90,6 +95,10 @@ pub struct Driven<'a, B: Backend> {
     inputs: Inputs<'a>,
     params: &'a [f64],
     bits: Vec<u32>,
+    /// `None` when the gaps' rates read the inputs (then they are interpolated for each
+    /// call); else zeros in their place, since a gap is a state or a difference of states and
+    /// its rate needs no hull motion.
+    rates_without_inputs: Option<Vec<f64>>,
 }
 
 impl<B: Backend> HybridSystem for Driven<'_, B> {
@@ -114,9 +123,14 @@ impl<B: Backend> HybridSystem for Driven<'_, B> {
     }
 
     fn guard_rates(&mut self, t: f64, y: &[f64], mode: Mode, out: &mut [f64]) -> bool {
-        self.inputs.set_slopes(t);
-        let u = self.inputs.with_slopes_at(t);
-        self.backend.guard_rates(t, y, u, self.params, mode, out);
+        match &self.rates_without_inputs {
+            Some(zeros) => self.backend.guard_rates(t, y, zeros, self.params, mode, out),
+            None => {
+                self.inputs.set_slopes(t);
+                let u = self.inputs.with_slopes_at(t);
+                self.backend.guard_rates(t, y, u, self.params, mode, out);
+            }
+        }
         true
     }
 
@@ -158,6 +172,8 @@ struct Recorder<'a, B: Backend> {
     between_samples: bool,
     /// Per recorded column, the turning points seen so far.
     filters: Vec<ReversalFilter>,
+    /// Per recorded column, whether its reversals are kept (`RunOptions::visible_reversals`).
+    with_reversals: Vec<bool>,
     /// Scratch: outputs and rates at a step's start and end, and at a trial point.
     start_values: Vec<f64>,
     end_values: Vec<f64>,
@@ -167,6 +183,8 @@ struct Recorder<'a, B: Backend> {
     trial_state: Vec<f64>,
     /// Extrema found in the current step, `(t, column)`, sorted by time before use.
     found: Vec<(f64, usize)>,
+    /// The time whose outputs `end_values` holds, when no event has happened since.
+    values_at: Option<f64>,
 }
 
 /// An output's extremum is located to this fraction of its step in time: its value is then
@@ -190,7 +208,11 @@ impl<B: Backend> Recorder<'_, B> {
         for (k, &c) in self.columns.iter().enumerate() {
             let v = self.values[c];
             self.record.summaries[k].point(t, v);
-            self.filters[k].push(t, v, &mut self.record.reversals[k]);
+            if self.with_reversals[k] {
+                if self.with_reversals[k] {
+                    self.filters[k].push(t, v, &mut self.record.reversals[k]);
+                }
+            }
         }
     }
 
@@ -322,7 +344,12 @@ impl<B: Backend> Observer for Recorder<'_, B> {
         self.inputs.set_slopes(0.5 * (t0 + t1));
         let (p, mode) = (self.params, step.mode);
         let u = self.inputs.with_slopes_at(t0);
-        self.backend.outputs(t0, step.start_state(), u, p, mode, &mut self.start_values);
+        if self.values_at == Some(t0) {
+            // The last step's end, with nothing between: the same point.
+            std::mem::swap(&mut self.start_values, &mut self.end_values);
+        } else {
+            self.backend.outputs(t0, step.start_state(), u, p, mode, &mut self.start_values);
+        }
         self.backend.output_rates(t0, step.start_state(), u, p, mode, &mut self.start_rates);
         let u = self.inputs.with_slopes_at(t1);
         self.backend.outputs(t1, step.end_state(), u, p, mode, &mut self.end_values);
@@ -347,6 +374,7 @@ impl<B: Backend> Observer for Recorder<'_, B> {
         }
         self.values.copy_from_slice(&self.end_values);
         self.take_point(t1);
+        self.values_at = Some(t1);
     }
 
     fn event(&mut self, e: &solve::EventRecord<'_>) {
@@ -366,6 +394,7 @@ impl<B: Backend> Observer for Recorder<'_, B> {
             impulse: self.particle_masses[e.guard_index] * (after - before).abs(),
         });
         // The values after the event (those before it ended the step).
+        self.values_at = None;
         let u = self.inputs.at(e.time);
         self.backend.outputs(e.time, e.state_after, u, self.params, e.mode_after, &mut self.values);
         self.take_point(e.time);
@@ -602,7 +631,13 @@ pub fn simulate_with_progress<B: Backend>(
     })?;
     let breakpoints = breakpoints(motions);
     let bits: Vec<u32> = system.guards.iter().map(|g| g.bit).collect();
-    let mut driven = Driven { backend: backend.clone(), inputs: Inputs::new(motions), params, bits };
+    let reads_inputs = system
+        .guard_rates
+        .iter()
+        .any(|&r| !system.pool.depends_only_on(r, |n| !matches!(n, crate::ir::expr::Node::Input(_))));
+    let rates_without_inputs = (!reads_inputs).then(|| vec![0.0; 2 * system.inputs.len()]);
+    let mut driven =
+        Driven { backend: backend.clone(), inputs: Inputs::new(motions), params, bits, rates_without_inputs };
     check_stiffness(system, &mut driven, &y0, mode0, t_end)?;
     let kept = if options.keep_series { count } else { 0 };
     let record = RunRecord::new(system, &columns, kept).ok_or_else(|| RunError {
@@ -621,6 +656,10 @@ pub fn simulate_with_progress<B: Backend>(
         values: vec![0.0; n_outputs],
         record,
         filters: vec![ReversalFilter::default(); columns.len()],
+        with_reversals: columns
+            .iter()
+            .map(|&c| options.visible_reversals || !system.outputs[c].visible)
+            .collect(),
         columns,
         system,
         progress,
@@ -639,6 +678,7 @@ pub fn simulate_with_progress<B: Backend>(
         trial_rates: vec![0.0; n_outputs],
         trial_state: vec![0.0; y0.len()],
         found: Vec::new(),
+        values_at: None,
     };
     recorder.start(0.0, &y0, mode0);
     let mut solver_options = Options::with_tolerances(s.rtol, s.atol);

@@ -75,6 +75,7 @@ pub fn integrate<S: HybridSystem, O: Observer>(
         any_armed: false,
         any_pending: false,
         dense_ready: false,
+        rates_at_t: false,
         stats: Stats::default(),
     };
     run.run()
@@ -222,6 +223,9 @@ struct Run<'r, S, O> {
     any_pending: bool,
     /// Whether the dense-output coefficients of the last accepted step are computed.
     dense_ready: bool,
+    /// Whether `ws.rate_left` holds the guards' rates at `(t, ws.rk.y, mode)` (the last
+    /// check's, at the end of the step that led here).
+    rates_at_t: bool,
     stats: Stats,
 }
 
@@ -321,6 +325,9 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
                 h = next_step.min(self.estimate_initial_step());
                 controller.restart();
                 continue;
+            }
+            if !self.any_armed {
+                self.rates_at_t = false;
             }
             self.emit_samples_before(t_new, h_step);
             self.report_step(h_step, t_new, false);
@@ -423,10 +430,13 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
         }
         // With the guards' rates, an extremum between two checks that crosses and comes
         // back is found too (see `hump_crossing`).
-        let with_rates = {
+        // The rates at the step's start are the last check's when the step before ended
+        // without an event: the same arguments, so the same values.
+        let with_rates = self.rates_at_t || {
             let ws = &mut *self.ws;
             self.system.guard_rates(self.t, &ws.rk.y, self.mode, &mut ws.rate_left)
         };
+        self.rates_at_t = false;
         if with_rates {
             self.ensure_dense(h_step);
         }
@@ -481,6 +491,8 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
             std::mem::swap(&mut ws.g_current, &mut ws.g_hi);
             theta_left = theta_right;
         }
+        // No crossing: the step is accepted, and `rate_left` holds the rates at its end.
+        self.rates_at_t = with_rates;
         Ok(None)
     }
 
