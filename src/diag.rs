@@ -487,6 +487,9 @@ impl Problem {
             Motion { message } => message.clone(),
             Spike { message } => message.clone(),
             RunFailed { message } => message.clone(),
+            NonFiniteOutput { output, count, total, time, .. } if *count == 0 => format!(
+                "the output `{output}` is infinite or NaN between its samples, first at t = {time} s (finite at all {total} samples)"
+            ),
             NonFiniteOutput { output, count, total, time, .. } => format!(
                 "the output `{output}` is infinite or NaN at {count} of its {total} samples, first at t = {time} s"
             ),
@@ -652,7 +655,7 @@ impl Problem {
                     .into(),
             ),
             NonFiniteOutput { .. } => Some(
-                "its maximum, minimum, mean and RMS are over the finite samples; a fatigue case or a sweep refuses it".into(),
+                "its maximum, minimum, mean and RMS are over its finite values; a fatigue case or a sweep refuses it".into(),
             ),
             UnitShadowsValue { name, .. } => Some(format!(
                 "after a unit, `*` or `/` and a unit name continue the unit; to use the value `{name}`, \

@@ -564,3 +564,93 @@ fn shared_snow_log() -> Option<PathBuf> {
     eprintln!("note: no snow log here; the spike-warning cases are not tested");
     None
 }
+
+#[test]
+fn result_files_get_the_mode_of_any_new_file_and_a_replaced_file_keeps_its_own() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = folder("modes");
+    std::fs::write(dir.join("m.stow"), block("10 mm", "")).unwrap();
+    // What the system gives a new file here (0666 less the umask).
+    let probe = dir.join("probe");
+    std::fs::File::create(&probe).unwrap();
+    let expected = std::fs::metadata(&probe).unwrap().permissions().mode() & 0o777;
+    let o = stow(&["run", "m.stow", "--out", "o", "-q"], &dir);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    for name in ["timeseries.csv", "events.csv", "summary.json"] {
+        let mode = std::fs::metadata(dir.join("o").join(name)).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, expected, "{name}: {mode:o}, not {expected:o}");
+    }
+    let events = dir.join("o/events.csv");
+    std::fs::set_permissions(&events, std::fs::Permissions::from_mode(0o640)).unwrap();
+    let o = stow(&["run", "m.stow", "--out", "o", "-q"], &dir);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(std::fs::metadata(&events).unwrap().permissions().mode() & 0o777, 0o640);
+}
+
+#[test]
+fn the_rms_of_huge_finite_values_is_finite() {
+    let dir = folder("rms");
+    std::fs::write(dir.join("m.stow"), block("10 mm", "output big = 1e200 * parcel.force / 1 N")).unwrap();
+    let o = stow(&["run", "m.stow", "--json"], &dir);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let big = &json(&o)["outputs"]["big"];
+    let (max, rms, mean) =
+        (big["max"].as_f64().unwrap(), big["rms"].as_f64().unwrap(), big["mean"].as_f64().unwrap());
+    assert!(rms.is_finite() && rms > 0.0 && rms <= max, "rms {rms}, max {max}");
+    assert!(mean.is_finite() && mean <= rms, "mean {mean}");
+}
+
+#[test]
+fn rainflow_totals_are_never_negative_zero_and_an_overflowing_damage_is_an_error() {
+    let dir = folder("rainflow-totals");
+    std::fs::write(dir.join("h.csv"), "t,x\n0,0\n1,1\n").unwrap();
+    let o = stow(&["rainflow", "h.csv", "--column", "x", "--json", "--hysteresis", "1000"], &dir);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!stdout(&o).contains("-0.0"), "{}", stdout(&o));
+    std::fs::write(dir.join("s.csv"), "t,x\n0,-1e300\n1,1e300\n2,-1e300\n3,1e300\n").unwrap();
+    let o = stow(&["rainflow", "s.csv", "--column", "x"], &dir);
+    assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+    assert!(stderr(&o).contains("overflow"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_grid_axis_longer_than_a_study_is_refused_before_it_is_built() {
+    let dir = folder("axis");
+    std::fs::write(dir.join("m.stow"), block("10 mm", "")).unwrap();
+    let o =
+        stow(&["sweep", "m.stow", "-q", "--vary", "parcel.c=1N*s/m..5N*s/m:4294967296", "-o", "s.csv"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("from 1 to 1000000"), "{}", stderr(&o));
+    assert!(!dir.join("s.csv").exists());
+}
+
+#[test]
+fn a_files_control_characters_do_not_reach_the_terminal() {
+    let dir = folder("control");
+    std::fs::write(dir.join("s.csv"), "t,x\u{1b}]0;owned\u{7}\u{1b}[2J\n0,1\n1,2\n").unwrap();
+    let o = stow(&["rainflow", "s.csv", "--column", "y"], &dir);
+    assert_ne!(o.status.code(), Some(0));
+    assert!(!stderr(&o).contains('\u{1b}') && !stderr(&o).contains('\u{7}'), "{:?}", stderr(&o));
+    let name = "m\u{1b}[31m.stow";
+    std::fs::write(dir.join(name), "model broken(").unwrap();
+    let o = stow(&["check", name], &dir);
+    assert_ne!(o.status.code(), Some(0));
+    assert!(!stderr(&o).contains('\u{1b}'), "{:?}", stderr(&o));
+}
+
+#[test]
+fn a_stress_that_is_nan_between_samples_is_refused_by_fatigue_at_any_sample_rate() {
+    // ln of the gap plus one reaches ln(0) only deep in the impact, between 10 Hz samples.
+    let dir = folder("nan-between");
+    let text = block(
+        "10 mm",
+        "fatigue f {\n    method = pseudo_damage(m = 1)\n    stress = 1 MPa * ln(parcel.floor.gap / (0.19 mm) + 1)\n}",
+    );
+    for rate in ["10 Hz", "1 kHz"] {
+        std::fs::write(dir.join("m.stow"), text.replace("sample = 1 kHz", &format!("sample = {rate}")))
+            .unwrap();
+        let o = stow(&["fatigue", "m.stow"], &dir);
+        assert_eq!(o.status.code(), Some(1), "{rate}: {}{}", stdout(&o), stderr(&o));
+        assert!(stderr(&o).contains("infinite or NaN"), "{rate}: {}", stderr(&o));
+    }
+}

@@ -186,11 +186,20 @@ impl FileSet {
     ) -> Result<(), String> {
         let target = &path.target;
         let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        // A new file gets the mode any program's new file gets (0666 less the umask, which
+        // the system applies at creation), not the temporary file's private 0600; a file
+        // replaced keeps its own mode.
+        let mode = fs::metadata(target).map(|m| m.permissions()).unwrap_or_else(|_| new_file_permissions());
         let result = tempfile::Builder::new()
             .prefix(&format!(".{name}."))
             .suffix(".tmp")
+            .permissions(mode.clone())
             .tempfile_in(folder_of(target))
             .and_then(|mut temp| {
+                // The umask applied at creation must not narrow a replaced file's own mode.
+                if fs::metadata(target).is_ok() {
+                    fs::set_permissions(temp.path(), mode)?;
+                }
                 write(temp.as_file_mut())?;
                 Ok(temp)
             });
@@ -292,6 +301,13 @@ pub fn write_file(path: &OutputPath, bytes: &[u8]) -> Result<(), String> {
     let mut set = FileSet::new();
     set.add(path, bytes)?;
     set.commit()
+}
+
+/// The permissions asked for a new result file: read and write for everyone, which the
+/// system narrows by the umask at creation.
+fn new_file_permissions() -> fs::Permissions {
+    use std::os::unix::fs::PermissionsExt;
+    fs::Permissions::from_mode(0o666)
 }
 
 #[cfg(test)]

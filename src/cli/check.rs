@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use super::fs::FsLoader;
-use super::render::{print_diagnostics, print_stdout};
+use super::render::{escape_control, print_diagnostics, print_stdout};
 use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
 use crate::diag::{Diagnostics, Severity, SourceMap};
 use crate::sema::{self, Checked, Purpose};
@@ -40,12 +40,14 @@ pub fn check(cx: &Context, files: &[PathBuf], json: bool) -> u8 {
             continue;
         }
         print_diagnostics(cx, &sources, &diags);
+        // A file name's control characters must not reach the terminal either.
+        let shown = escape_control(&file.display().to_string());
         match checked {
             Some(Checked::Scenario(s)) => {
                 let particles: usize = s.cargos.iter().map(|c| c.particles.len()).sum();
                 eprintln!(
                     "{}: ok: scenario `{}` ({} cargo{}, {} particle{}, {} output{}){}",
-                    file.display(),
+                    shown,
                     s.name,
                     s.cargos.len(),
                     plural(s.cargos.len()),
@@ -56,9 +58,9 @@ pub fn check(cx: &Context, files: &[PathBuf], json: bool) -> u8 {
                     warning_note(warnings)
                 );
             }
-            Some(Checked::Library) => eprintln!("{}: ok: library{}", file.display(), warning_note(warnings)),
+            Some(Checked::Library) => eprintln!("{shown}: ok: library{}", warning_note(warnings)),
             None => {
-                eprintln!("{}: {errors} error{}{}", file.display(), plural(errors), warning_note(warnings));
+                eprintln!("{shown}: {errors} error{}{}", plural(errors), warning_note(warnings));
             }
         }
     }

@@ -232,7 +232,13 @@ pub fn rainflow(args: &RainflowArgs) -> u8 {
         }
     };
     let count = fatigue::total_count(&cycles);
-    let pseudo = fatigue::pseudo_damage(&cycles, 5.0).unwrap_or(f64::NAN);
+    let pseudo = match fatigue::pseudo_damage(&cycles, 5.0) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: `{}`, column `{}`: {e}", args.file.display(), args.column);
+            return EXIT_MODEL_ERROR;
+        }
+    };
     if args.json {
         let list: Vec<Json> =
             cycles.iter().map(|c| json!([c.range, c.mean, c.count, c.start_index, c.end_index])).collect();
@@ -355,7 +361,12 @@ pub fn material(
     ];
     out.push_str(&table(&rows));
     if let (Some(ea), Some(n)) = (strain_amplitude, life_at_strain) {
-        let _ = writeln!(out, "\nat a strain amplitude of {ea}: N = {} cycles", life_text(n));
+        let _ = writeln!(
+            out,
+            "\nat a strain amplitude of {}: N = {} cycles",
+            crate::diag::number(ea),
+            life_text(n)
+        );
     }
     if let (Some(p), Some(n)) = (swt_value, life_at_swt) {
         let _ = writeln!(out, "\nat σmax·εa = {} MPa (SWT): N = {} cycles", sig(p / 1e6), life_text(n));

@@ -74,7 +74,8 @@ pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> u8 {
         .iter()
         .enumerate()
         .filter(|(i, _)| system.outputs[record.columns[*i]].visible)
-        .map(|(i, name)| signal_row(name, &record.units[i], &record.times, &record.series[i]))
+        // The continuous solution's numbers, as `stow run` prints them.
+        .map(|(i, name)| summary_row(name, &record.units[i], &record.summary(i)))
         .collect();
     page.events = record.event_counts(system);
     page.first_touchdown = record.first_touchdown();
@@ -205,8 +206,12 @@ fn describe_scenario(page: &mut Report, scenario: &Scenario, system: &crate::ir:
         .collect();
 }
 
+/// The row of a hull input sampled at `times` (piecewise linear: its extremes are samples).
 fn signal_row(name: &str, unit: &str, times: &[f64], values: &[f64]) -> SignalRow {
-    let s = summarize(times, values);
+    summary_row(name, unit, &summarize(times, values))
+}
+
+fn summary_row(name: &str, unit: &str, s: &crate::run::OutputSummary) -> SignalRow {
     SignalRow {
         name: name.to_string(),
         unit: unit.to_string(),

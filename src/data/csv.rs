@@ -68,11 +68,45 @@ pub enum ColumnError {
     },
 }
 
+/// At most this many of a file's headers are listed in a message.
+const MAX_HEADERS_SHOWN: usize = 50;
+
+/// At most this many characters of a header are shown in a message.
+const MAX_HEADER_CHARS_SHOWN: usize = 60;
+
+/// A header as a message shows it: control characters escaped (a file's bytes must not
+/// drive the terminal) and cut after [`MAX_HEADER_CHARS_SHOWN`] characters.
+fn shown(header: &str) -> String {
+    let mut out = String::new();
+    for (i, c) in header.chars().enumerate() {
+        if i == MAX_HEADER_CHARS_SHOWN {
+            out.push('…');
+            break;
+        }
+        if c.is_control() {
+            out.extend(c.escape_unicode());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 impl fmt::Display for ColumnError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ColumnError::Missing { name, headers, suggestion, hint } => {
-                write!(f, "there is no column `{name}`; the columns are {}", headers.join(", "))?;
+                let listed: Vec<String> = headers.iter().take(MAX_HEADERS_SHOWN).map(|h| shown(h)).collect();
+                let more = match headers.len().saturating_sub(MAX_HEADERS_SHOWN) {
+                    0 => String::new(),
+                    n => format!(" and {n} more"),
+                };
+                write!(
+                    f,
+                    "there is no column `{}`; the columns are {}{more}",
+                    shown(name),
+                    listed.join(", ")
+                )?;
                 if let Some(s) = suggestion {
                     write!(f, " (did you mean `{s}`?)")?;
                 }

@@ -219,7 +219,8 @@ impl RangeMeanMatrix {
 
 /// Total number of cycles: full cycles count 1, half cycles 0.5.
 pub fn total_count(cycles: &[Cycle]) -> f64 {
-    cycles.iter().map(|cycle| cycle.count).sum()
+    // A float sum starts at -0: no cycles are 0 cycles.
+    cycles.iter().map(|cycle| cycle.count).sum::<f64>() + 0.0
 }
 
 /// Pseudo-damage `Σ n·ΔS^m` over `cycles` (the paper's uncalibrated relative damage).
@@ -232,7 +233,12 @@ pub fn pseudo_damage(cycles: &[Cycle], exponent: f64) -> Result<f64, FatigueErro
             value: exponent,
         });
     }
-    Ok(cycles.iter().map(|cycle| cycle.count * cycle.range.powf(exponent)).sum())
+    let total = cycles.iter().map(|cycle| cycle.count * cycle.range.powf(exponent)).sum::<f64>() + 0.0;
+    // Finite ranges whose powers overflow: a number the caller must not print as a result.
+    if total.is_infinite() {
+        return Err(FatigueError::NumericalOverflow);
+    }
+    Ok(total)
 }
 
 #[cfg(test)]

@@ -199,6 +199,19 @@ fn evaluate_block(
                 message: format!("the stress of case `{}` was not recorded", case.name),
                 span: case.span,
             })?;
+            // A stress that is infinite or NaN somewhere has no honest damage: the filter
+            // left those values out.
+            if let Some(n) = record.non_finite.iter().find(|n| record.columns[n.column] == o) {
+                return Err(FatigueEvalError {
+                    message: format!(
+                        "case `{}` of `{}`: the stress is infinite or NaN from t = {} s; no damage can be counted",
+                        case.name,
+                        block.name,
+                        crate::diag::number(n.time)
+                    ),
+                    span: case.span,
+                });
+            }
             let history: Vec<f64> = reversals.iter().map(|&(_, v)| v).collect();
             let report = model.evaluate(&history, &rainflow).map_err(|e| FatigueEvalError {
                 message: format!("case `{}` of `{}`: {e}", case.name, block.name),

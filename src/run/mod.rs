@@ -200,19 +200,36 @@ impl<B: Backend> Recorder<'_, B> {
     fn start(&mut self, t: f64, y: &[f64], mode: Mode) {
         let u = self.inputs.at(t);
         self.backend.outputs(t, y, u, self.params, mode, &mut self.values);
-        self.take_point(t);
+        self.take_point(t, y, mode);
     }
 
-    /// `self.values` at `t` are a point of the solution: into the summaries and reversals.
-    fn take_point(&mut self, t: f64) {
-        for (k, &c) in self.columns.iter().enumerate() {
-            let v = self.values[c];
-            self.record.summaries[k].point(t, v);
-            if self.with_reversals[k] {
-                if self.with_reversals[k] {
-                    self.filters[k].push(t, v, &mut self.record.reversals[k]);
+    /// `self.values` at `t` (state `y`, `mode`) are a point of the solution: into the
+    /// summaries and reversals.
+    fn take_point(&mut self, t: f64, y: &[f64], mode: Mode) {
+        for k in 0..self.columns.len() {
+            self.take_value(k, t, y, mode);
+        }
+    }
+
+    /// Column `k`'s value in `self.values` at `t`, into its summary and reversals. A value
+    /// that is not finite between samples is noted as one at a sample is (W0702; fatigue
+    /// refuses the case): the filter would leave it out unseen.
+    fn take_value(&mut self, k: usize, t: f64, y: &[f64], mode: Mode) {
+        let v = self.values[self.columns[k]];
+        if !v.is_finite() {
+            // Counted with the samples when a sample sees it; noted with no count otherwise.
+            if !self.record.non_finite.iter().any(|n| n.column == k) {
+                let u = self.inputs.at(t).to_vec();
+                note_non_finite(&mut self.record.non_finite, k, t, y, &u, mode);
+                if let Some(n) = self.record.non_finite.last_mut() {
+                    n.count = 0;
                 }
             }
+            return;
+        }
+        self.record.summaries[k].point(t, v);
+        if self.with_reversals[k] {
+            self.filters[k].push(t, v, &mut self.record.reversals[k]);
         }
     }
 
@@ -367,13 +384,13 @@ impl<B: Backend> Observer for Recorder<'_, B> {
                 step.state_at(t, &mut self.trial_state);
                 let u = self.inputs.at(t);
                 self.backend.outputs(t, &self.trial_state, u, p, mode, &mut self.values);
-                let v = self.values[self.columns[k]];
-                self.record.summaries[k].point(t, v);
-                self.filters[k].push(t, v, &mut self.record.reversals[k]);
+                let y = std::mem::take(&mut self.trial_state);
+                self.take_value(k, t, &y, mode);
+                self.trial_state = y;
             }
         }
         self.values.copy_from_slice(&self.end_values);
-        self.take_point(t1);
+        self.take_point(t1, step.end_state(), mode);
         self.values_at = Some(t1);
     }
 
@@ -397,7 +414,7 @@ impl<B: Backend> Observer for Recorder<'_, B> {
         self.values_at = None;
         let u = self.inputs.at(e.time);
         self.backend.outputs(e.time, e.state_after, u, self.params, e.mode_after, &mut self.values);
-        self.take_point(e.time);
+        self.take_point(e.time, e.state_after, e.mode_after);
     }
 }
 

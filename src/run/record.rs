@@ -202,46 +202,24 @@ pub struct OutputSummary {
 }
 
 /// The summary of a series sampled at `times`, over its finite values. With none, every
-/// number is NaN.
+/// number is NaN; an empty series has zeros.
 pub fn summarize(times: &[f64], values: &[f64]) -> OutputSummary {
-    let mut s = OutputSummary {
-        max: f64::NEG_INFINITY,
-        t_max: 0.0,
-        min: f64::INFINITY,
-        t_min: 0.0,
-        mean: 0.0,
-        rms: 0.0,
-        non_finite: 0,
-    };
     if values.is_empty() {
-        return OutputSummary { max: 0.0, min: 0.0, ..s };
+        return OutputSummary {
+            max: 0.0,
+            t_max: 0.0,
+            min: 0.0,
+            t_min: 0.0,
+            mean: 0.0,
+            rms: 0.0,
+            non_finite: 0,
+        };
     }
-    let (mut sum, mut sum_sq, mut finite) = (0.0, 0.0, 0usize);
+    let mut s = OnlineSummary::default();
     for (&t, &v) in times.iter().zip(values) {
-        if !v.is_finite() {
-            s.non_finite += 1;
-            continue;
-        }
-        if v > s.max {
-            s.max = v;
-            s.t_max = t;
-        }
-        if v < s.min {
-            s.min = v;
-            s.t_min = t;
-        }
-        sum += v;
-        sum_sq += v * v;
-        finite += 1;
+        s.sample(t, v);
     }
-    if finite == 0 {
-        let nan = f64::NAN;
-        return OutputSummary { max: nan, t_max: nan, min: nan, t_min: nan, mean: nan, rms: nan, ..s };
-    }
-    let n = finite as f64;
-    s.mean = sum / n;
-    s.rms = (sum_sq / n).sqrt();
-    s
+    s.finish()
 }
 
 /// The summary of one output, built while the run goes: the extremes over every point of the
@@ -254,10 +232,19 @@ pub struct OnlineSummary {
     min: f64,
     t_min: f64,
     sum: f64,
+    /// The sum of the values times [`SMALL`]: the mean when `sum` overflows (exact scaling
+    /// by a power of two; such values are far from underflowing).
+    sum_small: f64,
+    /// The sum of squares over `scale²`.
     sum_sq: f64,
+    /// The largest magnitude so far.
+    scale: f64,
     samples: usize,
     non_finite: usize,
 }
+
+/// 2⁻⁶⁴: a sum of at most [`super::MAX_SAMPLES`] (2³⁰) values times this cannot overflow.
+const SMALL: f64 = 1.0 / 18_446_744_073_709_551_616.0;
 
 impl Default for OnlineSummary {
     fn default() -> Self {
@@ -267,7 +254,9 @@ impl Default for OnlineSummary {
             min: f64::INFINITY,
             t_min: f64::NAN,
             sum: 0.0,
+            sum_small: 0.0,
             sum_sq: 0.0,
+            scale: 0.0,
             samples: 0,
             non_finite: 0,
         }
@@ -298,7 +287,16 @@ impl OnlineSummary {
         }
         self.point(t, v);
         self.sum += v;
-        self.sum_sq += v * v;
+        self.sum_small += v * SMALL;
+        // The sum of squares as `scale² · sum_sq` (as BLAS's `nrm2`), so that it cannot
+        // overflow while every value is finite.
+        let a = v.abs();
+        if a > self.scale {
+            self.sum_sq = 1.0 + self.sum_sq * (self.scale / a) * (self.scale / a);
+            self.scale = a;
+        } else if a > 0.0 {
+            self.sum_sq += (a / self.scale) * (a / self.scale);
+        }
         self.samples += 1;
     }
 
@@ -323,8 +321,10 @@ impl OnlineSummary {
             t_max: self.t_max,
             min: self.min,
             t_min: self.t_min,
-            mean: self.sum / n,
-            rms: (self.sum_sq / n).sqrt(),
+            // The sum may overflow where the values do not: then the mean is the mean of
+            // the values scaled down.
+            mean: if self.sum.is_finite() { self.sum / n } else { self.sum_small / n / SMALL },
+            rms: self.scale * (self.sum_sq / n).sqrt(),
             non_finite: self.non_finite,
         }
     }

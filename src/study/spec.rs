@@ -126,7 +126,7 @@ impl fmt::Display for SpecError {
             SpecError::Twice { name } => write!(f, "`{name}` is named twice"),
             SpecError::Value { name, text, reason } => write!(f, "the value `{text}` of `{name}`: {reason}"),
             SpecError::Count { name, text } => {
-                write!(f, "the count `{text}` of `{name}` must be a whole number, at least 1")
+                write!(f, "the count `{text}` of `{name}` must be a whole number from 1 to {MAX_AXIS_VALUES}")
             }
             SpecError::Range { name, reason } => write!(f, "`{name}`: {reason}"),
         }
@@ -220,6 +220,9 @@ fn is_unit_interval(system: &System, index: usize) -> bool {
         .any(|c| c.rule == Rule::UnitInterval && system.pool.node(c.value) == Node::Param(index as u32))
 }
 
+/// The most values of one grid axis: a sweep runs at most a million variants.
+pub const MAX_AXIS_VALUES: usize = 1_000_000;
+
 /// Parses a grid axis `NAME=LO..HI:N`.
 pub fn grid_axis(system: &System, spec: &str) -> Result<GridAxis, SpecError> {
     const FORM: &str = "NAME=LO..HI:N";
@@ -228,8 +231,9 @@ pub fn grid_axis(system: &System, spec: &str) -> Result<GridAxis, SpecError> {
     let (range_text, count_text) = rest.rsplit_once(':').ok_or_else(form)?;
     let t = target(system, name)?;
     let (lo, hi) = range(&t, range_text, FORM)?;
+    // An axis longer than a study may be is refused here, before its values are built.
     let count: usize = match count_text.trim().parse() {
-        Ok(n) if n >= 1 => n,
+        Ok(n) if (1..=MAX_AXIS_VALUES).contains(&n) => n,
         _ => return Err(SpecError::Count { name: t.name.clone(), text: count_text.trim().into() }),
     };
     let values = if count == 1 {
@@ -247,7 +251,12 @@ pub fn grid_axis(system: &System, spec: &str) -> Result<GridAxis, SpecError> {
     } else {
         // The last value is `hi` exactly, not `lo + (hi - lo)` rounded.
         (0..count)
-            .map(|i| if i + 1 == count { hi } else { lo + (hi - lo) * (i as f64 / (count - 1) as f64) })
+            // Weighted ends rather than `lo + (hi − lo) x`: `hi − lo` overflows for ends of
+            // opposite signs near the largest numbers.
+            .map(|i| {
+                let x = i as f64 / (count - 1) as f64;
+                if i + 1 == count { hi } else { lo * (1.0 - x) + hi * x }
+            })
             .collect()
     };
     Ok(GridAxis { target: t, values })
