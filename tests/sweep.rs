@@ -199,7 +199,10 @@ fn sweep_usage_errors_say_what_is_wrong() {
     let out = out.to_str().unwrap();
     let cases: [(&[&str], &str); 5] = [
         (&["--vary", "bag.k=1kN/m..2kN/m"], "`bag.k=1kN/m..2kN/m` must have the form NAME=LO..HI:N"),
-        (&["--vary", "bag.k=1kN/m..2kN/m:0"], "the count `0` of `bag.k` must be a whole number, at least 1"),
+        (
+            &["--vary", "bag.k=1kN/m..2kN/m:0"],
+            "the count `0` of `bag.k` must be a whole number from 1 to 1000000",
+        ),
         (&["--sample", "bag.k=normal(1kN/m, 1kN/m)"], "`--sample` needs `--samples N`"),
         (&["--vary", "bag.k=1kN/m..2kN/m:2", "--shard", "0/4"], "`--shard 0/4` must be I/N with 1 ≤ I ≤ N"),
         (

@@ -8,7 +8,15 @@ use crate::motion::{self, RoadClass};
 use crate::sema::{self, units::Dim};
 
 /// `stow course --class E --speed 21mph --length 300m --seed 1 -o FILE`.
-pub fn course(class: char, speed: &str, length: &str, seed: u64, rate: Option<&str>, out: &Path) -> u8 {
+pub fn course(
+    class: char,
+    speed: &str,
+    length: &str,
+    seed: u64,
+    rate: Option<&str>,
+    out: &Path,
+    quiet: bool,
+) -> u8 {
     let target = match OutputPath::check(out, &[]) {
         Ok(t) => t,
         Err(m) => {
@@ -56,6 +64,9 @@ pub fn course(class: char, speed: &str, length: &str, seed: u64, rate: Option<&s
     }
     if let Err(m) = write_file(&target, &bytes) {
         return super::interrupt::write_failed(&m);
+    }
+    if quiet {
+        return 0;
     }
     eprintln!(
         "wrote {}: class {} at {speed:.4} m/s over {:.3} m, {} samples ({:.3} s)",

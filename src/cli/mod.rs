@@ -258,7 +258,7 @@ pub fn main() -> ExitCode {
             0
         }
         Command::Course { class, speed, length, seed, sample, output } => {
-            course::course(class, &speed, &length, seed, sample.as_deref(), &output)
+            course::course(class, &speed, &length, seed, sample.as_deref(), &output, context.quiet)
         }
     };
     ExitCode::from(status)
