@@ -654,3 +654,41 @@ fn a_stress_that_is_nan_between_samples_is_refused_by_fatigue_at_any_sample_rate
         assert!(stderr(&o).contains("infinite or NaN"), "{rate}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn runs_of_absurd_rates_are_refused_at_once_even_near_the_largest_numbers() {
+    // A damping of 1e300 or a mass of 1e-300 kg: rates of 1e298 and more, whose squares
+    // overflow; the estimate still sees them, and the run is refused before it starts.
+    let dir = folder("absurd-rates");
+    std::fs::write(dir.join("m.stow"), block("10 mm", "")).unwrap();
+    for set in ["parcel.c=1e300N*s/m", "parcel.total=1e-300kg"] {
+        let started = std::time::Instant::now();
+        let o = stow(&["run", "m.stow", "--set", set], &dir);
+        assert_eq!(o.status.code(), Some(1), "{set}: {}", stderr(&o));
+        assert!(stderr(&o).contains("the fastest motion of this model"), "{set}: {}", stderr(&o));
+        assert!(started.elapsed().as_secs() < 10, "{set}: refused only after {:?}", started.elapsed());
+    }
+}
+
+#[test]
+fn a_data_file_of_endless_lines_is_refused_without_taking_memory() {
+    let dir = folder("long-line");
+    let mut text = String::from("t,x");
+    text.push_str(&"y".repeat(2 << 20));
+    text.push_str("\n0,1\n1,2\n");
+    std::fs::write(dir.join("s.csv"), text).unwrap();
+    let o = stow(&["rainflow", "s.csv", "--column", "x"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("line 1 is 2097155 bytes long"), "{}", stderr(&o));
+    assert!(stderr(&o).len() < 1000, "a short message, not the line");
+}
+
+#[test]
+fn a_set_value_that_does_not_parse_is_a_usage_error() {
+    let dir = folder("set-parse");
+    std::fs::write(dir.join("m.stow"), block("10 mm", "")).unwrap();
+    for value in ["parcel.c=1e400N*s/m", "parcel.c=-inf", "parcel.c=inf"] {
+        let o = stow(&["run", "m.stow", "--set", value], &dir);
+        assert_eq!(o.status.code(), Some(2), "{value}: {}", stderr(&o));
+    }
+}

@@ -34,7 +34,7 @@ impl ColumnError {
 
 /// The values of the column `name` of the CSV file at `path` (header row required).
 pub fn read_column(path: &Path, name: &str) -> Result<Vec<f64>, ColumnError> {
-    let bytes = super::fs::read_file(path, super::fs::MAX_DATA_BYTES)
+    let bytes = super::fs::read_text_data(path)
         .map_err(|e| ColumnError::Usage(format!("cannot read `{}`: {e}", path.display())))?;
     parse_column(&bytes, &path.display().to_string(), name)
 }

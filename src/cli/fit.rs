@@ -99,7 +99,7 @@ struct Setup {
 
 /// `stow fit`.
 pub fn fit(cx: &Context, args: &FitArgs) -> u8 {
-    let text = super::fs::read_file(&args.reference, super::fs::MAX_DATA_BYTES)
+    let text = super::fs::read_text_data(&args.reference)
         .map_err(|e| e.to_string())
         .and_then(|b| String::from_utf8(b).map_err(|_| "it is not UTF-8 text".to_string()));
     let text = match text {

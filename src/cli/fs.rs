@@ -12,6 +12,11 @@ use crate::sema::{LoadError, Loader};
 /// exhausting memory.
 pub const MAX_DATA_BYTES: u64 = 1 << 30;
 
+/// The longest line of a text data file (a CSV row or header). The readers copy a line or
+/// a cell a few times over, and a suggestion compares a header with every name: a file of
+/// one endless line would take many times its size in memory.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
 /// The largest model file read: one byte more than the parser takes, so that a larger file
 /// is reported by its size (E0106) without reading it all.
 const MAX_MODEL_READ_BYTES: u64 = crate::syntax::MAX_FILE_BYTES as u64 + 1;
@@ -69,6 +74,28 @@ pub fn read_file(path: &Path, limit: u64) -> Result<Vec<u8>, LoadError> {
     Ok(bytes)
 }
 
+/// Reads a text data file (a CSV): [`read_file`] within [`MAX_DATA_BYTES`], every line
+/// within [`MAX_LINE_BYTES`].
+pub fn read_text_data(path: &Path) -> Result<Vec<u8>, LoadError> {
+    let bytes = read_file(path, MAX_DATA_BYTES)?;
+    check_lines(&bytes)?;
+    Ok(bytes)
+}
+
+/// Refuses a text whose line is longer than [`MAX_LINE_BYTES`], naming it.
+fn check_lines(bytes: &[u8]) -> Result<(), LoadError> {
+    for (index, line) in bytes.split(|&b| b == b'\n').enumerate() {
+        if line.len() > MAX_LINE_BYTES {
+            return Err(LoadError::Unreadable(format!(
+                "line {} is {} bytes long; a line of a data file may have at most {MAX_LINE_BYTES}",
+                index + 1,
+                line.len()
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Refuses anything but a regular file.
 fn check_regular(meta: &std::fs::Metadata) -> Result<(), LoadError> {
     if meta.is_dir() {
@@ -93,7 +120,9 @@ impl Loader for FsLoader {
     }
 
     fn data_file(&mut self, path: &Path) -> Result<Vec<u8>, LoadError> {
-        self.read(path, MAX_DATA_BYTES)
+        let bytes = self.read(path, MAX_DATA_BYTES)?;
+        check_lines(&bytes)?;
+        Ok(bytes)
     }
 
     fn data_file_exists(&mut self, path: &Path) -> Result<(), LoadError> {

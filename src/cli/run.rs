@@ -91,13 +91,13 @@ pub fn prepare(cx: &Context, args: &RunArgs) -> Result<Prepared, u8> {
             );
             Err(EXIT_USAGE)
         }
-        // Errors only of the command line (`--set` naming nothing, or a bad value there) are
-        // usage errors; any in the model or its data makes it a model error.
+        // Errors only of the command line (`--set` naming nothing, or a value there that is
+        // bad or does not even parse) are usage errors; any in the model or its data makes
+        // it a model error.
         Preparation::Failed
-            if diags
-                .iter()
-                .filter(|d| d.severity() == crate::diag::Severity::Error)
-                .all(|d| d.problem.code().starts_with("E06")) =>
+            if diags.iter().filter(|d| d.severity() == crate::diag::Severity::Error).all(|d| {
+                d.problem.code().starts_with("E06") || sources.file(d.span.file).name.starts_with("--set ")
+            }) =>
         {
             Err(EXIT_USAGE)
         }

@@ -426,7 +426,7 @@ pub fn merge(args: &MergeArgs) -> u8 {
     };
     let mut files = Vec::with_capacity(args.files.len());
     for path in &args.files {
-        let text = super::fs::read_file(path, super::fs::MAX_DATA_BYTES)
+        let text = super::fs::read_text_data(path)
             .map_err(|e| e.to_string())
             .and_then(|b| String::from_utf8(b).map_err(|_| "it is not UTF-8 text".to_string()));
         match text {

@@ -31,7 +31,15 @@ pub fn spectral_radius<S: HybridSystem>(system: &mut S, t: f64, y: &[f64], mode:
     if f0.iter().any(|v| !v.is_finite()) {
         return f64::INFINITY;
     }
-    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    // Scaled by the largest component, so that a Jacobian of 1e300 (an absurd damping on a
+    // small mass) does not overflow the squares and read as no motion at all.
+    let norm = |v: &[f64]| {
+        let largest = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if largest == 0.0 || !largest.is_finite() {
+            return largest;
+        }
+        largest * v.iter().map(|x| (x / largest) * (x / largest)).sum::<f64>().sqrt()
+    };
     let scale = 1.0 + norm(y);
     // A fixed start with every component non-zero and of mixed signs (no randomness: the
     // same model gives the same estimate).
@@ -79,8 +87,11 @@ pub fn spectral_radius<S: HybridSystem>(system: &mut S, t: f64, y: &[f64], mode:
     let mut measured = 0;
     for round in 0..BURN_IN + MEASURED {
         let length = norm(&v);
-        if length == 0.0 || !length.is_finite() {
+        if length == 0.0 {
             break;
+        }
+        if !length.is_finite() {
+            return f64::INFINITY;
         }
         for x in v.iter_mut() {
             *x /= length;
@@ -143,6 +154,10 @@ mod tests {
             // |λ| = ω for every damping below critical.
             assert!((rho / 4.5e4 - 1.0).abs() < 0.05, "zeta {zeta}: {rho}");
         }
+        // Rates near the largest numbers are estimated too, not lost to overflow.
+        let mut absurd = Oscillators { omegas: vec![1e150, 3.0], zeta: 0.0 };
+        let rho = spectral_radius(&mut absurd, 0.0, &[0.001, 0.0, 0.0, 0.1], 0);
+        assert!((rho / 1e150 - 1.0).abs() < 0.05, "{rho}");
         let mut still = Oscillators { omegas: vec![0.0], zeta: 0.0 };
         assert!(spectral_radius(&mut still, 0.0, &[0.0, 0.0], 0) < 1e-6);
     }
