@@ -692,3 +692,20 @@ fn a_set_value_that_does_not_parse_is_a_usage_error() {
         assert_eq!(o.status.code(), Some(2), "{value}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn a_start_with_an_acceleration_no_vehicle_has_is_refused_at_once() {
+    // A mount 1e300 m from the centre of a hull turning at 2 rad/s: 4e300 m/s².
+    let dir = folder("huge-acceleration");
+    std::fs::write(dir.join("hull.csv"), "t,fx,fy,fz,wx,wy,wz\n0,0,0,9.80665,0,0,2\n1,0,0,9.80665,0,0,2\n")
+        .unwrap();
+    let text = block("10 mm", "")
+        .replace("vehicle ground { motion = stationary }", "vehicle ground { motion = table(\"hull.csv\") }")
+        .replace("at = (0, 0, 0) m; normal = (0, 0, 1)", "at = (1e300, 0, 0) m; normal = (1, 0, 0)");
+    std::fs::write(dir.join("m.stow"), text).unwrap();
+    let started = std::time::Instant::now();
+    let o = stow(&["run", "m.stow"], &dir);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("more than any vehicle gives"), "{}", stderr(&o));
+    assert!(started.elapsed().as_secs() < 10);
+}

@@ -443,6 +443,10 @@ fn weight_source(system: &System, motions: &[Motion]) -> String {
     )
 }
 
+/// The largest acceleration of a particle at the start of a run, m/s² (about 10⁸ g): beyond
+/// it the model cannot be a vehicle's, and the run would only end at the step limit.
+pub const MAX_START_ACCELERATION: f64 = 1e9;
+
 /// The stability limit of the explicit integrator: its step is stable while `h ρ` is below
 /// about this (DOPRI5's stability region reaches about 3.3 along the negative real axis).
 const EXPLICIT_STABILITY: f64 = 3.3;
@@ -459,6 +463,27 @@ fn check_stiffness<B: Backend>(
     mode0: Mode,
     t_end: f64,
 ) -> Result<(), RunError> {
+    // An acceleration no vehicle has (a mount a light-year from a rotating hull's centre, a
+    // table in the wrong units) would drive the run into the step limit too.
+    let mut rates = vec![0.0; y0.len()];
+    driven.rhs(0.0, y0, mode0, &mut rates);
+    // The rates of the velocities.
+    let fastest = rates
+        .iter()
+        .zip(&system.states)
+        .filter(|(_, s)| s.unit == "m/s")
+        .fold(0.0f64, |m, (a, _)| m.max(a.abs()));
+    if fastest > MAX_START_ACCELERATION {
+        return Err(RunError {
+            message: format!(
+                "the cargo starts with an acceleration of {} m/s² ({} g), more than any vehicle gives ({} m/s²): check the mount position, the motion's units and the masses",
+                crate::diag::approx(fastest),
+                crate::diag::approx(fastest / crate::motion::STANDARD_GRAVITY),
+                crate::diag::number(MAX_START_ACCELERATION)
+            ),
+            span: Some(system.simulate.span),
+        });
+    }
     let closed = system.guards.iter().fold(mode0, |m, g| m | (1u64 << g.bit));
     let rho = [mode0, closed]
         .into_iter()
