@@ -145,7 +145,7 @@ fn life_text(v: f64) -> String {
 /// The options of `stow rainflow`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct RainflowArgs {
-    /// A CSV file with a header row.
+    /// A CSV file with a header row (at most 1 GiB, each line at most 1 MiB).
     pub file: std::path::PathBuf,
     /// The column to count.
     #[arg(long)]

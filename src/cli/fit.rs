@@ -57,7 +57,8 @@ impl ObjectiveChoice {
 pub struct FitArgs {
     #[command(flatten)]
     pub run: RunArgs,
-    /// The reference time history: a CSV file whose first column is time in seconds.
+    /// The reference time history: a CSV file whose first column is time in seconds (at most
+    /// 1 GiB, each line at most 1 MiB).
     #[arg(long, value_name = "CSV")]
     pub reference: PathBuf,
     /// The reference's column to match: its header, or the header's name before ` [unit]`.

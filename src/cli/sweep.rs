@@ -42,7 +42,8 @@ pub const MAX_VARIANTS_PER_RUN: usize = 1_000_000;
 pub struct SweepArgs {
     #[command(flatten)]
     pub run: RunArgs,
-    /// A grid axis: N values from LO to HI, both included (units as `--set` takes them):
+    /// A grid axis: N values (1 to 1,000,000) from LO to HI, both included (units as `--set`
+    /// takes them):
     /// `--vary 'bag.k=50 kN/m..100 kN/m:6'`. Several axes make their cartesian product, the
     /// first varying slowest.
     #[arg(long, value_name = "NAME=LO..HI:N")]
@@ -79,7 +80,7 @@ pub struct SweepArgs {
 /// The options of `stow merge`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct MergeArgs {
-    /// The shards' CSV files, in any order.
+    /// The shards' CSV files, in any order (each at most 1 GiB, each line at most 1 MiB).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
     /// The merged CSV file to write.

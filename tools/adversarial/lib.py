@@ -80,6 +80,7 @@ class Result:
         self.stderr = res["stderr"]
         self.elapsed = res["elapsed"]
         self.maxrss_kb = res["maxrss_kb"]
+        self.signal_sent = res.get("signal_sent", False)
         self.tmp = tmp
         self._json = None
 

@@ -36,7 +36,9 @@ add(dict(
     files={"m.stow": drop_model()},
     cmd=["stow", "run", "m.stow", "--json", "--backend", "interp"],
     checks=[json_close("events.first_touchdown", t_touchdown(0.05), rel=1e-6),
-            json_close("outputs.contact.max", 3865.596245049745, rel=1e-9)],
+            # The peak of the continuous solution (between samples), as the JIT, `run` and a
+            # one-point sweep report it.
+            json_close("outputs.contact.max", 3865.6028322020675, rel=1e-9)],
 ))
 add(dict(
     id="base.drop.jit_equals_interp", cat="0", expect="runs",
@@ -192,8 +194,8 @@ add(dict(
 ))
 add(dict(
     id="base.imu.columns_renamed", cat="0", expect="runs",
-    files={"i.csv": "time,gx,gy,gz,accx,accy,accz\n" + "".join(f"{i / 10},0,0,0,0,0,9.80665\n" for i in range(11)),
-           "m.stow": table_model('table("i.csv", format = imu, columns = { t = "time", wx = "gx", wy = "gy", wz = "gz", ax = "accx", ay = "accy", az = "accz" })', start="drop(1 m)")},
+    files={"i.csv": "stamp,gx,gy,gz,accx,accy,accz\n" + "".join(f"{i / 10},0,0,0,0,0,9.80665\n" for i in range(11)),
+           "m.stow": table_model('table("i.csv", format = imu, columns = { time = "stamp", wx = "gx", wy = "gy", wz = "gz", ax = "accx", ay = "accy", az = "accz" })', start="drop(1 m)")},
     cmd=["stow", "run", "m.stow", "--json"],
     checks=[json_close("outputs.gload.mean", 1.0, rel=1e-9)],
 ))
@@ -251,8 +253,21 @@ add(dict(
     id="base.fatigue.stowage_box_documented", cat="0", expect="runs",
     files={},
     cmd=["stow", "fatigue", "{models}/stowage_box.stow", "--json"],
-    checks=[json_close("fatigue.bolt_hole.cases.quasi_static.damage", 0.266467, rel=1e-4),
-            json_close("fatigue.bolt_hole.cases.particle.damage", 1.96722, rel=1e-4)],
+    # Default residue (= repeat, as repeats > 1): 0.273005 and 2.31955 per duty cycle (models/stowage_box.stow,
+    # docs/language.md).
+    checks=[json_close("fatigue.bolt_hole.cases.quasi_static.damage", 0.273005, rel=1e-4),
+            json_close("fatigue.bolt_hole.cases.particle.damage", 2.31955, rel=1e-4)],
+))
+# The same box with `residue = half`: 0.266467 and 1.96935.
+_box = (MODELS / "stowage_box.stow").read_text()
+_box = _box.replace('table("data/', f'table("{MODELS}/data/').replace("    repeats  = 2682", "    residue  = half\n    repeats  = 2682", 1)
+add(dict(
+    id="base.fatigue.stowage_box_documented.residue_half", cat="0", expect="runs",
+    files={"m.stow": _box},
+    cmd=["stow", "fatigue", "m.stow", "--json"],
+    checks=[pred(lambda r: "residue  = half" in r.text("m.stow"), "the copy of the box sets `residue = half`"),
+            json_close("fatigue.bolt_hole.cases.quasi_static.damage", 0.266467, rel=1e-4),
+            json_close("fatigue.bolt_hole.cases.particle.damage", 1.96935, rel=1e-4)],
 ))
 
 # --- Strain-life: Coffin-Manson and SWT lives against bisection. ------------------------------
@@ -331,8 +346,12 @@ add(dict(
     id="base.sweep.grid_touchdown_matches_run", cat="0", expect="runs",
     files={"m.stow": drop_model(), },
     cmd=["stow", "sweep", "m.stow", "-q", "--vary", "bag.c=350N*s/m..350N*s/m:1", "-o", "s.csv"],
-    checks=[csv_pred("s.csv", lambda rows: abs(float(rows[0]["contact.max [N]"]) - 3865.596245049745) < 1e-6,
-                     "a one-point sweep gives the run's peak")],
+    cmd2=["stow", "run", "m.stow", "--json"],
+    checks=[csv_pred("s.csv", lambda rows: len(rows) == 1 and abs(float(rows[0]["contact.max [N]"]) - 3865.6028322020675) <= 1e-9 * 3865.6028322020675,
+                     "a one-point sweep gives the run's peak of the continuous solution, 3865.6028322020675 N"),
+            pred(lambda r: (lambda a, b: abs(a - b) <= 1e-12 * abs(b) or f"sweep contact.max = {a!r}, `run --json` outputs.contact.max = {b!r}")(
+                     float(r.csv("s.csv")[0]["contact.max [N]"]), r.other.json["outputs"]["contact"]["max"]),
+                 "the sweep's contact.max equals `stow run --json`'s outputs.contact.max")],
 ))
 add(dict(
     id="base.sweep.mc_uniform_in_range", cat="0", expect="runs",

@@ -44,16 +44,26 @@ GRID = [
     ("height", "-0.05m..0.05m:3", lambda x: x < 0, "negative drop height"),
     ("bag.k_contact", "0N/m..1N/m:2", lambda x: x <= 0, "zero contact stiffness"),
     ("bag.k_contact", "-100kN/m..100kN/m:3", lambda x: x <= 0, "negative contact stiffness"),
-    ("bag.k", "-75kN/m..75kN/m:3", lambda x: x <= 0, "non-positive spring stiffness"),
+    # A spring stiffness of 0 is allowed (the contact then has no spring): only the negative one is an error row.
+    ("bag.k", "-75kN/m..75kN/m:3", lambda x: x < 0, "negative spring stiffness"),
     ("bag.shelf_mass", "-2kg..2kg:3", lambda x: x < 0, "negative shelf mass"),
     ("bag.ratio", "0.5..1.5:3", lambda x: x >= 1, "non-positive upper mass"),
     ("bag.total", "-10kg..10kg:3", lambda x: x <= 0, "non-positive mass"),
 ]
+def _k_rows(rows):
+    got = [(float(r["bag.k [N/m]"]), bool((r.get("error") or "").strip())) for r in rows]
+    want = [(-75e3, True), (0.0, False), (75e3, False)]
+    return got == want or f"rows (bag.k, has error) = {got}, expected {want}: only the negative stiffness is an error row"
+
+
+GRID_EXTRA = {
+    "bag.k.-75kN_m..75kN_m:3": [csv_pred("s.csv", _k_rows, "exactly the negative stiffness is an error row; 0 and 75 kN/m run")],
+}
 for name, spec, bad, desc in GRID:
     tag = f"{name}.{spec}".replace("*", "").replace("/", "_")
-    add(dict(id=f"c1.sweep_vary.{tag}", cat="1", expect="clean", files={"m.stow": DROP},
+    add(dict(id=f"c1.sweep_vary.{tag}", cat="1", expect="runs" if tag in GRID_EXTRA else "clean", files={"m.stow": DROP},
              cmd=["stow", "sweep", "m.stow", "-q", "--vary", f"{name}={spec}", "-o", "s.csv"],
-             checks=[sweep_rows("s.csv", name, bad, desc)],
+             checks=[sweep_rows("s.csv", name, bad, desc)] + GRID_EXTRA.get(tag, []),
              why=f"a sweep variant with {desc} is an error row, as `run --set` refuses it"))
 
 SAMPLE = [
@@ -165,11 +175,11 @@ for sf, want in [("0.5", "refused"), ("0.5 .. 2", "refused"), ("1 .. 0.5", "refu
     add(dict(id=f"c1.safety.{sf.replace(' ', '')}", cat="1", expect=want,
              files={"tri.csv": tri, "m.stow": tri_fatigue_model(extra=f"safety = {sf}")},
              cmd=["stow", "fatigue", "m.stow"], why="a safety factor below 1 makes the life longer: it is refused"))
-add(dict(id="c1.safety.reversed_range", cat="1", expect="runs",
+add(dict(id="c1.safety.reversed_range", cat="1", expect="refused", status=1,
          files={"tri.csv": tri, "m.stow": tri_fatigue_model(extra="safety = 1.5 .. 1.3")},
          cmd=["stow", "fatigue", "m.stow", "--json"],
-         checks=[pred(lambda r: (lambda c: abs(c["life_safety"][0] - c["life"] / 1.5) < 1e-9 * c["life"])(r.json["fatigue"]["f"]["cases"]["f"]),
-                      "the ends in either order give life/1.5 .. life/1.3")]))
+         checks=[stderr_has(r"E0414", "is E0414"), stderr_has(r"revers", "says the range is reversed")],
+         why="a reversed range of safety factors `1.5 .. 1.3` is refused (E0414, exit 1)"))
 add(dict(id="c1.safety.via_param_set", cat="1", expect="refused",
          files={"tri.csv": tri, "m.stow": tri_fatigue_model(extra="safety = sf").replace("simulate", "param sf = 1.3\nsimulate")},
          cmd=["stow", "fatigue", "m.stow", "--set", "sf=0.2"], why="safety 0.2 via --set is refused"))

@@ -2,6 +2,8 @@
 times and tolerances, outputs that become NaN or infinite mid-run, extreme vectors and
 material inputs."""
 
+import re
+
 from lib import *  # noqa: F403
 
 CASES = []
@@ -118,10 +120,15 @@ for name, val, exp in [("bag.total", "1e-300kg", "clean"), ("bag.total", "1e300k
     add(dict(id=f"c2.set_extreme.{name}={val}", cat="2", expect=exp, files={"m.stow": DROP},
              cmd=["stow", "run", "m.stow", "--json", "--set", f"{name}={val}"], checks=[finite_json()]))
 for val in ["nan", "inf", "-inf", "1e400", "NaN"]:
+    # nan/inf/NaN are E0602, naming the override and its value (the snippet may point at the
+    # default being replaced, inside `<stdlib>`); -inf and 1e400 fail earlier, at the --set text.
+    chk = ([stderr_has(r"E0602", "is E0602"), stderr_has(r"--set bag\.ratio", "names `--set bag.ratio`"),
+            stderr_has(rf"`{re.escape(val)}`", f"names the value `{val}`")] if val in ("nan", "inf", "NaN") else
+           [stderr_lacks(r"<stdlib>", "points into the library instead of at the --set value"),
+            stderr_has(r"--set bag\.ratio", "points at the --set value")])
     add(dict(id=f"c2.set_nonfinite.{val}", cat="2", expect="refused", files={"m.stow": DROP},
-             cmd=["stow", "run", "m.stow", "--set", f"bag.ratio={val}"], status=2,
-             checks=[stderr_lacks(r"<stdlib>", "points into the library instead of at the --set value")],
-             why="a non-finite override is an invalid --set value (E0602, exit 2), reported at the override"))
+             cmd=["stow", "run", "m.stow", "--set", f"bag.ratio={val}"], status=2, checks=chk,
+             why="a non-finite override is an invalid --set value (E0602, exit 2), naming the override and its value"))
 
 # material / fatigue core with invalid amplitudes.
 MAT = "steel_uml(uts = 300 MPa)"

@@ -20,7 +20,10 @@ SPECIALS = {
 def special_files(kind, name):
     files = {name: SPECIALS[kind]}
     if kind == "loop":
-        files = {name: Symlink("x.loop"), "x.loop": Symlink(name)}
+        # A real loop in one folder: `dir/NAME -> x.loop`, `dir/x.loop -> NAME` (a symlink's
+        # target is resolved from the link's own folder).
+        folder, _, base = name.rpartition("/")
+        files = {name: Symlink("x.loop"), (folder + "/" if folder else "") + "x.loop": Symlink(base)}
     return files
 
 
@@ -45,8 +48,12 @@ for kind in SPECIALS:
     add(dict(id=f"c4.import.{kind}", cat="4", expect="refused",
              files={**special_files(kind, "lib/x.stow"), "m.stow": "use lib.x\nmodel m() { particle p { mass = 1 kg } }\n"},
              cmd=["stow", "check", "m.stow"],
-             checks=[stderr_has(r"not a (regular )?file|device|fifo|folder|directory|symbolic|loop", "says what is wrong with lib/x.stow")]
-             if kind not in ("dev_null",) else [],
+             checks=([stderr_has(r"too many levels of symbolic links", "names too many levels of symbolic links"),
+                      stderr_has(r"lib/x\.stow", "names lib/x.stow"), stderr_has(r"m\.stow:1:\d", "points at the `use` line")]
+                     if kind == "loop" else
+                     [stderr_has(r"not a (regular )?file|device|fifo|folder|directory|symbolic|loop", "says what is wrong with lib/x.stow")]
+                     if kind not in ("dev_null",) else []),
+             status=1 if kind == "loop" else None,
              why="an import that is a device, FIFO or folder is refused with what it is, not 'cannot find the module'"))
     # fit --reference.
     add(dict(id=f"c4.fit_reference.{kind}", cat="4", expect="refused", timeout=20,
@@ -81,20 +88,30 @@ for name, size in [("model_1GiB", 1 << 30), ("model_900MB", 900 * 10**6), ("mode
              cmd=["stow", "check", "m.stow"],
              checks=[pred(lambda r: r.maxrss_kb < 200_000 or f"read {r.maxrss_kb // 1024} MB into memory to refuse a "
                           "model file over the 4 MiB limit", "refused by its size", kind="memory")]))
+# A 900 MB data file that is one line of NUL bytes: read once (peak RSS about the file's size,
+# bounded here by 1.5 times it) and refused for its line length, in a short message.
+BIG_LINE_BYTES = 900 * 10**6
+BIG_LINE_CHECKS = [
+    pred(lambda r: r.maxrss_kb * 1024 < 1.5 * BIG_LINE_BYTES or f"peak RSS {r.maxrss_kb // 1024} MB, over 1.5 x the 900 MB file",
+         "peak RSS below 1.5 x the file size", kind="memory"),
+    stderr_has(r"line 1 is 900000000 bytes long; a line of a data file may have at most 1048576",
+               "refuses the 900000000-byte line 1 (at most 1048576)"),
+    pred(lambda r: len(r.stderr.encode()) < 1000 or f"a {len(r.stderr.encode())}-byte message", "a message under 1000 bytes",
+         kind="bad-message"),
+]
 add(dict(id="c4.big_file.table_900MB", cat="4", expect="refused", timeout=30,
          files={"t.csv": Sparse(900 * 10**6), "m.stow": table_scn("t.csv")}, cmd=["stow", "run", "m.stow"],
-         checks=[pred(lambda r: r.maxrss_kb < 500_000 or f"peak RSS {r.maxrss_kb // 1024} MB for a table of NUL bytes",
-                      "bounded memory", kind="memory")]))
+         checks=BIG_LINE_CHECKS))
 add(dict(id="c4.big_file.reference_900MB", cat="4", expect="refused", timeout=30,
          files={"r.csv": Sparse(900 * 10**6), "m.stow": DROP},
          cmd=["stow", "fit", "m.stow", "--reference", "r.csv", "--column", "contact", "--vary", "bag.c", "--max-evaluations", "5"],
-         checks=[pred(lambda r: r.maxrss_kb < 500_000 or f"peak RSS {r.maxrss_kb // 1024} MB", "bounded memory", kind="memory")]))
+         checks=BIG_LINE_CHECKS))
 add(dict(id="c4.big_file.merge_900MB", cat="4", expect="refused", timeout=30,
          files={"p.csv": Sparse(900 * 10**6)}, cmd=["stow", "merge", "p.csv", "-o", "m.csv"],
-         checks=[pred(lambda r: r.maxrss_kb < 500_000 or f"peak RSS {r.maxrss_kb // 1024} MB", "bounded memory", kind="memory")]))
+         checks=BIG_LINE_CHECKS))
 add(dict(id="c4.big_file.rainflow_900MB", cat="4", expect="refused", timeout=30,
          files={"s.csv": Sparse(900 * 10**6)}, cmd=["stow", "rainflow", "s.csv", "--column", "x"],
-         checks=[pred(lambda r: r.maxrss_kb < 500_000 or f"peak RSS {r.maxrss_kb // 1024} MB", "bounded memory", kind="memory")]))
+         checks=BIG_LINE_CHECKS))
 
 # Huge counts on the command line.
 SERIES = "t,x\n" + "".join(f"{i},{(-1) ** i * i}\n" for i in range(50))

@@ -37,16 +37,23 @@ add(dict(id="c5.sweep_disk_full", cat="5", expect="no-loss", files={"m.stow": DR
          cmd=["stow", "sweep", "m.stow", "-q", "--vary", "bag.c=100N*s/m..500N*s/m:20", "-o", "s.csv"], protect=["s.csv"]))
 
 # --- Signals. ----------------------------------------------------------------------------------
+# A signal sent while the results are written (a temporary `.NAME.XXXXXX.tmp` exists): exit 130,
+# "interrupted", the previous files byte-identical and no temporary left.
+INTERRUPTED = [pred(lambda r: r.signal_sent or "the signal was never sent: no temporary `.*.tmp` was seen",
+                    "the signal is sent during the write", kind="file-loss"),
+               pred(lambda r: r.rc == 130 or f"exit {r.rc}, expected 130", "exit 130", kind="bad-message"),
+               stderr_has(r"interrupted", "says it was interrupted")]
 for sig in ("TERM", "HUP", "INT"):
     add(dict(id=f"c5.signal_{sig}.while_writing", cat="5", expect="no-loss", files={"m.stow": LONG}, pre=OLD, timeout=40,
              cmd=["stow", "run", "m.stow", "-q", "--out", "o"], protect=OLDSET,
-             signal={"sig": sig, "when": "o/.*.tmp-*"},
+             signal={"sig": sig, "when": "o/.*.tmp"},    # stow's temporaries are `.NAME.XXXXXX.tmp`
+             checks=INTERRUPTED,
              why=f"SIG{sig} while the results are written: the old results stay and no temporary file is left"))
     add(dict(id=f"c5.signal_{sig}.while_running", cat="5", expect="no-loss", files={"m.stow": LONG}, pre=OLD, timeout=40,
              cmd=["stow", "run", "m.stow", "-q", "--out", "o"], protect=OLDSET, signal={"sig": sig, "after": 0.5}))
 add(dict(id="c5.signal_TERM.course_while_writing", cat="5", expect="no-loss", files={"c.csv": "old\n"}, timeout=40,
          cmd=["stow", "course", "--class", "E", "--speed", "21mph", "--length", "5km", "-q", "-o", "c.csv"],
-         protect=["c.csv"], signal={"sig": "TERM", "when": ".c.csv.tmp-*"}))
+         protect=["c.csv"], signal={"sig": "TERM", "when": ".c.csv.*.tmp"}, checks=INTERRUPTED))
 add(dict(id="c5.signal_TERM.sweep_while_running", cat="5", expect="no-loss", files={"m.stow": SLOW, "s.csv": "old\n"}, timeout=40,
          cmd=["stow", "sweep", "m.stow", "-q", "--vary", "bag.c=100N*s/m..500N*s/m:4", "-o", "s.csv"],
          protect=["s.csv"], signal={"sig": "TERM", "after": 0.5}))
@@ -83,9 +90,12 @@ add(dict(id="c5.plot_out_is_the_model", cat="5", expect="refused", files={"m.svg
          cmd=["stow", "plot", "run", "m.svg", "-q", "-o", "m.svg"], protect=["m.svg"]))
 add(dict(id="c5.plot_rainflow_out_is_the_input", cat="5", expect="refused", files={"s.svg": "t,x\n0,1\n1,5\n2,0\n3,4\n"},
          cmd=["stow", "plot", "rainflow", "s.svg", "--column", "x", "-q", "-o", "s.svg"], protect=["s.svg"]))
-add(dict(id="c5.course_out_is_a_scenario", cat="5", expect="clean", files={"m.stow": DROP},
+# `course` reads no model: no documented rule refuses `-o m.stow` for a model file it does not
+# use; it writes its course there (whole, a CSV with the canonical header).
+add(dict(id="c5.course_out_is_a_scenario", cat="5", expect="runs", files={"m.stow": DROP},
          cmd=["stow", "course", "--class", "E", "--speed", "21mph", "--length", "20m", "-q", "-o", "m.stow"],
-         checks=[refused_or_warned("overwriting a .stow file with a CSV course", r"(overwrit|replac|stow|exists)")]))
+         checks=[pred(lambda r: r.text("m.stow").startswith("t,fx,fy,fz,wx,wy,wz") and len(r.text("m.stow").splitlines()) > 2
+                      or f"m.stow holds {r.text('m.stow')[:80]!r}", "m.stow is the course CSV", only_on_success=True)]))
 
 # --- Output paths that are devices, FIFOs, folders, symlinks. -----------------------------------
 OUTS = {

@@ -133,7 +133,9 @@ add(dict(id="c6.csv_decimal_comma_in_comma_file", cat="6", expect="refused",
 
 # --- --set matching nothing, bad --set values. ---------------------------------------------------
 for name, val, pat in [("hieght", "1m", r"height"), ("bag.ratoi", "0.3", r"ratio"), ("bag.upper", "1kg", r"particle|not a parameter|bag\."),
-                       ("box.gload", "2", r"mount|not a parameter|gload"), ("contact", "1N", r"output|not a parameter")]:
+                       ("box.gload", "2", r"mount|not a parameter|gload"),
+                       # E0601: "`--set contact=...` matches no parameter", the parameters listed.
+                       ("contact", "1N", r"E0601\]: `--set contact=\.\.\.` matches no parameter[\s\S]*the parameters are `height`, `bag\.total`")]:
     add(dict(id=f"c6.set_matches_nothing.{name}", cat="6", expect="refused", files={"m.stow": DROP},
              cmd=["stow", "run", "m.stow", "--set", f"{name}={val}"], checks=[stderr_has(pat, f"suggests or explains ({pat})")]))
 for arg, status in [("height", 2), ("=5", 2), ("height=", 2), ("height=1 kg", 1), ("height=5 mmm", 1), ("height=5mm extra", 1)]:
@@ -141,7 +143,11 @@ for arg, status in [("height", 2), ("=5", 2), ("height=", 2), ("height=1 kg", 1)
              cmd=["stow", "run", "m.stow", "--set", arg], checks=[stderr_lacks(r"<stdlib>", "points into the stdlib")]))
 add(dict(id="c6.set_value_unknown_name", cat="6", expect="refused", files={"m.stow": DROP},
          cmd=["stow", "run", "m.stow", "--set", "bag.ratio=foo"],
-         checks=[stderr_has(r"--set", "names the --set override"), stderr_lacks(r"<stdlib>", "points into the stdlib")],
+         status=2,
+         # E0602 names the override and its value; the snippet may point at the default being
+         # replaced (inside `<stdlib>`).
+         checks=[stderr_has(r"E0602", "is E0602"), stderr_has(r"--set bag\.ratio", "names `--set bag.ratio`"),
+                 stderr_has(r"`foo`", "names the value `foo`"), stderr_lacks(r"cannot find", "says 'cannot find' instead of the override's value")],
          why="`--set bag.ratio=foo`: the error is the override's value, not 'cannot find foo' inside sand_bag.stow"))
 add(dict(id="c6.set_restitution_names_override", cat="6", expect="refused", files={"m.stow": DROP},
          cmd=["stow", "run", "m.stow", "--set", "bag.restitution=1.5"],
@@ -235,9 +241,10 @@ STATUS = [
     ("plot_rainflow_missing_file", ["stow", "plot", "rainflow", "nowhere.csv", "--column", "x", "-o", "p.svg"], 2),
     ("fit_missing_reference", ["stow", "fit", "m.stow", "--reference", "nowhere.csv", "--column", "contact", "--vary", "bag.c"], 2),
     ("merge_missing_file", ["stow", "merge", "nowhere.csv", "-o", "m.csv"], 2),
-    ("rainflow_no_column", ["stow", "rainflow", "s.csv", "--column", "y"], 1),
-    ("fit_no_column", ["stow", "fit", "m.stow", "--reference", "s.csv", "--column", "y", "--vary", "bag.c"], 1),
-    ("plot_rainflow_no_column", ["stow", "plot", "rainflow", "s.csv", "--column", "y", "-o", "p.svg"], 1),
+    # A missing/unknown --column is a usage error (tests/trust.rs).
+    ("rainflow_no_column", ["stow", "rainflow", "s.csv", "--column", "y"], 2),
+    ("fit_no_column", ["stow", "fit", "m.stow", "--reference", "s.csv", "--column", "y", "--vary", "bag.c"], 2),
+    ("plot_rainflow_no_column", ["stow", "plot", "rainflow", "s.csv", "--column", "y", "-o", "p.svg"], 2),
     ("rainflow_bad_cell", ["stow", "rainflow", "bad.csv", "--column", "x"], 1),
     ("fit_bad_cell", ["stow", "fit", "m.stow", "--reference", "bad.csv", "--column", "x", "--vary", "bag.c"], 1),
     ("run_missing_table", ["stow", "run", "t.stow"], 1),
@@ -271,7 +278,12 @@ for name, text in [("nan_cell", "t,x\n0,1\n1,nan\n2,3\n"), ("inf_cell", "t,x\n0,
 # E0701 run failure wording: says when and what.
 add(dict(id="c6.run_failure_wording", cat="6", expect="refused", files={"m.stow": DROP},
          cmd=["stow", "run", "m.stow", "--set", "bag.k=1e308N/m"],
-         checks=[stderr_has(r"t = \d", "says when"), stderr_has(r"--set bag\.k|bag\.k", "names the override that caused it")]))
+         # Either the old step-limit failure (says when), or the refusal before the run by the
+         # stiffness estimate (names the limit and what to check).
+         checks=[stderr_has(r"t = \d|the fastest motion of this model \(about [^)]*\) keeps the explicit integrator's step below "
+                            r"[^:]*: .* would take about .* steps, more than the limit of \d+; check the stiffnesses, dampings and masses",
+                            "says when it failed, or why the run would exceed the step limit and what to check"),
+                 stderr_has(r"--set bag\.k|bag\.k", "names the override that caused it")]))
 add(dict(id="c6.zeno_wording", cat="6", expect="clean",
          files={"m.stow": """model ball() {
     particle p { mass = 1 g }
