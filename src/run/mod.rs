@@ -191,10 +191,6 @@ struct Recorder<'a, B: Backend> {
 /// exact to about the square of it, relative to the output's change over the step.
 const EXTREMUM_TIME_TOLERANCE: f64 = 1e-9;
 
-/// The most iterations of the search for one extremum (it converges superlinearly; the
-/// bound only matters for a rate that is not continuous).
-const EXTREMUM_ITERATIONS: usize = 60;
-
 impl<B: Backend> Recorder<'_, B> {
     /// The values at the start of the run.
     fn start(&mut self, t: f64, y: &[f64], mode: Mode) {
@@ -241,45 +237,14 @@ impl<B: Backend> Recorder<'_, B> {
     }
 
     /// The time in `(ta, tb)` where output `c`'s rate, `ra` at `ta` and `rb` at `tb` (of
-    /// opposite signs), is zero: the Illinois variant of regula falsi.
-    fn locate_extremum(
-        &mut self,
-        step: &StepView<'_>,
-        c: usize,
-        (mut ta, mut ra): (f64, f64),
-        (mut tb, mut rb): (f64, f64),
-    ) -> f64 {
+    /// opposite signs), is zero.
+    fn locate_extremum(&mut self, step: &StepView<'_>, c: usize, a: (f64, f64), b: (f64, f64)) -> f64 {
         let tolerance = EXTREMUM_TIME_TOLERANCE * (step.t_end - step.t_start);
-        let mut side = 0i8;
-        let mut t = 0.5 * (ta + tb);
-        for _ in 0..EXTREMUM_ITERATIONS {
-            t = (ta * rb - tb * ra) / (rb - ra);
-            if !(t > ta && t < tb) {
-                t = 0.5 * (ta + tb);
-            }
+        let rate = |t: f64| {
             self.rates_at(step, t);
-            let r = self.trial_rates[c];
-            if r == 0.0 || !r.is_finite() {
-                break;
-            }
-            if (r > 0.0) == (ra > 0.0) {
-                (ta, ra) = (t, r);
-                if side == -1 {
-                    rb *= 0.5;
-                }
-                side = -1;
-            } else {
-                (tb, rb) = (t, r);
-                if side == 1 {
-                    ra *= 0.5;
-                }
-                side = 1;
-            }
-            if tb - ta <= tolerance {
-                break;
-            }
-        }
-        t
+            self.trial_rates[c]
+        };
+        solve::zero_between(rate, a, b, tolerance)
     }
 
     /// Finds the extrema of recorded column `k` (output `c`) inside the step into `found`.

@@ -299,6 +299,51 @@ impl ZenoMonitor {
     }
 }
 
+/// The most iterations of [`zero_between`] (it converges superlinearly; the bound only
+/// matters for a function that is not continuous).
+pub const ZERO_ITERATIONS: usize = 60;
+
+/// Where `f`, of opposite signs `fa` at `a` and `fb` at `b` (`a < b`), is zero: the Illinois
+/// variant of regula falsi, safeguarded by bisection, until the bracket is narrower than
+/// `tolerance` or `f` is exactly zero (or not finite) at the last trial point, which is
+/// returned. Used for the extrema of outputs and guards, where `f` is a rate.
+pub fn zero_between(
+    mut f: impl FnMut(f64) -> f64,
+    (mut a, mut fa): (f64, f64),
+    (mut b, mut fb): (f64, f64),
+    tolerance: f64,
+) -> f64 {
+    let mut side = 0i8;
+    let mut x = 0.5 * (a + b);
+    for _ in 0..ZERO_ITERATIONS {
+        x = (a * fb - b * fa) / (fb - fa);
+        if !(x > a && x < b) {
+            x = 0.5 * (a + b);
+        }
+        let fx = f(x);
+        if fx == 0.0 || !fx.is_finite() {
+            break;
+        }
+        if (fx > 0.0) == (fa > 0.0) {
+            (a, fa) = (x, fx);
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        } else {
+            (b, fb) = (x, fx);
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        }
+        if b - a <= tolerance {
+            break;
+        }
+    }
+    x
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

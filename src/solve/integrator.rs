@@ -11,7 +11,7 @@ use super::dopri5::{all_finite, first_non_finite};
 use super::error::SolveError;
 use super::events::{
     Bracket, BracketValues, any_crossing, crossing, locate, order_simultaneous, release_levels,
-    resolve_pending, strictly_past,
+    resolve_pending, strictly_past, zero_between,
 };
 use super::grid::Grid;
 use super::observer::{EventRecord, Observer, StepView};
@@ -132,9 +132,6 @@ fn evaluate_guards<S: HybridSystem>(
     })
 }
 
-/// The most iterations of the search for a guard's extremum between two checks.
-const HUMP_ITERATIONS: usize = 60;
-
 /// The `θ` of a crossing that comes and goes inside `(lo, hi)`: an armed guard whose rate
 /// turns there towards its uncrossed side (a rising guard's maximum, a falling guard's
 /// minimum; rates in `ws.rate_left` / `ws.rate_right`) is followed to the extremum, where the
@@ -160,38 +157,15 @@ fn hump_crossing<S: HybridSystem>(
         if !turns {
             continue;
         }
-        // Illinois on the rate of guard `i`, in θ.
-        let ((mut ta, mut ra), (mut tb, mut rb)) = ((lo, a), (hi, b));
-        let mut side = 0i8;
-        let mut theta = 0.5 * (lo + hi);
-        for _ in 0..HUMP_ITERATIONS {
-            theta = (ta * rb - tb * ra) / (rb - ra);
-            if !(theta > ta && theta < tb) {
-                theta = 0.5 * (ta + tb);
-            }
-            ws.rk.dense_state(theta, &mut ws.y_eval);
-            system.guard_rates(time_at(theta), &ws.y_eval, mode, &mut ws.rate_trial);
-            let r = ws.rate_trial[i];
-            if r == 0.0 || !r.is_finite() {
-                break;
-            }
-            if (r > 0.0) == (ra > 0.0) {
-                (ta, ra) = (theta, r);
-                if side == -1 {
-                    rb *= 0.5;
-                }
-                side = -1;
-            } else {
-                (tb, rb) = (theta, r);
-                if side == 1 {
-                    ra *= 0.5;
-                }
-                side = 1;
-            }
-            if tb - ta <= 1e-9 * (hi - lo) {
-                break;
-            }
-        }
+        let theta = {
+            let (rk, y_eval, rates) = (&ws.rk, &mut ws.y_eval, &mut ws.rate_trial);
+            let rate = |theta: f64| {
+                rk.dense_state(theta, y_eval);
+                system.guard_rates(time_at(theta), y_eval, mode, rates);
+                rates[i]
+            };
+            zero_between(rate, (lo, a), (hi, b), 1e-9 * (hi - lo))
+        };
         ws.rk.dense_state(theta, &mut ws.y_eval);
         evaluate_guards(system, stats, time_at(theta), &ws.y_eval, mode, &mut ws.g_trial)?;
         if any_crossing(&ws.directions, &ws.levels, &ws.g_current, &ws.g_trial) {
