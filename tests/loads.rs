@@ -235,3 +235,110 @@ fn a_rebounding_sand_bag_on_a_flexible_shelf_has_the_same_impacts_at_every_toler
         assert!((a / b - 1.0).abs() < 1e-5, "peak {a} against {b}");
     }
 }
+
+/// A ball of 1 kg dropped or thrown in free flight, with extra outputs, sampled at `sample`
+/// (at 1 Hz, the only sample is the first).
+fn flight(start: &str, outputs: &str, sample: &str) -> String {
+    format!(
+        "model ball(total = 1 kg) {{
+            particle body {{ mass = total }}
+            contact floor: body on shelf {{ stiffness = 1e9 N/m }}
+        }}
+        vehicle ground {{ motion = stationary(g = 9.81 m/s^2) }}
+        mount tray on ground {{ at = (0, 0, 0) m; normal = (0, 0, 1) }}
+        cargo b = ball() in tray {{ {start} }}
+        {outputs}
+        simulate {{ until = 0.1 s; sample = {sample}; rtol = 1e-8 }}"
+    )
+}
+
+#[test]
+fn an_output_that_jumps_inside_a_step_is_taken_on_both_sides_of_the_jump() {
+    // Falling from 10 mm, the output is 0 above 5 mm and k q below: its largest value is
+    // k · 5 mm = 5 N, just after the jump at t = sqrt(2 · 5 mm / g), whatever the samples.
+    let outputs = "output jump = if b.body.q > 5 mm { 0 N } else { 1 kN/m * b.body.q }";
+    let t_jump = (2.0 * 0.005 / 9.81_f64).sqrt();
+    for sample in ["1 Hz", "100 kHz"] {
+        let prepared = prepare_text(&flight("start = drop(10 mm)", outputs, sample));
+        for kind in [BackendKind::Jit, BackendKind::Interpreter] {
+            let record = run(&prepared, kind);
+            let s = record.summary(0);
+            assert!((s.max / 5.0 - 1.0).abs() < 1e-6, "{sample}, {kind:?}: max {} N", s.max);
+            assert!(
+                (s.t_max - t_jump).abs() < 1e-6,
+                "{sample}, {kind:?}: at {} s, exact {t_jump} s",
+                s.t_max
+            );
+            // The history fatigue counts rises from 0 to the peak at the jump.
+            let values: Vec<f64> = record.reversals[0].iter().map(|&(_, v)| v).collect();
+            assert_eq!(values[0], 0.0, "{values:?}");
+            assert!((values[1] / 5.0 - 1.0).abs() < 1e-6, "{sample}, {kind:?}: {values:?}");
+        }
+    }
+}
+
+#[test]
+fn a_branch_that_flips_and_flips_back_inside_one_step_is_seen() {
+    // Thrown up at 0.5 m/s from 10 mm, the ball's apex is 10 mm + v²/2g = 22.742 mm: it is
+    // above 22.7 mm for 5.9 ms, inside one step of a flight the integrator takes in a few
+    // (a free flight is exact for it). The output is 1 N there and 0 elsewhere.
+    let outputs = "output top = if b.body.q > 22.7 mm { 1 N } else { 0 N }";
+    let (v0, g, rise): (f64, f64, f64) = (0.5, 9.81, 0.0127);
+    let t_first = (v0 - (v0 * v0 - 2.0 * g * rise).sqrt()) / g;
+    let prepared =
+        prepare_text(&flight("start = { body = 10 mm }; velocity = { body = 0.5 m/s }", outputs, "1 Hz"));
+    for kind in [BackendKind::Jit, BackendKind::Interpreter] {
+        let record = run(&prepared, kind);
+        let s = record.summary(0);
+        assert_eq!(s.max, 1.0, "{kind:?}");
+        assert!((s.t_max - t_first).abs() < 1e-6, "{kind:?}: at {} s, exact {t_first} s", s.t_max);
+        let values: Vec<f64> = record.reversals[0].iter().map(|&(_, v)| v).collect();
+        assert_eq!(values, [0.0, 1.0, 0.0], "{kind:?}");
+    }
+}
+
+/// The problem a run reports for its first output's values that are not finite.
+fn non_finite_problem(prepared: &Prepared, record: &RunRecord) -> Option<(String, usize)> {
+    let params = prepared.lowered.system.default_params();
+    let n = record.non_finite.first()?;
+    let (problem, span) = stow::run::explain_non_finite(&prepared.lowered.system, record, &params, n);
+    Some((format!("{}: {}", problem.message(), problem.label()), span.start as usize))
+}
+
+#[test]
+fn a_pole_between_samples_is_reported_at_its_operation() {
+    // tan(q / 5 mm) is unbounded where q / 5 mm = π/2, at q = 7.854 mm on the way down from
+    // 10 mm: between the samples at 1 Hz, inside a step.
+    let text = flight("start = drop(10 mm)", "output steep = 1 N * tan(b.body.q / 5 mm)", "1 Hz");
+    let prepared = prepare_text(&text);
+    for kind in [BackendKind::Jit, BackendKind::Interpreter] {
+        let record = run(&prepared, kind);
+        let (message, at) = non_finite_problem(&prepared, &record).expect("the pole is reported");
+        assert!(message.contains("between its samples"), "{message}");
+        assert!(message.contains("this tangent"), "{message}");
+        assert_eq!(&text[at..at + 3], "tan", "{message}");
+        let t_pole = (2.0 * (0.01 - 0.005 * std::f64::consts::FRAC_PI_2) / 9.81_f64).sqrt();
+        assert!((record.non_finite[0].time - t_pole).abs() < 1e-6, "{kind:?}: {}", record.non_finite[0].time);
+    }
+}
+
+#[test]
+fn a_pole_where_a_gap_closes_at_an_impact_is_reported() {
+    // 1 / q is unbounded at the touchdown, where the step ends with q = 0; guarded by
+    // `q > 0` it still is (from above). Guarded by `q > 1 mm`, it is not.
+    for (output, pole) in [
+        ("output near = 1 N*m / b.body.q", true),
+        ("output near = if b.body.q > 0 m { 1 N*m / b.body.q } else { 0 N }", true),
+        ("output near = if b.body.q > 1 mm { 1 N*m / b.body.q } else { 0 N }", false),
+    ] {
+        let prepared = prepare_text(&flight("start = drop(10 mm)", output, "1 Hz"));
+        let record = run(&prepared, BackendKind::Jit);
+        let problem = non_finite_problem(&prepared, &record);
+        assert_eq!(problem.is_some(), pole, "{output}: {problem:?}");
+        if let Some((message, _)) = problem {
+            assert!(message.contains("this division"), "{message}");
+            let t_touchdown = (2.0 * 0.01 / 9.81_f64).sqrt();
+            assert!((record.non_finite[0].time - t_touchdown).abs() < 1e-6, "{}", record.non_finite[0].time);
+        }
+    }
+}

@@ -31,8 +31,10 @@ struct NativeCode {
     guards: EvalFn,
     touchdowns: Vec<TouchdownFn>,
     outputs: EvalFn,
+    switches: EvalFn,
     output_rates: EvalFn,
     guard_rates: EvalFn,
+    switch_rates: EvalFn,
     /// The least length of `u` for the rate functions: the inputs and their slopes.
     rates_u_len: usize,
     /// The system's number of states (and of derivatives `rhs` writes).
@@ -44,6 +46,7 @@ struct NativeCode {
     p_len: usize,
     n_guards: usize,
     n_outputs: usize,
+    n_switches: usize,
 }
 
 impl Drop for NativeCode {
@@ -116,8 +119,9 @@ impl Jit {
             unsafe { std::mem::transmute::<*const u8, EvalFn>(address) }
         };
         let n_guards = system.guards.len();
-        let (rhs, guards, outputs) = (eval(0), eval(1), eval(2 + n_guards));
-        let (output_rates, guard_rates) = (eval(3 + n_guards), eval(4 + n_guards));
+        let (rhs, guards, outputs, switches) = (eval(0), eval(1), eval(2 + n_guards), eval(3 + n_guards));
+        let (output_rates, guard_rates, switch_rates) =
+            (eval(4 + n_guards), eval(5 + n_guards), eval(6 + n_guards));
         let touchdowns = (0..n_guards)
             .map(|k| {
                 let address = module.get_finalized_function(ids[2 + k]);
@@ -132,8 +136,10 @@ impl Jit {
             guards,
             touchdowns,
             outputs,
+            switches,
             output_rates,
             guard_rates,
+            switch_rates,
             rates_u_len: rates_extent.inputs.max(2 * system.inputs.len()),
             n_states: system.rhs.len(),
             y_len: extent.states.max(system.n_states()),
@@ -141,6 +147,7 @@ impl Jit {
             p_len: extent.params.max(system.params.len()),
             n_guards,
             n_outputs: system.outputs.len(),
+            n_switches: system.switches.len(),
         };
         Ok(Jit { code: Arc::new(code) })
     }
@@ -162,6 +169,28 @@ impl Jit {
         assert!(u.len() >= c.u_len, "the JIT needs {} inputs, got {}", c.u_len, u.len());
         assert!(p.len() >= c.p_len, "the JIT needs {} parameters, got {}", c.p_len, p.len());
     }
+
+    /// Calls `f`, one of the functions that write `n` values and read `u` to `u_len` (the
+    /// inputs, or for a rate function the inputs and their slopes), after checking every slice.
+    #[allow(clippy::too_many_arguments)]
+    fn call(
+        &self,
+        f: EvalFn,
+        (n, what): (usize, &str),
+        u_len: usize,
+        args: (f64, &[f64], &[f64], &[f64], u64),
+        out: &mut [f64],
+    ) {
+        let (t, y, u, p, mode) = args;
+        self.check(y.len(), u, p);
+        assert!(u.len() >= u_len, "the JIT needs {u_len} inputs (and slopes), got {}", u.len());
+        assert!(out.len() >= n, "the JIT writes {n} {what}");
+        // SAFETY: every function reads no more than `y[..y_len]`, `u[..u_len]` and `p[..p_len]`
+        // (the extents `SystemModule` recorded; a rate function's `u` extent is `rates_u_len`)
+        // and writes `out[..n]`, all checked above; `out` is a distinct `&mut` slice, so it
+        // overlaps none of the inputs.
+        unsafe { f(t, y.as_ptr(), u.as_ptr(), p.as_ptr(), mode, out.as_mut_ptr()) }
+    }
 }
 
 /// The slices must be at least as long as the system needs: `y` its states, `u` its input
@@ -169,19 +198,13 @@ impl Jit {
 /// guards or outputs). A shorter slice panics, as indexing it would in the interpreter.
 impl Backend for Jit {
     fn rhs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, dydt: &mut [f64]) {
-        self.check(y.len(), u, p);
-        assert!(dydt.len() >= self.code.n_states, "the JIT writes {} derivatives", self.code.n_states);
-        // SAFETY: `rhs` reads no more than `y[..y_len]`, `u[..u_len]`, `p[..p_len]` (the
-        // extents `SystemModule` recorded) and writes `dydt[..n_states]`, all checked above;
-        // `dydt` is a distinct `&mut` slice, so it overlaps none of the inputs.
-        unsafe { (self.code.rhs)(t, y.as_ptr(), u.as_ptr(), p.as_ptr(), mode, dydt.as_mut_ptr()) }
+        let c = &self.code;
+        self.call(c.rhs, (c.n_states, "derivatives"), c.u_len, (t, y, u, p, mode), dydt);
     }
 
     fn guards(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, g: &mut [f64]) {
-        self.check(y.len(), u, p);
-        assert!(g.len() >= self.code.n_guards, "the JIT writes {} guards", self.code.n_guards);
-        // SAFETY: as for `rhs`, with `g[..n_guards]` written.
-        unsafe { (self.code.guards)(t, y.as_ptr(), u.as_ptr(), p.as_ptr(), mode, g.as_mut_ptr()) }
+        let c = &self.code;
+        self.call(c.guards, (c.n_guards, "guards"), c.u_len, (t, y, u, p, mode), g);
     }
 
     fn touchdown(&mut self, guard: usize, t: f64, y: &mut [f64], u: &[f64], p: &[f64], mode: u64) -> bool {
@@ -194,38 +217,28 @@ impl Backend for Jit {
     }
 
     fn outputs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
-        self.check(y.len(), u, p);
-        assert!(out.len() >= self.code.n_outputs, "the JIT writes {} outputs", self.code.n_outputs);
-        // SAFETY: as for `rhs`, with `out[..n_outputs]` written.
-        unsafe { (self.code.outputs)(t, y.as_ptr(), u.as_ptr(), p.as_ptr(), mode, out.as_mut_ptr()) }
+        let c = &self.code;
+        self.call(c.outputs, (c.n_outputs, "outputs"), c.u_len, (t, y, u, p, mode), out);
     }
 
     fn output_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
-        self.check(y.len(), u, p);
         let c = &self.code;
-        assert!(
-            u.len() >= c.rates_u_len,
-            "the JIT needs {} inputs and slopes, got {}",
-            c.rates_u_len,
-            u.len()
-        );
-        assert!(out.len() >= c.n_outputs, "the JIT writes {} output rates", c.n_outputs);
-        // SAFETY: as for `outputs`, with `u[..rates_u_len]` read (checked above).
-        unsafe { (c.output_rates)(t, y.as_ptr(), u.as_ptr(), p.as_ptr(), mode, out.as_mut_ptr()) }
+        self.call(c.output_rates, (c.n_outputs, "output rates"), c.rates_u_len, (t, y, u, p, mode), out);
     }
 
     fn guard_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
-        self.check(y.len(), u, p);
         let c = &self.code;
-        assert!(
-            u.len() >= c.rates_u_len,
-            "the JIT needs {} inputs and slopes, got {}",
-            c.rates_u_len,
-            u.len()
-        );
-        assert!(out.len() >= c.n_guards, "the JIT writes {} guard rates", c.n_guards);
-        // SAFETY: as for `guards`, with `u[..rates_u_len]` read (checked above).
-        unsafe { (c.guard_rates)(t, y.as_ptr(), u.as_ptr(), p.as_ptr(), mode, out.as_mut_ptr()) }
+        self.call(c.guard_rates, (c.n_guards, "guard rates"), c.rates_u_len, (t, y, u, p, mode), out);
+    }
+
+    fn switches(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+        let c = &self.code;
+        self.call(c.switches, (c.n_switches, "switching functions"), c.u_len, (t, y, u, p, mode), out);
+    }
+
+    fn switch_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+        let c = &self.code;
+        self.call(c.switch_rates, (c.n_switches, "switching rates"), c.rates_u_len, (t, y, u, p, mode), out);
     }
 
     fn n_states(&self) -> usize {

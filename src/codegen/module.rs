@@ -57,11 +57,11 @@ pub(super) struct FunctionPlan {
 }
 
 /// How many functions end the plan that read the inputs' slopes after the inputs (`u` twice
-/// as long): `output_rates` and `guard_rates`.
-pub(super) const RATE_FUNCTIONS: usize = 2;
+/// as long): `output_rates`, `guard_rates` and `switch_rates`.
+pub(super) const RATE_FUNCTIONS: usize = 3;
 
 /// The functions of a system, in the order the module declares them: `rhs`, `guards`, one
-/// touchdown per guard, `outputs`, then the [`RATE_FUNCTIONS`].
+/// touchdown per guard, `outputs`, `switches`, then the [`RATE_FUNCTIONS`].
 pub(super) fn plan(system: &System) -> Vec<FunctionPlan> {
     let mut plans = Vec::with_capacity(system.guards.len() + 3);
     plans.push(FunctionPlan { name: "rhs".into(), body: Body::Values(system.rhs.clone()) });
@@ -75,9 +75,12 @@ pub(super) fn plan(system: &System) -> Vec<FunctionPlan> {
     }
     let outputs = system.outputs.iter().map(|o| o.expr).collect();
     plans.push(FunctionPlan { name: "outputs".into(), body: Body::Values(outputs) });
-    // Last, the two that read the inputs' slopes after the inputs (see `RATE_FUNCTIONS`).
+    let switches = system.switches.iter().map(|s| s.function).collect();
+    plans.push(FunctionPlan { name: "switches".into(), body: Body::Values(switches) });
+    // Last, those that read the inputs' slopes after the inputs (see `RATE_FUNCTIONS`).
     plans.push(FunctionPlan { name: "output_rates".into(), body: Body::Values(system.output_rates.clone()) });
     plans.push(FunctionPlan { name: "guard_rates".into(), body: Body::Values(system.guard_rates.clone()) });
+    plans.push(FunctionPlan { name: "switch_rates".into(), body: Body::Values(system.switch_rates.clone()) });
     plans
 }
 

@@ -99,8 +99,9 @@ fn assert_backends_agree(sys: &System, what: &str, cases: usize, special: bool) 
     let mut interp = Interpreter::new(sys);
     let mut jit = Jit::compile(sys).unwrap_or_else(|e| panic!("{what}: {e}"));
     let mut rng = Rng(0x5705_u64 ^ sys.n_states() as u64);
-    let (n, ng, no) = (sys.n_states(), sys.guards.len(), sys.outputs.len());
-    let (mut a, mut b) = (vec![0.0; n.max(ng).max(no)], vec![0.0; n.max(ng).max(no)]);
+    let (n, ng, no, ns) = (sys.n_states(), sys.guards.len(), sys.outputs.len(), sys.switches.len());
+    let len = n.max(ng).max(no).max(ns);
+    let (mut a, mut b) = (vec![0.0; len], vec![0.0; len]);
     for case in 0..cases {
         let Case { t, y, u, p, mode } = random_case(sys, &mut rng, special);
         let report = |function: &str, i: usize, a: &[f64], b: &[f64]| {
@@ -128,6 +129,11 @@ fn assert_backends_agree(sys: &System, what: &str, cases: usize, special: bool) 
         if let Some(i) = first_difference(&a[..no], &b[..no]) {
             report("outputs", i, &a, &b);
         }
+        interp.switches(t, &y, &u, &p, mode, &mut a[..ns]);
+        jit.switches(t, &y, &u, &p, mode, &mut b[..ns]);
+        if let Some(i) = first_difference(&a[..ns], &b[..ns]) {
+            report("switches", i, &a, &b);
+        }
         // The inputs and, after them, slopes (the inputs reversed: any values will do).
         let slopes: Vec<f64> = u.iter().copied().chain(u.iter().rev().copied()).collect();
         interp.output_rates(t, &y, &slopes, &p, mode, &mut a[..no]);
@@ -139,6 +145,11 @@ fn assert_backends_agree(sys: &System, what: &str, cases: usize, special: bool) 
         jit.guard_rates(t, &y, &slopes, &p, mode, &mut b[..ng]);
         if let Some(i) = first_difference(&a[..ng], &b[..ng]) {
             report("guard_rates", i, &a, &b);
+        }
+        interp.switch_rates(t, &y, &slopes, &p, mode, &mut a[..ns]);
+        jit.switch_rates(t, &y, &slopes, &p, mode, &mut b[..ns]);
+        if let Some(i) = first_difference(&a[..ns], &b[..ns]) {
+            report("switch_rates", i, &a, &b);
         }
         for k in 0..ng {
             let (mut ya, mut yb) = (y.clone(), y.clone());
@@ -565,8 +576,10 @@ fn each_leaf_is_loaded_once_per_function() {
             "touchdown_2",
             "touchdown_3",
             "outputs",
+            "switches",
             "output_rates",
-            "guard_rates"
+            "guard_rates",
+            "switch_rates"
         ]
     );
     // The distinct states, inputs and parameters the right-hand side reads.
@@ -598,7 +611,7 @@ fn transcendental_functions_are_calls_of_the_interpreters_functions() {
     let sys = compile_text(FUNCTIONS).unwrap().system;
     let text = clif_text(&sys).unwrap();
     let outputs = text.split("\n; outputs").nth(1).unwrap_or_default();
-    let outputs = outputs.split("\n; output_rates").next().unwrap_or_default();
+    let outputs = outputs.split("\n; switches").next().unwrap_or_default();
     // exp, ln, sin, cos, tan and one general power: six functions, each called once (`ln` of
     // an absolute value and `abs(a) ^ b` included), declared once.
     assert_eq!(outputs.lines().filter(|l| l.contains(" = call fn")).count(), 7, "{outputs}");
@@ -737,12 +750,14 @@ fn the_clif_text_names_every_function_and_its_signature() {
             "; touchdown_0",
             "; touchdown_1",
             "; outputs",
+            "; switches",
             "; output_rates",
-            "; guard_rates"
+            "; guard_rates",
+            "; switch_rates"
         ]
     );
     let signatures: Vec<&str> = text.lines().filter(|l| l.starts_with("function ")).collect();
-    assert_eq!(signatures.len(), 7);
+    assert_eq!(signatures.len(), 9);
     assert_eq!(signatures[0], "function %rhs(f64, i64, i64, i64, i64, i64) system_v {");
     assert_eq!(signatures[2], "function %touchdown_0(f64, i64, i64, i64, i64) -> i32 system_v {");
 }

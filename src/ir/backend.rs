@@ -28,6 +28,14 @@ pub trait Backend: Clone + Send {
     /// [`Backend::output_rates`].
     fn guard_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, g: &mut [f64]);
 
+    /// The switching functions (see [`System::switches`](super::System::switches)), in the
+    /// system's order.
+    fn switches(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]);
+
+    /// The time derivatives of the switching functions, with `u` as for
+    /// [`Backend::output_rates`].
+    fn switch_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]);
+
     /// The number of states.
     fn n_states(&self) -> usize;
 }

@@ -69,6 +69,17 @@ pub fn listing(system: &System) -> String {
         let hidden = if o.visible { "" } else { "  (hidden)" };
         let _ = writeln!(body, "  {} [{}] = {text}{hidden}", o.name, o.unit);
     }
+    if !system.switches.is_empty() {
+        // Where the outputs stop being smooth (`ir::switches`); listed only when there are any.
+        let _ = writeln!(body, "\nswitches ({}):", system.switches.len());
+        for w in &system.switches {
+            let kind = match w.kind {
+                super::switches::SwitchKind::Branch => "branch",
+                super::switches::SwitchKind::Pole => "pole",
+            };
+            let _ = writeln!(body, "  {kind} where {} = 0", p.expr(w.function));
+        }
+    }
     let _ = writeln!(body, "\nstart:");
     for b in &system.starts {
         let _ = writeln!(body, "  mount {}:", b.mount);

@@ -142,6 +142,8 @@ pub struct Tapes {
     outputs: Tape,
     output_rates: Tape,
     guard_rates: Tape,
+    switches: Tape,
+    switch_rates: Tape,
     n_states: usize,
 }
 
@@ -169,6 +171,7 @@ impl Interpreter {
             .collect();
         let stays = system.guards.iter().map(|g| Tape::new(pool, &[g.stays_in_contact])).collect();
         let outputs: Vec<ExprId> = system.outputs.iter().map(|o| o.expr).collect();
+        let switches: Vec<ExprId> = system.switches.iter().map(|s| s.function).collect();
         let tapes = Tapes {
             rhs: Tape::new(pool, &system.rhs),
             guards: Tape::new(pool, &gaps),
@@ -177,6 +180,8 @@ impl Interpreter {
             outputs: Tape::new(pool, &outputs),
             output_rates: Tape::new(pool, &system.output_rates),
             guard_rates: Tape::new(pool, &system.guard_rates),
+            switches: Tape::new(pool, &switches),
+            switch_rates: Tape::new(pool, &system.switch_rates),
             n_states: system.n_states(),
         };
         Interpreter { tapes: Arc::new(tapes), slots: Vec::new(), values: Vec::new() }
@@ -219,6 +224,14 @@ impl Backend for Interpreter {
 
     fn guard_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, g: &mut [f64]) {
         self.tapes.guard_rates.run(&mut self.slots, t, y, u, p, mode, g);
+    }
+
+    fn switches(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+        self.tapes.switches.run(&mut self.slots, t, y, u, p, mode, out);
+    }
+
+    fn switch_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+        self.tapes.switch_rates.run(&mut self.slots, t, y, u, p, mode, out);
     }
 
     fn n_states(&self) -> usize {

@@ -401,6 +401,9 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
     let mut rates = super::derivative::TimeDerivative::new(&rhs, inputs.len());
     let output_rates = system_outputs.iter().map(|o| rates.of(&mut pool, o.expr)).collect();
     let guard_rates = guards.iter().map(|g| rates.of(&mut pool, g.gap)).collect();
+    let output_exprs: Vec<ExprId> = system_outputs.iter().map(|o| o.expr).collect();
+    let switches = super::switches::collect(&mut pool, &output_exprs);
+    let switch_rates = switches.iter().map(|s| rates.of(&mut pool, s.function)).collect();
 
     let vehicles =
         vehicles.into_iter().map(|v| VehicleInfo { name: v.name, motion: v.motion, span: v.span }).collect();
@@ -417,6 +420,8 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
         outputs: system_outputs,
         output_rates,
         guard_rates,
+        switches,
+        switch_rates,
         starts,
         simulate,
         constraints,

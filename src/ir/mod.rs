@@ -10,6 +10,7 @@ pub mod expr;
 pub mod interp;
 pub mod lower;
 pub mod start;
+pub mod switches;
 pub mod system;
 
 pub use backend::Backend;

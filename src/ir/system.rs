@@ -14,6 +14,7 @@
 
 use crate::diag::{Problem, Span};
 use crate::ir::expr::{ExprId, ExprPool};
+use crate::ir::switches::Switch;
 use crate::sema::scenario::{Constraint, MotionSpec, ParamDef, Simulate};
 use crate::sema::units::Dim;
 
@@ -55,6 +56,13 @@ pub struct System {
     /// a gap's extremum between its checks with it, so a rebound too brief to be seen at
     /// the checks still separates the bodies.
     pub guard_rates: Vec<ExprId>,
+    /// Where the outputs stop being smooth (`ir::switches`): the run locates the sign changes
+    /// of these functions inside each step, takes the outputs on both sides of a branch, and
+    /// reports a live pole as a value that is not finite.
+    pub switches: Vec<Switch>,
+    /// The time derivative of each switching function, as for `output_rates`: a branch that
+    /// flips and flips back inside one step is found with it.
+    pub switch_rates: Vec<ExprId>,
     /// How each cargo starts.
     pub starts: Vec<StartBlock>,
     /// The integrator settings.

@@ -27,6 +27,7 @@ pub use record::{
 };
 
 use crate::diag::Span;
+use crate::ir::switches::{Switch, SwitchKind};
 use crate::ir::{Backend, System, start};
 use crate::motion::Motion;
 use crate::sema::scenario::Until;
@@ -185,6 +186,31 @@ struct Recorder<'a, B: Backend> {
     found: Vec<(f64, usize)>,
     /// The time whose outputs `end_values` holds, when no event has happened since.
     values_at: Option<f64>,
+    /// Scratch for the switching functions, where the outputs stop being smooth.
+    switching: Switching,
+}
+
+/// The switching functions of a step (`System::switches`) and what the recorder needs to
+/// split the step at their branches.
+#[derive(Debug, Default)]
+struct Switching {
+    /// Their values and rates at the step's start and end, and values at a trial point.
+    start: Vec<f64>,
+    end: Vec<f64>,
+    start_rates: Vec<f64>,
+    end_rates: Vec<f64>,
+    trial: Vec<f64>,
+    /// The branch changes in the step: `(before, after)`, a time on each side, in time order.
+    cuts: Vec<(f64, f64)>,
+    /// The step's end values and rates of the outputs, kept while the pieces are searched.
+    held_values: Vec<f64>,
+    held_rates: Vec<f64>,
+    /// The last step's end: the switching functions (NaN before the first step), the time,
+    /// the state and the mode.
+    last_end: Vec<f64>,
+    last_time: f64,
+    last_state: Vec<f64>,
+    last_mode: Mode,
 }
 
 /// An output's extremum is located to this fraction of its step in time: its value is then
@@ -236,55 +262,254 @@ impl<B: Backend> Recorder<'_, B> {
         self.backend.output_rates(t, &self.trial_state, u, self.params, step.mode, &mut self.trial_rates);
     }
 
-    /// The time in `(ta, tb)` where output `c`'s rate, `ra` at `ta` and `rb` at `tb` (of
-    /// opposite signs), is zero.
-    fn locate_extremum(&mut self, step: &StepView<'_>, c: usize, a: (f64, f64), b: (f64, f64)) -> f64 {
+    /// Finds the extrema of recorded column `k` (output `c`) inside `(t0, t1)`, a piece of the
+    /// step where the outputs are smooth, into `found`; `start_*` and `end_*` hold the
+    /// outputs and rates at its ends.
+    fn search_column(&mut self, step: &StepView<'_>, (t0, t1): (f64, f64), k: usize, c: usize) {
+        let ends = ((self.start_values[c], self.start_rates[c]), (self.end_values[c], self.end_rates[c]));
         let tolerance = EXTREMUM_TIME_TOLERANCE * (step.t_end - step.t_start);
         let rate = |t: f64| {
             self.rates_at(step, t);
             self.trial_rates[c]
         };
-        solve::zero_between(rate, a, b, tolerance)
+        let (times, n) = extrema_between(rate, (t0, t1), ends, tolerance);
+        self.found.extend(times[..n].iter().map(|&t| (t, k)));
+    }
+}
+
+impl<B: Backend> Recorder<'_, B> {
+    /// The extrema of every recorded column inside the piece `(t0, t1)` of the step (see
+    /// [`Recorder::search_column`]), into their summaries and filters.
+    fn search_piece(&mut self, step: &StepView<'_>, piece: (f64, f64)) {
+        self.found.clear();
+        for k in 0..self.columns.len() {
+            self.search_column(step, piece, k, self.columns[k]);
+        }
+        if self.found.is_empty() {
+            return;
+        }
+        // Each column's extrema in time order, into its own summary and filter only: a
+        // column's history is then the same whatever else is recorded beside it.
+        self.found.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for i in 0..self.found.len() {
+            let (t, k) = self.found[i];
+            step.state_at(t, &mut self.trial_state);
+            let u = self.inputs.at(t);
+            self.backend.outputs(t, &self.trial_state, u, self.params, step.mode, &mut self.values);
+            let y = std::mem::take(&mut self.trial_state);
+            self.take_value(k, t, &y, step.mode);
+            self.trial_state = y;
+        }
     }
 
-    /// Finds the extrema of recorded column `k` (output `c`) inside the step into `found`.
-    fn search_column(&mut self, step: &StepView<'_>, k: usize, c: usize) {
+    /// The outputs and their rates at `t` on the step's dense output, into `end_values` and
+    /// `end_rates`.
+    fn piece_end_at(&mut self, step: &StepView<'_>, t: f64) {
+        step.state_at(t, &mut self.trial_state);
+        let u = self.inputs.with_slopes_at(t);
+        let (y, p, mode) = (&self.trial_state, self.params, step.mode);
+        self.backend.outputs(t, y, u, p, mode, &mut self.end_values);
+        self.backend.output_rates(t, y, u, p, mode, &mut self.end_rates);
+    }
+
+    /// `self.values` at `t` on the step's dense output are a point of the solution.
+    fn take_point_on(&mut self, step: &StepView<'_>, t: f64) {
+        step.state_at(t, &mut self.trial_state);
+        let y = std::mem::take(&mut self.trial_state);
+        self.take_point(t, &y, step.mode);
+        self.trial_state = y;
+    }
+
+    /// The switching functions' rates at `t` on the step's dense output, into
+    /// `switching.trial`.
+    fn switch_rates_at(&mut self, step: &StepView<'_>, t: f64) {
+        step.state_at(t, &mut self.trial_state);
+        let u = self.inputs.with_slopes_at(t);
+        self.backend.switch_rates(t, &self.trial_state, u, self.params, step.mode, &mut self.switching.trial);
+    }
+
+    /// The switching functions at `t` on the step's dense output, into `switching.trial`.
+    fn switches_at(&mut self, step: &StepView<'_>, t: f64) {
+        step.state_at(t, &mut self.trial_state);
+        let u = self.inputs.at(t);
+        self.backend.switches(t, &self.trial_state, u, self.params, step.mode, &mut self.switching.trial);
+    }
+
+    /// Locates every sign change of a switching function inside the step: the branch
+    /// changes into `switching.cuts` (true if there is any), and a pole where it is live
+    /// noted as a value that is not finite.
+    fn find_cuts(&mut self, step: &StepView<'_>) -> bool {
         let (t0, t1) = (step.t_start, step.t_end);
-        let (a, b) = (self.start_rates[c], self.end_rates[c]);
-        if !(a.is_finite() && b.is_finite()) {
-            return;
+        let (p, mode) = (self.params, step.mode);
+        let w = &mut self.switching;
+        let u = self.inputs.with_slopes_at(t0);
+        self.backend.switches(t0, step.start_state(), u, p, mode, &mut w.start);
+        self.backend.switch_rates(t0, step.start_state(), u, p, mode, &mut w.start_rates);
+        let u = self.inputs.with_slopes_at(t1);
+        self.backend.switches(t1, step.end_state(), u, p, mode, &mut w.end);
+        self.backend.switch_rates(t1, step.end_state(), u, p, mode, &mut w.end_rates);
+        w.cuts.clear();
+        let tolerance = EXTREMUM_TIME_TOLERANCE * (t1 - t0);
+        for j in 0..self.system.switches.len() {
+            let w = &self.switching;
+            let ends = ((w.start[j], w.start_rates[j]), (w.end[j], w.end_rates[j]));
+            // The sign changes lie between the step's ends and the function's extrema.
+            let rate = |t: f64| {
+                self.switch_rates_at(step, t);
+                self.switching.trial[j]
+            };
+            let (extrema, n) = extrema_between(rate, (t0, t1), ends, tolerance);
+            let mut points = [(t0, ends.0.0), (0.0, 0.0), (0.0, 0.0), (t1, ends.1.0)];
+            for (i, &t) in extrema[..n].iter().enumerate() {
+                self.switches_at(step, t);
+                points[1 + i] = (t, self.switching.trial[j]);
+            }
+            points.copy_within(3..4, 1 + n);
+            for pair in points[..n + 2].windows(2) {
+                let (a, b) = (pair[0], pair[1]);
+                if !(a.1 * b.1 < 0.0) {
+                    continue;
+                }
+                let f = |t: f64| {
+                    self.switches_at(step, t);
+                    self.switching.trial[j]
+                };
+                let (before, after) = solve::sign_change_between(f, a, b, tolerance);
+                let switch = self.system.switches[j];
+                match switch.kind {
+                    SwitchKind::Branch => self.switching.cuts.push((before, after)),
+                    SwitchKind::Pole => {
+                        self.note_pole_on(step, switch, before);
+                        self.note_pole_on(step, switch, after);
+                    }
+                }
+            }
         }
-        if a * b < 0.0 {
-            let t = self.locate_extremum(step, c, (t0, a), (t1, b));
-            self.found.push((t, k));
-            return;
+        self.poles_since_last_step(step);
+        let cuts = &mut self.switching.cuts;
+        cuts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // Two branches that change together are one cut.
+        cuts.dedup_by(|later, earlier| later.0 <= earlier.1);
+        !cuts.is_empty()
+    }
+
+    /// A pole at `t` (state `y`, `mode`): every recorded output that it reaches there (whose
+    /// value would be NaN if the operation's were) is noted as not finite, with the
+    /// operation as its origin.
+    #[cold]
+    fn note_pole(&mut self, switch: Switch, t: f64, y: &[f64], mode: Mode) {
+        let u = self.inputs.at(t).to_vec();
+        let pool = &self.system.pool;
+        for k in 0..self.columns.len() {
+            if self.record.non_finite.iter().any(|n| n.column == k) {
+                continue;
+            }
+            let mut memo = std::collections::HashMap::from([(switch.operation, f64::NAN)]);
+            let output = self.system.outputs[self.columns[k]].expr;
+            let value =
+                pool.eval_with(output, &mut memo, &mut |node| leaf_value(node, t, y, &u, self.params, mode));
+            if value.is_some_and(f64::is_nan) {
+                note_non_finite(&mut self.record.non_finite, k, t, y, &u, mode);
+                if let Some(n) = self.record.non_finite.last_mut() {
+                    n.count = 0;
+                    n.origin = Some(switch.operation);
+                }
+            }
         }
-        // Same signs at both ends: the cubic through the end values and slopes tells
-        // whether a peak and a valley may lie between; the rate at its turning point
-        // decides.
-        if a == 0.0 || b == 0.0 {
-            return;
+    }
+
+    /// [`Recorder::note_pole`] at `t` on the step's dense output.
+    fn note_pole_on(&mut self, step: &StepView<'_>, switch: Switch, t: f64) {
+        step.state_at(t, &mut self.trial_state);
+        let y = std::mem::take(&mut self.trial_state);
+        self.note_pole(switch, t, &y, step.mode);
+        self.trial_state = y;
+    }
+
+    /// Poles at the step's start, where a pole's function changed sign (or is zero) since the
+    /// last step's end: at an event, which ends a step where a gap is zero.
+    fn poles_since_last_step(&mut self, step: &StepView<'_>) {
+        let mut w = std::mem::take(&mut self.switching);
+        for (j, &switch) in self.system.switches.iter().enumerate() {
+            if switch.kind == SwitchKind::Pole && w.last_end[j] * w.start[j] <= 0.0 {
+                self.note_pole(switch, w.last_time, &w.last_state, w.last_mode);
+                self.note_pole(switch, step.t_start, step.start_state(), step.mode);
+            }
         }
-        let span = t1 - t0;
-        let (o0, o1, m0, m1) = (self.start_values[c], self.end_values[c], a * span, b * span);
-        let qa = 6.0 * o0 + 3.0 * m0 - 6.0 * o1 + 3.0 * m1;
-        let qb = -6.0 * o0 - 4.0 * m0 + 6.0 * o1 - 2.0 * m1;
-        let qc = m0;
-        if qa == 0.0 || qb * qb - 4.0 * qa * qc <= 0.0 {
-            return;
-        }
-        let vertex = -qb / (2.0 * qa);
-        if !(vertex > 0.0 && vertex < 1.0) {
-            return;
-        }
-        let tv = t0 + vertex * span;
-        self.rates_at(step, tv);
-        let rv = self.trial_rates[c];
-        if rv.is_finite() && rv * a < 0.0 {
-            let first = self.locate_extremum(step, c, (t0, a), (tv, rv));
-            let second = self.locate_extremum(step, c, (tv, rv), (t1, b));
-            self.found.extend([(first, k), (second, k)]);
-        }
+        // This step's end, for the next.
+        w.last_end.copy_from_slice(&w.end);
+        w.last_state.copy_from_slice(step.end_state());
+        (w.last_time, w.last_mode) = (step.t_end, step.mode);
+        self.switching = w;
+    }
+}
+
+/// The local extrema inside `(t0, t1)` of a smooth function with values and rates `(o, r)`
+/// at the ends and rate `rate(t)`, each located to `tolerance` in time: a sign change of the
+/// rate between the ends is one; with the same sign at both, the cubic through the ends
+/// tells whether a peak and a valley may lie between, and the rate at its turning point
+/// decides. Returns the times and how many (at most two).
+fn extrema_between(
+    mut rate: impl FnMut(f64) -> f64,
+    (t0, t1): (f64, f64),
+    ((o0, a), (o1, b)): ((f64, f64), (f64, f64)),
+    tolerance: f64,
+) -> ([f64; 2], usize) {
+    if !(a.is_finite() && b.is_finite()) {
+        return ([0.0; 2], 0);
+    }
+    if a * b < 0.0 {
+        return ([solve::zero_between(rate, (t0, a), (t1, b), tolerance), 0.0], 1);
+    }
+    let span = t1 - t0;
+    let Some(vertex) = cubic_turning_point(o0, o1, a * span, b * span) else {
+        return ([0.0; 2], 0);
+    };
+    let tv = t0 + vertex * span;
+    let rv = rate(tv);
+    if !(rv.is_finite() && rv * a < 0.0) {
+        return ([0.0; 2], 0);
+    }
+    let first = solve::zero_between(&mut rate, (t0, a), (tv, rv), tolerance);
+    let second = solve::zero_between(&mut rate, (tv, rv), (t1, b), tolerance);
+    ([first, second], 2)
+}
+
+/// Where the cubic through values `o0`, `o1` and slopes `m0`, `m1` (per unit of `θ`) at
+/// `θ = 0` and `1` turns inside `(0, 1)`, when its slope changes sign there: the point that
+/// decides whether a peak and a valley, or two zero crossings, lie between two ends that do
+/// not show them.
+fn cubic_turning_point(o0: f64, o1: f64, m0: f64, m1: f64) -> Option<f64> {
+    if m0 == 0.0 || m1 == 0.0 || m0 * m1 < 0.0 {
+        return None;
+    }
+    let qa = 6.0 * o0 + 3.0 * m0 - 6.0 * o1 + 3.0 * m1;
+    let qb = -6.0 * o0 - 4.0 * m0 + 6.0 * o1 - 2.0 * m1;
+    let qc = m0;
+    if qa == 0.0 || qb * qb - 4.0 * qa * qc <= 0.0 {
+        return None;
+    }
+    let vertex = -qb / (2.0 * qa);
+    (vertex > 0.0 && vertex < 1.0).then_some(vertex)
+}
+
+/// The value of a leaf of an expression at a point of the run.
+fn leaf_value(
+    node: crate::ir::expr::Node,
+    t: f64,
+    y: &[f64],
+    u: &[f64],
+    p: &[f64],
+    mode: Mode,
+) -> Option<f64> {
+    use crate::ir::expr::Node;
+    match node {
+        Node::Time => Some(t),
+        Node::Param(i) => p.get(i as usize).copied(),
+        Node::Input(i) => u.get(i as usize).copied(),
+        Node::State(i) => y.get(i as usize).copied(),
+        Node::Mode(bit) => Some(if bit < 64 && (mode >> bit) & 1 == 1 { 1.0 } else { 0.0 }),
+        _ => None,
     }
 }
 
@@ -336,23 +561,31 @@ impl<B: Backend> Observer for Recorder<'_, B> {
         let u = self.inputs.with_slopes_at(t1);
         self.backend.outputs(t1, step.end_state(), u, p, mode, &mut self.end_values);
         self.backend.output_rates(t1, step.end_state(), u, p, mode, &mut self.end_rates);
-        self.found.clear();
-        for k in 0..self.columns.len() {
-            self.search_column(step, k, self.columns[k]);
-        }
-        if !self.found.is_empty() {
-            // Each column's extrema in time order, into its own summary and filter only: a
-            // column's history is then the same whatever else is recorded beside it.
-            self.found.sort_by(|a, b| a.0.total_cmp(&b.0));
-            for i in 0..self.found.len() {
-                let (t, k) = self.found[i];
-                step.state_at(t, &mut self.trial_state);
-                let u = self.inputs.at(t);
-                self.backend.outputs(t, &self.trial_state, u, p, mode, &mut self.values);
-                let y = std::mem::take(&mut self.trial_state);
-                self.take_value(k, t, &y, mode);
-                self.trial_state = y;
+        if self.system.switches.is_empty() || !self.find_cuts(step) {
+            self.search_piece(step, (t0, t1));
+        } else {
+            // The outputs are smooth between the branch changes: each piece is searched on
+            // its own, and the outputs on both sides of each change are points.
+            let mut s = std::mem::take(&mut self.switching);
+            std::mem::swap(&mut s.held_values, &mut self.end_values);
+            std::mem::swap(&mut s.held_rates, &mut self.end_rates);
+            let mut piece_start = t0;
+            for &(before, after) in &s.cuts {
+                self.piece_end_at(step, before);
+                self.search_piece(step, (piece_start, before));
+                self.values.copy_from_slice(&self.end_values);
+                self.take_point_on(step, before);
+                self.piece_end_at(step, after);
+                std::mem::swap(&mut self.start_values, &mut self.end_values);
+                std::mem::swap(&mut self.start_rates, &mut self.end_rates);
+                self.values.copy_from_slice(&self.start_values);
+                self.take_point_on(step, after);
+                piece_start = after;
             }
+            std::mem::swap(&mut s.held_values, &mut self.end_values);
+            std::mem::swap(&mut s.held_rates, &mut self.end_rates);
+            self.switching = s;
+            self.search_piece(step, (piece_start, t1));
         }
         self.values.copy_from_slice(&self.end_values);
         self.take_point(t1, step.end_state(), mode);
@@ -486,6 +719,7 @@ fn note_non_finite(list: &mut Vec<NonFiniteOutput>, column: usize, t: f64, y: &[
             state: y.to_vec(),
             inputs: u.to_vec(),
             mode,
+            origin: None,
         }),
     }
 }
@@ -499,18 +733,8 @@ pub fn explain_non_finite(
     n: &NonFiniteOutput,
 ) -> (crate::diag::Problem, Span) {
     let output = &system.outputs[record.columns[n.column]];
-    let mut leaf = |node: crate::ir::expr::Node| -> Option<f64> {
-        use crate::ir::expr::Node;
-        match node {
-            Node::Time => Some(n.time),
-            Node::Param(i) => params.get(i as usize).copied(),
-            Node::Input(i) => n.inputs.get(i as usize).copied(),
-            Node::State(i) => n.state.get(i as usize).copied(),
-            Node::Mode(bit) => Some(if bit < 64 && (n.mode >> bit) & 1 == 1 { 1.0 } else { 0.0 }),
-            _ => None,
-        }
-    };
-    let origin = system.pool.origin_of_non_finite(output.expr, &mut leaf);
+    let mut leaf = |node| leaf_value(node, n.time, &n.state, &n.inputs, params, n.mode);
+    let origin = n.origin.or_else(|| system.pool.origin_of_non_finite(output.expr, &mut leaf));
     let operation = origin.map(|e| crate::ir::display::operation_name(system.pool.node(e)));
     let span = origin.map_or(output.span, |e| system.pool.span(e));
     let problem = crate::diag::Problem::NonFiniteOutput {
@@ -686,6 +910,20 @@ pub fn simulate_with_progress<B: Backend>(
         trial_state: vec![0.0; y0.len()],
         found: Vec::new(),
         values_at: None,
+        switching: Switching {
+            start: vec![0.0; system.switches.len()],
+            end: vec![0.0; system.switches.len()],
+            start_rates: vec![0.0; system.switches.len()],
+            end_rates: vec![0.0; system.switches.len()],
+            trial: vec![0.0; system.switches.len()],
+            cuts: Vec::new(),
+            held_values: vec![0.0; n_outputs],
+            held_rates: vec![0.0; n_outputs],
+            last_end: vec![f64::NAN; system.switches.len()],
+            last_time: 0.0,
+            last_state: vec![0.0; y0.len()],
+            last_mode: mode0,
+        },
     };
     recorder.start(0.0, &y0, mode0);
     let mut solver_options = Options::with_tolerances(s.rtol, s.atol);

@@ -100,6 +100,9 @@ pub struct NonFiniteOutput {
     pub inputs: Vec<f64>,
     /// The mode there.
     pub mode: u64,
+    /// The operation that is not finite there, when it is known without evaluating (a pole
+    /// between samples, where the value at the located time is finite but unbounded nearby).
+    pub origin: Option<crate::ir::expr::ExprId>,
 }
 
 impl RunRecord {

@@ -307,12 +307,36 @@ pub const ZERO_ITERATIONS: usize = 60;
 /// variant of regula falsi, safeguarded by bisection, until the bracket is narrower than
 /// `tolerance` or `f` is exactly zero (or not finite) at the last trial point, which is
 /// returned. Used for the extrema of outputs and guards, where `f` is a rate.
-pub fn zero_between(
+pub fn zero_between(f: impl FnMut(f64) -> f64, a: (f64, f64), b: (f64, f64), tolerance: f64) -> f64 {
+    illinois(f, a, b, tolerance).0
+}
+
+/// Where `f`, of opposite signs `fa` at `a` and `fb` at `b` (`a < b`), changes sign: two
+/// times no further apart than `tolerance`, the first on `a`'s side of the change and the
+/// second past it (where `f` has `b`'s sign or is zero). Used for the branches of outputs,
+/// which take one value on each side.
+pub fn sign_change_between(
+    f: impl FnMut(f64) -> f64,
+    a: (f64, f64),
+    b: (f64, f64),
+    tolerance: f64,
+) -> (f64, f64) {
+    let (x, left, right) = illinois(f, a, b, tolerance);
+    if right - left <= tolerance {
+        (left, right)
+    } else {
+        // Stopped on an exact zero at `x`: the two sides are just around it.
+        ((x - 0.5 * tolerance).max(left), (x + 0.5 * tolerance).min(right))
+    }
+}
+
+/// The iteration of [`zero_between`]: the last trial point and the final bracket.
+fn illinois(
     mut f: impl FnMut(f64) -> f64,
     (mut a, mut fa): (f64, f64),
     (mut b, mut fb): (f64, f64),
     tolerance: f64,
-) -> f64 {
+) -> (f64, f64, f64) {
     let mut side = 0i8;
     let mut x = 0.5 * (a + b);
     for _ in 0..ZERO_ITERATIONS {
@@ -341,7 +365,7 @@ pub fn zero_between(
             break;
         }
     }
-    x
+    (x, a, b)
 }
 
 #[cfg(test)]

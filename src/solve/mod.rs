@@ -181,7 +181,7 @@ mod system;
 mod workspace;
 
 pub use error::SolveError;
-pub use events::zero_between;
+pub use events::{sign_change_between, zero_between};
 pub use grid::Grid;
 pub use integrator::{Problem, integrate};
 pub use observer::{EventRecord, IgnoreOutput, Observer, StepView};
