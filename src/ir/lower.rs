@@ -290,6 +290,10 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
                 stays_in_contact: stays,
                 particle_states: (q_index, v_index),
                 particle_mass: c.particles[k.particle].mass,
+                restitution: k.restitution,
+                rest_speed: k.rest_speed,
+                struck_mass: shelf.map_or(k.shelf_mass, |sh| sh.mass),
+                flexible_shelf: shelf.is_some(),
                 span,
             });
             block.contacts.push(StartContact {

@@ -152,6 +152,14 @@ pub struct Guard {
     /// The contact particle's mass, kg (of the parameters only): a touchdown's impulse is
     /// `m_p |v⁺ − v⁻|`.
     pub particle_mass: ExprId,
+    /// The contact's restitution and rest speed, and the mass the particle strikes (the
+    /// lumped shelf mass, or the flexible shelf's), of the parameters only: what a run error
+    /// names as the likely cause of endless impacts.
+    pub restitution: ExprId,
+    pub rest_speed: ExprId,
+    pub struck_mass: ExprId,
+    /// Whether the particle strikes a flexible shelf.
+    pub flexible_shelf: bool,
     /// Where the contact is declared.
     pub span: Span,
 }

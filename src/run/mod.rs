@@ -955,7 +955,51 @@ pub fn simulate_with_progress<B: Backend>(
             record.stats = stats;
             Ok(record)
         }
-        Err(e) => Err(explain(system, &e)),
+        Err(e) => Err(explain(system, params, &e)),
+    }
+}
+
+/// The likely cause of a contact's endless impacts, from its parameters: a restitution with
+/// no rest speed (rebounds that never end), rebounds kept above the rest speed, or plastic
+/// impacts after which the bodies part at once.
+fn zeno_cause(system: &System, params: &[f64], g: &crate::ir::system::Guard) -> String {
+    let value = |e| system.pool.eval_params(e, params).unwrap_or(f64::NAN);
+    let n = crate::diag::number;
+    let (e, rest, m_p, m_s) =
+        (value(g.restitution), value(g.rest_speed), value(g.particle_mass), value(g.struck_mass));
+    let struck = if g.flexible_shelf { "the flexible shelf" } else { "the shelf's lumped mass" };
+    if e > 0.0 && m_s > 0.0 && rest == 0.0 {
+        format!(
+            "its restitution is {} and its `rest_speed` is 0, so nothing ends the rebounds on {struck} ({} kg under {} kg): \
+             each keeps a fixed share of the last one's speed, and infinitely many come in a finite time; \
+             give the contact a rest speed (1 mm/s unless set) or lower its restitution",
+            n(e),
+            n(m_s),
+            n(m_p)
+        )
+    } else if e > 0.0 && m_s > 0.0 {
+        format!(
+            "its rebounds (restitution {}, on {struck} of {} kg under {} kg) stay faster than its `rest_speed` of {} m/s: \
+             something keeps driving them; raise the rest speed or lower the restitution",
+            n(e),
+            n(m_s),
+            n(m_p),
+            n(rest)
+        )
+    } else if g.flexible_shelf {
+        format!(
+            "its impacts leave no rebound, yet the bodies part at once after each: the flexible shelf ({} kg under {} kg) \
+             springs back from under the particle; check the shelf's mass, stiffness and damping",
+            n(m_s),
+            n(m_p)
+        )
+    } else {
+        format!(
+            "its impacts change no velocity (no rebound{}), so the particle ({} kg) grazes the shelf again and again: \
+             something drives it at the contact; check the contact's stiffness and damping and the springs on the particle",
+            if m_s > 0.0 { "" } else { ": the shelf has no lumped mass" },
+            n(m_p)
+        )
     }
 }
 
@@ -971,8 +1015,9 @@ pub fn sample_count(t_end: f64, dt: f64) -> Option<usize> {
     Some(intervals as usize + 1)
 }
 
-/// Says what a solver error means in the author's terms, with the element's span.
-pub fn explain(system: &System, e: &SolveError) -> RunError {
+/// Says what a solver error means in the author's terms, with the element's span (and, for
+/// endless impacts, their likely cause from the parameters `params`).
+pub fn explain(system: &System, params: &[f64], e: &SolveError) -> RunError {
     let state_name = |i: usize| system.states.get(i).map_or_else(|| format!("state {i}"), |s| s.name.clone());
     let state_span = |i: usize| system.states.get(i).map(|s| s.span);
     let guard_name = |i: usize| system.guards.get(i).map_or_else(|| format!("guard {i}"), |g| g.name.clone());
@@ -1012,8 +1057,12 @@ pub fn explain(system: &System, e: &SolveError) -> RunError {
         },
         SolveError::ZenoBehaviour { time, guard_index, events, window, .. } => RunError {
             message: format!(
-                "`{}` had {events} impacts within {window:.3e} s at t = {time:.9} s (Zeno behaviour): the impacts never let it settle into contact; lower the restitution, or check the shelf mass",
-                guard_name(*guard_index)
+                "`{}` had {events} impacts within {window:.3e} s at t = {time:.9} s (Zeno behaviour): {}",
+                guard_name(*guard_index),
+                system.guards.get(*guard_index).map_or_else(
+                    || "the impacts never let it settle into contact".to_string(),
+                    |g| zeno_cause(system, params, g)
+                )
             ),
             span: guard_span(*guard_index),
         },

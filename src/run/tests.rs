@@ -289,3 +289,52 @@ mod reversal_filter {
         assert_eq!(reversals(&first), first);
     }
 }
+
+/// The message of a Zeno error on the first contact of `text`, with its default parameters
+/// (the error itself made by hand: the integrator's own test reaches it).
+fn zeno_message(text: &str) -> String {
+    let lowered = compile_text(text).unwrap_or_else(|e| panic!("{e}"));
+    let system = &lowered.system;
+    let error = crate::solve::SolveError::ZenoBehaviour {
+        time: 0.5,
+        guard_index: 0,
+        events: 101,
+        window: 1e-9,
+        mode: 1,
+        state: vec![0.0; system.n_states()],
+    };
+    super::explain(system, &system.default_params(), &error).message
+}
+
+#[test]
+fn the_zeno_error_names_the_likely_cause_from_the_parameters() {
+    let model = |contact: &str, mount: &str| {
+        format!(
+            "model ball() {{
+                particle p {{ mass = 2 kg }}
+                contact floor: p on shelf {{ stiffness = 1e6 N/m; {contact} }}
+            }}
+            vehicle ground {{ motion = stationary }}
+            mount tray on ground {{ at = (0, 0, 0) m; {mount} }}
+            cargo b = ball() in tray {{ start = drop(10 mm) }}
+            output f = b.floor.force
+            simulate {{ until = 1 s }}"
+        )
+    };
+    let rigid = "normal = (0, 0, 1)";
+    let flexible = "shelf = flexible(mass = 10 kg, stiffness = 1e6 N/m, damping = 100 N*s/m)";
+    // No rest speed: the rebounds never end.
+    let m = zeno_message(&model("shelf_mass = 5 kg; restitution = 0.9; rest_speed = 0 m/s", rigid));
+    assert!(m.contains("`b.floor` had 101 impacts"), "{m}");
+    assert!(m.contains("restitution is 0.9") && m.contains("`rest_speed` is 0"), "{m}");
+    assert!(m.contains("5 kg under 2 kg"), "{m}");
+    // A rest speed that the rebounds stay above.
+    let m = zeno_message(&model("shelf_mass = 5 kg; restitution = 0.9", rigid));
+    assert!(m.contains("stay faster than its `rest_speed` of 0.001 m/s"), "{m}");
+    // Plastic impacts on a flexible shelf that springs back.
+    let m = zeno_message(&model("restitution = 0", flexible));
+    assert!(m.contains("flexible shelf (10 kg under 2 kg) springs back"), "{m}");
+    // No shelf mass: an impact changes nothing.
+    let m = zeno_message(&model("restitution = 0.5", rigid));
+    assert!(m.contains("the shelf has no lumped mass"), "{m}");
+}
