@@ -164,14 +164,27 @@ fn a_normal_of_huge_components_is_normalised_without_overflow() {
 }
 
 #[test]
-fn a_negative_or_nan_strain_amplitude_is_an_error_not_an_infinite_life() {
+fn a_negative_nan_or_whole_strain_amplitude_is_an_error_not_a_life() {
     let dir = crate_root();
-    for amplitude in ["-0.002", "NaN", "inf"] {
+    // 1 and more is 100 % strain: a percentage or a microstrain given as a fraction.
+    for amplitude in ["-0.002", "NaN", "inf", "1", "2000"] {
         let o =
             stow(&["material", "steel_uml(uts = 300 MPa)", &format!("--strain-amplitude={amplitude}")], &dir);
         assert_eq!(o.status.code(), Some(2), "{amplitude}: {}", stdout(&o));
-        assert!(stderr(&o).contains("a strain amplitude must be"), "{}", stderr(&o));
+        assert!(stderr(&o).contains("a strain amplitude is a fraction"), "{}", stderr(&o));
     }
+}
+
+#[test]
+fn a_strain_amplitude_past_the_fracture_of_one_loading_says_so() {
+    // UML steel of 300 MPa: ε'f = 0.59 and σ'f/E = 1.5 · 300 MPa / 206 GPa, so one reversal
+    // (N = 0.5) is at εa = 0.59 + 0.0022 (Coffin–Manson at 2N = 1); 0.8 is past it.
+    let dir = crate_root();
+    let o = stow(&["material", "steel_uml(uts = 300 MPa)", "--strain-amplitude", "0.8"], &dir);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("less than one reversal"), "{}", stdout(&o));
+    let o = stow(&["material", "steel_uml(uts = 300 MPa)", "--strain-amplitude", "0.002"], &dir);
+    assert!(!stdout(&o).contains("less than one reversal"), "{}", stdout(&o));
 }
 
 // ---- 3. Inputs that are honoured or refused, never ignored ----

@@ -309,12 +309,13 @@ pub fn material(
             return EXIT_USAGE;
         }
     };
-    // An amplitude is a size: a negative or NaN one is a mistake, not an infinite life.
+    // An amplitude is a size: a negative or NaN one is a mistake, not an infinite life; and it
+    // is a fraction, so 1 or more (100 % strain) is a percentage or a microstrain mistyped.
     if let Some(ea) = strain_amplitude
-        && !(ea >= 0.0 && ea.is_finite())
+        && !(ea >= 0.0 && ea < 1.0)
     {
         eprintln!(
-            "error: `--strain-amplitude {ea}`: a strain amplitude must be a finite number of at least 0"
+            "error: `--strain-amplitude {ea}`: a strain amplitude is a fraction from 0 to below 1 (0.002 is 0.2 %, or 2000 µε)"
         );
         return EXIT_USAGE;
     }
@@ -360,16 +361,27 @@ pub fn material(
         vec!["endurance".into(), format!("{} cycles", sig(m.endurance)), "endurance life N_D".into()],
     ];
     out.push_str(&table(&rows));
+    // Below one reversal the curve is past the fracture of a single loading: no life to read.
+    let beyond = |n: f64| {
+        if n < 0.5 { " (less than one reversal: the part breaks at the first loading)" } else { "" }
+    };
     if let (Some(ea), Some(n)) = (strain_amplitude, life_at_strain) {
         let _ = writeln!(
             out,
-            "\nat a strain amplitude of {}: N = {} cycles",
+            "\nat a strain amplitude of {}: N = {} cycles{}",
             crate::diag::number(ea),
-            life_text(n)
+            life_text(n),
+            beyond(n)
         );
     }
     if let (Some(p), Some(n)) = (swt_value, life_at_swt) {
-        let _ = writeln!(out, "\nat σmax·εa = {} MPa (SWT): N = {} cycles", sig(p / 1e6), life_text(n));
+        let _ = writeln!(
+            out,
+            "\nat σmax·εa = {} MPa (SWT): N = {} cycles{}",
+            sig(p / 1e6),
+            life_text(n),
+            beyond(n)
+        );
     }
     print_stdout(&out);
     0
