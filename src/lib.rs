@@ -10,15 +10,19 @@
 //! (values in, SVG or PNG bytes out), `report` writes them into an HTML page; `cli` is the only module that touches files or the
 //! terminal.
 
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod codegen;
 pub mod data;
 pub mod diag;
+pub mod expr;
 pub mod fatigue;
 pub mod ir;
 pub mod motion;
 pub mod pipeline;
+#[cfg(feature = "plot")]
 pub mod plot;
+#[cfg(feature = "plot")]
 pub mod report;
 pub mod run;
 pub mod sema;

@@ -139,7 +139,7 @@ fn command_line(args: &RunArgs, output: &Path) -> String {
     words.join(" ")
 }
 
-fn eval(scenario: &Scenario, e: crate::ir::expr::ExprId) -> f64 {
+fn eval(scenario: &Scenario, e: crate::expr::ExprId) -> f64 {
     let values: Vec<f64> = scenario.params.iter().map(|p| p.value).collect();
     scenario.pool.eval_params(e, &values).unwrap_or(f64::NAN)
 }

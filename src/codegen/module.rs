@@ -29,7 +29,7 @@ use cranelift_module::{FuncId, Linkage, Module, default_libcall_names};
 use super::error::JitError;
 use super::symbols::Runtime;
 use super::translate::{Arguments, Extent, FunctionTranslator, Memo, RuntimeImports};
-use crate::ir::expr::ExprId;
+use crate::expr::ExprId;
 use crate::ir::system::System;
 
 /// What one native function of a system computes.

@@ -6,7 +6,7 @@
 //! Plain arithmetic (`+ - * /`, `sqrt`, `abs`, comparisons) is not here: those are single
 //! IEEE-754 instructions in both backends and need no call.
 
-use crate::ir::expr::{Func1, eval1, pow};
+use crate::expr::{Func1, eval1, pow};
 
 /// A runtime function native code may call.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -11,8 +11,8 @@ use std::path::Path;
 
 use super::{Jit, clif_text};
 use crate::diag::{Severity, SourceMap, Span};
+use crate::expr::{ExprId, Func1, Func2, Node, max as stow_max, min as stow_min};
 use crate::ir::backend::Backend;
-use crate::ir::expr::{ExprId, Func1, Func2, Node, max as stow_max, min as stow_min};
 use crate::ir::interp::Interpreter;
 use crate::ir::system::{Guard, OutputDef, System};
 use crate::pipeline::{self, compile_text};
@@ -402,7 +402,7 @@ fn min_and_max_match_their_definition_on_every_pair_of_special_values() {
             if let Some(i) = first_difference(&a, &b) {
                 panic!("output {i} of ({x:?}, {y:?}): interpreter {:?}, JIT {:?}", a[i], b[i]);
             }
-            // Both are the definition in `ir::expr`, which agrees with Rust's own min and max
+            // Both are the definition in `expr`, which agrees with Rust's own min and max
             // except for which of two equal zeros is returned.
             assert_eq!(a[0].to_bits(), stow_min(x, y).to_bits(), "min({x:?}, {y:?})");
             assert_eq!(a[7].to_bits(), stow_max(x, y).to_bits(), "max({x:?}, {y:?})");

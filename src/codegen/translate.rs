@@ -7,8 +7,8 @@
 //! in the function's single block: there is no control flow, `Select` is a `select`
 //! instruction over two computed operands, as the interpreter computes both too.
 //!
-//! The semantics are the interpreter's, to the bit ([`eval1`](crate::ir::expr::eval1),
-//! [`eval2`](crate::ir::expr::eval2)): IEEE-754 arithmetic is one instruction in both; `min`
+//! The semantics are the interpreter's, to the bit ([`eval1`](crate::expr::eval1),
+//! [`eval2`](crate::expr::eval2)): IEEE-754 arithmetic is one instruction in both; `min`
 //! and `max` are a compare and select reproducing Rust's `f64::min`/`f64::max` exactly (see
 //! [`FunctionTranslator::min_max`]); the transcendental functions and the general power are
 //! calls of the interpreter's own functions (`codegen::symbols`). This file does not decide
@@ -21,7 +21,7 @@ use cranelift_jit::JITModule;
 use cranelift_module::{FuncId, Module};
 
 use super::symbols::Runtime;
-use crate::ir::expr::{ExprId, ExprPool, Func1, Func2, Node};
+use crate::expr::{ExprId, ExprPool, Func1, Func2, Node};
 
 /// The arguments every function of a system receives, as cranelift values.
 #[derive(Debug, Clone, Copy)]
@@ -287,7 +287,7 @@ impl<'f, 'c> FunctionTranslator<'f, 'c> {
         }
     }
 
-    /// `a ^ b` as [`pow`](crate::ir::expr::pow) computes it: a constant small-integer or
+    /// `a ^ b` as [`pow`](crate::expr::pow) computes it: a constant small-integer or
     /// one-half exponent is the same product, quotient or square root inline; any other
     /// exponent calls `pow` itself.
     fn pow(&mut self, a: Value, b: Value, constant_exponent: Option<f64>) -> Value {
@@ -307,7 +307,7 @@ impl<'f, 'c> FunctionTranslator<'f, 'c> {
         }
     }
 
-    /// Rust's `a.max(b)` / `a.min(b)` (what [`eval2`](crate::ir::expr::eval2) computes).
+    /// Rust's `a.max(b)` / `a.min(b)` (what [`eval2`](crate::expr::eval2) computes).
     ///
     /// Cranelift's `fmax`/`fmin` are IEEE-754-2019 `maximum`/`minimum`, which propagate NaN;
     /// Rust's ignore it. Rust leaves which zero `max(+0.0, -0.0)` returns unspecified; on

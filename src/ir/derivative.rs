@@ -13,7 +13,7 @@
 
 use std::collections::HashMap;
 
-use super::expr::{ExprId, ExprPool, Func1, Func2, Node};
+use crate::expr::{ExprId, ExprPool, Func1, Func2, Node};
 
 /// Builds time derivatives in a pool, sharing the derivatives of common subexpressions.
 pub struct TimeDerivative<'a> {

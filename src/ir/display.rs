@@ -6,9 +6,9 @@
 use std::collections::HashMap;
 use std::fmt::Write as _;
 
-use super::expr::{ExprId, Func1, Func2, Node};
 use super::system::{StartHow, System};
 use crate::diag::number as fmt_num;
+use crate::expr::{ExprId, Func1, Func2, Node};
 
 /// The listing of a system.
 pub fn listing(system: &System) -> String {

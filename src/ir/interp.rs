@@ -11,8 +11,8 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use super::backend::Backend;
-use super::expr::{ExprId, ExprPool, Func1, Func2, Node, eval1, eval2};
 use super::system::System;
+use crate::expr::{ExprId, ExprPool, Func1, Func2, Node, eval1, eval2};
 
 /// One instruction: computes its slot from earlier slots or from the arguments.
 #[derive(Debug, Clone, Copy)]

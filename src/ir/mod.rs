@@ -6,7 +6,6 @@
 pub mod backend;
 pub mod derivative;
 pub mod display;
-pub mod expr;
 pub mod interp;
 pub mod lower;
 pub mod start;

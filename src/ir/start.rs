@@ -14,8 +14,8 @@
 use std::collections::HashMap;
 use std::fmt;
 
-use super::expr::{ExprId, Node};
 use super::system::{StartBlock, StartHow, System};
+use crate::expr::{ExprId, Node};
 
 /// Why a start could not be computed.
 #[derive(Debug, Clone, PartialEq)]

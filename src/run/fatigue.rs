@@ -8,11 +8,11 @@
 //! damage in any case, and every case is reported at it.
 
 use crate::diag::Span;
+use crate::expr::ExprPool;
 use crate::fatigue::{
     self, Knee, LocalStrainMethod, MeanStressCorrection, Miner, NotchRule, RainflowOptions, SnCurve,
 };
 use crate::ir::Lowered;
-use crate::ir::expr::ExprPool;
 use crate::run::RunRecord;
 use crate::sema::scenario::{self, FatigueBlock, MaterialDef, MeanStress, Method};
 

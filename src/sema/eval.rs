@@ -11,7 +11,7 @@ use std::collections::HashMap;
 use super::Checker;
 use super::value::{CallArg, Ref, Value};
 use crate::diag::{Problem, Span, suggest};
-use crate::ir::expr::{ExprId, Func1, Func2};
+use crate::expr::{ExprId, Func1, Func2};
 use crate::sema::scenario::Signal;
 use crate::sema::units::{self, Dim};
 use crate::syntax::ast::{BinOp, Expr, ExprKind};

@@ -2,7 +2,7 @@
 //! an impact's load is an impulse (docs/physics.md §3), which no force history holds.
 
 use crate::diag::{Diagnostics, Problem};
-use crate::ir::expr::Node;
+use crate::expr::Node;
 use crate::sema::scenario::{Scenario, Signal};
 
 /// Warns of each fatigue case whose stress depends on the force of a contact whose

@@ -14,7 +14,7 @@ use super::units::{Dim, STANDARD_GRAVITY};
 use super::value::{CallArg, Ref, Value};
 use super::{Checker, Loaded, Purpose};
 use crate::diag::{Diagnostic, Problem, Span, suggest};
-use crate::ir::expr::{ExprId, Func1, Func2, Node};
+use crate::expr::{ExprId, Func1, Func2, Node};
 use crate::syntax::ast::{self, ItemKind};
 
 impl Checker<'_> {

@@ -24,7 +24,7 @@ use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use crate::diag::{Diagnostics, FileId, Problem, SourceMap, Span};
-use crate::ir::expr::{ExprId, ExprPool, Node};
+use crate::expr::{ExprId, ExprPool, Node};
 use crate::syntax::{self, ast};
 pub use eval::Scope;
 pub use loader::{LoadError, Loader, MemoryLoader};

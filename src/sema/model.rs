@@ -11,7 +11,7 @@ use super::scenario::{Cargo, Constraint, Contact, ContactLaw, Link, Output, Part
 use super::units::Dim;
 use super::value::{CallArg, Ref, Value};
 use crate::diag::{Diagnostic, Problem, Span, suggest};
-use crate::ir::expr::{ExprId, Node};
+use crate::expr::{ExprId, Node};
 use crate::syntax::ast::{self, ElementKind};
 
 /// The most loop iterations one model may unroll, in total.

@@ -4,13 +4,13 @@
 //! models instantiated. Every number that may vary between runs (a mass, a stiffness, a
 //! mount position) is an [`ExprId`] over runtime parameters; quantities that only exist while
 //! the system runs (a contact force, a mount's g-load) appear in outputs and fatigue stresses
-//! as [`Node::Signal`](crate::ir::expr::Node::Signal) placeholders listed in
+//! as [`Node::Signal`](crate::expr::Node::Signal) placeholders listed in
 //! [`Scenario::signals`], which the lowering replaces by their equations.
 
 use std::path::PathBuf;
 
 use crate::diag::{Problem, Span};
-use crate::ir::expr::{ExprId, ExprPool};
+use crate::expr::{ExprId, ExprPool};
 use crate::sema::units::Dim;
 
 /// A whole checked scenario.

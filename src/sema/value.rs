@@ -7,7 +7,7 @@
 //! them interprets them; bare words (`settled`, `compression_only`) stay [`Value::Symbol`].
 
 use crate::diag::Span;
-use crate::ir::expr::ExprId;
+use crate::expr::ExprId;
 use crate::sema::units::Dim;
 
 /// A checked value.

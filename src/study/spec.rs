@@ -14,8 +14,8 @@ use std::fmt;
 
 use super::fit::{Bounds, FitParameter};
 use super::sample::Distribution;
+use crate::expr::Node;
 use crate::ir::System;
-use crate::ir::expr::Node;
 use crate::sema::scenario::Rule;
 use crate::sema::units::Dim;
 
