@@ -342,3 +342,130 @@ fn a_pole_where_a_gap_closes_at_an_impact_is_reported() {
         }
     }
 }
+
+/// A particle that moves at 1 m/s with no force on it, so that `c.p.q` is the time in
+/// metres per second, with extra outputs over `until`, sampled at `sample`.
+fn clock(outputs: &str, sample: &str, until: &str) -> String {
+    format!(
+        "model free() {{ particle p {{ mass = 1 kg }} }}
+        vehicle ground {{ motion = stationary(g = 0 m/s^2) }}
+        mount tray on ground {{ at = (0, 0, 0) m; normal = (0, 0, 1) }}
+        cargo c = free() in tray {{ start = {{ p = 0 m }}; velocity = {{ p = 1 m/s }} }}
+        {outputs}
+        simulate {{ until = {until}; sample = {sample} }}"
+    )
+}
+
+#[test]
+fn an_output_that_turns_many_times_in_a_step_has_every_extremum() {
+    // A free flight takes the integrator a few long steps; w = sin(200 t) (1 + t) turns
+    // where 200 cos(200 t) (1 + t) + sin(200 t) = 0, near every (π/2 + kπ)/200.
+    let f = |t: f64| (200.0 * t).sin() * (1.0 + t);
+    let df = |t: f64| 200.0 * (200.0 * t).cos() * (1.0 + t) + (200.0 * t).sin();
+    let d2f = |t: f64| -40000.0 * (200.0 * t).sin() * (1.0 + t) + 400.0 * (200.0 * t).cos();
+    let mut extrema = Vec::new();
+    for k in 0.. {
+        let mut t = (std::f64::consts::FRAC_PI_2 + k as f64 * std::f64::consts::PI) / 200.0;
+        if t > 2.0 {
+            break;
+        }
+        for _ in 0..50 {
+            t -= df(t) / d2f(t);
+        }
+        if t > 0.0 && t < 2.0 {
+            extrema.push((t, f(t)));
+        }
+    }
+    let max = extrema.iter().map(|e| e.1).fold(f64::NEG_INFINITY, f64::max);
+    let min = extrema.iter().map(|e| e.1).fold(f64::INFINITY, f64::min);
+    for sample in ["1 Hz", "10 kHz"] {
+        let prepared =
+            prepare_text(&clock("output w = sin(200 * c.p.q / 1 m) * (1 + c.p.q / 1 m)", sample, "2 s"));
+        for kind in [BackendKind::Jit, BackendKind::Interpreter] {
+            let record = run(&prepared, kind);
+            let s = record.summary(0);
+            assert!((s.max / max - 1.0).abs() < 1e-8, "{sample} {kind:?}: max {} against {max}", s.max);
+            assert!((s.min / min - 1.0).abs() < 1e-8, "{sample} {kind:?}: min {} against {min}", s.min);
+            // Every extremum, and the two ends.
+            let reversals = &record.reversals[0];
+            assert_eq!(reversals.len(), extrema.len() + 2, "{sample} {kind:?}");
+            for (&(t, v), &(te, ve)) in reversals[1..].iter().zip(&extrema) {
+                assert!(
+                    (t - te).abs() < 1e-6 && (v - ve).abs() < 1e-8,
+                    "{sample} {kind:?}: ({t}, {v}) against ({te}, {ve})"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_condition_that_flips_many_times_in_a_step_gives_every_jump() {
+    // sin(10 t + 0.5) > 0 flips at t = (kπ − 0.5)/10, six times before 2 s.
+    let prepared = prepare_text(&clock(
+        "output sq = if sin(10 * c.p.q / 1 m + 0.5) > 0 { 1 } else { 0 }",
+        "1 Hz",
+        "2 s",
+    ));
+    for kind in [BackendKind::Jit, BackendKind::Interpreter] {
+        let record = run(&prepared, kind);
+        let values: Vec<f64> = record.reversals[0].iter().map(|r| r.1).collect();
+        assert_eq!(values, [1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 1.0], "{kind:?}");
+        // Each reversal holds its value from one jump to the next (a flat run is one
+        // reversal): its time is at a jump, or at an end of the run.
+        let jumps: Vec<f64> = (1..=6).map(|k| (k as f64 * std::f64::consts::PI - 0.5) / 10.0).collect();
+        for r in &record.reversals[0] {
+            let at_jump = jumps.iter().any(|j| (r.0 - j).abs() < 1e-6);
+            assert!(at_jump || r.0 == 0.0 || r.0 == 2.0, "{kind:?}: a reversal at {} s", r.0);
+        }
+    }
+}
+
+#[test]
+fn a_flat_maximum_is_at_its_first_time_whatever_the_samples() {
+    for sample in ["1 Hz", "1 kHz"] {
+        let prepared =
+            prepare_text(&clock("output step = if c.p.q > 0.3337 m { 5 N } else { 0 N }", sample, "1 s"));
+        let s = run(&prepared, BackendKind::Jit).summary(0);
+        assert_eq!(s.max, 5.0);
+        assert!((s.t_max - 0.3337).abs() < 1e-6, "{sample}: t_max {}", s.t_max);
+    }
+}
+
+#[test]
+fn poles_that_touch_zero_or_hide_in_min_and_max_are_reported() {
+    // Each output is unbounded once in the run: where 1 − sin(t) touches zero (t = π/2), where
+    // |t − 0.5| does (ln, a negative power, a square root below a division), and where q − 0.7
+    // changes sign under a `min`, which passes the pole's −∞ side.
+    for (output, at, operation) in [
+        ("output a = 1 N / (1 - sin(c.p.q / 1 m))", std::f64::consts::FRAC_PI_2, "this division"),
+        ("output a = 1 N * ln(abs(c.p.q - 0.5 m) / 1 m)", 0.5, "this logarithm"),
+        ("output a = 1 N * ((c.p.q - 0.5 m) / 1 m) ^ -2", 0.5, "this power"),
+        ("output a = 1 N*m / sqrt(abs(c.p.q - 0.5 m) * 1 m)", 0.5, "this division"),
+        ("output a = min(1 N*m / (c.p.q - 0.7 m), 5 N)", 0.7, "this division"),
+        ("output a = max(1 N*m / (c.p.q - 0.7 m), 5 N)", 0.7, "this division"),
+    ] {
+        let prepared = prepare_text(&clock(output, "1 Hz", "2 s"));
+        for kind in [BackendKind::Jit, BackendKind::Interpreter] {
+            let record = run(&prepared, kind);
+            let (message, _) =
+                non_finite_problem(&prepared, &record).unwrap_or_else(|| panic!("{output}: no report"));
+            assert!(
+                message.contains("between its samples") && message.contains(operation),
+                "{output}: {message}"
+            );
+            let t = record.non_finite[0].time;
+            assert!((t - at).abs() < 1e-6, "{output}, {kind:?}: at {t}, exact {at}");
+        }
+    }
+    // Bounded, and not reported: a division the `if` keeps away from its pole, and the
+    // same denominator far from zero.
+    for output in [
+        "output a = if c.p.q > 0.6 m { 1 N*m / (c.p.q - 0.5 m) } else { 0 N }",
+        "output a = 1 N / (2 - sin(c.p.q / 1 m))",
+    ] {
+        let prepared = prepare_text(&clock(output, "1 Hz", "2 s"));
+        let record = run(&prepared, BackendKind::Jit);
+        assert!(record.non_finite.is_empty(), "{output}: {:?}", non_finite_problem(&prepared, &record));
+    }
+}

@@ -312,7 +312,7 @@ pub fn material(
     // An amplitude is a size: a negative or NaN one is a mistake, not an infinite life; and it
     // is a fraction, so 1 or more (100 % strain) is a percentage or a microstrain mistyped.
     if let Some(ea) = strain_amplitude
-        && !(ea >= 0.0 && ea < 1.0)
+        && !(0.0..1.0).contains(&ea)
     {
         eprintln!(
             "error: `--strain-amplitude {ea}`: a strain amplitude is a fraction from 0 to below 1 (0.002 is 0.2 %, or 2000 µε)"

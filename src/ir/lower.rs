@@ -14,9 +14,9 @@
 
 use std::collections::HashMap;
 
-use super::expr::{ExprId, ExprPool, Func1, Func2, Node};
 use super::system::*;
 use crate::diag::{Diagnostics, Problem, Span};
+use crate::expr::{ExprId, ExprPool, Func1, Func2, Node};
 use crate::sema::Scenario;
 use crate::sema::scenario::{ContactLaw, FatigueBlock, Shelf, Signal, Start};
 use crate::sema::units::{Dim, STANDARD_GRAVITY};
@@ -408,6 +408,8 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
     let output_exprs: Vec<ExprId> = system_outputs.iter().map(|o| o.expr).collect();
     let switches = super::switches::collect(&mut pool, &output_exprs);
     let switch_rates = switches.iter().map(|s| rates.of(&mut pool, s.function)).collect();
+    let mut degree = super::switches::Degree::default();
+    let curved_outputs = output_exprs.iter().map(|&e| degree.curved(&pool, e)).collect();
 
     let vehicles =
         vehicles.into_iter().map(|v| VehicleInfo { name: v.name, motion: v.motion, span: v.span }).collect();
@@ -426,6 +428,7 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
         guard_rates,
         switches,
         switch_rates,
+        curved_outputs,
         starts,
         simulate,
         constraints,

@@ -18,7 +18,7 @@
 
 use std::collections::HashMap;
 
-use super::expr::{ExprId, ExprPool, Func1, Func2, Node};
+use crate::expr::{ExprId, ExprPool, Func1, Func2, Node};
 
 /// What happens to an output where a switching function changes sign.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,14 +30,18 @@ pub enum SwitchKind {
 }
 
 /// One switching function.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Switch {
-    /// The function whose sign change marks the spot.
+    /// The function whose sign change (or, for a pole, whose zero) marks the spot.
     pub function: ExprId,
     /// What it marks.
     pub kind: SwitchKind,
-    /// The operation it belongs to: the comparison, the division, the tangent.
-    pub operation: ExprId,
+    /// The operations it belongs to, in pool order: the comparisons, the divisions, the
+    /// tangents (one function may serve several, in several outputs).
+    pub operations: Vec<ExprId>,
+    /// Whether the function may turn many times inside one step ([`curved`]), so that the
+    /// run must cut steps finer to find its sign changes.
+    pub curved: bool,
 }
 
 /// The switching functions of the expressions `roots`, each once, built in `pool`.
@@ -61,11 +65,14 @@ pub fn collect(pool: &mut ExprPool, roots: &[ExprId]) -> Vec<Switch> {
     // In pool order, so the list does not depend on the traversal.
     nodes.sort();
     let mut switches: Vec<Switch> = Vec::new();
-    let push = |switches: &mut Vec<Switch>, function: ExprId, kind: SwitchKind, operation: ExprId| {
-        if !switches.iter().any(|s| s.function == function && s.kind == kind) {
-            switches.push(Switch { function, kind, operation });
-        }
-    };
+    let push =
+        |switches: &mut Vec<Switch>, function: ExprId, kind: SwitchKind, operation: ExprId| match switches
+            .iter_mut()
+            .find(|s| s.function == function && s.kind == kind)
+        {
+            Some(s) => s.operations.push(operation),
+            None => switches.push(Switch { function, kind, operations: vec![operation], curved: false }),
+        };
     for e in nodes {
         let span = pool.span(e);
         match pool.node(e) {
@@ -92,7 +99,15 @@ pub fn collect(pool: &mut ExprPool, roots: &[ExprId]) -> Vec<Switch> {
                     }
                 }
             }
-            Node::Unary(Func1::Ln | Func1::Sqrt, a) if varies.of(pool, a) => {
+            // ln is unbounded where its argument reaches zero (and not defined past it).
+            Node::Unary(Func1::Ln, a) if varies.of(pool, a) => {
+                for factor in zero_factors(pool, a) {
+                    if varies.of(pool, factor) {
+                        push(&mut switches, factor, SwitchKind::Pole, e);
+                    }
+                }
+            }
+            Node::Unary(Func1::Sqrt, a) if varies.of(pool, a) => {
                 push(&mut switches, a, SwitchKind::Branch, e);
             }
             Node::Unary(Func1::Tan, a) if varies.of(pool, a) => {
@@ -102,12 +117,96 @@ pub fn collect(pool: &mut ExprPool, roots: &[ExprId]) -> Vec<Switch> {
             _ => {}
         }
     }
+    let mut degree = Degree::default();
+    for s in &mut switches {
+        s.curved = degree.curved(pool, s.function);
+    }
     switches
 }
 
-/// The factors whose zeros are the zeros of `e`: a product's factors, a power's base, the
-/// operand of a negation or an absolute value, recursively; else `e` itself. So `1 / gap^2`,
-/// whose denominator touches zero without changing sign, has the switching function `gap`.
+/// Whether an expression may turn many times inside one step: not a polynomial of degree 2
+/// or less in the states, inputs and time (an `if`, `min`, `max` or `abs` counts as its
+/// branches, whose changes are located on their own). The integrator's steps resolve the
+/// states; such a polynomial of them has no more turns in a step than the cubic test finds,
+/// but `sin(200 q)` or `1 / q` can have any number, and the run cuts their steps finer.
+#[derive(Default)]
+pub struct Degree {
+    memo: HashMap<ExprId, u32>,
+}
+
+/// The degree of an expression that is no polynomial.
+const NOT_POLYNOMIAL: u32 = u32::MAX;
+
+impl Degree {
+    /// Whether `e` is curved (see [`Degree`]).
+    pub fn curved(&mut self, pool: &ExprPool, e: ExprId) -> bool {
+        self.of(pool, e) > 2
+    }
+
+    /// The degree of `e` in the states, inputs and time ([`NOT_POLYNOMIAL`] if it is none).
+    /// Iterative, as every walk of the DAG.
+    fn of(&mut self, pool: &ExprPool, root: ExprId) -> u32 {
+        let mut stack = vec![(root, false)];
+        while let Some((e, children_done)) = stack.pop() {
+            if self.memo.contains_key(&e) {
+                continue;
+            }
+            let node = pool.node(e);
+            let children: &[ExprId] = &match node {
+                Node::Unary(_, a) => vec![a],
+                Node::Binary(_, a, b) => vec![a, b],
+                Node::Select(_, a, b) => vec![a, b],
+                _ => vec![],
+            };
+            if !children_done && !children.is_empty() {
+                stack.push((e, true));
+                stack.extend(children.iter().map(|&c| (c, false)));
+                continue;
+            }
+            let d = |c: ExprId| self.memo[&c];
+            let constant = |c: ExprId| self.memo[&c] == 0;
+            let degree = match node {
+                Node::Const(_) | Node::Param(_) | Node::Mode(_) | Node::Signal(_) => 0,
+                Node::State(_) | Node::Input(_) | Node::Time => 1,
+                Node::Unary(Func1::Neg | Func1::Abs, a) => d(a),
+                Node::Unary(Func1::Not, _) => 0,
+                Node::Unary(_, a) => {
+                    if constant(a) {
+                        0
+                    } else {
+                        NOT_POLYNOMIAL
+                    }
+                }
+                Node::Binary(Func2::Add | Func2::Sub | Func2::Min | Func2::Max, a, b) => d(a).max(d(b)),
+                Node::Binary(Func2::Mul, a, b) => d(a).saturating_add(d(b)),
+                Node::Binary(Func2::Div, a, b) => {
+                    if constant(b) {
+                        d(a)
+                    } else {
+                        NOT_POLYNOMIAL
+                    }
+                }
+                Node::Binary(Func2::Pow, a, b) => match pool.as_const(b) {
+                    Some(x) if x >= 0.0 && x.fract() == 0.0 && x <= 64.0 => d(a).saturating_mul(x as u32),
+                    _ if constant(a) && constant(b) => 0,
+                    _ => NOT_POLYNOMIAL,
+                },
+                // Piecewise constant: their changes are the branches' switching functions.
+                Node::Binary(Func2::Lt | Func2::Le | Func2::Eq | Func2::Ne, _, _) => 0,
+                Node::Select(_, a, b) => d(a).max(d(b)),
+            };
+            self.memo.insert(e, degree);
+        }
+        self.memo[&root]
+    }
+}
+
+/// The factors whose zeros are the zeros of `e`: a product's factors, a quotient's
+/// numerator, a positive power's base, the operand of a negation, an absolute value or a
+/// square root, recursively; else `e` itself. So `1 / gap^2` and `1 / sqrt(abs(gap))`,
+/// whose denominators touch zero without changing sign, have the switching function `gap`.
+/// (A denominator that touches zero otherwise, `1 - sin(x)`, is found by the run at the
+/// function's extremum.)
 fn zero_factors(pool: &ExprPool, e: ExprId) -> Vec<ExprId> {
     let mut factors = Vec::new();
     let mut stack = vec![e];
@@ -115,7 +214,8 @@ fn zero_factors(pool: &ExprPool, e: ExprId) -> Vec<ExprId> {
         match pool.node(x) {
             Node::Binary(Func2::Mul, a, b) => stack.extend([a, b]),
             Node::Binary(Func2::Pow, a, b) if pool.as_const(b).is_some_and(|p| p > 0.0) => stack.push(a),
-            Node::Unary(Func1::Neg | Func1::Abs, a) => stack.push(a),
+            Node::Binary(Func2::Div, a, _) => stack.push(a),
+            Node::Unary(Func1::Neg | Func1::Abs | Func1::Sqrt, a) => stack.push(a),
             _ => {
                 if !factors.contains(&x) {
                     factors.push(x);
@@ -167,7 +267,7 @@ mod tests {
         let switches = collect(&mut pool, &[out]);
         assert_eq!(switches.len(), 1);
         assert_eq!(switches[0].kind, SwitchKind::Branch);
-        assert_eq!(switches[0].operation, c);
+        assert_eq!(switches[0].operations, [c]);
         // k − q: zero where q = k.
         let mut memo = HashMap::new();
         let v = pool.eval_with(switches[0].function, &mut memo, &mut |n| match n {
@@ -191,9 +291,29 @@ mod tests {
         let switches = collect(&mut pool, &[out]);
         let poles: Vec<_> = switches.iter().filter(|w| w.kind == SwitchKind::Pole).collect();
         assert_eq!(poles.len(), 2, "{switches:?}");
-        assert!(poles.iter().any(|w| w.function == q && w.operation == ratio));
+        assert!(poles.iter().any(|w| w.function == q && w.operations == [ratio]));
         let cosine = pool.unary(Func1::Cos, q, s);
-        assert!(poles.iter().any(|w| w.function == cosine && w.operation == tangent));
+        assert!(poles.iter().any(|w| w.function == cosine && w.operations == [tangent]));
+    }
+
+    #[test]
+    fn products_of_two_states_are_smooth_and_functions_of_them_curved() {
+        let (mut pool, q, k) = pool_with_state();
+        let s = Span::default();
+        let v = pool.leaf(Node::State(1), s);
+        let mut degree = Degree::default();
+        let product = pool.mul(q, v, s);
+        let scaled = pool.mul(k, product, s);
+        let clipped = pool.binary(Func2::Max, scaled, k, s);
+        assert!(!degree.curved(&pool, clipped));
+        let cubic = pool.mul(product, q, s);
+        assert!(degree.curved(&pool, cubic));
+        let sine = pool.unary(Func1::Sin, q, s);
+        assert!(degree.curved(&pool, sine));
+        let ratio = pool.div(k, q, s);
+        assert!(degree.curved(&pool, ratio));
+        let constant = pool.unary(Func1::Sin, k, s);
+        assert!(!degree.curved(&pool, constant));
     }
 
     #[test]

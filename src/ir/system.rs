@@ -3,7 +3,7 @@
 //!
 //! A run evaluates four kinds of function of `(t, y, u, p, mode)`:
 //! - the right-hand side `dy/dt` ([`System::rhs`], one expression per state; the mode enters
-//!   through [`Node::Mode`](super::expr::Node::Mode) bits, so one function serves every mode);
+//!   through [`Node::Mode`](crate::expr::Node::Mode) bits, so one function serves every mode);
 //! - the guards ([`Guard::gap`]), one per contact;
 //! - the touchdown resets ([`Guard::touchdown`]) and the test whether the bodies stay together
 //!   ([`Guard::stays_in_contact`]);
@@ -13,7 +13,7 @@
 //! runtime parameters, `mode` one bit per contact (set: in contact).
 
 use crate::diag::{Problem, Span};
-use crate::ir::expr::{ExprId, ExprPool};
+use crate::expr::{ExprId, ExprPool};
 use crate::ir::switches::Switch;
 use crate::sema::scenario::{Constraint, MotionSpec, ParamDef, Simulate};
 use crate::sema::units::Dim;
@@ -63,6 +63,9 @@ pub struct System {
     /// The time derivative of each switching function, as for `output_rates`: a branch that
     /// flips and flips back inside one step is found with it.
     pub switch_rates: Vec<ExprId>,
+    /// Per output, whether it may turn many times inside one step (`ir::switches::Degree`):
+    /// the run cuts its steps finer to find every extremum.
+    pub curved_outputs: Vec<bool>,
     /// How each cargo starts.
     pub starts: Vec<StartBlock>,
     /// The integrator settings.
@@ -302,7 +305,7 @@ impl System {
             let value = self
                 .pool
                 .eval_with(c.value, &mut memo, &mut |node| match node {
-                    super::expr::Node::Param(i) => params.get(i as usize).copied(),
+                    crate::expr::Node::Param(i) => params.get(i as usize).copied(),
                     _ => None,
                 })
                 .unwrap_or(f64::NAN);

@@ -27,6 +27,7 @@ pub use record::{
 };
 
 use crate::diag::Span;
+use crate::expr::ExprId;
 use crate::ir::switches::{Switch, SwitchKind};
 use crate::ir::{Backend, System, start};
 use crate::motion::Motion;
@@ -188,6 +189,10 @@ struct Recorder<'a, B: Backend> {
     values_at: Option<f64>,
     /// Scratch for the switching functions, where the outputs stop being smooth.
     switching: Switching,
+    /// The recorded columns whose outputs are curved (`System::curved_outputs`), and the
+    /// knots their steps are cut at.
+    curved_columns: Vec<usize>,
+    output_knots: Knots,
 }
 
 /// The switching functions of a step (`System::switches`) and what the recorder needs to
@@ -202,6 +207,8 @@ struct Switching {
     trial: Vec<f64>,
     /// The branch changes in the step: `(before, after)`, a time on each side, in time order.
     cuts: Vec<(f64, f64)>,
+    /// The knots of the step for the switching functions.
+    knots: Knots,
     /// The step's end values and rates of the outputs, kept while the pieces are searched.
     held_values: Vec<f64>,
     held_rates: Vec<f64>,
@@ -211,6 +218,146 @@ struct Switching {
     last_time: f64,
     last_state: Vec<f64>,
     last_mode: Mode,
+}
+
+/// A pole's function that comes within this fraction of its size over an interval to zero,
+/// at an extremum, touches zero: `1 / (1 - sin(x))` at `x = π/2`, located to
+/// [`EXTREMUM_TIME_TOLERANCE`], comes far closer.
+const TOUCHING_ZERO: f64 = 1e-9;
+
+/// A curved function (`ir::switches::Degree`) is resolved on an interval when the cubic
+/// through its ends' values and rates is within this fraction of its size at the test
+/// points: then it has no turn the cubic test misses that moves it by more.
+const RESOLUTION: f64 = 1e-6;
+
+/// How many times an interval of a step is halved at most to resolve a curved function
+/// (2^12 intervals in a step): beyond, the function is noise at the step's scale.
+const MAX_HALVINGS: u8 = 12;
+
+/// Times inside a step and, at each, the values and rates of a family of functions (the
+/// outputs, or the switching functions), between which every curved one of them is
+/// resolved.
+#[derive(Debug, Default)]
+struct Knots {
+    times: Vec<f64>,
+    /// `width` values per knot.
+    values: Vec<f64>,
+    rates: Vec<f64>,
+    width: usize,
+    /// How often the interval after each knot was halved.
+    halvings: Vec<u8>,
+    /// Scratch for a trial point.
+    trial_values: Vec<f64>,
+    trial_rates: Vec<f64>,
+}
+
+impl Knots {
+    /// One knot at `t` for a family of `width` functions.
+    fn reset(&mut self, width: usize, t: f64, (values, rates): (&[f64], &[f64])) {
+        self.width = width;
+        self.times.clear();
+        self.values.clear();
+        self.rates.clear();
+        self.halvings.clear();
+        self.push(t, (values, rates));
+    }
+
+    /// A knot after the last.
+    fn push(&mut self, t: f64, (values, rates): (&[f64], &[f64])) {
+        self.times.push(t);
+        self.values.extend_from_slice(&values[..self.width]);
+        self.rates.extend_from_slice(&rates[..self.width]);
+        self.halvings.push(0);
+    }
+
+    fn len(&self) -> usize {
+        self.times.len()
+    }
+
+    /// Function `j`'s value and rate at knot `i`.
+    fn at(&self, i: usize, j: usize) -> (f64, f64) {
+        (self.values[i * self.width + j], self.rates[i * self.width + j])
+    }
+
+    /// Halves intervals until the cubic through each interval's ends fits every function of
+    /// `curved` at the test points (the interval's middle; its quarters too, the first time,
+    /// so that a function periodic over the interval is not taken for flat). `eval` gives
+    /// the family's values and rates at a time.
+    fn refine(&mut self, curved: &[usize], eval: &mut impl FnMut(f64, &mut [f64], &mut [f64])) {
+        let w = self.width;
+        self.trial_values.resize(w, 0.0);
+        self.trial_rates.resize(w, 0.0);
+        let (mut mid_values, mut mid_rates) = (vec![0.0; w], vec![0.0; w]);
+        let mut i = 0;
+        while i + 1 < self.len() {
+            let halvings = self.halvings[i];
+            if halvings >= MAX_HALVINGS {
+                i += 1;
+                continue;
+            }
+            let (ta, tb) = (self.times[i], self.times[i + 1]);
+            let mid = 0.5 * (ta + tb);
+            eval(mid, &mut mid_values, &mut mid_rates);
+            let mut resolved = self.fits(i, curved, 0.5, &mid_values, &mid_rates);
+            if resolved && halvings == 0 {
+                for theta in [0.25, 0.75] {
+                    let mut values = std::mem::take(&mut self.trial_values);
+                    let mut rates = std::mem::take(&mut self.trial_rates);
+                    eval(ta + theta * (tb - ta), &mut values, &mut rates);
+                    resolved &= self.fits(i, curved, theta, &values, &rates);
+                    (self.trial_values, self.trial_rates) = (values, rates);
+                }
+            }
+            if resolved {
+                i += 1;
+                continue;
+            }
+            self.times.insert(i + 1, mid);
+            let at = (i + 1) * w;
+            self.values.splice(at..at, mid_values.iter().copied());
+            self.rates.splice(at..at, mid_rates.iter().copied());
+            self.halvings[i] = halvings + 1;
+            self.halvings.insert(i + 1, halvings + 1);
+        }
+    }
+
+    /// Whether the cubic Hermite interpolant of each `curved` function on interval `i`
+    /// matches `values` and `rates` at `θ` (within [`RESOLUTION`] of the function's size).
+    fn fits(&self, i: usize, curved: &[usize], theta: f64, values: &[f64], rates: &[f64]) -> bool {
+        let span = self.times[i + 1] - self.times[i];
+        let t = theta;
+        let (h00, h10, h01, h11) = (
+            2.0 * t * t * t - 3.0 * t * t + 1.0,
+            t * t * t - 2.0 * t * t + t,
+            -2.0 * t * t * t + 3.0 * t * t,
+            t * t * t - t * t,
+        );
+        let (d00, d10, d01, d11) = (
+            6.0 * t * t - 6.0 * t,
+            3.0 * t * t - 4.0 * t + 1.0,
+            -6.0 * t * t + 6.0 * t,
+            3.0 * t * t - 2.0 * t,
+        );
+        curved.iter().all(|&j| {
+            let ((o0, r0), (o1, r1)) = (self.at(i, j), self.at(i + 1, j));
+            let (v, r) = (values[j], rates[j]);
+            if !(v.is_finite()
+                && r.is_finite()
+                && o0.is_finite()
+                && o1.is_finite()
+                && r0.is_finite()
+                && r1.is_finite())
+            {
+                // Nothing to resolve: a value that is not finite is noted where it is taken.
+                return true;
+            }
+            let h = h00 * o0 + h10 * span * r0 + h01 * o1 + h11 * span * r1;
+            let dh = (d00 * o0 + d10 * span * r0 + d01 * o1 + d11 * span * r1) / span;
+            let size = o0.abs().max(o1.abs()).max(v.abs());
+            let rate_size = (r0.abs().max(r1.abs()).max(r.abs())) * span;
+            (v - h).abs() <= RESOLUTION * size && (r - dh).abs() * span <= RESOLUTION * rate_size.max(size)
+        })
+    }
 }
 
 /// An output's extremum is located to this fraction of its step in time: its value is then
@@ -283,7 +430,12 @@ impl<B: Backend> Recorder<'_, B> {
     fn search_piece(&mut self, step: &StepView<'_>, piece: (f64, f64)) {
         self.found.clear();
         for k in 0..self.columns.len() {
-            self.search_column(step, piece, k, self.columns[k]);
+            if !self.system.curved_outputs[self.columns[k]] {
+                self.search_column(step, piece, k, self.columns[k]);
+            }
+        }
+        if !self.curved_columns.is_empty() {
+            self.search_curved(step, piece);
         }
         if self.found.is_empty() {
             return;
@@ -300,6 +452,38 @@ impl<B: Backend> Recorder<'_, B> {
             self.take_value(k, t, &y, step.mode);
             self.trial_state = y;
         }
+    }
+
+    /// The extrema of the curved columns inside the piece `(t0, t1)` into `found`: the piece
+    /// is cut until each is resolved (see [`Knots::refine`]), and each interval searched.
+    fn search_curved(&mut self, step: &StepView<'_>, (t0, t1): (f64, f64)) {
+        let mut knots = std::mem::take(&mut self.output_knots);
+        knots.reset(self.system.outputs.len(), t0, (&self.start_values, &self.start_rates));
+        knots.push(t1, (&self.end_values, &self.end_rates));
+        let curved: Vec<usize> = self.curved_columns.iter().map(|&k| self.columns[k]).collect();
+        let (p, mode) = (self.params, step.mode);
+        let mut eval = |t: f64, values: &mut [f64], rates: &mut [f64]| {
+            step.state_at(t, &mut self.trial_state);
+            let u = self.inputs.with_slopes_at(t);
+            self.backend.outputs(t, &self.trial_state, u, p, mode, values);
+            self.backend.output_rates(t, &self.trial_state, u, p, mode, rates);
+        };
+        knots.refine(&curved, &mut eval);
+        let tolerance = EXTREMUM_TIME_TOLERANCE * (step.t_end - step.t_start);
+        for &k in &self.curved_columns.clone() {
+            let c = self.columns[k];
+            for i in 0..knots.len() - 1 {
+                let rate = |t: f64| {
+                    self.rates_at(step, t);
+                    self.trial_rates[c]
+                };
+                let interval = (knots.times[i], knots.times[i + 1]);
+                let (times, n) =
+                    extrema_between(rate, interval, (knots.at(i, c), knots.at(i + 1, c)), tolerance);
+                self.found.extend(times[..n].iter().map(|&t| (t, k)));
+            }
+        }
+        self.output_knots = knots;
     }
 
     /// The outputs and their rates at `t` on the step's dense output, into `end_values` and
@@ -350,41 +534,72 @@ impl<B: Backend> Recorder<'_, B> {
         self.backend.switch_rates(t1, step.end_state(), u, p, mode, &mut w.end_rates);
         w.cuts.clear();
         let tolerance = EXTREMUM_TIME_TOLERANCE * (t1 - t0);
-        for j in 0..self.system.switches.len() {
-            let w = &self.switching;
-            let ends = ((w.start[j], w.start_rates[j]), (w.end[j], w.end_rates[j]));
-            // The sign changes lie between the step's ends and the function's extrema.
-            let rate = |t: f64| {
-                self.switch_rates_at(step, t);
-                self.switching.trial[j]
+        // The knots between which every switching function is resolved: the step's ends,
+        // and more where a curved one turns too much for the cubic test.
+        let mut knots = std::mem::take(&mut self.switching.knots);
+        knots.reset(self.system.switches.len(), t0, (&self.switching.start, &self.switching.start_rates));
+        knots.push(t1, (&self.switching.end, &self.switching.end_rates));
+        if self.system.switches.iter().any(|w| w.curved) {
+            let curved: Vec<usize> =
+                (0..self.system.switches.len()).filter(|&j| self.system.switches[j].curved).collect();
+            let mut eval = |t: f64, values: &mut [f64], rates: &mut [f64]| {
+                step.state_at(t, &mut self.trial_state);
+                let u = self.inputs.with_slopes_at(t);
+                self.backend.switches(t, &self.trial_state, u, p, mode, values);
+                self.backend.switch_rates(t, &self.trial_state, u, p, mode, rates);
             };
-            let (extrema, n) = extrema_between(rate, (t0, t1), ends, tolerance);
-            let mut points = [(t0, ends.0.0), (0.0, 0.0), (0.0, 0.0), (t1, ends.1.0)];
-            for (i, &t) in extrema[..n].iter().enumerate() {
-                self.switches_at(step, t);
-                points[1 + i] = (t, self.switching.trial[j]);
-            }
-            points.copy_within(3..4, 1 + n);
-            for pair in points[..n + 2].windows(2) {
-                let (a, b) = (pair[0], pair[1]);
-                if !(a.1 * b.1 < 0.0) {
-                    continue;
-                }
-                let f = |t: f64| {
-                    self.switches_at(step, t);
+            knots.refine(&curved, &mut eval);
+        }
+        let system = self.system;
+        for (j, switch) in system.switches.iter().enumerate() {
+            for i in 0..knots.len() - 1 {
+                let (ta, tb) = (knots.times[i], knots.times[i + 1]);
+                let ends = (knots.at(i, j), knots.at(i + 1, j));
+                // The sign changes lie between the interval's ends and the function's extrema.
+                let rate = |t: f64| {
+                    self.switch_rates_at(step, t);
                     self.switching.trial[j]
                 };
-                let (before, after) = solve::sign_change_between(f, a, b, tolerance);
-                let switch = self.system.switches[j];
-                match switch.kind {
-                    SwitchKind::Branch => self.switching.cuts.push((before, after)),
-                    SwitchKind::Pole => {
-                        self.note_pole_on(step, switch, before);
-                        self.note_pole_on(step, switch, after);
+                let (extrema, n) = extrema_between(rate, (ta, tb), ends, tolerance);
+                let mut points = [(ta, ends.0.0), (0.0, 0.0), (0.0, 0.0), (tb, ends.1.0)];
+                for (e, &t) in extrema[..n].iter().enumerate() {
+                    self.switches_at(step, t);
+                    points[1 + e] = (t, self.switching.trial[j]);
+                }
+                points.copy_within(3..4, 1 + n);
+                let points = &points[..n + 2];
+                if switch.kind == SwitchKind::Pole {
+                    // A zero the function touches without changing sign (`1 - sin(x)`): an
+                    // extremum whose value is nothing beside the function's size.
+                    let size = points.iter().fold(0.0_f64, |m, p| m.max(p.1.abs()));
+                    for &(t, value) in &points[1..n + 1] {
+                        if value.abs() <= TOUCHING_ZERO * size {
+                            self.note_pole_on(step, switch, t);
+                        }
+                    }
+                }
+                for pair in points.windows(2) {
+                    let (a, b) = (pair[0], pair[1]);
+                    // Strictly opposite signs (a zero or NaN end is no change).
+                    if a.1 * b.1 >= 0.0 || (a.1 * b.1).is_nan() {
+                        continue;
+                    }
+                    let f = |t: f64| {
+                        self.switches_at(step, t);
+                        self.switching.trial[j]
+                    };
+                    let (before, after) = solve::sign_change_between(f, a, b, tolerance);
+                    match switch.kind {
+                        SwitchKind::Branch => self.switching.cuts.push((before, after)),
+                        SwitchKind::Pole => {
+                            self.note_pole_on(step, switch, before);
+                            self.note_pole_on(step, switch, after);
+                        }
                     }
                 }
             }
         }
+        self.switching.knots = knots;
         self.poles_since_last_step(step);
         let cuts = &mut self.switching.cuts;
         cuts.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -393,33 +608,42 @@ impl<B: Backend> Recorder<'_, B> {
         !cuts.is_empty()
     }
 
-    /// A pole at `t` (state `y`, `mode`): every recorded output that it reaches there (whose
-    /// value would be NaN if the operation's were) is noted as not finite, with the
-    /// operation as its origin.
+    /// A pole at `t` (state `y`, `mode`): every recorded output that one of the switch's
+    /// operations reaches there (whose value would not be finite if the operation's were
+    /// infinite, of either sign: `min` and `max` pass one of them) is noted as not finite,
+    /// with that operation as its origin.
     #[cold]
-    fn note_pole(&mut self, switch: Switch, t: f64, y: &[f64], mode: Mode) {
+    fn note_pole(&mut self, switch: &Switch, t: f64, y: &[f64], mode: Mode) {
         let u = self.inputs.at(t).to_vec();
         let pool = &self.system.pool;
         for k in 0..self.columns.len() {
             if self.record.non_finite.iter().any(|n| n.column == k) {
                 continue;
             }
-            let mut memo = std::collections::HashMap::from([(switch.operation, f64::NAN)]);
             let output = self.system.outputs[self.columns[k]].expr;
-            let value =
-                pool.eval_with(output, &mut memo, &mut |node| leaf_value(node, t, y, &u, self.params, mode));
-            if value.is_some_and(f64::is_nan) {
+            let reaches = |operation: ExprId, infinity: f64| {
+                let mut memo = std::collections::HashMap::from([(operation, infinity)]);
+                let value = pool
+                    .eval_with(output, &mut memo, &mut |node| leaf_value(node, t, y, &u, self.params, mode));
+                value.is_some_and(|v| !v.is_finite())
+            };
+            let live = switch
+                .operations
+                .iter()
+                .copied()
+                .find(|&op| reaches(op, f64::INFINITY) || reaches(op, f64::NEG_INFINITY));
+            if let Some(operation) = live {
                 note_non_finite(&mut self.record.non_finite, k, t, y, &u, mode);
                 if let Some(n) = self.record.non_finite.last_mut() {
                     n.count = 0;
-                    n.origin = Some(switch.operation);
+                    n.origin = Some(operation);
                 }
             }
         }
     }
 
     /// [`Recorder::note_pole`] at `t` on the step's dense output.
-    fn note_pole_on(&mut self, step: &StepView<'_>, switch: Switch, t: f64) {
+    fn note_pole_on(&mut self, step: &StepView<'_>, switch: &Switch, t: f64) {
         step.state_at(t, &mut self.trial_state);
         let y = std::mem::take(&mut self.trial_state);
         self.note_pole(switch, t, &y, step.mode);
@@ -430,7 +654,8 @@ impl<B: Backend> Recorder<'_, B> {
     /// last step's end: at an event, which ends a step where a gap is zero.
     fn poles_since_last_step(&mut self, step: &StepView<'_>) {
         let mut w = std::mem::take(&mut self.switching);
-        for (j, &switch) in self.system.switches.iter().enumerate() {
+        let system = self.system;
+        for (j, switch) in system.switches.iter().enumerate() {
             if switch.kind == SwitchKind::Pole && w.last_end[j] * w.start[j] <= 0.0 {
                 self.note_pole(switch, w.last_time, &w.last_state, w.last_mode);
                 self.note_pole(switch, step.t_start, step.start_state(), step.mode);
@@ -494,15 +719,8 @@ fn cubic_turning_point(o0: f64, o1: f64, m0: f64, m1: f64) -> Option<f64> {
 }
 
 /// The value of a leaf of an expression at a point of the run.
-fn leaf_value(
-    node: crate::ir::expr::Node,
-    t: f64,
-    y: &[f64],
-    u: &[f64],
-    p: &[f64],
-    mode: Mode,
-) -> Option<f64> {
-    use crate::ir::expr::Node;
+fn leaf_value(node: crate::expr::Node, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: Mode) -> Option<f64> {
+    use crate::expr::Node;
     match node {
         Node::Time => Some(t),
         Node::Param(i) => p.get(i as usize).copied(),
@@ -865,7 +1083,7 @@ pub fn simulate_with_progress<B: Backend>(
     let reads_inputs = system
         .guard_rates
         .iter()
-        .any(|&r| !system.pool.depends_only_on(r, |n| !matches!(n, crate::ir::expr::Node::Input(_))));
+        .any(|&r| !system.pool.depends_only_on(r, |n| !matches!(n, crate::expr::Node::Input(_))));
     let rates_without_inputs = (!reads_inputs).then(|| vec![0.0; 2 * system.inputs.len()]);
     let mut driven =
         Driven { backend: backend.clone(), inputs: Inputs::new(motions), params, bits, rates_without_inputs };
@@ -917,6 +1135,7 @@ pub fn simulate_with_progress<B: Backend>(
             end_rates: vec![0.0; system.switches.len()],
             trial: vec![0.0; system.switches.len()],
             cuts: Vec::new(),
+            knots: Knots::default(),
             held_values: vec![0.0; n_outputs],
             held_rates: vec![0.0; n_outputs],
             last_end: vec![f64::NAN; system.switches.len()],
@@ -924,7 +1143,11 @@ pub fn simulate_with_progress<B: Backend>(
             last_state: vec![0.0; y0.len()],
             last_mode: mode0,
         },
+        curved_columns: Vec::new(),
+        output_knots: Knots::default(),
     };
+    recorder.curved_columns =
+        (0..recorder.columns.len()).filter(|&k| system.curved_outputs[recorder.columns[k]]).collect();
     recorder.start(0.0, &y0, mode0);
     let mut solver_options = Options::with_tolerances(s.rtol, s.atol);
     solver_options.max_step = s.max_step;

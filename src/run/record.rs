@@ -102,7 +102,7 @@ pub struct NonFiniteOutput {
     pub mode: u64,
     /// The operation that is not finite there, when it is known without evaluating (a pole
     /// between samples, where the value at the located time is finite but unbounded nearby).
-    pub origin: Option<crate::ir::expr::ExprId>,
+    pub origin: Option<crate::expr::ExprId>,
 }
 
 impl RunRecord {
@@ -267,15 +267,17 @@ impl Default for OnlineSummary {
 }
 
 impl OnlineSummary {
-    /// A value of the solution at `t` (not a sample: it does not enter mean and rms). The
-    /// first of equal extremes keeps its time.
+    /// A value of the solution at `t` (not a sample: it does not enter mean and rms). Of
+    /// equal extremes, the earliest gives the time.
     #[inline]
     pub fn point(&mut self, t: f64, v: f64) {
-        if v > self.max {
+        // A value equal to the extreme counts at the earlier time: the points of a step come
+        // after the samples inside it, and a flat peak's time must not depend on the samples.
+        if v > self.max || (v == self.max && t < self.t_max) {
             self.max = v;
             self.t_max = t;
         }
-        if v < self.min {
+        if v < self.min || (v == self.min && t < self.t_min) {
             self.min = v;
             self.t_min = t;
         }
