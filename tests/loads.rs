@@ -469,3 +469,36 @@ fn poles_that_touch_zero_or_hide_in_min_and_max_are_reported() {
         assert!(record.non_finite.is_empty(), "{output}: {:?}", non_finite_problem(&prepared, &record));
     }
 }
+
+#[test]
+fn each_output_with_a_pole_is_reported_at_its_own_text_whatever_else_is_recorded() {
+    // Both poles are at t = π/2, where sin touches 1: the first output's cuts must not hide
+    // the second's, and the second, which shares `1 - sin(q)` with the first, is pointed at
+    // in its own line.
+    let outputs = "output p3 = 1 / (sin(c.p.q / 1 m)^2 - 2 * sin(c.p.q / 1 m) + 1)
+        output p4 = ln(1 - sin(c.p.q / 1 m))
+        output p5 = tan(sin(c.p.q / 1 m) * 1.5707963267948966)";
+    let text = clock(outputs, "1 Hz", "2 s");
+    let prepared = prepare_text(&text);
+    let params = prepared.lowered.system.default_params();
+    for kind in [BackendKind::Jit, BackendKind::Interpreter] {
+        let record = run(&prepared, kind);
+        for (column, name) in ["p3", "p4", "p5"].iter().enumerate() {
+            let n = record.non_finite.iter().find(|n| n.column == column);
+            let n =
+                n.unwrap_or_else(|| panic!("{kind:?}: `{name}` is not reported: {:?}", record.non_finite));
+            assert!((n.time - std::f64::consts::FRAC_PI_2).abs() < 1e-6, "{name}: at {}", n.time);
+            let (_, span) = stow::run::explain_non_finite(&prepared.lowered.system, &record, &params, n);
+            let at = span.start as usize;
+            let line = format!(
+                "{}{}",
+                text[..at].rsplit('\n').next().unwrap_or_default(),
+                text[at..].split('\n').next().unwrap_or_default()
+            );
+            assert!(
+                line.trim_start().starts_with(&format!("output {name}")),
+                "{name} is pointed at `{line}`"
+            );
+        }
+    }
+}

@@ -552,6 +552,8 @@ impl<B: Backend> Recorder<'_, B> {
         }
         let system = self.system;
         for (j, switch) in system.switches.iter().enumerate() {
+            // The function's size over the step, beside which a zero it touches is nothing.
+            let size = (0..knots.len()).fold(0.0_f64, |m, i| m.max(knots.at(i, j).0.abs()));
             for i in 0..knots.len() - 1 {
                 let (ta, tb) = (knots.times[i], knots.times[i + 1]);
                 let ends = (knots.at(i, j), knots.at(i + 1, j));
@@ -571,7 +573,7 @@ impl<B: Backend> Recorder<'_, B> {
                 if switch.kind == SwitchKind::Pole {
                     // A zero the function touches without changing sign (`1 - sin(x)`): an
                     // extremum whose value is nothing beside the function's size.
-                    let size = points.iter().fold(0.0_f64, |m, p| m.max(p.1.abs()));
+                    let size = points.iter().fold(size, |m, p| m.max(p.1.abs()));
                     for &(t, value) in &points[1..n + 1] {
                         if value.abs() <= TOUCHING_ZERO * size {
                             self.note_pole_on(step, switch, t);
@@ -621,6 +623,17 @@ impl<B: Backend> Recorder<'_, B> {
                 continue;
             }
             let output = self.system.outputs[self.columns[k]].expr;
+            let mut memo = std::collections::HashMap::new();
+            let value =
+                pool.eval_with(output, &mut memo, &mut |node| leaf_value(node, t, y, &u, self.params, mode));
+            if value.is_some_and(|v| !v.is_finite()) {
+                // Not finite by itself here: the operation that made it is found from the state.
+                note_non_finite(&mut self.record.non_finite, k, t, y, &u, mode);
+                if let Some(n) = self.record.non_finite.last_mut() {
+                    n.count = 0;
+                }
+                continue;
+            }
             let reaches = |operation: ExprId, infinity: f64| {
                 let mut memo = std::collections::HashMap::from([(operation, infinity)]);
                 let value = pool
@@ -954,7 +967,18 @@ pub fn explain_non_finite(
     let mut leaf = |node| leaf_value(node, n.time, &n.state, &n.inputs, params, n.mode);
     let origin = n.origin.or_else(|| system.pool.origin_of_non_finite(output.expr, &mut leaf));
     let operation = origin.map(|e| crate::ir::display::operation_name(system.pool.node(e)));
-    let span = origin.map_or(output.span, |e| system.pool.span(e));
+    // Equal subexpressions share one node, whose span is where it was written first: in
+    // another output, maybe. Then the output itself is pointed at.
+    // The output's text: from its name to the end of its value (the value's root node is
+    // its own unless the whole value repeats an earlier one).
+    let root = system.pool.span(output.expr);
+    let end = if root.file == output.span.file && root.start >= output.span.start {
+        root.end
+    } else {
+        output.span.end
+    };
+    let inside = |at: Span| at.file == output.span.file && at.start >= output.span.start && at.end <= end;
+    let span = origin.map(|e| system.pool.span(e)).filter(|&at| inside(at)).unwrap_or(output.span);
     let problem = crate::diag::Problem::NonFiniteOutput {
         output: output.name.clone(),
         count: n.count,
