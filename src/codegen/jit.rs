@@ -172,7 +172,6 @@ impl Jit {
 
     /// Calls `f`, one of the functions that write `n` values and read `u` to `u_len` (the
     /// inputs, or for a rate function the inputs and their slopes), after checking every slice.
-    #[allow(clippy::too_many_arguments)]
     fn call(
         &self,
         f: EvalFn,
