@@ -395,6 +395,39 @@ impl ExprPool {
         }
     }
 
+    /// A bottom-up fold over the DAG: `f(node, operands' values)` for every node under `root`
+    /// once, memoised in `memo` (shared across calls, so later folds reuse earlier ones).
+    /// Iterative, so deep expressions cannot overflow the native stack.
+    pub fn fold<T: Copy>(
+        &self,
+        root: ExprId,
+        memo: &mut HashMap<ExprId, T>,
+        mut f: impl FnMut(Node, &[T]) -> T,
+    ) -> T {
+        let mut stack = vec![(root, false)];
+        while let Some((e, children_done)) = stack.pop() {
+            if memo.contains_key(&e) {
+                continue;
+            }
+            let node = self.node(e);
+            let children: &[ExprId] = &match node {
+                Node::Unary(_, a) => vec![a],
+                Node::Binary(_, a, b) => vec![a, b],
+                Node::Select(c, a, b) => vec![c, a, b],
+                _ => vec![],
+            };
+            if !children_done && !children.is_empty() {
+                stack.push((e, true));
+                stack.extend(children.iter().map(|&c| (c, false)));
+                continue;
+            }
+            let values: Vec<T> = children.iter().map(|c| memo[c]).collect();
+            let v = f(node, &values);
+            memo.insert(e, v);
+        }
+        memo[&root]
+    }
+
     /// Rebuilds an expression with every leaf mapped by `f` (which returns the replacement
     /// node id for a leaf, or `None` to keep it), folding and sharing as it goes.
     pub fn map_leaves(

@@ -36,8 +36,9 @@ fn damages(prepared: &Prepared, record: &RunRecord) -> Vec<f64> {
     results.iter().flat_map(|b| b.cases.iter().map(|c| c.damage)).collect()
 }
 
-/// A 1 kg ball dropped 10 mm onto a 1e9 N/m contact, sampled at `sample`.
-fn ball(sample: &str) -> String {
+/// A 1 kg ball on a 1e9 N/m contact under 1 g: started by `start`, with the rest of the
+/// scenario (outputs, fatigue blocks) and the `simulate` settings given.
+fn ball_with(start: &str, rest: &str, simulate: &str) -> String {
     format!(
         "model ball(total = 1 kg) {{
             particle body {{ mass = total }}
@@ -45,13 +46,22 @@ fn ball(sample: &str) -> String {
         }}
         vehicle ground {{ motion = stationary(g = 9.81 m/s^2) }}
         mount tray on ground {{ at = (0, 0, 0) m; normal = (0, 0, 1) }}
-        cargo b = ball() in tray {{ start = drop(10 mm) }}
-        output force = b.floor.force
-        simulate {{ until = 0.08 s; sample = {sample}; rtol = 1e-8 }}
-        fatigue floor {{
+        cargo b = ball() in tray {{ {start} }}
+        {rest}
+        simulate {{ {simulate} }}"
+    )
+}
+
+/// The ball dropped 10 mm, its contact force and a fatigue block on it, sampled at `sample`.
+fn ball(sample: &str) -> String {
+    ball_with(
+        "start = drop(10 mm)",
+        "output force = b.floor.force
+        fatigue floor {
             method = pseudo_damage(m = 3)
             stress = 1 kPa/N * b.floor.force
-        }}"
+        }",
+        &format!("until = 0.08 s; sample = {sample}; rtol = 1e-8"),
     )
 }
 
@@ -236,20 +246,10 @@ fn a_rebounding_sand_bag_on_a_flexible_shelf_has_the_same_impacts_at_every_toler
     }
 }
 
-/// A ball of 1 kg dropped or thrown in free flight, with extra outputs, sampled at `sample`
-/// (at 1 Hz, the only sample is the first).
+/// The ball dropped or thrown in free flight for 0.1 s, with extra outputs, sampled at
+/// `sample` (at 1 Hz, the only sample is the first).
 fn flight(start: &str, outputs: &str, sample: &str) -> String {
-    format!(
-        "model ball(total = 1 kg) {{
-            particle body {{ mass = total }}
-            contact floor: body on shelf {{ stiffness = 1e9 N/m }}
-        }}
-        vehicle ground {{ motion = stationary(g = 9.81 m/s^2) }}
-        mount tray on ground {{ at = (0, 0, 0) m; normal = (0, 0, 1) }}
-        cargo b = ball() in tray {{ {start} }}
-        {outputs}
-        simulate {{ until = 0.1 s; sample = {sample}; rtol = 1e-8 }}"
-    )
+    ball_with(start, outputs, &format!("until = 0.1 s; sample = {sample}; rtol = 1e-8"))
 }
 
 #[test]

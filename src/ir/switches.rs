@@ -144,60 +144,41 @@ impl Degree {
     }
 
     /// The degree of `e` in the states, inputs and time ([`NOT_POLYNOMIAL`] if it is none).
-    /// Iterative, as every walk of the DAG.
     fn of(&mut self, pool: &ExprPool, root: ExprId) -> u32 {
-        let mut stack = vec![(root, false)];
-        while let Some((e, children_done)) = stack.pop() {
-            if self.memo.contains_key(&e) {
-                continue;
-            }
-            let node = pool.node(e);
-            let children: &[ExprId] = &match node {
-                Node::Unary(_, a) => vec![a],
-                Node::Binary(_, a, b) => vec![a, b],
-                Node::Select(_, a, b) => vec![a, b],
-                _ => vec![],
-            };
-            if !children_done && !children.is_empty() {
-                stack.push((e, true));
-                stack.extend(children.iter().map(|&c| (c, false)));
-                continue;
-            }
-            let d = |c: ExprId| self.memo[&c];
-            let constant = |c: ExprId| self.memo[&c] == 0;
-            let degree = match node {
+        pool.fold(root, &mut self.memo, |node, d| {
+            let constant = |i: usize| d[i] == 0;
+            match node {
                 Node::Const(_) | Node::Param(_) | Node::Mode(_) | Node::Signal(_) => 0,
                 Node::State(_) | Node::Input(_) | Node::Time => 1,
-                Node::Unary(Func1::Neg | Func1::Abs, a) => d(a),
+                Node::Unary(Func1::Neg | Func1::Abs, _) => d[0],
                 Node::Unary(Func1::Not, _) => 0,
-                Node::Unary(_, a) => {
-                    if constant(a) {
+                Node::Unary(..) => {
+                    if constant(0) {
                         0
                     } else {
                         NOT_POLYNOMIAL
                     }
                 }
-                Node::Binary(Func2::Add | Func2::Sub | Func2::Min | Func2::Max, a, b) => d(a).max(d(b)),
-                Node::Binary(Func2::Mul, a, b) => d(a).saturating_add(d(b)),
-                Node::Binary(Func2::Div, a, b) => {
-                    if constant(b) {
-                        d(a)
+                Node::Binary(Func2::Add | Func2::Sub | Func2::Min | Func2::Max, _, _) => d[0].max(d[1]),
+                Node::Binary(Func2::Mul, _, _) => d[0].saturating_add(d[1]),
+                Node::Binary(Func2::Div, _, _) => {
+                    if constant(1) {
+                        d[0]
                     } else {
                         NOT_POLYNOMIAL
                     }
                 }
-                Node::Binary(Func2::Pow, a, b) => match pool.as_const(b) {
-                    Some(x) if x >= 0.0 && x.fract() == 0.0 && x <= 64.0 => d(a).saturating_mul(x as u32),
-                    _ if constant(a) && constant(b) => 0,
+                Node::Binary(Func2::Pow, _, b) => match pool.as_const(b) {
+                    Some(x) if x >= 0.0 && x.fract() == 0.0 && x <= 64.0 => d[0].saturating_mul(x as u32),
+                    _ if constant(0) && constant(1) => 0,
                     _ => NOT_POLYNOMIAL,
                 },
                 // Piecewise constant: their changes are the branches' switching functions.
                 Node::Binary(Func2::Lt | Func2::Le | Func2::Eq | Func2::Ne, _, _) => 0,
-                Node::Select(_, a, b) => d(a).max(d(b)),
-            };
-            self.memo.insert(e, degree);
-        }
-        self.memo[&root]
+                // The branches (operands 1 and 2; the condition is operand 0).
+                Node::Select(..) => d[1].max(d[2]),
+            }
+        })
     }
 }
 
@@ -227,21 +208,17 @@ fn zero_factors(pool: &ExprPool, e: ExprId) -> Vec<ExprId> {
 }
 
 /// Whether expressions change inside a step (depend on a state, an input or the time),
-/// memoised.
+/// memoised per node, so that a walk never revisits what an earlier one saw.
 #[derive(Default)]
 struct Varies {
     memo: HashMap<ExprId, bool>,
 }
 
 impl Varies {
-    fn of(&mut self, pool: &ExprPool, e: ExprId) -> bool {
-        if let Some(&v) = self.memo.get(&e) {
-            return v;
-        }
-        let v =
-            !pool.depends_only_on(e, |leaf| matches!(leaf, Node::Param(_) | Node::Mode(_) | Node::Signal(_)));
-        self.memo.insert(e, v);
-        v
+    fn of(&mut self, pool: &ExprPool, root: ExprId) -> bool {
+        pool.fold(root, &mut self.memo, |node, operands| {
+            matches!(node, Node::State(_) | Node::Input(_) | Node::Time) || operands.iter().any(|&v| v)
+        })
     }
 }
 
