@@ -167,11 +167,13 @@ fn a_normal_of_huge_components_is_normalised_without_overflow() {
 fn a_negative_nan_or_whole_strain_amplitude_is_an_error_not_a_life() {
     let dir = crate_root();
     // 1 and more is 100 % strain: a percentage or a microstrain given as a fraction.
-    for amplitude in ["-0.002", "NaN", "inf", "1", "2000"] {
+    for amplitude in ["-0.002", "NaN", "inf", "1", "2000", "1e300"] {
         let o =
             stow(&["material", "steel_uml(uts = 300 MPa)", &format!("--strain-amplitude={amplitude}")], &dir);
         assert_eq!(o.status.code(), Some(2), "{amplitude}: {}", stdout(&o));
         assert!(stderr(&o).contains("a strain amplitude is a fraction"), "{}", stderr(&o));
+        // The value as the language writes numbers, not 301 digits.
+        assert!(stderr(&o).len() < 200, "{}", stderr(&o));
     }
 }
 

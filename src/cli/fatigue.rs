@@ -315,7 +315,8 @@ pub fn material(
         && !(0.0..1.0).contains(&ea)
     {
         eprintln!(
-            "error: `--strain-amplitude {ea}`: a strain amplitude is a fraction from 0 to below 1 (0.002 is 0.2 %, or 2000 µε)"
+            "error: `--strain-amplitude {}`: a strain amplitude is a fraction from 0 to below 1 (0.002 is 0.2 %, or 2000 µε)",
+            crate::diag::number(ea)
         );
         return EXIT_USAGE;
     }
