@@ -17,6 +17,7 @@ use stow::diag::SourceMap;
 use stow::ir::system::System;
 use stow::ir::{Backend, Interpreter, Lowered};
 use stow::sema::{self, MemoryLoader, Purpose};
+use stow::solve::Mode;
 
 const STOWAGE_BOX: &str = include_str!("../models/stowage_box.stow");
 const SAND_COLUMN: &str = include_str!("../models/sand_column.stow");
@@ -82,14 +83,15 @@ fn rhs(c: &mut Criterion) {
     let y = [-0.0135, 0.02, -0.0017, -0.05];
     let u = [0.8, -0.3, 9.6, 0.05, 0.12, -0.02, 0.6, -0.4, 0.1];
     let p: [f64; 8] = sys.default_params().try_into().expect("the stowage box has eight parameters");
-    let mode = 1;
+    let bits = 1;
+    let mode = Mode::from_bits(bits);
 
     // The three compute the same equations (to rounding: the hand-written one is free to
     // order its operations as it reads best).
     let (mut a, mut b, mut h) = ([0.0; 4], [0.0; 4], [0.0; 4]);
-    jit.rhs(0.0, &y, &u, &p, mode, &mut a);
-    interp.rhs(0.0, &y, &u, &p, mode, &mut b);
-    hand_written_rhs(&y, &u, &p, mode, &mut h);
+    jit.rhs(0.0, &y, &u, &p, &mode, &mut a);
+    interp.rhs(0.0, &y, &u, &p, &mode, &mut b);
+    hand_written_rhs(&y, &u, &p, bits, &mut h);
     assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "JIT and interpreter");
     for (x, want) in a.iter().zip(h) {
         assert!((x - want).abs() <= 1e-12 * want.abs().max(1.0), "JIT {a:?}, by hand {h:?}");
@@ -99,7 +101,7 @@ fn rhs(c: &mut Criterion) {
     let mut dydt = [0.0; 4];
     group.bench_function("jit", |bench| {
         bench.iter(|| {
-            jit.rhs(black_box(0.0), black_box(&y), black_box(&u), black_box(&p), black_box(mode), &mut dydt);
+            jit.rhs(black_box(0.0), black_box(&y), black_box(&u), black_box(&p), black_box(&mode), &mut dydt);
             black_box(&dydt);
         })
     });
@@ -110,7 +112,7 @@ fn rhs(c: &mut Criterion) {
                 black_box(&y),
                 black_box(&u),
                 black_box(&p),
-                black_box(mode),
+                black_box(&mode),
                 &mut dydt,
             );
             black_box(&dydt);
@@ -119,7 +121,7 @@ fn rhs(c: &mut Criterion) {
     let mut dydt4 = [0.0; 4];
     group.bench_function("hand_written", |bench| {
         bench.iter(|| {
-            hand_written_rhs(black_box(&y), black_box(&u), black_box(&p), black_box(mode), &mut dydt4);
+            hand_written_rhs(black_box(&y), black_box(&u), black_box(&p), black_box(bits), &mut dydt4);
             black_box(&dydt4);
         })
     });
@@ -138,13 +140,27 @@ fn rhs(c: &mut Criterion) {
     let mut group = c.benchmark_group("rhs_column_1000");
     group.bench_function("jit", |bench| {
         bench.iter(|| {
-            jit.rhs(0.0, black_box(&y), black_box(&u), black_box(&p), black_box(1), &mut dydt);
+            jit.rhs(
+                0.0,
+                black_box(&y),
+                black_box(&u),
+                black_box(&p),
+                &Mode::from_bits(black_box(1)),
+                &mut dydt,
+            );
             black_box(&dydt);
         })
     });
     group.bench_function("interpreter", |bench| {
         bench.iter(|| {
-            interp.rhs(0.0, black_box(&y), black_box(&u), black_box(&p), black_box(1), &mut dydt);
+            interp.rhs(
+                0.0,
+                black_box(&y),
+                black_box(&u),
+                black_box(&p),
+                &Mode::from_bits(black_box(1)),
+                &mut dydt,
+            );
             black_box(&dydt);
         })
     });

@@ -21,7 +21,7 @@ struct ForceRecorder<'a> {
 
 impl stow::solve::Observer for ForceRecorder<'_> {
     #[inline]
-    fn sample(&mut self, _t: f64, y: &[f64], mode: Mode) {
+    fn sample(&mut self, _t: f64, y: &[f64], mode: &Mode) {
         self.forces.push(self.bag.contact_force(y, mode));
     }
 }
@@ -33,7 +33,7 @@ fn drop_test(c: &mut Criterion) {
         t_start: 0.0,
         t_end: 1.5,
         y_start: &y_start,
-        mode_start: 0,
+        mode_start: Mode::from_bits(0),
         breakpoints: &[],
         grid: Grid::Uniform { start: 0.0, step: 1e-3, count: 1501 },
     };

@@ -22,9 +22,9 @@ pub fn compile(
     purpose: Purpose,
     overrides: &[Override],
 ) -> (Option<Lowered>, Diagnostics) {
-    let (checked, mut diags) = sema::check(path, loader, sources, purpose, overrides);
+    let (checked, diags) = sema::check(path, loader, sources, purpose, overrides);
     let lowered = match checked {
-        Some(Checked::Scenario(s)) => ir::lower(*s, &mut diags),
+        Some(Checked::Scenario(s)) => Some(ir::lower(*s)),
         Some(Checked::Library) | None => None,
     };
     (lowered, diags)

@@ -49,9 +49,6 @@ fn exercised_codes() -> BTreeSet<String> {
             codes.extend(run.outcome.codes().into_iter().map(String::from));
         }
     }
-    for outcome in crate::run::run_outcomes_beyond_fixtures() {
-        codes.extend(outcome.codes().into_iter().map(String::from));
-    }
     for stage in ["parse/err", "check/err", "check/ok"] {
         let folder = fixtures.join(stage);
         for file in stow_files(&folder) {

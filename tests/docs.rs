@@ -141,7 +141,6 @@ fn the_limits_are_the_implementations() {
 fn messages_shown_without_an_example_are_produced() {
     let doc = language_md();
     let mut outcomes = crate::check::outcomes_beyond_fixtures();
-    outcomes.extend(crate::run::run_outcomes_beyond_fixtures());
     for stage in ["run/err", "run/ok"] {
         let folder = crate::support::crate_root().join("tests/fixtures").join(stage);
         for file in crate::support::stow_files(&folder) {

@@ -102,8 +102,9 @@ fn run_ok() {
     });
 }
 
-/// A scenario of 33 cargos with two contacts each: one more contact than there are mode bits.
-fn too_many_contacts() -> String {
+/// A scenario of 33 cargos with two contacts each: 66 contacts, more than one 64-bit word of
+/// mode bits.
+fn sixty_six_contacts() -> String {
     let mut text = String::from(
         "model pair(m = 1 kg) {
     particle a { mass = m }
@@ -115,6 +116,8 @@ fn too_many_contacts() -> String {
 vehicle ground { motion = stationary }
 mount box on ground { at = (0, 0, 0) m }
 simulate { until = 1 s }
+output first = c0.left.force
+output last = c32.right.force
 ",
     );
     for i in 0..33 {
@@ -123,16 +126,18 @@ simulate { until = 1 s }
     text
 }
 
-/// The run outcomes that need generated input rather than a fixture file.
-pub fn run_outcomes_beyond_fixtures() -> Vec<Outcome> {
-    let mut loader = MemoryLoader::new().with("many.stow", too_many_contacts());
-    vec![run_with(&mut loader, Path::new("many.stow"), BackendKind::Interpreter).outcome]
-}
-
+/// Settled, every pair stays at rest on both contacts, the last contact (bit 65, in the mode's
+/// second word) as much as the first: each carries its particle's weight, 1 kg × 9.80665 m/s².
 #[test]
-fn sixty_five_contacts_are_one_too_many() {
-    let outcome = run_outcomes_beyond_fixtures().remove(0);
-    assert_eq!(outcome.codes(), vec!["E0413"], "{}", outcome.rendered());
+fn sixty_six_contacts_settle_on_both_backends() {
+    for backend in [BackendKind::Interpreter, BackendKind::Jit] {
+        let mut loader = MemoryLoader::new().with("many.stow", sixty_six_contacts());
+        let run = run_with(&mut loader, Path::new("many.stow"), backend);
+        assert_eq!(run.outcome.errors(), 0, "{}", run.outcome.rendered());
+        let weight = round(9.80665);
+        let want = format!("t_end 1 s, 0 events\nfirst: max {weight}\nlast: max {weight}\n");
+        assert_eq!(run.summary.as_deref(), Some(want.as_str()), "{backend:?}");
+    }
 }
 
 /// Every run diagnostic carries a location in the model (never a bare message).

@@ -175,9 +175,9 @@ fn warning_note(n: usize) -> String {
 fn emit_lowered(cx: &Context, file: &Path, clif: bool) -> u8 {
     let mut loader = FsLoader::new(cx.stdlib.clone());
     let mut sources = SourceMap::new();
-    let (checked, mut diags) = sema::check(file, &mut loader, &mut sources, Purpose::Check, &[]);
+    let (checked, diags) = sema::check(file, &mut loader, &mut sources, Purpose::Check, &[]);
     let lowered = match checked {
-        Some(Checked::Scenario(s)) => crate::ir::lower(*s, &mut diags),
+        Some(Checked::Scenario(s)) => Some(crate::ir::lower(*s)),
         Some(Checked::Library) => {
             print_diagnostics(cx, &sources, &diags.into_vec());
             eprintln!(

@@ -8,7 +8,7 @@ use super::module::{SystemModule, plan};
 use crate::ir::system::System;
 
 /// The cranelift IR of every native function of the system (`rhs`, `guards`, each
-/// `touchdown_<k>`, `outputs`), each headed by a `; name` comment, after a comment naming
+/// `reset_<guard>_<arm>`, `outputs`, ...), each headed by a `; name` comment, after a comment naming
 /// the imported runtime functions.
 pub fn clif_text(system: &System) -> Result<String, JitError> {
     let plans = plan(system);

@@ -15,26 +15,25 @@ use super::error::JitError;
 use super::module::{RATE_FUNCTIONS, SystemModule, plan};
 use crate::ir::backend::Backend;
 use crate::ir::system::System;
+use crate::solve::Mode;
 
-/// `rhs`, `guards`, `outputs` and the rate functions: `(t, y, u, p, mode, out)`.
-type EvalFn = unsafe extern "C" fn(f64, *const f64, *const f64, *const f64, u64, *mut f64);
-
-/// A touchdown: `(t, y, u, p, mode) -> stays_in_contact`.
-type TouchdownFn = unsafe extern "C" fn(f64, *mut f64, *const f64, *const f64, u64) -> u32;
+/// Every function of a system: `(t, y, u, p, mode words, out)`; only a reset writes `y`.
+type NativeFn = unsafe extern "C" fn(f64, *mut f64, *const f64, *const f64, *const u64, *mut f64);
 
 /// The native code of one system, with what its functions need of their arguments.
 struct NativeCode {
     /// Owns the executable memory. Only [`Drop`] touches it; the mutex is there because the
     /// module is `Send` but not `Sync`, and a shared [`Arc`] needs its contents `Sync`.
     module: Mutex<Option<JITModule>>,
-    rhs: EvalFn,
-    guards: EvalFn,
-    touchdowns: Vec<TouchdownFn>,
-    outputs: EvalFn,
-    switches: EvalFn,
-    output_rates: EvalFn,
-    guard_rates: EvalFn,
-    switch_rates: EvalFn,
+    rhs: NativeFn,
+    guards: NativeFn,
+    /// Per guard, per arm: the reset and the mode bits it writes, in order.
+    resets: Vec<Vec<(NativeFn, Vec<u32>)>>,
+    outputs: NativeFn,
+    switches: NativeFn,
+    output_rates: NativeFn,
+    guard_rates: NativeFn,
+    switch_rates: NativeFn,
     /// The least length of `u` for the rate functions: the inputs and their slopes.
     rates_u_len: usize,
     /// The system's number of states (and of derivatives `rhs` writes).
@@ -44,6 +43,8 @@ struct NativeCode {
     y_len: usize,
     u_len: usize,
     p_len: usize,
+    /// The least number of words of a mode.
+    mode_words: usize,
     n_guards: usize,
     n_outputs: usize,
     n_switches: usize,
@@ -82,7 +83,7 @@ impl std::fmt::Debug for Jit {
 }
 
 impl Jit {
-    /// Compiles the system's right-hand side, guards, touchdowns and outputs to native code.
+    /// Compiles the system's right-hand side, guards, resets and outputs to native code.
     pub fn compile(system: &System) -> Result<Jit, JitError> {
         let plans = plan(system);
         let mut module = SystemModule::new(system)?;
@@ -111,30 +112,38 @@ impl Jit {
         let extent = others.iter().fold(Default::default(), |a: super::translate::Extent, &b| a.max(b));
         let rates_extent = rates.iter().fold(extent, |a, &b| a.max(b));
 
-        let eval = |index: usize| -> EvalFn {
+        let function = |index: usize| -> NativeFn {
             let address = module.get_finalized_function(ids[index]);
-            // SAFETY: `plan` puts `rhs`, `guards` and `outputs` at these indices, and
-            // `SystemModule::signature` declares them with exactly `EvalFn`'s parameters in
-            // the host's default calling convention, which is the C ABI.
-            unsafe { std::mem::transmute::<*const u8, EvalFn>(address) }
+            // SAFETY: `SystemModule::signature` declares every function of the plan with
+            // exactly `NativeFn`'s parameters in the host's default calling convention, which
+            // is the C ABI.
+            unsafe { std::mem::transmute::<*const u8, NativeFn>(address) }
         };
         let n_guards = system.guards.len();
-        let (rhs, guards, outputs, switches) = (eval(0), eval(1), eval(2 + n_guards), eval(3 + n_guards));
-        let (output_rates, guard_rates, switch_rates) =
-            (eval(4 + n_guards), eval(5 + n_guards), eval(6 + n_guards));
-        let touchdowns = (0..n_guards)
-            .map(|k| {
-                let address = module.get_finalized_function(ids[2 + k]);
-                // SAFETY: as above, for the touchdowns between `guards` and `outputs`, declared
-                // with `TouchdownFn`'s parameters and its `u32` result.
-                unsafe { std::mem::transmute::<*const u8, TouchdownFn>(address) }
+        let (rhs, guards) = (function(0), function(1));
+        // The resets follow `guards`, guard by guard and arm by arm, as `plan` puts them.
+        let mut next = 2;
+        let resets = system
+            .guards
+            .iter()
+            .map(|g| {
+                g.arms
+                    .iter()
+                    .map(|arm| {
+                        next += 1;
+                        (function(next - 1), arm.reset.modes.iter().map(|&(bit, _)| bit).collect())
+                    })
+                    .collect()
             })
             .collect();
+        let (outputs, switches) = (function(next), function(next + 1));
+        let (output_rates, guard_rates, switch_rates) =
+            (function(next + 2), function(next + 3), function(next + 4));
         let code = NativeCode {
             module: Mutex::new(Some(module)),
             rhs,
             guards,
-            touchdowns,
+            resets,
             outputs,
             switches,
             output_rates,
@@ -145,6 +154,7 @@ impl Jit {
             y_len: extent.states.max(system.n_states()),
             u_len: extent.inputs.max(system.inputs.len()),
             p_len: extent.params.max(system.params.len()),
+            mode_words: rates_extent.mode_words,
             n_guards,
             n_outputs: system.outputs.len(),
             n_switches: system.switches.len(),
@@ -152,7 +162,7 @@ impl Jit {
         Ok(Jit { code: Arc::new(code) })
     }
 
-    /// The number of guards (and touchdowns).
+    /// The number of guards.
     pub fn n_guards(&self) -> usize {
         self.code.n_guards
     }
@@ -163,8 +173,10 @@ impl Jit {
     }
 
     /// Checks the argument slices every function reads.
-    fn check(&self, y: usize, u: &[f64], p: &[f64]) {
+    fn check(&self, y: usize, u: &[f64], p: &[f64], mode: &Mode) {
         let c = &self.code;
+        let words = mode.words().len();
+        assert!(words >= c.mode_words, "the JIT needs {} mode words, got {words}", c.mode_words);
         assert!(y >= c.y_len, "the JIT needs {} states, got {y}", c.y_len);
         assert!(u.len() >= c.u_len, "the JIT needs {} inputs, got {}", c.u_len, u.len());
         assert!(p.len() >= c.p_len, "the JIT needs {} parameters, got {}", c.p_len, p.len());
@@ -174,21 +186,25 @@ impl Jit {
     /// inputs, or for a rate function the inputs and their slopes), after checking every slice.
     fn call(
         &self,
-        f: EvalFn,
+        f: NativeFn,
         (n, what): (usize, &str),
         u_len: usize,
-        args: (f64, &[f64], &[f64], &[f64], u64),
+        args: (f64, &[f64], &[f64], &[f64], &Mode),
         out: &mut [f64],
     ) {
         let (t, y, u, p, mode) = args;
-        self.check(y.len(), u, p);
+        self.check(y.len(), u, p, mode);
         assert!(u.len() >= u_len, "the JIT needs {u_len} inputs (and slopes), got {}", u.len());
         assert!(out.len() >= n, "the JIT writes {n} {what}");
-        // SAFETY: every function reads no more than `y[..y_len]`, `u[..u_len]` and `p[..p_len]`
-        // (the extents `SystemModule` recorded; a rate function's `u` extent is `rates_u_len`)
-        // and writes `out[..n]`, all checked above; `out` is a distinct `&mut` slice, so it
-        // overlaps none of the inputs.
-        unsafe { f(t, y.as_ptr(), u.as_ptr(), p.as_ptr(), mode, out.as_mut_ptr()) }
+        // SAFETY: every function reads no more than `y[..y_len]`, `u[..u_len]`, `p[..p_len]`
+        // and `mode.words()[..mode_words]` (the extents `SystemModule` recorded; a rate
+        // function's `u` extent is `rates_u_len`) and writes `out[..n]`, all checked above;
+        // `out` is a distinct `&mut` slice, so it overlaps none of the inputs. A function that
+        // is not a reset never writes through its `y` pointer, so casting a shared slice's
+        // pointer to `*mut` is sound.
+        unsafe {
+            f(t, y.as_ptr().cast_mut(), u.as_ptr(), p.as_ptr(), mode.words().as_ptr(), out.as_mut_ptr())
+        }
     }
 }
 
@@ -196,46 +212,69 @@ impl Jit {
 /// channels, `p` its parameters, and the output slice the number of values written (states,
 /// guards or outputs). A shorter slice panics, as indexing it would in the interpreter.
 impl Backend for Jit {
-    fn rhs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, dydt: &mut [f64]) {
+    fn rhs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, dydt: &mut [f64]) {
         let c = &self.code;
         self.call(c.rhs, (c.n_states, "derivatives"), c.u_len, (t, y, u, p, mode), dydt);
     }
 
-    fn guards(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, g: &mut [f64]) {
+    fn guards(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, g: &mut [f64]) {
         let c = &self.code;
         self.call(c.guards, (c.n_guards, "guards"), c.u_len, (t, y, u, p, mode), g);
     }
 
-    fn touchdown(&mut self, guard: usize, t: f64, y: &mut [f64], u: &[f64], p: &[f64], mode: u64) -> bool {
-        self.check(y.len(), u, p);
-        let touchdown = self.code.touchdowns[guard];
-        // SAFETY: a touchdown reads and writes no more than `y[..y_len]` (the extent covers
-        // every state it resets) and reads `u[..u_len]`, `p[..p_len]`, all checked above; `y` is a
-        // `&mut` slice, so it overlaps neither `u` nor `p`.
-        unsafe { touchdown(t, y.as_mut_ptr(), u.as_ptr(), p.as_ptr(), mode) != 0 }
+    fn reset(
+        &mut self,
+        guard: usize,
+        arm: usize,
+        t: f64,
+        y: &mut [f64],
+        u: &[f64],
+        p: &[f64],
+        mode: &Mode,
+    ) -> Mode {
+        self.check(y.len(), u, p, mode);
+        let (reset, bits) = &self.code.resets[guard][arm];
+        let mut values = [0.0; 4];
+        let mut wide = Vec::new();
+        let out: &mut [f64] = if bits.len() <= values.len() {
+            &mut values
+        } else {
+            wide.resize(bits.len(), 0.0);
+            &mut wide
+        };
+        // SAFETY: a reset reads and writes no more than `y[..y_len]` (the extent covers every
+        // state it jumps), reads `u[..u_len]`, `p[..p_len]` and `mode.words()[..mode_words]`,
+        // all checked above, and writes `out[..bits.len()]`, which `out` holds; `y` and `out`
+        // are `&mut` slices, so they overlap nothing else.
+        unsafe { reset(t, y.as_mut_ptr(), u.as_ptr(), p.as_ptr(), mode.words().as_ptr(), out.as_mut_ptr()) };
+        let mut after = mode.clone();
+        for (&bit, &v) in bits.iter().zip(out.iter()) {
+            after.set(bit, v != 0.0);
+        }
+        after
     }
 
-    fn outputs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+    fn outputs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]) {
         let c = &self.code;
         self.call(c.outputs, (c.n_outputs, "outputs"), c.u_len, (t, y, u, p, mode), out);
     }
 
-    fn output_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+    fn output_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]) {
         let c = &self.code;
         self.call(c.output_rates, (c.n_outputs, "output rates"), c.rates_u_len, (t, y, u, p, mode), out);
     }
 
-    fn guard_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+    fn guard_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]) {
         let c = &self.code;
         self.call(c.guard_rates, (c.n_guards, "guard rates"), c.rates_u_len, (t, y, u, p, mode), out);
     }
 
-    fn switches(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+    fn switches(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]) {
         let c = &self.code;
         self.call(c.switches, (c.n_switches, "switching functions"), c.u_len, (t, y, u, p, mode), out);
     }
 
-    fn switch_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+    fn switch_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]) {
         let c = &self.code;
         self.call(c.switch_rates, (c.n_switches, "switching rates"), c.rates_u_len, (t, y, u, p, mode), out);
     }

@@ -1,25 +1,21 @@
 //! The cranelift module of one system: which native functions a system has, their
 //! signatures, the imported runtime functions, and how each function's body is built.
 //!
-//! A system has, in this order: `rhs` (every `dy/dt`), `guards` (every gap), one
-//! `touchdown_<k>` per guard, and `outputs`. The three evaluating ones share one signature,
+//! A system has, in this order: `rhs` (every `dy/dt`), `guards` (every guard function), one
+//! `reset_<g>_<a>` per arm of each guard, `outputs`, `switches` and the rate functions. They
+//! share one signature,
 //!
 //! ```text
-//! extern "C" fn(t: f64, y: *const f64, u: *const f64, p: *const f64, mode: u64, out: *mut f64)
+//! extern "C" fn(t: f64, y: *mut f64, u: *const f64, p: *const f64, mode: *const u64, out: *mut f64)
 //! ```
 //!
-//! writing their values to `out` in the system's order; a touchdown is
-//!
-//! ```text
-//! extern "C" fn(t: f64, y: *mut f64, u: *const f64, p: *const f64, mode: u64) -> u32
-//! ```
-//!
-//! which evaluates every reset on the state before the impact, writes them into `y`, and then
-//! evaluates `stays_in_contact` on the new `y` (as the interpreter does), returning 1 if it is
-//! non-zero. This file builds and links; it does not call the code (`codegen::jit` does).
+//! (`mode` the mode's words, bit `k` in word `k / 64`). The evaluating ones write their
+//! values to `out` in the system's order and only read `y`; a reset evaluates its jumps on the
+//! state before the event, writes them into `y`, and then evaluates its mode bits on the new
+//! `y` (as the interpreter does), writing them to `out`. This file builds and links; it does
+//! not call the code (`codegen::jit` does).
 
 use cranelift_codegen::Context;
-use cranelift_codegen::ir::condcodes::FloatCC;
 use cranelift_codegen::ir::{AbiParam, InstBuilder, Signature, UserFuncName, types};
 use cranelift_codegen::settings::{self, Configurable};
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
@@ -37,20 +33,20 @@ use crate::ir::system::System;
 pub(super) enum Body {
     /// Evaluates the expressions and writes them to `out`, in order.
     Values(Vec<ExprId>),
-    /// Evaluates the resets `(state, value)`, writes them into `y`, then returns whether
-    /// `stays` is non-zero on the new `y`.
-    Touchdown {
-        /// The assignments of the impact.
-        resets: Vec<(u32, ExprId)>,
-        /// Whether the bodies stay in contact.
-        stays: ExprId,
+    /// Evaluates the jumps `(state, value)`, writes them into `y`, then evaluates the mode
+    /// bits on the new `y` and writes them to `out`, in order.
+    Reset {
+        /// The state jumps.
+        jumps: Vec<(u32, ExprId)>,
+        /// The mode bits' values.
+        modes: Vec<ExprId>,
     },
 }
 
 /// One native function of a system.
 #[derive(Debug, Clone)]
 pub(super) struct FunctionPlan {
-    /// Its symbol name in the module: `rhs`, `guards`, `touchdown_0`, `outputs`.
+    /// Its symbol name in the module: `rhs`, `guards`, `reset_0_1`, `outputs`.
     pub(super) name: String,
     /// What it computes.
     pub(super) body: Body,
@@ -61,17 +57,21 @@ pub(super) struct FunctionPlan {
 pub(super) const RATE_FUNCTIONS: usize = 3;
 
 /// The functions of a system, in the order the module declares them: `rhs`, `guards`, one
-/// touchdown per guard, `outputs`, `switches`, then the [`RATE_FUNCTIONS`].
+/// reset per arm of each guard (guard by guard), `outputs`, `switches`, then the
+/// [`RATE_FUNCTIONS`].
 pub(super) fn plan(system: &System) -> Vec<FunctionPlan> {
     let mut plans = Vec::with_capacity(system.guards.len() + 3);
     plans.push(FunctionPlan { name: "rhs".into(), body: Body::Values(system.rhs.clone()) });
-    let gaps = system.guards.iter().map(|g| g.gap).collect();
-    plans.push(FunctionPlan { name: "guards".into(), body: Body::Values(gaps) });
+    let functions = system.guards.iter().map(|g| g.function).collect();
+    plans.push(FunctionPlan { name: "guards".into(), body: Body::Values(functions) });
     for (k, g) in system.guards.iter().enumerate() {
-        plans.push(FunctionPlan {
-            name: format!("touchdown_{k}"),
-            body: Body::Touchdown { resets: g.touchdown.clone(), stays: g.stays_in_contact },
-        });
+        for (a, arm) in g.arms.iter().enumerate() {
+            let modes = arm.reset.modes.iter().map(|&(_, e)| e).collect();
+            plans.push(FunctionPlan {
+                name: format!("reset_{k}_{a}"),
+                body: Body::Reset { jumps: arm.reset.jumps.clone(), modes },
+            });
+        }
     }
     let outputs = system.outputs.iter().map(|o| o.expr).collect();
     plans.push(FunctionPlan { name: "outputs".into(), body: Body::Values(outputs) });
@@ -154,7 +154,7 @@ impl<'s> SystemModule<'s> {
 
     /// Declares a function of the system (its body comes later, with [`Self::define`]).
     pub(super) fn declare(&mut self, plan: &FunctionPlan) -> Result<FuncId, JitError> {
-        let signature = self.signature(&plan.body);
+        let signature = self.signature();
         self.module
             .declare_function(&plan.name, Linkage::Local, &signature)
             .map_err(|e| module_error(&plan.name, e))
@@ -163,21 +163,20 @@ impl<'s> SystemModule<'s> {
     /// Builds the body of a declared function into the module's context (not yet compiled).
     pub(super) fn build(&mut self, plan: &FunctionPlan, id: FuncId) -> Extent {
         let target = self.module.target_config();
-        self.context.func.signature = self.signature(&plan.body);
+        self.context.func.signature = self.signature();
         self.context.func.name = UserFuncName::user(0, id.as_u32());
         let mut builder = FunctionBuilder::new(&mut self.context.func, &mut self.builder_context);
         let block = builder.create_block();
         builder.append_block_params_for_function_params(block);
         builder.switch_to_block(block);
         builder.seal_block(block);
-        // `signature` gives every function these five parameters first, and an evaluating
-        // function its `out` pointer sixth.
+        // `signature` gives every function these six parameters.
         let params = builder.block_params(block).to_vec();
         let args = Arguments { t: params[0], y: params[1], u: params[2], p: params[3], mode: params[4] };
         self.memo.clear();
         let runtime =
             RuntimeImports { module: &mut self.module, ids: &self.runtime, refs: [None; Runtime::ALL.len()] };
-        let writes_states = matches!(plan.body, Body::Touchdown { .. });
+        let writes_states = matches!(plan.body, Body::Reset { .. });
         let mut tr = FunctionTranslator::new(
             builder,
             &self.system.pool,
@@ -187,35 +186,34 @@ impl<'s> SystemModule<'s> {
             runtime,
             writes_states,
         );
+        let out = params[5];
         match &plan.body {
             Body::Values(roots) => {
-                let out = params[5];
                 for (i, &root) in roots.iter().enumerate() {
                     // Stored as soon as computed, so long functions keep few values live.
                     let v = tr.translate(root);
                     tr.store(v, out, i);
                 }
-                tr.builder.ins().return_(&[]);
             }
-            Body::Touchdown { resets, stays } => {
-                // Every new value is computed from the state before the impact, then all are
+            Body::Reset { jumps, modes } => {
+                // Every new value is computed from the state before the event, then all are
                 // written, in order (a later assignment to the same state wins).
-                let values: Vec<_> = resets.iter().map(|&(_, e)| tr.translate(e)).collect();
-                for (&(state, _), &v) in resets.iter().zip(&values) {
+                let values: Vec<_> = jumps.iter().map(|&(_, e)| tr.translate(e)).collect();
+                for (&(state, _), &v) in jumps.iter().zip(&values) {
                     tr.store(v, args.y, state as usize);
                 }
-                // `stays_in_contact` reads the new `y`: nothing computed before is reused.
+                // The mode bits read the new `y`: nothing computed before is reused.
                 tr.forget_values();
-                let stays = tr.translate(*stays);
-                let zero = tr.builder.ins().f64const(0.0);
-                let truth = tr.builder.ins().fcmp(FloatCC::NotEqual, stays, zero);
-                let result = tr.builder.ins().uextend(types::I32, truth);
-                tr.builder.ins().return_(&[result]);
+                for (i, &root) in modes.iter().enumerate() {
+                    let v = tr.translate(root);
+                    tr.store(v, out, i);
+                }
             }
         }
+        tr.builder.ins().return_(&[]);
         let mut extent = tr.extent();
-        if let Body::Touchdown { resets, .. } = &plan.body {
-            let written = resets.iter().map(|&(s, _)| s as usize + 1).max().unwrap_or(0);
+        if let Body::Reset { jumps, .. } = &plan.body {
+            let written = jumps.iter().map(|&(s, _)| s as usize + 1).max().unwrap_or(0);
             extent.states = extent.states.max(written);
         }
         tr.builder.finalize(target);
@@ -263,16 +261,11 @@ impl<'s> SystemModule<'s> {
         unsafe { self.module.free_memory() };
     }
 
-    fn signature(&self, body: &Body) -> Signature {
+    fn signature(&self) -> Signature {
         let pointer = self.module.target_config().pointer_type();
         let mut signature = self.module.make_signature();
         signature.params.push(AbiParam::new(types::F64));
-        signature.params.extend([pointer, pointer, pointer].map(AbiParam::new));
-        signature.params.push(AbiParam::new(types::I64));
-        match body {
-            Body::Values(_) => signature.params.push(AbiParam::new(pointer)),
-            Body::Touchdown { .. } => signature.returns.push(AbiParam::new(types::I32)),
-        }
+        signature.params.extend([pointer, pointer, pointer, pointer, pointer].map(AbiParam::new));
         signature
     }
 }

@@ -6,6 +6,7 @@
 //! tolerance anywhere here. Also: the code is freed with the last clone, clones run on other
 //! threads, and the cranelift text is what the JIT compiles.
 
+use crate::solve::Mode;
 use std::collections::HashSet;
 use std::path::Path;
 
@@ -14,7 +15,7 @@ use crate::diag::{Severity, SourceMap, Span};
 use crate::expr::{ExprId, Func1, Func2, Node, max as stow_max, min as stow_min};
 use crate::ir::backend::Backend;
 use crate::ir::interp::Interpreter;
-use crate::ir::system::{Guard, OutputDef, System};
+use crate::ir::system::{OutputDef, Reset, System};
 use crate::pipeline::{self, compile_text};
 use crate::sema::{MemoryLoader, Purpose};
 
@@ -77,7 +78,7 @@ struct Case {
     y: Vec<f64>,
     u: Vec<f64>,
     p: Vec<f64>,
-    mode: u64,
+    mode: Mode,
 }
 
 fn random_case(sys: &System, rng: &mut Rng, special: bool) -> Case {
@@ -90,7 +91,15 @@ fn random_case(sys: &System, rng: &mut Rng, special: bool) -> Case {
         .iter()
         .map(|&d| if special && rng.unit() < 0.03 { rng.value(1.0, true) } else { d * rng.uniform(0.5, 2.0) })
         .collect();
-    Case { t: rng.uniform(0.0, 10.0), y, u, p, mode: rng.next_u64() }
+    // Random bits, a word at a time, as many words as the system's modes need.
+    let mut mode = Mode::from_bits(rng.next_u64());
+    for bit in 64..sys.modes.len() as u32 {
+        if bit % 64 == 0 {
+            let word = rng.next_u64();
+            (0..64).for_each(|k| mode.set(bit + k, (word >> k) & 1 == 1));
+        }
+    }
+    Case { t: rng.uniform(0.0, 10.0), y, u, p, mode }
 }
 
 /// Runs every function of the system on both backends for `cases` random cases and panics,
@@ -114,51 +123,53 @@ fn assert_backends_agree(sys: &System, what: &str, cases: usize, special: bool) 
                 b[i].to_bits()
             )
         };
-        interp.rhs(t, &y, &u, &p, mode, &mut a[..n]);
-        jit.rhs(t, &y, &u, &p, mode, &mut b[..n]);
+        interp.rhs(t, &y, &u, &p, &mode, &mut a[..n]);
+        jit.rhs(t, &y, &u, &p, &mode, &mut b[..n]);
         if let Some(i) = first_difference(&a[..n], &b[..n]) {
             report("rhs", i, &a, &b);
         }
-        interp.guards(t, &y, &u, &p, mode, &mut a[..ng]);
-        jit.guards(t, &y, &u, &p, mode, &mut b[..ng]);
+        interp.guards(t, &y, &u, &p, &mode, &mut a[..ng]);
+        jit.guards(t, &y, &u, &p, &mode, &mut b[..ng]);
         if let Some(i) = first_difference(&a[..ng], &b[..ng]) {
             report("guards", i, &a, &b);
         }
-        interp.outputs(t, &y, &u, &p, mode, &mut a[..no]);
-        jit.outputs(t, &y, &u, &p, mode, &mut b[..no]);
+        interp.outputs(t, &y, &u, &p, &mode, &mut a[..no]);
+        jit.outputs(t, &y, &u, &p, &mode, &mut b[..no]);
         if let Some(i) = first_difference(&a[..no], &b[..no]) {
             report("outputs", i, &a, &b);
         }
-        interp.switches(t, &y, &u, &p, mode, &mut a[..ns]);
-        jit.switches(t, &y, &u, &p, mode, &mut b[..ns]);
+        interp.switches(t, &y, &u, &p, &mode, &mut a[..ns]);
+        jit.switches(t, &y, &u, &p, &mode, &mut b[..ns]);
         if let Some(i) = first_difference(&a[..ns], &b[..ns]) {
             report("switches", i, &a, &b);
         }
         // The inputs and, after them, slopes (the inputs reversed: any values will do).
         let slopes: Vec<f64> = u.iter().copied().chain(u.iter().rev().copied()).collect();
-        interp.output_rates(t, &y, &slopes, &p, mode, &mut a[..no]);
-        jit.output_rates(t, &y, &slopes, &p, mode, &mut b[..no]);
+        interp.output_rates(t, &y, &slopes, &p, &mode, &mut a[..no]);
+        jit.output_rates(t, &y, &slopes, &p, &mode, &mut b[..no]);
         if let Some(i) = first_difference(&a[..no], &b[..no]) {
             report("output_rates", i, &a, &b);
         }
-        interp.guard_rates(t, &y, &slopes, &p, mode, &mut a[..ng]);
-        jit.guard_rates(t, &y, &slopes, &p, mode, &mut b[..ng]);
+        interp.guard_rates(t, &y, &slopes, &p, &mode, &mut a[..ng]);
+        jit.guard_rates(t, &y, &slopes, &p, &mode, &mut b[..ng]);
         if let Some(i) = first_difference(&a[..ng], &b[..ng]) {
             report("guard_rates", i, &a, &b);
         }
-        interp.switch_rates(t, &y, &slopes, &p, mode, &mut a[..ns]);
-        jit.switch_rates(t, &y, &slopes, &p, mode, &mut b[..ns]);
+        interp.switch_rates(t, &y, &slopes, &p, &mode, &mut a[..ns]);
+        jit.switch_rates(t, &y, &slopes, &p, &mode, &mut b[..ns]);
         if let Some(i) = first_difference(&a[..ns], &b[..ns]) {
             report("switch_rates", i, &a, &b);
         }
-        for k in 0..ng {
-            let (mut ya, mut yb) = (y.clone(), y.clone());
-            let stays_a = interp.touchdown(k, t, &mut ya, &u, &p, mode);
-            let stays_b = jit.touchdown(k, t, &mut yb, &u, &p, mode);
-            if let Some(i) = first_difference(&ya, &yb) {
-                report(&format!("touchdown_{k}: y"), i, &ya, &yb);
+        for (k, guard) in sys.guards.iter().enumerate() {
+            for arm in 0..guard.arms.len() {
+                let (mut ya, mut yb) = (y.clone(), y.clone());
+                let mode_a = interp.reset(k, arm, t, &mut ya, &u, &p, &mode);
+                let mode_b = jit.reset(k, arm, t, &mut yb, &u, &p, &mode);
+                if let Some(i) = first_difference(&ya, &yb) {
+                    report(&format!("reset_{k}_{arm}: y"), i, &ya, &yb);
+                }
+                assert_eq!(mode_a, mode_b, "{what}, case {case}, reset_{k}_{arm}: the mode after");
             }
-            assert_eq!(stays_a, stays_b, "{what}, case {case}, touchdown_{k}: stays_in_contact");
         }
     }
 }
@@ -342,7 +353,7 @@ fn the_scenarios_use_what_they_are_meant_to_test() {
     assert_eq!(laws.inputs.len(), 18);
     assert_eq!(laws.guards.len(), 4);
     let flexible = compile_text(FLEXIBLE).unwrap().system;
-    assert_eq!(flexible.guards[0].touchdown.len(), 2, "a two-body impact resets both velocities");
+    assert_eq!(flexible.guards[0].arms[0].reset.jumps.len(), 2, "a two-body impact resets both velocities");
 }
 
 /// A compiled system whose outputs are replaced by `exprs` (built in its pool by `build`),
@@ -397,8 +408,8 @@ fn min_and_max_match_their_definition_on_every_pair_of_special_values() {
     for &x in &SPECIAL {
         for &y in &SPECIAL {
             let state = [x, y, 0.0, 0.0];
-            interp.outputs(0.0, &state, &u, &p, 0, &mut a);
-            jit.outputs(0.0, &state, &u, &p, 0, &mut b);
+            interp.outputs(0.0, &state, &u, &p, &Mode::from_bits(0), &mut a);
+            jit.outputs(0.0, &state, &u, &p, &Mode::from_bits(0), &mut b);
             if let Some(i) = first_difference(&a, &b) {
                 panic!("output {i} of ({x:?}, {y:?}): interpreter {:?}, JIT {:?}", a[i], b[i]);
             }
@@ -483,8 +494,8 @@ fn every_node_kind_agrees_on_special_values() {
                 y[2] = w;
                 u[4] = if rng.unit() < 0.5 { v } else { w };
                 p[1] = if rng.unit() < 0.5 { w } else { v };
-                interp.outputs(t, &y, &u, &p, mode, &mut a);
-                jit.outputs(t, &y, &u, &p, mode, &mut b);
+                interp.outputs(t, &y, &u, &p, &mode, &mut a);
+                jit.outputs(t, &y, &u, &p, &mode, &mut b);
                 if let Some(i) = first_difference(&a, &b) {
                     panic!(
                         "output {i} ({:?}) at x = {v:?}, y = {w:?}: interpreter {:?}, JIT {:?}",
@@ -497,7 +508,14 @@ fn every_node_kind_agrees_on_special_values() {
         }
     }
     let mut out = vec![0.0; n];
-    jit.outputs(0.0, &[0.0; 4], &[0.0; 9], &sys.default_params(), 1 << 63 | 1 << 5 | 1, &mut out);
+    jit.outputs(
+        0.0,
+        &[0.0; 4],
+        &[0.0; 9],
+        &sys.default_params(),
+        &Mode::from_bits(1 << 63 | 1 << 5 | 1),
+        &mut out,
+    );
     assert_eq!(&out[2..8], &[1.0, 0.0, 1.0, 0.0, 0.0, 1.0], "mode bits 0, 1, 5, 31, 32, 63");
     assert!(out[1].is_nan(), "a signal left behind evaluates to NaN");
 }
@@ -517,19 +535,17 @@ fn a_touchdown_writes_in_order_and_tests_contact_on_the_new_state() {
     let stays = pool.binary(Func2::Lt, q, v, s);
     let stays = pool.select(stays, zero, two, s);
     let template = sys.guards[0].clone();
-    sys.guards.push(Guard {
-        touchdown: vec![(3, doubled), (2, shifted), (3, q)],
-        stays_in_contact: stays,
-        ..template
-    });
+    let mut guard = template;
+    guard.arms[0].reset = Reset { jumps: vec![(3, doubled), (2, shifted), (3, q)], modes: vec![(1, stays)] };
+    sys.guards.push(guard);
     let mut interp = Interpreter::new(&sys);
     let mut jit = Jit::compile(&sys).unwrap();
     let p = sys.default_params();
     let u = [0.0; 9];
     for (q0, v0) in [(0.5, 0.25), (0.5, -2.0), (-1.0, 3.0), (0.0, -0.0)] {
         let (mut ya, mut yb) = ([0.0, 0.0, q0, v0], [0.0, 0.0, q0, v0]);
-        let stays_a = interp.touchdown(1, 0.0, &mut ya, &u, &p, 0);
-        let stays_b = jit.touchdown(1, 0.0, &mut yb, &u, &p, 0);
+        let stays_a = interp.reset(1, 0, 0.0, &mut ya, &u, &p, &Mode::from_bits(0)).bit(1);
+        let stays_b = jit.reset(1, 0, 0.0, &mut yb, &u, &p, &Mode::from_bits(0)).bit(1);
         assert_eq!(ya.map(f64::to_bits), yb.map(f64::to_bits), "q0 = {q0}, v0 = {v0}");
         assert_eq!(stays_a, stays_b);
         // By hand: q := q + v, then v := the old q; stays when 0 is selected, i.e. q < v fails.
@@ -571,10 +587,14 @@ fn each_leaf_is_loaded_once_per_function() {
         [
             "rhs",
             "guards",
-            "touchdown_0",
-            "touchdown_1",
-            "touchdown_2",
-            "touchdown_3",
+            "reset_0_0",
+            "reset_0_1",
+            "reset_1_0",
+            "reset_1_1",
+            "reset_2_0",
+            "reset_2_1",
+            "reset_3_0",
+            "reset_3_1",
             "outputs",
             "switches",
             "output_rates",
@@ -651,7 +671,7 @@ fn the_code_is_freed_with_the_last_clone() {
         let mut jit = Jit::compile(&sys).unwrap();
         let clone = jit.clone();
         let mut dy = [0.0; 4];
-        jit.rhs(0.0, &[0.01; 4], &[0.0; 9], &sys.default_params(), 1, &mut dy);
+        jit.rhs(0.0, &[0.01; 4], &[0.0; 9], &sys.default_params(), &Mode::from_bits(1), &mut dy);
         drop(clone);
         drop(jit);
         if i == 20 {
@@ -709,7 +729,7 @@ fn clones_run_on_other_threads() {
                 scope.spawn(move || {
                     let y: Vec<f64> = (0..n).map(|i| 0.001 * (i + k) as f64).collect();
                     let mut dy = vec![0.0; n];
-                    jit.rhs(0.0, &y, &[1.0; 18], p, 0b1011, &mut dy);
+                    jit.rhs(0.0, &y, &[1.0; 18], p, &Mode::from_bits(0b1011), &mut dy);
                     dy
                 })
             })
@@ -720,7 +740,7 @@ fn clones_run_on_other_threads() {
     for (k, got) in results.iter().enumerate() {
         let y: Vec<f64> = (0..n).map(|i| 0.001 * (i + k) as f64).collect();
         let mut want = vec![0.0; n];
-        interp.rhs(0.0, &y, &[1.0; 18], &p, 0b1011, &mut want);
+        interp.rhs(0.0, &y, &[1.0; 18], &p, &Mode::from_bits(0b1011), &mut want);
         assert_eq!(first_difference(got, &want), None, "thread {k}");
         assert_eq!(got.len(), n);
     }
@@ -732,7 +752,7 @@ fn a_short_input_slice_panics_instead_of_reading_past_it() {
     let sys = compile_text(DROP).unwrap().system;
     let mut jit = Jit::compile(&sys).unwrap();
     let mut dy = [0.0; 4];
-    jit.rhs(0.0, &[0.0; 4], &[0.0; 8], &sys.default_params(), 0, &mut dy);
+    jit.rhs(0.0, &[0.0; 4], &[0.0; 8], &sys.default_params(), &Mode::from_bits(0), &mut dy);
 }
 
 #[test]
@@ -747,8 +767,10 @@ fn the_clif_text_names_every_function_and_its_signature() {
              u0:3 = stow_cos u0:4 = stow_tan u0:5 = stow_pow",
             "; rhs",
             "; guards",
-            "; touchdown_0",
-            "; touchdown_1",
+            "; reset_0_0",
+            "; reset_0_1",
+            "; reset_1_0",
+            "; reset_1_1",
             "; outputs",
             "; switches",
             "; output_rates",
@@ -757,7 +779,10 @@ fn the_clif_text_names_every_function_and_its_signature() {
         ]
     );
     let signatures: Vec<&str> = text.lines().filter(|l| l.starts_with("function ")).collect();
-    assert_eq!(signatures.len(), 9);
-    assert_eq!(signatures[0], "function %rhs(f64, i64, i64, i64, i64, i64) system_v {");
-    assert_eq!(signatures[2], "function %touchdown_0(f64, i64, i64, i64, i64) -> i32 system_v {");
+    assert_eq!(signatures.len(), 11);
+    // One signature for all: `(t, y, u, p, mode words, out)`.
+    for signature in &signatures {
+        assert!(signature.ends_with("(f64, i64, i64, i64, i64, i64) system_v {"), "{signature}");
+    }
+    assert!(signatures[2].starts_with("function %reset_0_0("), "{}", signatures[2]);
 }

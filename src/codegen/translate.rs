@@ -34,7 +34,7 @@ pub(super) struct Arguments {
     pub(super) u: Value,
     /// `p: *const f64`
     pub(super) p: Value,
-    /// `mode: u64`
+    /// `mode: *const u64`, the mode's words
     pub(super) mode: Value,
 }
 
@@ -77,6 +77,8 @@ pub(super) struct Extent {
     pub(super) inputs: usize,
     /// Into `p`.
     pub(super) params: usize,
+    /// Into the mode's words.
+    pub(super) mode_words: usize,
 }
 
 impl Extent {
@@ -86,6 +88,7 @@ impl Extent {
             states: self.states.max(other.states),
             inputs: self.inputs.max(other.inputs),
             params: self.params.max(other.params),
+            mode_words: self.mode_words.max(other.mode_words),
         }
     }
 }
@@ -223,11 +226,16 @@ impl<'f, 'c> FunctionTranslator<'f, 'c> {
                 self.load(self.args.y, i, self.state_flags)
             }
             Node::Mode(k) => {
-                // `((mode >> k) & 1) as f64`; the signed conversion is exact (and shorter than
-                // the unsigned one) because the value is 0 or 1.
-                let shifted = match k {
-                    0 => self.args.mode,
-                    _ => self.builder.ins().ushr_imm_u(self.args.mode, i64::from(k)),
+                // `((mode[k / 64] >> (k % 64)) & 1) as f64`; the signed conversion is exact (and
+                // shorter than the unsigned one) because the value is 0 or 1.
+                let word_index = k / 64;
+                self.extent.mode_words = self.extent.mode_words.max(word_index as usize + 1);
+                // A word is as wide as an `f64`, so `address` serves.
+                let (address, offset) = self.address(self.args.mode, word_index as usize);
+                let word = self.builder.ins().load(types::I64, self.readonly_flags, address, offset);
+                let shifted = match k % 64 {
+                    0 => word,
+                    shift => self.builder.ins().ushr_imm_u(word, i64::from(shift)),
                 };
                 let bit = self.builder.ins().band_imm_u(shifted, 1);
                 self.builder.ins().fcvt_from_sint(types::F64, bit)

@@ -4,37 +4,51 @@
 //! parameters `p` and the mode bits, as the system in `ir::system` defines them. A backend is
 //! cheap to clone (compiled code is shared), so parallel runs each take their own.
 
+use crate::solve::Mode;
+
 /// The functions of a compiled hybrid system.
 pub trait Backend: Clone + Send {
     /// `dy/dt`.
-    fn rhs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, dydt: &mut [f64]);
+    fn rhs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, dydt: &mut [f64]);
 
     /// The guard values, one per contact (the gaps).
-    fn guards(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, g: &mut [f64]);
+    fn guards(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, g: &mut [f64]);
 
-    /// The touchdown impact of guard `guard`: updates `y` in place and returns whether the
-    /// bodies stay in contact after it.
-    fn touchdown(&mut self, guard: usize, t: f64, y: &mut [f64], u: &[f64], p: &[f64], mode: u64) -> bool;
+    /// The reset of arm `arm` of guard `guard` (see [`Guard`](super::Guard)): jumps `y` in
+    /// place (every new value computed from the state before) and returns the mode after
+    /// (its bits computed from the new state). A contact's touchdown is one: the momentum
+    /// balance, then the contact's bit set.
+    #[allow(clippy::too_many_arguments)]
+    fn reset(
+        &mut self,
+        guard: usize,
+        arm: usize,
+        t: f64,
+        y: &mut [f64],
+        u: &[f64],
+        p: &[f64],
+        mode: &Mode,
+    ) -> Mode;
 
     /// The outputs, in the system's order.
-    fn outputs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]);
+    fn outputs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]);
 
     /// The time derivatives of the outputs along the solution, in the system's order: `u`
     /// holds the input channels, then their slopes (`2 n_inputs` values; see
     /// [`System::output_rates`](super::System::output_rates)).
-    fn output_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]);
+    fn output_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]);
 
     /// The time derivatives of the guards (the gaps' rates), with `u` as for
     /// [`Backend::output_rates`].
-    fn guard_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, g: &mut [f64]);
+    fn guard_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, g: &mut [f64]);
 
     /// The switching functions (see [`System::switches`](super::System::switches)), in the
     /// system's order.
-    fn switches(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]);
+    fn switches(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]);
 
     /// The time derivatives of the switching functions, with `u` as for
     /// [`Backend::output_rates`].
-    fn switch_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]);
+    fn switch_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]);
 
     /// The number of states.
     fn n_states(&self) -> usize;

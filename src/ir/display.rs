@@ -37,9 +37,11 @@ pub fn listing(system: &System) -> String {
     // Everything the listing prints, so shared nodes can be found first.
     let mut roots: Vec<ExprId> = system.rhs.clone();
     for g in &system.guards {
-        roots.push(g.gap);
-        roots.extend(g.touchdown.iter().map(|(_, e)| *e));
-        roots.push(g.stays_in_contact);
+        roots.push(g.function);
+        for arm in &g.arms {
+            roots.extend(arm.reset.jumps.iter().map(|(_, e)| *e));
+            roots.extend(arm.reset.modes.iter().map(|(_, e)| *e));
+        }
     }
     roots.extend(system.outputs.iter().map(|o| o.expr));
     p.count_uses(&roots);
@@ -52,16 +54,28 @@ pub fn listing(system: &System) -> String {
     }
     let _ = writeln!(body, "\nguards ({}):", system.guards.len());
     for g in &system.guards {
-        let gap = p.expr(g.gap);
-        let _ = writeln!(body, "  {}: gap = {gap}", g.name);
-        let _ = writeln!(body, "    when bit{} = 0, falling gap: touchdown", g.bit);
-        for (s, e) in &g.touchdown {
-            let text = p.expr(*e);
-            let _ = writeln!(body, "      {} := {text}", system.states[*s as usize].name);
+        let function = p.expr(g.function);
+        let _ = writeln!(body, "  {}: g = {function}", g.name);
+        for arm in &g.arms {
+            let when: Vec<String> =
+                arm.when.iter().map(|&(bit, set)| format!("bit{bit} = {}", u8::from(set))).collect();
+            let when =
+                if when.is_empty() { "always".to_string() } else { format!("when {}", when.join(", ")) };
+            let direction = match arm.direction {
+                super::system::Crossing::Falling => "falling",
+                super::system::Crossing::Rising => "rising",
+            };
+            let _ = writeln!(body, "    {when}, {direction} g: {}", arm.kind.name());
+            for (s, e) in &arm.reset.jumps {
+                let text = p.expr(*e);
+                let _ = writeln!(body, "      {} := {text}", system.states[*s as usize].name);
+            }
+            for (bit, e) in &arm.reset.modes {
+                let text = p.expr(*e);
+                let after = if arm.reset.jumps.is_empty() { "" } else { "  (evaluated after the jumps)" };
+                let _ = writeln!(body, "      then bit{bit} := {text}{after}");
+            }
         }
-        let stays = p.expr(g.stays_in_contact);
-        let _ = writeln!(body, "      then bit{} := {stays}  (evaluated after the jump)", g.bit);
-        let _ = writeln!(body, "    when bit{} = 1, rising gap: lift-off, bit{} := 0", g.bit, g.bit);
     }
     let _ = writeln!(body, "\noutputs ({}):", system.outputs.len());
     for o in &system.outputs {

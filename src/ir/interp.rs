@@ -11,8 +11,9 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use super::backend::Backend;
-use super::system::System;
+use super::system::{Reset, System};
 use crate::expr::{ExprId, ExprPool, Func1, Func2, Node, eval1, eval2};
+use crate::solve::Mode;
 
 /// One instruction: computes its slot from earlier slots or from the arguments.
 #[derive(Debug, Clone, Copy)]
@@ -102,9 +103,10 @@ impl Tape {
         y: &[f64],
         u: &[f64],
         p: &[f64],
-        mode: u64,
+        mode: &Mode,
         out: &mut [f64],
     ) {
+        let words = mode.words();
         slots.resize(self.ops.len(), 0.0);
         for i in 0..self.ops.len() {
             let v = match self.ops[i] {
@@ -113,7 +115,9 @@ impl Tape {
                 Op::Param(k) => p[k as usize],
                 Op::Input(k) => u[k as usize],
                 Op::State(k) => y[k as usize],
-                Op::Mode(k) => f64::from((mode >> k) & 1 == 1),
+                Op::Mode(k) => {
+                    f64::from(words.get(k as usize / 64).is_some_and(|w| (w >> (k % 64)) & 1 == 1))
+                }
                 Op::Unary(f, a) => eval1(f, slots[a as usize]),
                 Op::Binary(f, a, b) => eval2(f, slots[a as usize], slots[b as usize]),
                 Op::Select(c, a, b) => {
@@ -137,14 +141,24 @@ impl Tape {
 pub struct Tapes {
     rhs: Tape,
     guards: Tape,
-    touchdowns: Vec<(Tape, Vec<u32>)>,
-    stays: Vec<Tape>,
+    /// Per guard, per arm: the jumps' tape and their states, then the mode bits' tape and
+    /// their bits.
+    resets: Vec<Vec<ResetTapes>>,
     outputs: Tape,
     output_rates: Tape,
     guard_rates: Tape,
     switches: Tape,
     switch_rates: Tape,
     n_states: usize,
+}
+
+/// The tapes of one reset.
+#[derive(Debug)]
+struct ResetTapes {
+    jumps: Tape,
+    states: Vec<u32>,
+    modes: Tape,
+    bits: Vec<u32>,
 }
 
 /// The reference backend.
@@ -159,24 +173,30 @@ impl Interpreter {
     /// Flattens the system's functions.
     pub fn new(system: &System) -> Interpreter {
         let pool = &system.pool;
-        let gaps: Vec<ExprId> = system.guards.iter().map(|g| g.gap).collect();
-        let touchdowns = system
+        let gaps: Vec<ExprId> = system.guards.iter().map(|g| g.function).collect();
+        let resets = system
             .guards
             .iter()
             .map(|g| {
-                let exprs: Vec<ExprId> = g.touchdown.iter().map(|(_, e)| *e).collect();
-                let targets = g.touchdown.iter().map(|(s, _)| *s).collect();
-                (Tape::new(pool, &exprs), targets)
+                let arm = |reset: &Reset| {
+                    let jumps: Vec<ExprId> = reset.jumps.iter().map(|(_, e)| *e).collect();
+                    let modes: Vec<ExprId> = reset.modes.iter().map(|(_, e)| *e).collect();
+                    ResetTapes {
+                        jumps: Tape::new(pool, &jumps),
+                        states: reset.jumps.iter().map(|(s, _)| *s).collect(),
+                        modes: Tape::new(pool, &modes),
+                        bits: reset.modes.iter().map(|(b, _)| *b).collect(),
+                    }
+                };
+                g.arms.iter().map(|a| arm(&a.reset)).collect()
             })
             .collect();
-        let stays = system.guards.iter().map(|g| Tape::new(pool, &[g.stays_in_contact])).collect();
         let outputs: Vec<ExprId> = system.outputs.iter().map(|o| o.expr).collect();
         let switches: Vec<ExprId> = system.switches.iter().map(|s| s.function).collect();
         let tapes = Tapes {
             rhs: Tape::new(pool, &system.rhs),
             guards: Tape::new(pool, &gaps),
-            touchdowns,
-            stays,
+            resets,
             outputs: Tape::new(pool, &outputs),
             output_rates: Tape::new(pool, &system.output_rates),
             guard_rates: Tape::new(pool, &system.guard_rates),
@@ -194,43 +214,55 @@ impl Interpreter {
 }
 
 impl Backend for Interpreter {
-    fn rhs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, dydt: &mut [f64]) {
+    fn rhs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, dydt: &mut [f64]) {
         self.tapes.rhs.run(&mut self.slots, t, y, u, p, mode, dydt);
     }
 
-    fn guards(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, g: &mut [f64]) {
+    fn guards(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, g: &mut [f64]) {
         self.tapes.guards.run(&mut self.slots, t, y, u, p, mode, g);
     }
 
-    fn touchdown(&mut self, guard: usize, t: f64, y: &mut [f64], u: &[f64], p: &[f64], mode: u64) -> bool {
-        let (tape, targets) = &self.tapes.touchdowns[guard];
-        self.values.resize(targets.len(), 0.0);
-        tape.run(&mut self.slots, t, y, u, p, mode, &mut self.values);
-        for (&s, &v) in targets.iter().zip(&self.values) {
+    fn reset(
+        &mut self,
+        guard: usize,
+        arm: usize,
+        t: f64,
+        y: &mut [f64],
+        u: &[f64],
+        p: &[f64],
+        mode: &Mode,
+    ) -> Mode {
+        let r = &self.tapes.resets[guard][arm];
+        self.values.resize(r.states.len().max(r.bits.len()), 0.0);
+        r.jumps.run(&mut self.slots, t, y, u, p, mode, &mut self.values);
+        for (&s, &v) in r.states.iter().zip(&self.values) {
             y[s as usize] = v;
         }
-        let mut stays = [0.0];
-        self.tapes.stays[guard].run(&mut self.slots, t, y, u, p, mode, &mut stays);
-        stays[0] != 0.0
+        r.modes.run(&mut self.slots, t, y, u, p, mode, &mut self.values);
+        let mut after = mode.clone();
+        for (&bit, &v) in r.bits.iter().zip(&self.values) {
+            after.set(bit, v != 0.0);
+        }
+        after
     }
 
-    fn outputs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+    fn outputs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]) {
         self.tapes.outputs.run(&mut self.slots, t, y, u, p, mode, out);
     }
 
-    fn output_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+    fn output_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]) {
         self.tapes.output_rates.run(&mut self.slots, t, y, u, p, mode, out);
     }
 
-    fn guard_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, g: &mut [f64]) {
+    fn guard_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, g: &mut [f64]) {
         self.tapes.guard_rates.run(&mut self.slots, t, y, u, p, mode, g);
     }
 
-    fn switches(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+    fn switches(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]) {
         self.tapes.switches.run(&mut self.slots, t, y, u, p, mode, out);
     }
 
-    fn switch_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: u64, out: &mut [f64]) {
+    fn switch_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]) {
         self.tapes.switch_rates.run(&mut self.slots, t, y, u, p, mode, out);
     }
 

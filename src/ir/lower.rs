@@ -15,7 +15,7 @@
 use std::collections::HashMap;
 
 use super::system::*;
-use crate::diag::{Diagnostics, Problem, Span};
+use crate::diag::Span;
 use crate::expr::{ExprId, ExprPool, Func1, Func2, Node};
 use crate::sema::Scenario;
 use crate::sema::scenario::{ContactLaw, FatigueBlock, Shelf, Signal, Start};
@@ -51,8 +51,8 @@ struct ShelfExprs {
     damping: ExprId,
 }
 
-/// Lowers a scenario. Reports what cannot be lowered (too many contacts).
-pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
+/// Lowers a checked scenario (lowering cannot fail: whatever the checker accepts lowers).
+pub fn lower(scenario: Scenario) -> Lowered {
     let Scenario {
         name,
         mut pool,
@@ -66,14 +66,6 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
         fatigue,
         constraints,
     } = scenario;
-    let n_contacts: usize = cargos.iter().map(|c| c.contacts.len()).sum();
-    if n_contacts > MAX_CONTACTS {
-        let span =
-            cargos.iter().flat_map(|c| c.contacts.iter()).nth(MAX_CONTACTS).map_or(simulate.span, |k| k.span);
-        diags.report(Problem::TooManyContacts { count: n_contacts, limit: MAX_CONTACTS }, span);
-        return None;
-    }
-
     // Inputs: nine channels per vehicle.
     let mut inputs = Vec::new();
     for v in &vehicles {
@@ -282,18 +274,34 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
                     (vec![(v_index, vp_new), (sh.v_index, vsh_new)], into_contact)
                 }
             };
+            let free = vec![(bit, false)];
+            let touching = vec![(bit, true)];
+            let touchdown_reset = Reset { jumps: touchdown, modes: vec![(bit, stays)] };
+            let lift_off_reset = Reset { jumps: Vec::new(), modes: vec![(bit, zero)] };
             guards.push(Guard {
                 name: format!("{}.{}", c.name, k.name),
-                gap,
-                bit,
-                touchdown,
-                stays_in_contact: stays,
-                particle_states: (q_index, v_index),
-                particle_mass: c.particles[k.particle].mass,
-                restitution: k.restitution,
-                rest_speed: k.rest_speed,
-                struck_mass: shelf.map_or(k.shelf_mass, |sh| sh.mass),
-                flexible_shelf: shelf.is_some(),
+                function: gap,
+                arms: vec![
+                    Arm {
+                        when: free,
+                        direction: Crossing::Falling,
+                        kind: EventKind::Touchdown,
+                        reset: touchdown_reset,
+                    },
+                    Arm {
+                        when: touching,
+                        direction: Crossing::Rising,
+                        kind: EventKind::LiftOff,
+                        reset: lift_off_reset,
+                    },
+                ],
+                body: (v_index, c.particles[k.particle].mass),
+                impact: Some(ImpactCause {
+                    restitution: k.restitution,
+                    rest_speed: k.rest_speed,
+                    struck_mass: shelf.map_or(k.shelf_mass, |sh| sh.mass),
+                    flexible_shelf: shelf.is_some(),
+                }),
                 span,
             });
             block.contacts.push(StartContact {
@@ -404,7 +412,7 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
 
     let mut rates = super::derivative::TimeDerivative::new(&rhs, inputs.len());
     let output_rates = system_outputs.iter().map(|o| rates.of(&mut pool, o.expr)).collect();
-    let guard_rates = guards.iter().map(|g| rates.of(&mut pool, g.gap)).collect();
+    let guard_rates = guards.iter().map(|g| rates.of(&mut pool, g.function)).collect();
     let output_exprs: Vec<ExprId> = system_outputs.iter().map(|o| o.expr).collect();
     let switches = super::switches::collect(&mut pool, &output_exprs);
     let switch_rates = switches.iter().map(|s| rates.of(&mut pool, s.function)).collect();
@@ -433,7 +441,7 @@ pub fn lower(scenario: Scenario, diags: &mut Diagnostics) -> Option<Lowered> {
         simulate,
         constraints,
     };
-    Some(Lowered { system, fatigue, fatigue_outputs })
+    Lowered { system, fatigue, fatigue_outputs }
 }
 
 /// `−s + W² q + F / M`.

@@ -16,6 +16,7 @@ use std::fmt;
 
 use super::system::{StartBlock, StartHow, System};
 use crate::expr::{ExprId, Node};
+use crate::solve::Mode;
 
 /// Why a start could not be computed.
 #[derive(Debug, Clone, PartialEq)]
@@ -68,9 +69,9 @@ const MAX_ACTIVE_SET_ITERATIONS: usize = 100;
 const MAX_BAND_ENTRIES: usize = 50_000_000;
 
 /// Computes the initial states and mode bits, given the parameters and the inputs at the start.
-pub fn initial_state(system: &System, p: &[f64], u0: &[f64]) -> Result<(Vec<f64>, u64), StartError> {
+pub fn initial_state(system: &System, p: &[f64], u0: &[f64]) -> Result<(Vec<f64>, Mode), StartError> {
     let mut y = vec![0.0; system.n_states()];
-    let mut mode = 0u64;
+    let mut mode = Mode::empty(system.modes.len());
     let mut memo = HashMap::new();
     let mut eval = |e: ExprId| {
         system
@@ -100,7 +101,7 @@ fn solve_block(
     block: &StartBlock,
     eval: &mut dyn FnMut(ExprId) -> f64,
     y: &mut [f64],
-    mode: &mut u64,
+    mode: &mut Mode,
 ) -> Result<(), StartError> {
     let non_finite = || StartError::NonFinite { mount: block.mount.clone() };
     let s = eval(block.specific_force);
@@ -184,7 +185,7 @@ fn solve_block(
     for (c, &(p, _, _)) in block.contacts.iter().zip(&contacts) {
         let q = height[p].unwrap_or_else(|| solution[index_of[&p]]);
         if q - q_shelf < 0.0 {
-            *mode |= 1u64 << c.bit;
+            mode.set(c.bit, true);
         }
     }
     Ok(())

@@ -4,26 +4,24 @@
 //! A run evaluates four kinds of function of `(t, y, u, p, mode)`:
 //! - the right-hand side `dy/dt` ([`System::rhs`], one expression per state; the mode enters
 //!   through [`Node::Mode`](crate::expr::Node::Mode) bits, so one function serves every mode);
-//! - the guards ([`Guard::gap`]), one per contact;
-//! - the touchdown resets ([`Guard::touchdown`]) and the test whether the bodies stay together
-//!   ([`Guard::stays_in_contact`]);
+//! - the guards ([`Guard::function`]), one per contact, and their resets ([`Reset`]), which
+//!   may jump several states and set or clear mode bits;
 //! - the outputs ([`System::outputs`]).
 //!
 //! `y` holds the states, `u` the input channels (nine per vehicle, see [`CHANNELS`]), `p` the
-//! runtime parameters, `mode` one bit per contact (set: in contact).
+//! runtime parameters, `mode` one bit per contact (set: in contact), as many as the system
+//! has ([`Mode`]).
 
 use crate::diag::{Problem, Span};
 use crate::expr::{ExprId, ExprPool};
 use crate::ir::switches::Switch;
 use crate::sema::scenario::{Constraint, MotionSpec, ParamDef, Simulate};
 use crate::sema::units::Dim;
+use crate::solve::Mode;
 
 /// The nine input channels of a vehicle, in order: specific force, angular velocity and
 /// angular acceleration of the hull at its centre of mass, in hull axes.
 pub const CHANNELS: [&str; 9] = ["fx", "fy", "fz", "wx", "wy", "wz", "alpha_x", "alpha_y", "alpha_z"];
-
-/// The most contacts a scenario may have (one mode bit each, in a `u64`).
-pub const MAX_CONTACTS: usize = 64;
 
 /// A lowered scenario.
 #[derive(Debug, Clone)]
@@ -91,6 +89,26 @@ impl std::fmt::Display for Violation {
     }
 }
 
+/// A parameter vector that changes a structural parameter (an array length or a loop bound):
+/// the compiled system cannot take it, the scenario must be compiled again with the value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StructuralChange {
+    /// The parameter's full name.
+    pub name: String,
+}
+
+impl std::fmt::Display for StructuralChange {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "`{}` sets the structure of the model (an array length or a loop bound): changing it needs the scenario compiled again with the new value",
+            self.name
+        )
+    }
+}
+
+impl std::error::Error for StructuralChange {}
+
 /// One state variable.
 #[derive(Debug, Clone)]
 pub struct StateInfo {
@@ -131,40 +149,109 @@ pub struct ModeInfo {
     pub span: Span,
 }
 
-/// A contact's event guard and its resets.
+/// An event guard: a function of `(t, y, u, p, mode)` whose zero crossings are events, and
+/// what each does.
 ///
-/// When the contact's mode bit is clear (free), a **falling** zero crossing of `gap` is a
-/// touchdown: the `touchdown` assignments are evaluated on the state just before the impact
-/// and written together, then the bit is set if `stays_in_contact` (evaluated on the new
-/// state) is non-zero. When the bit is set, a **rising** crossing is a lift-off: the bit is
-/// cleared and the state does not jump.
+/// In each mode at most one of the guard's [`Arm`]s is armed (the first whose bit test
+/// holds): a crossing of the function in that arm's direction is an event of the arm's
+/// kind, and the arm's [`Reset`] is applied. A contact has two arms (docs/physics.md §3):
+/// free, a falling gap is a touchdown that jumps the velocities by momentum balance and sets
+/// the contact's bit; in contact, a rising gap is a lift-off that clears it.
 #[derive(Debug, Clone)]
 pub struct Guard {
-    /// The contact: `bag.floor`.
+    /// The element it belongs to: `bag.floor`.
     pub name: String,
-    /// The gap, m: the particle's height above the shelf surface.
-    pub gap: ExprId,
-    /// The mode bit of the contact.
-    pub bit: u32,
-    /// The velocity jumps of the touchdown impact: (state index, new value).
-    pub touchdown: Vec<(u32, ExprId)>,
-    /// After the impact: non-zero if the bodies move together (contact), zero if they separate.
-    pub stays_in_contact: ExprId,
-    /// The particle state indices `(q, v)` of the contact's particle (for event records).
-    pub particle_states: (u32, u32),
-    /// The contact particle's mass, kg (of the parameters only): a touchdown's impulse is
-    /// `m_p |v⁺ − v⁻|`.
-    pub particle_mass: ExprId,
-    /// The contact's restitution and rest speed, and the mass the particle strikes (the
-    /// lumped shelf mass, or the flexible shelf's), of the parameters only: what a run error
-    /// names as the likely cause of endless impacts.
+    /// The guard function (a contact's gap, m).
+    pub function: ExprId,
+    /// What a crossing does, by mode.
+    pub arms: Vec<Arm>,
+    /// The body an event record reports the velocity of: a state index and the body's mass
+    /// (of the parameters only); an event's impulse is `m |v⁺ − v⁻|`.
+    pub body: (u32, ExprId),
+    /// For an impact, what a run error names as the likely cause of endless events.
+    pub impact: Option<ImpactCause>,
+    /// Where the element is declared.
+    pub span: Span,
+}
+
+impl Guard {
+    /// The index of the arm armed in `mode`, if any.
+    pub fn armed(&self, mode: &Mode) -> Option<usize> {
+        self.arms.iter().position(|arm| arm.when.iter().all(|&(bit, set)| mode.bit(bit) == set))
+    }
+}
+
+/// One way a guard's crossing is an event.
+#[derive(Debug, Clone)]
+pub struct Arm {
+    /// The mode bits that must hold for the arm to be armed: `(bit, set)`.
+    pub when: Vec<(u32, bool)>,
+    /// The direction of the crossing.
+    pub direction: Crossing,
+    /// What the element calls the event.
+    pub kind: EventKind,
+    /// What it does.
+    pub reset: Reset,
+}
+
+/// The direction of a guard's crossing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Crossing {
+    /// From `<= 0` to `> 0`.
+    Rising,
+    /// From `>= 0` to `< 0`.
+    Falling,
+}
+
+/// An event's reset: state jumps, then mode bits.
+///
+/// The `jumps` are evaluated together on the state just before the event and then written;
+/// the `modes` are evaluated on the new state, a non-zero value setting the bit and zero
+/// clearing it.
+#[derive(Debug, Clone, Default)]
+pub struct Reset {
+    /// `(state index, new value)`.
+    pub jumps: Vec<(u32, ExprId)>,
+    /// `(mode bit, value)`.
+    pub modes: Vec<(u32, ExprId)>,
+}
+
+/// The kinds of event the elements name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EventKind {
+    /// A body landed: an impact (docs/physics.md §3).
+    Touchdown,
+    /// A body left the surface it was on.
+    LiftOff,
+}
+
+impl EventKind {
+    /// The kind as written in event names: `bag.floor.touchdown`.
+    pub fn name(self) -> &'static str {
+        match self {
+            EventKind::Touchdown => "touchdown",
+            EventKind::LiftOff => "lift_off",
+        }
+    }
+
+    /// Whether the event is an impact, whose impulse counts in the impulse summaries.
+    pub fn is_impact(self) -> bool {
+        matches!(self, EventKind::Touchdown)
+    }
+}
+
+/// A contact's parameters that make impacts repeat (of the parameters only): what a run
+/// error names as the likely cause of endless impacts.
+#[derive(Debug, Clone)]
+pub struct ImpactCause {
+    /// The contact's restitution and rest speed.
     pub restitution: ExprId,
     pub rest_speed: ExprId,
+    /// The mass the particle strikes (the lumped shelf mass, or the flexible shelf's).
     pub struck_mass: ExprId,
     /// Whether the particle strikes a flexible shelf.
     pub flexible_shelf: bool,
-    /// Where the contact is declared.
-    pub span: Span,
 }
 
 /// A named output.
@@ -268,16 +355,13 @@ impl System {
     /// its default expression in declaration order, so a default that depends on a set
     /// parameter follows it (as it would with `--set`). Structural parameters (array lengths,
     /// loop bounds) cannot change without recompiling: setting one is an error.
-    pub fn params_with(&self, set: &[(usize, f64)]) -> Result<Vec<f64>, String> {
+    pub fn params_with(&self, set: &[(usize, f64)]) -> Result<Vec<f64>, StructuralChange> {
         let mut p: Vec<f64> = Vec::with_capacity(self.params.len());
         for (i, def) in self.params.iter().enumerate() {
             let value = match set.iter().rev().find(|(j, _)| *j == i) {
                 Some(&(_, v)) => {
                     if def.structural && v != def.value {
-                        return Err(format!(
-                            "`{}` sets the structure of the model (an array length or a loop bound): changing it needs `--set`, which recompiles",
-                            def.name
-                        ));
+                        return Err(StructuralChange { name: def.name.clone() });
                     }
                     v
                 }

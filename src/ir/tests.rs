@@ -5,6 +5,7 @@ use super::backend::Backend;
 use super::interp::Interpreter;
 use super::start::initial_state;
 use crate::pipeline::compile_text;
+use crate::solve::Mode;
 
 /// Inputs of one vehicle: specific force, angular velocity, angular acceleration.
 fn inputs(f: [f64; 3], w: [f64; 3], a: [f64; 3]) -> Vec<f64> {
@@ -37,22 +38,22 @@ fn drop_test_right_hand_side_matches_the_hand_derivation() {
     let spring = k * (y[2] - y[0]) + c * (y[3] - y[1]);
     let mut dy = [0.0; 4];
     // Free: no contact force, no lumped mass.
-    interp.rhs(0.0, &y, &u, &p, 0, &mut dy);
+    interp.rhs(0.0, &y, &u, &p, &Mode::from_bits(0), &mut dy);
     let want_free = [y[1], -9.81 + spring / mu, y[3], -9.81 - spring / ml];
     for (got, want) in dy.iter().zip(want_free) {
         assert!(close(*got, want, 1e-14), "{dy:?} vs {want_free:?}");
     }
     // In contact: compression-only force on the lower particle, shelf mass carried along.
-    interp.rhs(0.0, &y, &u, &p, 1, &mut dy);
+    interp.rhs(0.0, &y, &u, &p, &Mode::from_bits(1), &mut dy);
     let contact = -kc * y[2] + f64::max(0.0, -cc * y[3]);
     let want_contact = [y[1], -9.81 + spring / mu, y[3], -9.81 + (-spring + contact) / (ml + ms)];
     for (got, want) in dy.iter().zip(want_contact) {
         assert!(close(*got, want, 1e-14), "{dy:?} vs {want_contact:?}");
     }
     let mut out = [0.0];
-    interp.outputs(0.0, &y, &u, &p, 1, &mut out);
+    interp.outputs(0.0, &y, &u, &p, &Mode::from_bits(1), &mut out);
     assert!(close(out[0], contact, 1e-14));
-    interp.outputs(0.0, &y, &u, &p, 0, &mut out);
+    interp.outputs(0.0, &y, &u, &p, &Mode::from_bits(0), &mut out);
     assert_eq!(out[0], 0.0, "no contact force in the free mode");
 }
 
@@ -79,12 +80,12 @@ simulate { until = 1 s }
     let s = 10.8655;
     let w2 = 0.25;
     let mut out = [0.0; 2];
-    interp.outputs(0.0, &[0.0; 4], &u, &p, 0, &mut out);
+    interp.outputs(0.0, &[0.0; 4], &u, &p, &Mode::from_bits(0), &mut out);
     assert!(close(out[0], s, 1e-13), "s = {}", out[0]);
     assert!(close(out[1], s / 9.80665, 1e-13));
     let y = [0.02, 0.1, 0.01, -0.2];
     let mut dy = [0.0; 4];
-    interp.rhs(0.0, &y, &u, &p, 0, &mut dy);
+    interp.rhs(0.0, &y, &u, &p, &Mode::from_bits(0), &mut dy);
     let spring = 75_000.0 * (y[2] - y[0]) + 350.0 * (y[3] - y[1]);
     let want_upper = -s + w2 * y[0] + spring / (0.6 * 91.0);
     let want_lower = -s + w2 * y[2] - spring / (0.4 * 91.0);
@@ -108,7 +109,7 @@ simulate {{ until = 1 s }}
     let p = sys.default_params();
     let u = inputs([0.0, 0.0, 9.80665], [0.0; 3], [0.0; 3]);
     let mut y = [0.0, -1.0, 0.0, -1.0];
-    let stays = interp.touchdown(0, 0.0, &mut y, &u, &p, 0);
+    let stays = interp.reset(0, 0, 0.0, &mut y, &u, &p, &Mode::from_bits(0)).bit(0 as u32);
     assert_eq!(y[1], -1.0, "the upper particle does not jump");
     (y[3], stays)
 }
@@ -155,7 +156,7 @@ fn flexible_shelf_impact_keeps_momentum_and_reverses_the_relative_velocity() {
     let (mp, msh, e) = (5.0, 10.0, 0.7);
     let (vp, vsh) = (-2.0, 0.5);
     let mut y = [0.0, vp, 0.0, vsh];
-    let stays = interp.touchdown(0, 0.0, &mut y, &u, &p, 0);
+    let stays = interp.reset(0, 0, 0.0, &mut y, &u, &p, &Mode::from_bits(0)).bit(0 as u32);
     let momentum_before = mp * vp + msh * vsh;
     let momentum_after = mp * y[1] + msh * y[3];
     assert!(close(momentum_after, momentum_before, 1e-14), "{momentum_after} vs {momentum_before}");
@@ -167,12 +168,12 @@ fn flexible_shelf_impact_keeps_momentum_and_reverses_the_relative_velocity() {
     // The shelf's load into the structure is minus its spring and damper force.
     let mut out = [0.0];
     let y = [0.01, 0.0, -0.001, 0.2];
-    interp.outputs(0.0, &y, &u, &p, 0, &mut out);
+    interp.outputs(0.0, &y, &u, &p, &Mode::from_bits(0), &mut out);
     assert!(close(out[0], -(1e6 * -0.001 + 100.0 * 0.2), 1e-14));
     // In contact the gap force acts on both bodies, in opposite senses.
     let mut dy = [0.0; 4];
     let y = [-0.002, -0.1, 0.001, 0.05];
-    interp.rhs(0.0, &y, &u, &p, 1, &mut dy);
+    interp.rhs(0.0, &y, &u, &p, &Mode::from_bits(1), &mut dy);
     let gap = y[0] - y[2];
     let fc = -1e5 * gap;
     assert!(close(dy[1], -9.80665 + fc / mp, 1e-14));
@@ -192,7 +193,7 @@ fn a_plastic_impact_on_a_flexible_shelf_leaves_no_relative_velocity() {
     let u = inputs([0.0, 0.0, 9.80665], [0.0; 3], [0.0; 3]);
     for (vp, vsh) in [(-0.39727657015871004, -0.0123), (-2.0, 0.5), (-1e-3, 3e-4), (-0.99, 0.0)] {
         let mut y = [0.0, vp, 0.0, vsh];
-        let stays = interp.touchdown(0, 0.0, &mut y, &u, &p, 0);
+        let stays = interp.reset(0, 0, 0.0, &mut y, &u, &p, &Mode::from_bits(0)).bit(0 as u32);
         assert_eq!(y[1].to_bits(), y[3].to_bits(), "{vp} {vsh}: {} vs {}", y[1], y[3]);
         let common = (5.0 * vp + 10.0 * vsh) / 15.0;
         assert!(close(y[1], common, 1e-14), "{} vs {common}", y[1]);
@@ -216,7 +217,7 @@ fn the_settled_bag_matches_the_closed_form() {
     // The settled contact force at rest: (91 + 1.4) kg × 9.81 m/s² = 906.4 N (docs/physics.md §6).
     let mut interp = Interpreter::new(sys);
     let mut out = [0.0];
-    interp.outputs(0.0, &y, &u, &sys.default_params(), mode, &mut out);
+    interp.outputs(0.0, &y, &u, &sys.default_params(), &mode, &mut out);
     assert!(close(out[0], 92.4 * 9.81, 1e-12), "{}", out[0]);
 }
 
@@ -238,7 +239,7 @@ simulate { until = 1 s }
     assert_eq!(mode, 1);
     let mut interp = Interpreter::new(sys);
     let mut dy = vec![0.0; 100];
-    interp.rhs(0.0, &y, &u, &p, mode, &mut dy);
+    interp.rhs(0.0, &y, &u, &p, &mode, &mut dy);
     for (i, a) in dy.iter().enumerate().skip(1).step_by(2) {
         assert!(a.abs() < 1e-9, "particle {} accelerates at {a} m/s²", i / 2);
     }
@@ -264,7 +265,7 @@ fn a_settled_flexible_shelf_carries_the_cargo() {
     assert!(close(y[0], q_ball, 1e-12), "{} vs {q_ball}", y[0]);
     let mut interp = Interpreter::new(sys);
     let mut dy = [0.0; 4];
-    interp.rhs(0.0, &y, &u, &p, mode, &mut dy);
+    interp.rhs(0.0, &y, &u, &p, &mode, &mut dy);
     assert!(dy[1].abs() < 1e-9 && dy[3].abs() < 1e-9, "{dy:?}");
 }
 

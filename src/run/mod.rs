@@ -30,6 +30,7 @@ pub use record::{
 };
 
 use crate::diag::Span;
+use crate::ir::system::{Crossing, Guard, ImpactCause};
 use crate::ir::{Backend, System, start};
 use crate::motion::Motion;
 use crate::sema::scenario::Until;
@@ -89,6 +90,16 @@ pub struct RunError {
     pub message: String,
     /// The model element involved, when there is one.
     pub span: Option<Span>,
+    /// A limit the caller may lift to run anyway, for it to word in its own terms (a
+    /// command-line flag, an option of an API).
+    pub limit: Option<Limit>,
+}
+
+/// A limit of [`RunOptions`] that refused a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Limit {
+    /// The output-size limit, [`MAX_OUTPUT_VALUES`]; [`RunOptions::force`] lifts it.
+    OutputValues,
 }
 
 /// The system the integrator drives: a backend, the inputs and the parameters.
@@ -96,7 +107,7 @@ pub struct Driven<'a, B: Backend> {
     backend: B,
     inputs: Inputs<'a>,
     params: &'a [f64],
-    bits: Vec<u32>,
+    guards: &'a [Guard],
     /// `None` when the gaps' rates read the inputs (then they are interpolated for each
     /// call); else zeros in their place, since a gap is a state or a difference of states and
     /// its rate needs no hull motion.
@@ -109,22 +120,22 @@ impl<B: Backend> HybridSystem for Driven<'_, B> {
     }
 
     fn n_guards(&self) -> usize {
-        self.bits.len()
+        self.guards.len()
     }
 
     #[inline]
-    fn rhs(&mut self, t: f64, y: &[f64], mode: Mode, dydt: &mut [f64]) {
+    fn rhs(&mut self, t: f64, y: &[f64], mode: &Mode, dydt: &mut [f64]) {
         let u = self.inputs.at(t);
         self.backend.rhs(t, y, u, self.params, mode, dydt);
     }
 
     #[inline]
-    fn guards(&mut self, t: f64, y: &[f64], mode: Mode, g: &mut [f64]) {
+    fn guards(&mut self, t: f64, y: &[f64], mode: &Mode, g: &mut [f64]) {
         let u = self.inputs.at(t);
         self.backend.guards(t, y, u, self.params, mode, g);
     }
 
-    fn guard_rates(&mut self, t: f64, y: &[f64], mode: Mode, out: &mut [f64]) -> bool {
+    fn guard_rates(&mut self, t: f64, y: &[f64], mode: &Mode, out: &mut [f64]) -> bool {
         match &self.rates_without_inputs {
             Some(zeros) => self.backend.guard_rates(t, y, zeros, self.params, mode, out),
             None => {
@@ -136,19 +147,19 @@ impl<B: Backend> HybridSystem for Driven<'_, B> {
         true
     }
 
-    fn guard_direction(&self, i: usize, mode: Mode) -> Option<Direction> {
-        // Free: a touchdown is a falling gap. In contact: a lift-off is a rising one.
-        if (mode >> self.bits[i]) & 1 == 0 { Some(Direction::Falling) } else { Some(Direction::Rising) }
+    fn guard_direction(&self, i: usize, mode: &Mode) -> Option<Direction> {
+        let arm = &self.guards[i].arms[self.guards[i].armed(mode)?];
+        Some(match arm.direction {
+            Crossing::Falling => Direction::Falling,
+            Crossing::Rising => Direction::Rising,
+        })
     }
 
-    fn reset(&mut self, i: usize, t: f64, y: &mut [f64], mode: Mode) -> Mode {
-        let bit = 1u64 << self.bits[i];
-        if mode & bit != 0 {
-            return mode & !bit;
-        }
+    fn reset(&mut self, i: usize, t: f64, y: &mut [f64], mode: &Mode) -> Mode {
+        // The integrator resets only a guard armed in `mode`.
+        let Some(arm) = self.guards[i].armed(mode) else { return mode.clone() };
         let u = self.inputs.at(t);
-        let stays = self.backend.touchdown(i, t, y, u, self.params, mode);
-        if stays { mode | bit } else { mode }
+        self.backend.reset(i, arm, t, y, u, self.params, mode)
     }
 }
 
@@ -194,7 +205,7 @@ fn check_stiffness<B: Backend>(
     system: &System,
     driven: &mut Driven<'_, B>,
     y0: &[f64],
-    mode0: Mode,
+    mode0: &Mode,
     t_end: f64,
 ) -> Result<(), RunError> {
     // An acceleration no vehicle has (a mount a light-year from a rotating hull's centre, a
@@ -216,10 +227,14 @@ fn check_stiffness<B: Backend>(
                 crate::diag::number(MAX_START_ACCELERATION)
             ),
             span: Some(system.simulate.span),
+            limit: None,
         });
     }
-    let closed = system.guards.iter().fold(mode0, |m, g| m | (1u64 << g.bit));
-    let rho = [mode0, closed]
+    let mut closed = Mode::empty(system.modes.len());
+    for bit in 0..system.modes.len() as u32 {
+        closed.set(bit, true);
+    }
+    let rho = [mode0, &closed]
         .into_iter()
         .map(|mode| solve::stiffness::spectral_radius(driven, 0.0, y0, mode))
         .fold(0.0, f64::max);
@@ -238,6 +253,7 @@ fn check_stiffness<B: Backend>(
                 crate::diag::number(limit),
             ),
             span: Some(system.simulate.span),
+            limit: None,
         });
     }
     Ok(())
@@ -252,7 +268,7 @@ pub fn explain_non_finite(
     n: &NonFiniteOutput,
 ) -> (crate::diag::Problem, Span) {
     let output = &system.outputs[record.columns[n.column]];
-    let mut leaf = |node| leaf_value(node, n.time, &n.state, &n.inputs, params, n.mode);
+    let mut leaf = |node| leaf_value(node, n.time, &n.state, &n.inputs, params, &n.mode);
     let origin = n.origin.or_else(|| system.pool.origin_of_non_finite(output.expr, &mut leaf));
     let operation = origin.map(|e| crate::ir::display::operation_name(system.pool.node(e)));
     // Equal subexpressions share one node, whose span is where it was written first: in
@@ -287,6 +303,7 @@ pub fn end_time(system: &System, motions: &[Motion], options: &RunOptions) -> Re
             return end.ok_or_else(|| RunError {
                 message: "`until = end` needs a vehicle whose motion is a table or a course".into(),
                 span: Some(system.simulate.span),
+                limit: None,
             });
         }
     };
@@ -302,6 +319,7 @@ pub fn end_time(system: &System, motions: &[Motion], options: &RunOptions) -> Re
                 crate::diag::number(end)
             ),
             span: Some(system.simulate.span),
+            limit: None,
         });
     }
     Ok(t)
@@ -335,6 +353,7 @@ pub fn simulate_with_progress<B: Backend>(
         return Err(RunError {
             message: format!("the run must end after t = 0 s, not at {t_end} s"),
             span: Some(system.simulate.span),
+            limit: None,
         });
     }
     let dt = system.simulate.sample_dt;
@@ -346,6 +365,7 @@ pub fn simulate_with_progress<B: Backend>(
             crate::diag::approx((t_end / dt).floor() + 1.0),
         ),
         span: Some(system.simulate.span),
+        limit: None,
     })?;
     let s = &system.simulate;
     let min_steps = t_end / s.max_step;
@@ -359,6 +379,7 @@ pub fn simulate_with_progress<B: Backend>(
                 crate::diag::approx(min_steps),
             ),
             span: Some(s.span),
+            limit: None,
         });
     }
     let columns: Vec<usize> = system
@@ -372,12 +393,13 @@ pub fn simulate_with_progress<B: Backend>(
     if options.keep_series && values > MAX_OUTPUT_VALUES && !options.force {
         return Err(RunError {
             message: format!(
-                "the run would store {count} samples of {} outputs ({} values, about {} MB); sample less often, shorten the run, or pass --force",
+                "the run would store {count} samples of {} outputs ({} values, about {} MB, above the limit of {MAX_OUTPUT_VALUES}); sample less often or shorten the run",
                 columns.len(),
                 values,
                 values * 8 / 1_000_000
             ),
             span: Some(system.simulate.span),
+            limit: Some(Limit::OutputValues),
         });
     }
 
@@ -388,18 +410,22 @@ pub fn simulate_with_progress<B: Backend>(
         if matches!(e, start::StartError::NoWeight { .. }) {
             message.push_str(&weight_source(system, motions));
         }
-        RunError { message, span: system.starts.first().map(|b| b.span) }
+        RunError { message, span: system.starts.first().map(|b| b.span), limit: None }
     })?;
     let breakpoints = breakpoints(motions);
-    let bits: Vec<u32> = system.guards.iter().map(|g| g.bit).collect();
     let reads_inputs = system
         .guard_rates
         .iter()
         .any(|&r| !system.pool.depends_only_on(r, |n| !matches!(n, crate::expr::Node::Input(_))));
     let rates_without_inputs = (!reads_inputs).then(|| vec![0.0; 2 * system.inputs.len()]);
-    let mut driven =
-        Driven { backend: backend.clone(), inputs: Inputs::new(motions), params, bits, rates_without_inputs };
-    check_stiffness(system, &mut driven, &y0, mode0, t_end)?;
+    let mut driven = Driven {
+        backend: backend.clone(),
+        inputs: Inputs::new(motions),
+        params,
+        guards: &system.guards,
+        rates_without_inputs,
+    };
+    check_stiffness(system, &mut driven, &y0, &mode0, t_end)?;
     let kept = if options.keep_series { count } else { 0 };
     let record = RunRecord::new(system, &columns, kept).ok_or_else(|| RunError {
         message: format!(
@@ -408,6 +434,7 @@ pub fn simulate_with_progress<B: Backend>(
             count.saturating_mul(columns.len() + 1) / 125_000
         ),
         span: Some(system.simulate.span),
+        limit: None,
     })?;
     let mut recorder = Recorder::new(
         backend.clone(),
@@ -417,9 +444,9 @@ pub fn simulate_with_progress<B: Backend>(
         (columns, options),
         record,
         progress,
-        (y0.len(), mode0),
+        (y0.len(), mode0.clone()),
     );
-    recorder.start(0.0, &y0, mode0);
+    recorder.start(0.0, &y0, &mode0);
     let mut solver_options = Options::with_tolerances(s.rtol, s.atol);
     solver_options.max_step = s.max_step;
     // The inputs are continuous at their sample times (only their slopes jump), so the
@@ -429,7 +456,7 @@ pub fn simulate_with_progress<B: Backend>(
         t_start: 0.0,
         t_end,
         y_start: &y0,
-        mode_start: mode0,
+        mode_start: mode0.clone(),
         breakpoints: &breakpoints,
         grid: Grid::Uniform { start: 0.0, step: dt, count },
     };
@@ -453,12 +480,12 @@ pub fn simulate_with_progress<B: Backend>(
 /// The likely cause of a contact's endless impacts, from its parameters: a restitution with
 /// no rest speed (rebounds that never end), rebounds kept above the rest speed, or plastic
 /// impacts after which the bodies part at once.
-fn zeno_cause(system: &System, params: &[f64], g: &crate::ir::system::Guard) -> String {
+fn zeno_cause(system: &System, params: &[f64], g: &Guard, cause: &ImpactCause) -> String {
     let value = |e| system.pool.eval_params(e, params).unwrap_or(f64::NAN);
     let n = crate::diag::number;
     let (e, rest, m_p, m_s) =
-        (value(g.restitution), value(g.rest_speed), value(g.particle_mass), value(g.struck_mass));
-    let struck = if g.flexible_shelf { "the flexible shelf" } else { "the shelf's lumped mass" };
+        (value(cause.restitution), value(cause.rest_speed), value(g.body.1), value(cause.struck_mass));
+    let struck = if cause.flexible_shelf { "the flexible shelf" } else { "the shelf's lumped mass" };
     if e > 0.0 && m_s > 0.0 && rest == 0.0 {
         format!(
             "its restitution is {} and its `rest_speed` is 0, so nothing ends the rebounds on {struck} ({} kg under {} kg): \
@@ -477,7 +504,7 @@ fn zeno_cause(system: &System, params: &[f64], g: &crate::ir::system::Guard) -> 
             n(m_p),
             n(rest)
         )
-    } else if g.flexible_shelf {
+    } else if cause.flexible_shelf {
         format!(
             "its impacts leave no rebound, yet the bodies part at once after each: the flexible shelf ({} kg under {} kg) \
              springs back from under the particle; check the shelf's mass, stiffness and damping",
@@ -528,6 +555,7 @@ pub fn explain(system: &System, params: &[f64], e: &SolveError) -> RunError {
                 state_text(state)
             ),
             span: state_span(*state_index),
+            limit: None,
         },
         SolveError::NonFiniteGuard { time, guard_index, state, .. } => RunError {
             message: format!(
@@ -536,6 +564,7 @@ pub fn explain(system: &System, params: &[f64], e: &SolveError) -> RunError {
                 state_text(state)
             ),
             span: guard_span(*guard_index),
+            limit: None,
         },
         SolveError::NonFiniteReset { time, guard_index, state_index, state, .. } => RunError {
             message: format!(
@@ -545,17 +574,20 @@ pub fn explain(system: &System, params: &[f64], e: &SolveError) -> RunError {
                 state_text(state)
             ),
             span: guard_span(*guard_index),
+            limit: None,
         },
         SolveError::ZenoBehaviour { time, guard_index, events, window, .. } => RunError {
             message: format!(
                 "`{}` had {events} impacts within {window:.3e} s at t = {time:.9} s (Zeno behaviour): {}",
                 guard_name(*guard_index),
-                system.guards.get(*guard_index).map_or_else(
-                    || "the impacts never let it settle into contact".to_string(),
-                    |g| zeno_cause(system, params, g)
-                )
+                system
+                    .guards
+                    .get(*guard_index)
+                    .and_then(|g| Some(zeno_cause(system, params, g, g.impact.as_ref()?)))
+                    .unwrap_or_else(|| "the impacts never let it settle into contact".to_string())
             ),
             span: guard_span(*guard_index),
+            limit: None,
         },
         SolveError::StepSizeUnderflow { time, step, state, .. } => RunError {
             message: format!(
@@ -563,11 +595,13 @@ pub fn explain(system: &System, params: &[f64], e: &SolveError) -> RunError {
                 state_text(state)
             ),
             span: Some(system.simulate.span),
+            limit: None,
         },
         SolveError::TooManySteps { time, max_steps, .. } => RunError {
             message: format!("the run reached the limit of {max_steps} steps at t = {time:.6} s"),
             span: Some(system.simulate.span),
+            limit: None,
         },
-        other => RunError { message: other.to_string(), span: Some(system.simulate.span) },
+        other => RunError { message: other.to_string(), span: Some(system.simulate.span), limit: None },
     }
 }

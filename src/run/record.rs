@@ -4,27 +4,8 @@
 use serde::Serialize;
 
 use crate::ir::System;
-use crate::solve::Stats;
-
-/// What kind of event happened.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum EventKind {
-    /// The particle landed: the impact's momentum balance, then contact (docs/physics.md §3).
-    Touchdown,
-    /// The particle left the shelf.
-    LiftOff,
-}
-
-impl EventKind {
-    /// The kind as written in event names: `bag.floor.touchdown`.
-    pub fn name(self) -> &'static str {
-        match self {
-            EventKind::Touchdown => "touchdown",
-            EventKind::LiftOff => "lift_off",
-        }
-    }
-}
+pub use crate::ir::system::EventKind;
+use crate::solve::{Mode, Stats};
 
 /// One event of a run.
 #[derive(Debug, Clone, PartialEq)]
@@ -66,7 +47,7 @@ pub struct RunRecord {
     /// The state the run started from.
     pub initial_state: Vec<f64>,
     /// The mode it started in.
-    pub initial_mode: u64,
+    pub initial_mode: Mode,
     /// End time, s.
     pub t_end: f64,
     /// Wall time of the integration, s.
@@ -99,7 +80,7 @@ pub struct NonFiniteOutput {
     /// The inputs there.
     pub inputs: Vec<f64>,
     /// The mode there.
-    pub mode: u64,
+    pub mode: Mode,
     /// The operation that is not finite there, when it is known without evaluating (a pole
     /// between samples, where the value at the located time is finite but unbounded nearby).
     pub origin: Option<crate::expr::ExprId>,
@@ -128,7 +109,7 @@ impl RunRecord {
             events: Vec::new(),
             stats: Stats::default(),
             initial_state: Vec::new(),
-            initial_mode: 0,
+            initial_mode: Mode::empty(system.modes.len()),
             t_end: 0.0,
             solve_s: 0.0,
             non_finite: Vec::new(),
@@ -170,7 +151,7 @@ impl RunRecord {
     /// `(guard, max, sum)` in guard order, N·s.
     pub fn impulses(&self, n_guards: usize) -> Vec<(usize, f64, f64)> {
         let mut out: Vec<Option<(f64, f64)>> = vec![None; n_guards];
-        for e in self.events.iter().filter(|e| e.kind == EventKind::Touchdown) {
+        for e in self.events.iter().filter(|e| e.kind.is_impact()) {
             let (max, sum) = out[e.guard].get_or_insert((0.0, 0.0));
             *max = max.max(e.impulse);
             *sum += e.impulse;
@@ -180,7 +161,7 @@ impl RunRecord {
 
     /// The time of the first touchdown, if any.
     pub fn first_touchdown(&self) -> Option<f64> {
-        self.events.iter().find(|e| e.kind != EventKind::LiftOff).map(|e| e.time)
+        self.events.iter().find(|e| e.kind.is_impact()).map(|e| e.time)
     }
 }
 

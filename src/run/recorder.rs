@@ -12,7 +12,7 @@ use super::{
 use crate::expr::ExprId;
 use crate::ir::switches::{Switch, SwitchKind};
 use crate::ir::{Backend, System};
-use crate::solve::{self, Direction, Mode, Observer, StepView};
+use crate::solve::{self, Mode, Observer, StepView};
 
 /// Records samples and events as the integrator reports them, and follows every recorded
 /// output between samples: each accepted step is searched for the outputs' extrema on the
@@ -29,7 +29,8 @@ pub(super) struct Recorder<'a, B: Backend> {
     progress: &'a mut dyn FnMut(f64),
     samples_since_progress: usize,
     /// Each guard's particle mass, kg, for the impulses.
-    particle_masses: Vec<f64>,
+    /// Each guard's body mass, for the events' impulses.
+    body_masses: Vec<f64>,
     /// Whether the samples are kept (`RunOptions::keep_series`).
     keep_series: bool,
     /// Whether the outputs are followed between samples (`RunOptions::between_samples`).
@@ -150,10 +151,10 @@ impl<'a, B: Backend> Recorder<'a, B> {
             system,
             progress,
             samples_since_progress: 0,
-            particle_masses: system
+            body_masses: system
                 .guards
                 .iter()
-                .map(|g| system.pool.eval_params(g.particle_mass, params).unwrap_or(f64::NAN))
+                .map(|g| system.pool.eval_params(g.body.1, params).unwrap_or(f64::NAN))
                 .collect(),
             keep_series: options.keep_series,
             between_samples: options.between_samples,
@@ -181,7 +182,7 @@ impl<'a, B: Backend> Recorder<'a, B> {
     }
 
     /// The values at the start of the run.
-    pub(super) fn start(&mut self, t: f64, y: &[f64], mode: Mode) {
+    pub(super) fn start(&mut self, t: f64, y: &[f64], mode: &Mode) {
         let u = self.inputs.at(t);
         self.backend.outputs(t, y, u, self.params, mode, &mut self.values);
         self.take_point(t, y, mode);
@@ -189,7 +190,7 @@ impl<'a, B: Backend> Recorder<'a, B> {
 
     /// `self.values` at `t` (state `y`, `mode`) are a point of the solution: into the
     /// summaries and reversals.
-    fn take_point(&mut self, t: f64, y: &[f64], mode: Mode) {
+    fn take_point(&mut self, t: f64, y: &[f64], mode: &Mode) {
         for k in 0..self.columns.len() {
             self.take_value(k, t, y, mode);
         }
@@ -198,7 +199,7 @@ impl<'a, B: Backend> Recorder<'a, B> {
     /// Column `k`'s value in `self.values` at `t`, into its summary and reversals. A value
     /// that is not finite between samples is noted as one at a sample is (W0702; fatigue
     /// refuses the case): the filter would leave it out unseen.
-    fn take_value(&mut self, k: usize, t: f64, y: &[f64], mode: Mode) {
+    fn take_value(&mut self, k: usize, t: f64, y: &[f64], mode: &Mode) {
         let v = self.values[self.columns[k]];
         if !v.is_finite() {
             // Counted with the samples when a sample sees it; noted with no count otherwise.
@@ -429,7 +430,7 @@ impl<'a, B: Backend> Recorder<'a, B> {
     /// infinite, of either sign: `min` and `max` pass one of them) is noted as not finite,
     /// with that operation as its origin.
     #[cold]
-    fn note_pole(&mut self, switch: &Switch, t: f64, y: &[f64], mode: Mode) {
+    fn note_pole(&mut self, switch: &Switch, t: f64, y: &[f64], mode: &Mode) {
         let u = self.inputs.at(t).to_vec();
         let pool = &self.system.pool;
         for k in 0..self.columns.len() {
@@ -484,14 +485,14 @@ impl<'a, B: Backend> Recorder<'a, B> {
         let system = self.system;
         for (j, switch) in system.switches.iter().enumerate() {
             if switch.kind == SwitchKind::Pole && w.last_end[j] * w.start[j] <= 0.0 {
-                self.note_pole(switch, w.last_time, &w.last_state, w.last_mode);
+                self.note_pole(switch, w.last_time, &w.last_state, &w.last_mode);
                 self.note_pole(switch, step.t_start, step.start_state(), step.mode);
             }
         }
         // This step's end, for the next.
         w.last_end.copy_from_slice(&w.end);
         w.last_state.copy_from_slice(step.end_state());
-        (w.last_time, w.last_mode) = (step.t_end, step.mode);
+        (w.last_time, w.last_mode) = (step.t_end, step.mode.clone());
         self.switching = w;
     }
 }
@@ -503,7 +504,7 @@ pub(super) fn leaf_value(
     y: &[f64],
     u: &[f64],
     p: &[f64],
-    mode: Mode,
+    mode: &Mode,
 ) -> Option<f64> {
     use crate::expr::Node;
     match node {
@@ -511,13 +512,13 @@ pub(super) fn leaf_value(
         Node::Param(i) => p.get(i as usize).copied(),
         Node::Input(i) => u.get(i as usize).copied(),
         Node::State(i) => y.get(i as usize).copied(),
-        Node::Mode(bit) => Some(if bit < 64 && (mode >> bit) & 1 == 1 { 1.0 } else { 0.0 }),
+        Node::Mode(bit) => Some(if mode.bit(bit) { 1.0 } else { 0.0 }),
         _ => None,
     }
 }
 
 impl<B: Backend> Observer for Recorder<'_, B> {
-    fn sample(&mut self, t: f64, y: &[f64], mode: Mode) {
+    fn sample(&mut self, t: f64, y: &[f64], mode: &Mode) {
         let u = self.inputs.at(t);
         self.backend.outputs(t, y, u, self.params, mode, &mut self.values);
         if self.keep_series {
@@ -597,19 +598,17 @@ impl<B: Backend> Observer for Recorder<'_, B> {
 
     fn event(&mut self, e: &solve::EventRecord<'_>) {
         let g = &self.system.guards[e.guard_index];
-        let (_, v) = g.particle_states;
-        let kind = match e.direction {
-            Direction::Falling => EventKind::Touchdown,
-            _ => EventKind::LiftOff,
-        };
-        let (before, after) = (e.state_before[v as usize], e.state_after[v as usize]);
+        // The arm that fired: the one armed in the mode before.
+        let kind = g.armed(e.mode_before).map_or(EventKind::Touchdown, |a| g.arms[a].kind);
+        let v = g.body.0 as usize;
+        let (before, after) = (e.state_before[v], e.state_after[v]);
         self.record.events.push(EventRecord {
             time: e.time,
             guard: e.guard_index,
             kind,
             velocity_before: before,
             velocity_after: after,
-            impulse: self.particle_masses[e.guard_index] * (after - before).abs(),
+            impulse: self.body_masses[e.guard_index] * (after - before).abs(),
         });
         // The values after the event (those before it ended the step).
         self.values_at = None;
@@ -627,7 +626,7 @@ pub(super) fn note_non_finite(
     t: f64,
     y: &[f64],
     u: &[f64],
-    mode: Mode,
+    mode: &Mode,
 ) {
     match list.iter_mut().find(|n| n.column == column) {
         Some(n) => n.count += 1,
@@ -637,7 +636,7 @@ pub(super) fn note_non_finite(
             time: t,
             state: y.to_vec(),
             inputs: u.to_vec(),
-            mode,
+            mode: mode.clone(),
             origin: None,
         }),
     }

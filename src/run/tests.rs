@@ -6,7 +6,7 @@ use crate::ir::{Backend, Interpreter, Lowered};
 use crate::motion::Motion;
 use crate::pipeline::compile_text;
 use crate::run::EventKind;
-use crate::solve::Workspace;
+use crate::solve::{Mode, Workspace};
 
 /// The backends every validation runs on.
 #[derive(Debug, Clone, Copy)]
@@ -300,7 +300,7 @@ fn zeno_message(text: &str) -> String {
         guard_index: 0,
         events: 101,
         window: 1e-9,
-        mode: 1,
+        mode: Mode::from_bits(1),
         state: vec![0.0; system.n_states()],
     };
     super::explain(system, &system.default_params(), &error).message
@@ -337,4 +337,57 @@ fn the_zeno_error_names_the_likely_cause_from_the_parameters() {
     // No shelf mass: an impact changes nothing.
     let m = zeno_message(&model("restitution = 0.5", rigid));
     assert!(m.contains("the shelf has no lumped mass"), "{m}");
+}
+
+/// One hundred balls, each on its own contact (so the mode has 100 bits, two words): ball `i`
+/// falls from `i + 1` mm at 1 m/s without gravity, so it lands at `(i + 1) ms` exactly, rides
+/// its contact spring for half a period `π √(m/k)` and leaves it at the speed it came with.
+#[test]
+fn a_scenario_with_a_hundred_contacts_runs() {
+    let n = 100;
+    let mut text = String::from(
+        "model ball(m = 2 kg, k = 1e5 N/m) {\n    particle p { mass = m }\n    contact c: p on shelf { stiffness = k }\n}\n\
+         vehicle ground { motion = stationary(g = 0 m/s^2) }\nmount box on ground { at = (0, 0, 0) m }\n",
+    );
+    for i in 0..n {
+        text.push_str(&format!(
+            "cargo b{i} = ball() in box {{ start = {{ p = {} mm }}; velocity = {{ p = -1 m/s }} }}\n",
+            i + 1
+        ));
+    }
+    text.push_str("output last = b99.c.force\nsimulate { until = 120 ms; sample = 1 kHz; rtol = 1e-10; atol = 1e-12 }\n");
+    let half_period = std::f64::consts::PI * (2.0f64 / 1e5).sqrt();
+    let mut records = Vec::new();
+    for which in BACKENDS {
+        let (lowered, record) = run(&text, which);
+        assert_eq!(lowered.system.modes.len(), n);
+        for i in 0..n {
+            let events: Vec<_> = record.events.iter().filter(|e| e.guard == i).collect();
+            assert_eq!(events.len(), 2, "{which:?}: ball {i}: {events:?}");
+            let (down, up) = (events[0], events[1]);
+            assert_eq!(
+                (down.kind, up.kind),
+                (EventKind::Touchdown, EventKind::LiftOff),
+                "{which:?}: ball {i}"
+            );
+            let landing = (i + 1) as f64 * 1e-3;
+            assert!((down.time - landing).abs() < 1e-12, "{which:?}: ball {i} lands at {}", down.time);
+            let contact = up.time - down.time;
+            assert!((contact - half_period).abs() < 1e-9, "{which:?}: ball {i} in contact for {contact} s");
+            assert!(
+                (up.velocity_after - 1.0).abs() < 1e-6,
+                "{which:?}: ball {i} leaves at {}",
+                up.velocity_after
+            );
+        }
+        // While ball 99 (bit 99, in the mode's second word) rides its spring, its force is
+        // the spring's: k × 1 m/s × sin(ω t) / ω peaks at √(k m) × 1 m/s = 447.2 N.
+        let peak = record.summary(0).max;
+        assert!((peak - (1e5f64 * 2.0).sqrt()).abs() < 1e-3, "{which:?}: peak {peak} N");
+        records.push(record);
+    }
+    let bits = |r: &RunRecord| {
+        r.events.iter().map(|e| (e.time.to_bits(), e.velocity_after.to_bits())).collect::<Vec<_>>()
+    };
+    assert_eq!(bits(&records[0]), bits(&records[1]), "both backends, bit for bit");
 }

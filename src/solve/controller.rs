@@ -157,7 +157,7 @@ pub(super) fn initial_step<S: HybridSystem>(
     system: &mut S,
     rk: &mut RungeKutta,
     t: f64,
-    mode: Mode,
+    mode: &Mode,
     max_step: f64,
 ) -> f64 {
     let n = rk.y.len();

@@ -142,7 +142,7 @@ impl RungeKutta {
         t: f64,
         h: f64,
         t_new: f64,
-        mode: Mode,
+        mode: &Mode,
     ) -> f64 {
         let n = self.y.len();
         let y = &self.y[..n];
@@ -440,15 +440,15 @@ mod tests {
         fn n_guards(&self) -> usize {
             0
         }
-        fn rhs(&mut self, t: f64, _y: &[f64], _mode: Mode, dydt: &mut [f64]) {
+        fn rhs(&mut self, t: f64, _y: &[f64], _mode: &Mode, dydt: &mut [f64]) {
             dydt[0] = f64::from(self.exponent) * t.powi(self.exponent - 1);
         }
-        fn guards(&mut self, _t: f64, _y: &[f64], _mode: Mode, _g: &mut [f64]) {}
-        fn guard_direction(&self, _i: usize, _mode: Mode) -> Option<super::super::Direction> {
+        fn guards(&mut self, _t: f64, _y: &[f64], _mode: &Mode, _g: &mut [f64]) {}
+        fn guard_direction(&self, _i: usize, _mode: &Mode) -> Option<super::super::Direction> {
             None
         }
-        fn reset(&mut self, _i: usize, _t: f64, _y: &mut [f64], mode: Mode) -> Mode {
-            mode
+        fn reset(&mut self, _i: usize, _t: f64, _y: &mut [f64], mode: &Mode) -> Mode {
+            mode.clone()
         }
     }
 
@@ -460,8 +460,8 @@ mod tests {
         rk.relative_tolerance[0] = 0.0;
         rk.y[0] = t.powi(exponent);
         let [k1, ..] = &mut rk.k;
-        system.rhs(t, &[], 0, k1);
-        let error = rk.attempt_step(&mut system, t, h, t + h, 0);
+        system.rhs(t, &[], &Mode::from_bits(0), k1);
+        let error = rk.attempt_step(&mut system, t, h, t + h, &Mode::from_bits(0));
         rk.prepare_dense(h);
         (rk, error)
     }

@@ -261,7 +261,7 @@ mod tests {
             guard_index: 3,
             events: 101,
             window: 1e-9,
-            mode: 1,
+            mode: Mode::from_bits(1),
             state: vec![-1e-20, 0.0],
         };
         assert_eq!(

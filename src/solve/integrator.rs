@@ -21,7 +21,7 @@ use super::workspace::{Stats, Workspace};
 
 /// What to integrate: the span, the initial condition, the breakpoints and the
 /// output grid.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Problem<'a> {
     /// Start time, seconds.
     pub t_start: f64,
@@ -58,7 +58,7 @@ pub fn integrate<S: HybridSystem, O: Observer>(
     options.relative_tolerance.expand_into(&mut workspace.rk.relative_tolerance);
     options.absolute_tolerance.expand_into(&mut workspace.rk.absolute_tolerance);
     workspace.final_time = problem.t_start;
-    workspace.final_mode = problem.mode_start;
+    workspace.final_mode = problem.mode_start.clone();
     let breakpoint_next = problem.breakpoints.partition_point(|&time| time <= problem.t_start);
     let run = Run {
         system,
@@ -69,7 +69,7 @@ pub fn integrate<S: HybridSystem, O: Observer>(
         breakpoints: problem.breakpoints,
         t_end: problem.t_end,
         t: problem.t_start,
-        mode: problem.mode_start,
+        mode: problem.mode_start.clone(),
         grid_next: 0,
         breakpoint_next,
         any_armed: false,
@@ -94,7 +94,7 @@ fn validate(problem: &Problem<'_>, options: &Options, n_states: usize) -> Result
     if let Some(state_index) = first_non_finite(problem.y_start) {
         return Err(SolveError::NonFiniteState {
             time: start,
-            mode: problem.mode_start,
+            mode: problem.mode_start.clone(),
             state_index,
             state: problem.y_start.to_vec(),
         });
@@ -116,7 +116,7 @@ fn evaluate_guards<S: HybridSystem>(
     stats: &mut Stats,
     t: f64,
     y: &[f64],
-    mode: Mode,
+    mode: &Mode,
     out: &mut [f64],
 ) -> Result<(), SolveError> {
     system.guards(t, y, mode, out);
@@ -126,7 +126,7 @@ fn evaluate_guards<S: HybridSystem>(
     }
     Err(SolveError::NonFiniteGuard {
         time: t,
-        mode,
+        mode: mode.clone(),
         guard_index: first_non_finite(out).unwrap_or(0),
         state: y.to_vec(),
     })
@@ -143,7 +143,7 @@ fn hump_crossing<S: HybridSystem>(
     ws: &mut Workspace,
     (lo, hi): (f64, f64),
     (t_start, h_step, t_new): (f64, f64, f64),
-    mode: Mode,
+    mode: &Mode,
 ) -> Result<Option<f64>, SolveError> {
     let time_at = |theta: f64| if theta >= 1.0 { t_new } else { (t_start + theta * h_step).min(t_new) };
     for i in 0..ws.directions.len() {
@@ -209,7 +209,7 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
     fn run(mut self) -> Result<Stats, SolveError> {
         let outcome = self.run_steps();
         self.ws.final_time = self.t;
-        self.ws.final_mode = self.mode;
+        self.ws.final_mode = self.mode.clone();
         outcome.map(|()| self.stats)
     }
 
@@ -218,7 +218,7 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
         self.evaluate_derivative()?;
         if self.any_armed {
             let ws = &mut *self.ws;
-            evaluate_guards(self.system, &mut self.stats, self.t, &ws.rk.y, self.mode, &mut ws.g_current)?;
+            evaluate_guards(self.system, &mut self.stats, self.t, &ws.rk.y, &self.mode, &mut ws.g_current)?;
         }
         let mut controller = StepController::new(self.options);
         let mut h = match self.options.initial_step {
@@ -255,11 +255,11 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
                 return Err(SolveError::TooManySteps {
                     time: self.t,
                     max_steps: attempts_limit,
-                    mode: self.mode,
+                    mode: self.mode.clone(),
                     state: self.ws.rk.y.clone(),
                 });
             }
-            let mut error_squared = self.ws.rk.attempt_step(self.system, self.t, h_step, t_new, self.mode);
+            let mut error_squared = self.ws.rk.attempt_step(self.system, self.t, h_step, t_new, &self.mode);
             self.stats.rhs_evaluations += 6;
             if !error_squared.is_finite() {
                 self.diagnose_non_finite(h_step, t_new)?;
@@ -276,7 +276,7 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
                             time: self.t,
                             step: retry_step,
                             state_index: self.ws.rk.largest_error_index(h_step),
-                            mode: self.mode,
+                            mode: self.mode.clone(),
                             state: self.ws.rk.y.clone(),
                         });
                     }
@@ -323,14 +323,14 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
     fn evaluate_derivative(&mut self) -> Result<(), SolveError> {
         let rk = &mut self.ws.rk;
         let [k1, ..] = &mut rk.k;
-        self.system.rhs(self.t, &rk.y, self.mode, k1);
+        self.system.rhs(self.t, &rk.y, &self.mode, k1);
         self.stats.rhs_evaluations += 1;
         if all_finite(k1) {
             return Ok(());
         }
         Err(SolveError::NonFiniteDerivative {
             time: self.t,
-            mode: self.mode,
+            mode: self.mode.clone(),
             state_index: first_non_finite(k1).unwrap_or(0),
             state: rk.y.clone(),
         })
@@ -339,7 +339,7 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
     /// Hairer's heuristic at the current point, limited by the maximum step.
     fn estimate_initial_step(&mut self) -> f64 {
         self.stats.rhs_evaluations += 1;
-        initial_step(self.system, &mut self.ws.rk, self.t, self.mode, self.options.max_step)
+        initial_step(self.system, &mut self.ws.rk, self.t, &self.mode, self.options.max_step)
     }
 
     /// Re-read every guard's armed direction for the current mode; a guard whose
@@ -350,7 +350,7 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
         for (index, ((slot, level), pending)) in
             ws.directions.iter_mut().zip(ws.levels.iter_mut()).zip(ws.pending_levels.iter_mut()).enumerate()
         {
-            let direction = self.system.guard_direction(index, self.mode);
+            let direction = self.system.guard_direction(index, &self.mode);
             if direction != *slot {
                 *level = 0.0;
                 *pending = f64::NAN;
@@ -367,13 +367,13 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
             None => Ok(()),
             Some(stage) if stage.derivative => Err(SolveError::NonFiniteDerivative {
                 time: stage.time,
-                mode: self.mode,
+                mode: self.mode.clone(),
                 state_index: stage.state_index,
                 state: stage.state,
             }),
             Some(stage) => Err(SolveError::NonFiniteState {
                 time: stage.time,
-                mode: self.mode,
+                mode: self.mode.clone(),
                 state_index: stage.state_index,
                 state: stage.state,
             }),
@@ -408,7 +408,7 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
         // without an event: the same arguments, so the same values.
         let with_rates = self.rates_at_t || {
             let ws = &mut *self.ws;
-            self.system.guard_rates(self.t, &ws.rk.y, self.mode, &mut ws.rate_left)
+            self.system.guard_rates(self.t, &ws.rk.y, &self.mode, &mut ws.rate_left)
         };
         self.rates_at_t = false;
         if with_rates {
@@ -422,18 +422,18 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
         let spacing = 1.0 / (points + 1) as f64;
         for point in 1..=points + 1 {
             let theta_right = if point == points + 1 {
-                evaluate_guards(self.system, &mut self.stats, t_new, &ws.rk.y_new, self.mode, &mut ws.g_hi)?;
+                evaluate_guards(self.system, &mut self.stats, t_new, &ws.rk.y_new, &self.mode, &mut ws.g_hi)?;
                 if with_rates {
-                    self.system.guard_rates(t_new, &ws.rk.y_new, self.mode, &mut ws.rate_right);
+                    self.system.guard_rates(t_new, &ws.rk.y_new, &self.mode, &mut ws.rate_right);
                 }
                 1.0
             } else {
                 let theta = point as f64 * spacing;
                 let time = if theta >= 1.0 { t_new } else { (self.t + theta * h_step).min(t_new) };
                 ws.rk.dense_state(theta, &mut ws.y_eval);
-                evaluate_guards(self.system, &mut self.stats, time, &ws.y_eval, self.mode, &mut ws.g_hi)?;
+                evaluate_guards(self.system, &mut self.stats, time, &ws.y_eval, &self.mode, &mut ws.g_hi)?;
                 if with_rates {
-                    self.system.guard_rates(time, &ws.y_eval, self.mode, &mut ws.rate_right);
+                    self.system.guard_rates(time, &ws.y_eval, &self.mode, &mut ws.rate_right);
                 }
                 theta
             };
@@ -449,7 +449,7 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
                     ws,
                     interval,
                     (self.t, h_step, t_new),
-                    self.mode,
+                    &self.mode,
                 )? {
                     ws.g_lo.copy_from_slice(&ws.g_current);
                     std::mem::swap(&mut ws.g_hi, &mut ws.g_trial);
@@ -480,7 +480,7 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
         // recomputed from the very θ its guard values came from.
         let tolerance = tolerance_time / h_step;
         let t_start = self.t;
-        let mode = self.mode;
+        let mode = &self.mode;
         let bracket = {
             let ws = &mut *self.ws;
             let (rk, y_eval, system, stats) = (&ws.rk, &mut ws.y_eval, &mut *self.system, &mut self.stats);
@@ -530,12 +530,12 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
                 continue;
             };
             ws.y_before.copy_from_slice(&ws.y_event);
-            let mode_before = self.mode;
-            let mode_after = self.system.reset(guard_index, t_event, &mut ws.y_event, mode_before);
+            let mode_before = self.mode.clone();
+            let mode_after = self.system.reset(guard_index, t_event, &mut ws.y_event, &mode_before);
             if let Some(state_index) = first_non_finite(&ws.y_event) {
                 return Err(SolveError::NonFiniteReset {
                     time: t_event,
-                    mode: mode_before,
+                    mode: mode_before.clone(),
                     guard_index,
                     state_index,
                     state: ws.y_event.clone(),
@@ -546,8 +546,8 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
                 time: t_event,
                 guard_index,
                 direction,
-                mode_before,
-                mode_after,
+                mode_before: &mode_before,
+                mode_after: &mode_after,
                 state_before: &ws.y_before,
                 state_after: &ws.y_event,
             });
@@ -558,17 +558,18 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
                     guard_index,
                     events: self.options.max_events_in_window + 1,
                     window,
-                    mode: mode_after,
+                    mode: mode_after.clone(),
                     state: ws.y_event.clone(),
                 });
             }
             ws.fired.push((guard_index, direction));
+            let changed = mode_after != mode_before;
             self.mode = mode_after;
-            if mode_after != mode_before {
+            if changed {
                 self.refresh_directions();
             }
             let ws = &mut *self.ws;
-            evaluate_guards(self.system, &mut self.stats, t_event, &ws.y_event, self.mode, &mut ws.g_hi)?;
+            evaluate_guards(self.system, &mut self.stats, t_event, &ws.y_event, &self.mode, &mut ws.g_hi)?;
         }
 
         // A guard still armed in the direction it just crossed, and still past zero
@@ -606,7 +607,7 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
         }
         let ws = &*self.ws;
         let end = if at_event { &ws.y_event } else { &ws.rk.y_new };
-        let view = StepView { t_start: self.t, t_end, mode: self.mode, h: h_step, end, rk: &ws.rk, dense };
+        let view = StepView { t_start: self.t, t_end, mode: &self.mode, h: h_step, end, rk: &ws.rk, dense };
         self.observer.step(&view);
     }
 
@@ -622,13 +623,13 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
                 // At the step start (a grid time on a breakpoint or an event time, or
                 // just below `t_start` within the slack) the state is exact: no
                 // interpolation needed.
-                self.observer.sample(time, &self.ws.rk.y, self.mode);
+                self.observer.sample(time, &self.ws.rk.y, &self.mode);
             } else {
                 self.ensure_dense(h_step);
                 let theta = ((time - self.t) / h_step).min(1.0);
                 let ws = &mut *self.ws;
                 ws.rk.dense_state(theta, &mut ws.y_eval);
-                self.observer.sample(time, &ws.y_eval, self.mode);
+                self.observer.sample(time, &ws.y_eval, &self.mode);
             }
             self.stats.samples += 1;
             self.grid_next += 1;
@@ -640,7 +641,7 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
     fn emit_final_samples(&mut self) {
         while self.grid_next < self.grid.len() {
             let time = self.grid.time(self.grid_next);
-            self.observer.sample(time, &self.ws.rk.y, self.mode);
+            self.observer.sample(time, &self.ws.rk.y, &self.mode);
             self.stats.samples += 1;
             self.grid_next += 1;
         }

@@ -18,18 +18,18 @@
 //! impl HybridSystem for Drop {
 //!     fn n_states(&self) -> usize { 2 }
 //!     fn n_guards(&self) -> usize { 1 }
-//!     fn rhs(&mut self, _t: f64, y: &[f64], mode: Mode, dydt: &mut [f64]) {
-//!         let stuck = mode == 1;
+//!     fn rhs(&mut self, _t: f64, y: &[f64], mode: &Mode, dydt: &mut [f64]) {
+//!         let stuck = mode.bit(0);
 //!         dydt[0] = if stuck { 0.0 } else { y[1] };
 //!         dydt[1] = if stuck { 0.0 } else { -9.81 };
 //!     }
-//!     fn guards(&mut self, _t: f64, y: &[f64], _mode: Mode, g: &mut [f64]) { g[0] = y[0]; }
-//!     fn guard_direction(&self, _i: usize, mode: Mode) -> Option<Direction> {
-//!         (mode == 0).then_some(Direction::Falling)
+//!     fn guards(&mut self, _t: f64, y: &[f64], _mode: &Mode, g: &mut [f64]) { g[0] = y[0]; }
+//!     fn guard_direction(&self, _i: usize, mode: &Mode) -> Option<Direction> {
+//!         mode.is_empty().then_some(Direction::Falling)
 //!     }
-//!     fn reset(&mut self, _i: usize, _t: f64, y: &mut [f64], _mode: Mode) -> Mode {
+//!     fn reset(&mut self, _i: usize, _t: f64, y: &mut [f64], mode: &Mode) -> Mode {
 //!         y[1] = 0.0;
-//!         1
+//!         mode.with(0, true)
 //!     }
 //! }
 //!
@@ -37,7 +37,7 @@
 //!     t_start: 0.0,
 //!     t_end: 0.2,
 //!     y_start: &[0.05, 0.0],
-//!     mode_start: 0,
+//!     mode_start: Mode::from_bits(0),
 //!     breakpoints: &[],
 //!     grid: Grid::Uniform { start: 0.0, step: 0.01, count: 21 },
 //! };
@@ -48,10 +48,10 @@
 //!     &problem,
 //!     &Options::default(),
 //!     &mut workspace,
-//!     &mut |_t: f64, y: &[f64], _mode: Mode| heights.push(y[0]),
+//!     &mut |_t: f64, y: &[f64], _mode: &Mode| heights.push(y[0]),
 //! )?;
 //! assert_eq!(stats.events, 1);
-//! assert_eq!(workspace.final_mode(), 1);
+//! assert_eq!(*workspace.final_mode(), 1);
 //! assert_eq!(heights.len(), 21);
 //! # Ok::<(), stow::solve::SolveError>(())
 //! ```

@@ -3,7 +3,7 @@
 //! diagnostics) every accepted step.
 //!
 //! The observer is a generic parameter of [`integrate`](super::integrate), so calls
-//! are static and inlined. A closure `FnMut(f64, &[f64], Mode)` is an observer that
+//! are static and inlined. A closure `FnMut(f64, &[f64], &Mode)` is an observer that
 //! only takes samples. This file deliberately stores nothing: recording is the
 //! caller's business.
 
@@ -22,9 +22,9 @@ pub struct EventRecord<'a> {
     /// [`Direction::Falling`]).
     pub direction: Direction,
     /// Mode before the reset.
-    pub mode_before: Mode,
+    pub mode_before: &'a Mode,
     /// Mode the reset returned.
-    pub mode_after: Mode,
+    pub mode_after: &'a Mode,
     /// State just before the reset (after earlier resets at the same instant).
     pub state_before: &'a [f64],
     /// State after the reset.
@@ -36,7 +36,7 @@ pub trait Observer {
     /// The state at grid time `t`, in `mode`. Called once per grid time, in grid
     /// order. A grid time before an event in the same step sees the pre-event state
     /// and mode; a grid time equal to the event time sees the post-event ones.
-    fn sample(&mut self, t: f64, y: &[f64], mode: Mode);
+    fn sample(&mut self, t: f64, y: &[f64], mode: &Mode);
 
     /// An event was applied. Called in the order the resets are applied, before any
     /// grid time at or after the event is sampled. Default: ignored.
@@ -67,7 +67,7 @@ pub struct StepView<'a> {
     /// End time: the step's end, or the event time that cut it short.
     pub t_end: f64,
     /// The mode throughout.
-    pub mode: Mode,
+    pub mode: &'a Mode,
     /// The full step's size, the scale of the dense output's `θ`.
     pub(super) h: f64,
     /// The state at `t_end`, exactly as the integrator continues from it.
@@ -103,9 +103,9 @@ impl StepView<'_> {
     }
 }
 
-impl<F: FnMut(f64, &[f64], Mode)> Observer for F {
+impl<F: FnMut(f64, &[f64], &Mode)> Observer for F {
     #[inline]
-    fn sample(&mut self, t: f64, y: &[f64], mode: Mode) {
+    fn sample(&mut self, t: f64, y: &[f64], mode: &Mode) {
         self(t, y, mode)
     }
 }
@@ -117,5 +117,5 @@ pub struct IgnoreOutput;
 
 impl Observer for IgnoreOutput {
     #[inline]
-    fn sample(&mut self, _t: f64, _y: &[f64], _mode: Mode) {}
+    fn sample(&mut self, _t: f64, _y: &[f64], _mode: &Mode) {}
 }

@@ -21,7 +21,7 @@ const MEASURED: usize = 36;
 /// The estimated spectral radius (1/s) of the Jacobian of `system` at `(t, y)` in `mode`;
 /// 0 for a system that does not change under a perturbation, infinite if the right-hand side
 /// is not finite there or a perturbation makes it so.
-pub fn spectral_radius<S: HybridSystem>(system: &mut S, t: f64, y: &[f64], mode: Mode) -> f64 {
+pub fn spectral_radius<S: HybridSystem>(system: &mut S, t: f64, y: &[f64], mode: &Mode) -> f64 {
     let n = y.len();
     if n == 0 {
         return 0.0;
@@ -131,18 +131,18 @@ mod tests {
         fn n_guards(&self) -> usize {
             0
         }
-        fn rhs(&mut self, _t: f64, y: &[f64], _mode: Mode, dydt: &mut [f64]) {
+        fn rhs(&mut self, _t: f64, y: &[f64], _mode: &Mode, dydt: &mut [f64]) {
             for (i, &w) in self.omegas.iter().enumerate() {
                 dydt[2 * i] = y[2 * i + 1];
                 dydt[2 * i + 1] = -w * w * y[2 * i] - 2.0 * self.zeta * w * y[2 * i + 1];
             }
         }
-        fn guards(&mut self, _t: f64, _y: &[f64], _mode: Mode, _g: &mut [f64]) {}
-        fn guard_direction(&self, _i: usize, _mode: Mode) -> Option<Direction> {
+        fn guards(&mut self, _t: f64, _y: &[f64], _mode: &Mode, _g: &mut [f64]) {}
+        fn guard_direction(&self, _i: usize, _mode: &Mode) -> Option<Direction> {
             None
         }
-        fn reset(&mut self, _i: usize, _t: f64, _y: &mut [f64], mode: Mode) -> Mode {
-            mode
+        fn reset(&mut self, _i: usize, _t: f64, _y: &mut [f64], mode: &Mode) -> Mode {
+            mode.clone()
         }
     }
 
@@ -150,15 +150,16 @@ mod tests {
     fn the_fastest_oscillator_sets_the_estimate() {
         for zeta in [0.0, 0.05, 0.5] {
             let mut system = Oscillators { omegas: vec![3.0, 120.0, 4.5e4], zeta };
-            let rho = spectral_radius(&mut system, 0.0, &[0.001, 0.0, 0.0, 0.1, 0.002, -0.3], 0);
+            let rho =
+                spectral_radius(&mut system, 0.0, &[0.001, 0.0, 0.0, 0.1, 0.002, -0.3], &Mode::from_bits(0));
             // |λ| = ω for every damping below critical.
             assert!((rho / 4.5e4 - 1.0).abs() < 0.05, "zeta {zeta}: {rho}");
         }
         // Rates near the largest numbers are estimated too, not lost to overflow.
         let mut absurd = Oscillators { omegas: vec![1e150, 3.0], zeta: 0.0 };
-        let rho = spectral_radius(&mut absurd, 0.0, &[0.001, 0.0, 0.0, 0.1], 0);
+        let rho = spectral_radius(&mut absurd, 0.0, &[0.001, 0.0, 0.0, 0.1], &Mode::from_bits(0));
         assert!((rho / 1e150 - 1.0).abs() < 0.05, "{rho}");
         let mut still = Oscillators { omegas: vec![0.0], zeta: 0.0 };
-        assert!(spectral_radius(&mut still, 0.0, &[0.0, 0.0], 0) < 1e-6);
+        assert!(spectral_radius(&mut still, 0.0, &[0.0, 0.0], &Mode::from_bits(0)) < 1e-6);
     }
 }

@@ -94,8 +94,8 @@ impl Workspace {
     }
 
     /// The mode at the end of the last run.
-    pub fn final_mode(&self) -> Mode {
-        self.final_mode
+    pub fn final_mode(&self) -> &Mode {
+        &self.final_mode
     }
 
     /// Size every buffer for a run (allocates only when growing).

@@ -42,7 +42,7 @@ pub fn check_bounds(
     for (end, value) in [("lower", lo + inside), ("upper", hi - inside)] {
         let mut set = base.to_vec();
         set.push((index, value));
-        let params = system.params_with(&set)?;
+        let params = system.params_with(&set).map_err(|e| e.to_string())?;
         if let Err(v) = system.check_parameters(&params) {
             let name = &system.params[index].name;
             let bound = if end == "lower" { lo } else { hi };
@@ -57,7 +57,7 @@ pub fn check_bounds(
 
 /// The parameter vector with `set` applied (dependent defaults follow), checked.
 pub fn parameters(system: &System, set: &[(usize, f64)]) -> Result<Vec<f64>, String> {
-    let params = system.params_with(set)?;
+    let params = system.params_with(set).map_err(|e| e.to_string())?;
     check_parameters(system, &params)?;
     Ok(params)
 }

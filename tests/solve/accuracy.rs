@@ -2,7 +2,7 @@
 //! bounces, the touchdown momentum balance, convergence order, and dense sampling.
 
 use proptest::prelude::*;
-use stow::solve::{Direction, Grid, Options, Tolerance};
+use stow::solve::{Direction, Grid, Mode, Options, Tolerance};
 
 use super::systems::{ContactLaw, GRAVITY, IN_CONTACT, Oscillator, Particle, Scalar, run};
 
@@ -169,7 +169,10 @@ fn inelastic_touchdown_applies_the_momentum_balance() {
     let factor = (mass - restitution * shelf_mass) / (mass + shelf_mass);
     assert!((touchdown.state_after[1] / (factor * v_before) - 1.0).abs() < 1e-15);
     assert_eq!(touchdown.state_after[0], touchdown.state_before[0], "no jump in position");
-    assert_eq!((touchdown.mode_before, touchdown.mode_after), (0, IN_CONTACT));
+    assert_eq!(
+        (touchdown.mode_before.clone(), touchdown.mode_after.clone()),
+        (Mode::from_bits(0), IN_CONTACT)
+    );
 }
 
 /// A shelf mass larger than `m_p / e` throws the particle back up: it stays free,
@@ -189,7 +192,7 @@ fn separating_touchdown_stays_free_and_lands_again() {
     result.unwrap();
     assert_eq!(recorder.events.len(), 2, "{:?}", recorder.events);
     let (first, second) = (&recorder.events[0], &recorder.events[1]);
-    assert_eq!((first.mode_after, second.mode_before), (0, 0));
+    assert!(first.mode_after.is_empty() && second.mode_before.is_empty());
     let v0 = (2.0 * GRAVITY * height).sqrt();
     let rebound = 0.5 * v0;
     assert!((first.state_after[1] - rebound).abs() < 1e-9);

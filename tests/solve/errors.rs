@@ -49,20 +49,20 @@ impl HybridSystem for Faulty {
     fn n_guards(&self) -> usize {
         2
     }
-    fn rhs(&mut self, _t: f64, y: &[f64], _mode: Mode, dydt: &mut [f64]) {
+    fn rhs(&mut self, _t: f64, y: &[f64], _mode: &Mode, dydt: &mut [f64]) {
         dydt[0] = y[1];
         dydt[1] = -GRAVITY;
     }
-    fn guards(&mut self, t: f64, y: &[f64], _mode: Mode, g: &mut [f64]) {
+    fn guards(&mut self, t: f64, y: &[f64], _mode: &Mode, g: &mut [f64]) {
         g[0] = y[0];
         g[1] = if t > self.nan_guard_after { f64::NAN } else { 1.0 };
     }
-    fn guard_direction(&self, _guard_index: usize, _mode: Mode) -> Option<Direction> {
+    fn guard_direction(&self, _guard_index: usize, _mode: &Mode) -> Option<Direction> {
         Some(Direction::Falling)
     }
-    fn reset(&mut self, _guard_index: usize, _t: f64, y: &mut [f64], mode: Mode) -> Mode {
+    fn reset(&mut self, _guard_index: usize, _t: f64, y: &mut [f64], mode: &Mode) -> Mode {
         y[1] = if self.nan_reset { f64::NAN } else { -y[1] };
-        mode
+        mode.clone()
     }
 }
 
@@ -73,7 +73,7 @@ fn non_finite_derivative_names_the_state() {
     let (result, _) = run(&mut system, 1.0, &[1.0], 0, &[], Grid::Empty, &Options::default());
     match result {
         Err(SolveError::NonFiniteDerivative { time, state_index, state, mode }) => {
-            assert_eq!((state_index, mode), (0, 0));
+            assert_eq!((state_index, mode), (0, Mode::from_bits(0)));
             assert!(state[0] > 2.0);
             assert!(time > 2f64.ln() - 0.2 && time < 1.0, "{time}");
         }
@@ -131,16 +131,16 @@ impl HybridSystem for BlowUp {
     fn n_guards(&self) -> usize {
         0
     }
-    fn rhs(&mut self, t: f64, _y: &[f64], _mode: Mode, dydt: &mut [f64]) {
+    fn rhs(&mut self, t: f64, _y: &[f64], _mode: &Mode, dydt: &mut [f64]) {
         dydt[0] = 1.0;
         dydt[1] = 1.0 / ((1.0 - t) * (1.0 - t));
     }
-    fn guards(&mut self, _t: f64, _y: &[f64], _mode: Mode, _g: &mut [f64]) {}
-    fn guard_direction(&self, _guard_index: usize, _mode: Mode) -> Option<Direction> {
+    fn guards(&mut self, _t: f64, _y: &[f64], _mode: &Mode, _g: &mut [f64]) {}
+    fn guard_direction(&self, _guard_index: usize, _mode: &Mode) -> Option<Direction> {
         None
     }
-    fn reset(&mut self, _guard_index: usize, _t: f64, _y: &mut [f64], mode: Mode) -> Mode {
-        mode
+    fn reset(&mut self, _guard_index: usize, _t: f64, _y: &mut [f64], mode: &Mode) -> Mode {
+        mode.clone()
     }
 }
 
@@ -218,15 +218,21 @@ fn workspace_reuse_is_deterministic() {
     let mut workspace = Workspace::new();
     let grid = Grid::Uniform { start: 0.0, step: 0.01, count: 151 };
     let y_start = SandBag::drop_state(0.05);
-    let problem =
-        Problem { t_start: 0.0, t_end: 1.5, y_start: &y_start, mode_start: 0, breakpoints: &[], grid };
+    let problem = Problem {
+        t_start: 0.0,
+        t_end: 1.5,
+        y_start: &y_start,
+        mode_start: Mode::from_bits(0),
+        breakpoints: &[],
+        grid,
+    };
     let options = Options::with_tolerances(1e-8, 1e-10);
     let mut first = Recorder::default();
     let first_stats =
         integrate(&mut SandBag::paper(), &problem, &options, &mut workspace, &mut first).unwrap();
     let first_final = workspace.final_state().to_vec();
     // A different, smaller system in between.
-    let small = Problem { y_start: &[1.0, 0.0], ..problem };
+    let small = Problem { y_start: &[1.0, 0.0], ..problem.clone() };
     integrate(&mut Oscillator { omega: 3.0 }, &small, &options, &mut workspace, &mut Recorder::default())
         .unwrap();
     assert_eq!(workspace.final_state().len(), 2);
@@ -238,7 +244,7 @@ fn workspace_reuse_is_deterministic() {
     assert_eq!(first.events, second.events);
     assert_eq!(workspace.final_state(), &first_final[..]);
     assert_eq!(workspace.final_time(), 1.5);
-    assert_eq!(workspace.final_mode(), 1);
+    assert_eq!(*workspace.final_mode(), 1);
 }
 
 /// A system with no states and one guard on time alone (`g = 0.3 − t`): the run
@@ -252,15 +258,15 @@ impl HybridSystem for Clock {
     fn n_guards(&self) -> usize {
         1
     }
-    fn rhs(&mut self, _t: f64, _y: &[f64], _mode: Mode, _dydt: &mut [f64]) {}
-    fn guards(&mut self, t: f64, _y: &[f64], _mode: Mode, g: &mut [f64]) {
+    fn rhs(&mut self, _t: f64, _y: &[f64], _mode: &Mode, _dydt: &mut [f64]) {}
+    fn guards(&mut self, t: f64, _y: &[f64], _mode: &Mode, g: &mut [f64]) {
         g[0] = 0.3 - t;
     }
-    fn guard_direction(&self, _guard_index: usize, mode: Mode) -> Option<Direction> {
-        (mode == 0).then_some(Direction::Falling)
+    fn guard_direction(&self, _guard_index: usize, mode: &Mode) -> Option<Direction> {
+        mode.is_empty().then_some(Direction::Falling)
     }
-    fn reset(&mut self, _guard_index: usize, _t: f64, _y: &mut [f64], _mode: Mode) -> Mode {
-        1
+    fn reset(&mut self, _guard_index: usize, _t: f64, _y: &mut [f64], _mode: &Mode) -> Mode {
+        Mode::from_bits(1)
     }
 }
 
@@ -271,6 +277,6 @@ fn a_system_without_states_runs() {
     let stats = result.unwrap();
     assert_eq!(stats.events, 1);
     assert!((recorder.events[0].time - 0.3).abs() <= 1e-12);
-    let modes: Vec<Mode> = recorder.samples.iter().map(|sample| sample.2).collect();
-    assert_eq!(modes, vec![0, 0, 1, 1, 1]);
+    let modes: Vec<Mode> = recorder.samples.iter().map(|sample| sample.2.clone()).collect();
+    assert_eq!(modes, [0, 0, 1, 1, 1].map(Mode::from_bits));
 }

@@ -2,7 +2,7 @@
 //! inside one step, simultaneous events, and what the observer sees around an event.
 
 use proptest::prelude::*;
-use stow::solve::{Direction, Grid, Options};
+use stow::solve::{Direction, Grid, Mode, Options};
 
 use super::systems::{Dip, GRAVITY, Oscillator, SandBag, TwoBalls, rough_specific_force, run};
 
@@ -143,7 +143,10 @@ fn simultaneous_touchdowns_are_applied_together() {
     assert_eq!(events.len(), 2);
     assert_eq!((events[0].guard_index, events[1].guard_index), (0, 1));
     assert_eq!(events[0].time, events[1].time);
-    assert_eq!((events[0].mode_after, events[1].mode_before, events[1].mode_after), (0b01, 0b01, 0b11));
+    assert_eq!(
+        [&events[0].mode_after, &events[1].mode_before, &events[1].mode_after],
+        [0b01, 0b01, 0b11].map(Mode::from_bits).each_ref()
+    );
     // The second reset sees the first one's result.
     assert_eq!(events[1].state_before, events[0].state_after);
     assert!((events[0].time - (2.0 * height / GRAVITY).sqrt()).abs() <= 1e-12);

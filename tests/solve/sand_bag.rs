@@ -28,7 +28,7 @@ fn drop_test_matches_the_sanity_figures_and_the_reference() {
     // docs/physics.md §6: first touchdown at sqrt(2h/g) = 0.10096 s (both particles fall
     // together, so this is exact free fall).
     let touchdown = &recorder.events[0];
-    assert_eq!((touchdown.direction, touchdown.mode_after), (Direction::Falling, IN_CONTACT));
+    assert_eq!((touchdown.direction, touchdown.mode_after.clone()), (Direction::Falling, IN_CONTACT));
     assert!((touchdown.time - (2.0 * height / GRAVITY).sqrt()).abs() <= 1e-12);
     assert!((touchdown.time - 0.10096).abs() < 5e-6);
     // The touchdown momentum balance with e = 0: v⁺ = m_lower/(m_lower + m_s) v⁻.
@@ -44,7 +44,7 @@ fn drop_test_matches_the_sanity_figures_and_the_reference() {
 
     for ((t, y, mode), (reference_time, reference_force)) in recorder.samples.iter().zip(REFERENCE_FORCES) {
         assert_eq!(*t, reference_time);
-        let force = bag.contact_force(y, *mode);
+        let force = bag.contact_force(y, mode);
         assert!((force / reference_force - 1.0).abs() < 1e-5, "t {t}: {force} vs {reference_force}");
     }
     // At rest the contact carries the cargo and the lumped shelf mass:
@@ -52,7 +52,7 @@ fn drop_test_matches_the_sanity_figures_and_the_reference() {
     // still ringing (919.1 N, 1.4% high, in the reference too); by 5 s it is settled.
     let (_, y, mode) = &recorder.samples[2];
     let settled = (91.0 + 1.4) * GRAVITY;
-    let force = bag.contact_force(y, *mode);
+    let force = bag.contact_force(y, mode);
     assert!((force / settled - 1.0).abs() < 1e-3, "{force} vs {settled}");
 }
 
@@ -75,7 +75,7 @@ fn driven_bag_converges_with_the_tolerance() {
         assert!(lift_offs >= 3, "rtol {relative_tolerance}: {lift_offs} lift-offs");
         assert_eq!(stats.breakpoints, breakpoints.len() as u64 - 2, "every interior sample time landed on");
         forces.push(
-            recorder.samples.iter().map(|(_, y, mode)| bag.contact_force(y, *mode)).collect::<Vec<f64>>(),
+            recorder.samples.iter().map(|(_, y, mode)| bag.contact_force(y, mode)).collect::<Vec<f64>>(),
         );
     }
     let peak = forces[1].iter().cloned().fold(0.0, f64::max);

@@ -17,7 +17,7 @@ use stow::solve::{
 pub const GRAVITY: f64 = 9.81;
 
 /// Mode bit of "contact 0 is in contact".
-pub const IN_CONTACT: Mode = 1;
+pub const IN_CONTACT: Mode = Mode::from_bits(1);
 
 /// A recorded event, with owned copies of the states.
 #[derive(Clone, Debug, PartialEq)]
@@ -42,8 +42,8 @@ pub struct Recorder {
 }
 
 impl Observer for Recorder {
-    fn sample(&mut self, t: f64, y: &[f64], mode: Mode) {
-        self.samples.push((t, y.to_vec(), mode));
+    fn sample(&mut self, t: f64, y: &[f64], mode: &Mode) {
+        self.samples.push((t, y.to_vec(), mode.clone()));
         self.sequence.push(('s', t));
     }
     fn event(&mut self, event: &EventRecord<'_>) {
@@ -52,8 +52,8 @@ impl Observer for Recorder {
             time: event.time,
             guard_index: event.guard_index,
             direction: event.direction,
-            mode_before: event.mode_before,
-            mode_after: event.mode_after,
+            mode_before: event.mode_before.clone(),
+            mode_after: event.mode_after.clone(),
             state_before: event.state_before.to_vec(),
             state_after: event.state_after.to_vec(),
         });
@@ -69,12 +69,12 @@ pub fn run<S: HybridSystem>(
     system: &mut S,
     t_end: f64,
     y_start: &[f64],
-    mode_start: Mode,
+    mode_start: impl Into<Mode>,
     breakpoints: &[f64],
     grid: Grid<'_>,
     options: &Options,
 ) -> (Result<Stats, SolveError>, Recorder) {
-    let problem = Problem { t_start: 0.0, t_end, y_start, mode_start, breakpoints, grid };
+    let problem = Problem { t_start: 0.0, t_end, y_start, mode_start: mode_start.into(), breakpoints, grid };
     let mut recorder = Recorder::default();
     let result = integrate(system, &problem, options, &mut Workspace::new(), &mut recorder);
     (result, recorder)
@@ -105,9 +105,9 @@ pub struct Particle {
 
 impl Particle {
     /// Contact force `F_c` of the `compression_only` law (0 when free).
-    pub fn contact_force(&self, y: &[f64], mode: Mode) -> f64 {
+    pub fn contact_force(&self, y: &[f64], mode: &Mode) -> f64 {
         match self.law {
-            ContactLaw::Spring { stiffness, damping, .. } if mode & IN_CONTACT != 0 => {
+            ContactLaw::Spring { stiffness, damping, .. } if mode.bit(0) => {
                 -stiffness * y[0] + (-damping * y[1]).max(0.0)
             }
             _ => 0.0,
@@ -132,44 +132,44 @@ impl HybridSystem for Particle {
     fn n_guards(&self) -> usize {
         if self.probe_velocity { 2 } else { 1 }
     }
-    fn rhs(&mut self, _t: f64, y: &[f64], mode: Mode, dydt: &mut [f64]) {
+    fn rhs(&mut self, _t: f64, y: &[f64], mode: &Mode, dydt: &mut [f64]) {
         let inertia = match self.law {
-            ContactLaw::Spring { shelf_mass, .. } if mode & IN_CONTACT != 0 => self.mass + shelf_mass,
+            ContactLaw::Spring { shelf_mass, .. } if mode.bit(0) => self.mass + shelf_mass,
             _ => self.mass,
         };
         dydt[0] = y[1];
         dydt[1] = -self.gravity + self.contact_force(y, mode) / inertia;
     }
-    fn guards(&mut self, _t: f64, y: &[f64], _mode: Mode, g: &mut [f64]) {
+    fn guards(&mut self, _t: f64, y: &[f64], _mode: &Mode, g: &mut [f64]) {
         g[0] = y[0];
         if self.probe_velocity {
             g[1] = y[1];
         }
     }
-    fn guard_direction(&self, guard_index: usize, mode: Mode) -> Option<Direction> {
-        let in_contact = mode & IN_CONTACT != 0;
+    fn guard_direction(&self, guard_index: usize, mode: &Mode) -> Option<Direction> {
+        let in_contact = mode.bit(0);
         match guard_index {
             0 if in_contact => Some(Direction::Rising),
             0 => Some(Direction::Falling),
             _ => in_contact.then_some(Direction::Rising),
         }
     }
-    fn reset(&mut self, guard_index: usize, _t: f64, y: &mut [f64], mode: Mode) -> Mode {
+    fn reset(&mut self, guard_index: usize, _t: f64, y: &mut [f64], mode: &Mode) -> Mode {
         if guard_index == 1 {
-            return mode;
+            return mode.clone();
         }
         match self.law {
             ContactLaw::Impact { restitution } => {
                 y[1] *= -restitution;
-                mode
+                mode.clone()
             }
             ContactLaw::Spring { shelf_mass, restitution, .. } => {
-                if mode & IN_CONTACT != 0 {
+                if mode.bit(0) {
                     // Lift-off: no jump.
-                    return mode & !IN_CONTACT;
+                    return mode.with(0, false);
                 }
                 y[1] *= (self.mass - restitution * shelf_mass) / (self.mass + shelf_mass);
-                if y[1] > 0.0 { mode } else { mode | IN_CONTACT }
+                if y[1] > 0.0 { mode.clone() } else { mode.with(0, true) }
             }
         }
     }
@@ -291,13 +291,13 @@ impl SandBag {
         let s0 = self.input.at(0.0);
         let lower = -(self.mass_upper + self.mass_lower + self.shelf_mass) * s0 / self.contact_stiffness;
         let upper = lower - self.mass_upper * s0 / self.stiffness;
-        let mode = if lower < 0.0 { IN_CONTACT } else { 0 };
+        let mode = if lower < 0.0 { IN_CONTACT } else { Mode::from_bits(0) };
         ([upper, 0.0, lower, 0.0], mode)
     }
 
     /// The contact's output `force`: `F_c` in contact, 0 free.
-    pub fn contact_force(&self, y: &[f64], mode: Mode) -> f64 {
-        if mode & IN_CONTACT != 0 {
+    pub fn contact_force(&self, y: &[f64], mode: &Mode) -> f64 {
+        if mode.bit(0) {
             -self.contact_stiffness * y[2] + (-self.contact_damping * y[3]).max(0.0)
         } else {
             0.0
@@ -313,7 +313,7 @@ impl HybridSystem for SandBag {
         1
     }
     #[inline]
-    fn rhs(&mut self, t: f64, y: &[f64], mode: Mode, dydt: &mut [f64]) {
+    fn rhs(&mut self, t: f64, y: &[f64], mode: &Mode, dydt: &mut [f64]) {
         // Slice patterns: one length check instead of one per index.
         let (&[q_upper, v_upper, q_lower, v_lower], [dq_upper, dv_upper, dq_lower, dv_lower]) = (y, dydt)
         else {
@@ -324,7 +324,7 @@ impl HybridSystem for SandBag {
         let coupling = self.stiffness * (q_lower - q_upper) + self.damping * (v_lower - v_upper);
         // Reciprocal masses: a multiplication is several times cheaper than a division.
         let [upper_inverse_mass, free_inverse_mass, contact_inverse_mass] = self.inverse_masses;
-        let (contact_force, lower_inverse_inertia) = if mode & IN_CONTACT != 0 {
+        let (contact_force, lower_inverse_inertia) = if mode.bit(0) {
             let force = -self.contact_stiffness * q_lower + (-self.contact_damping * v_lower).max(0.0);
             (force, contact_inverse_mass)
         } else {
@@ -336,18 +336,18 @@ impl HybridSystem for SandBag {
         *dv_lower = -s + (contact_force - coupling) * lower_inverse_inertia;
     }
     #[inline]
-    fn guards(&mut self, _t: f64, y: &[f64], _mode: Mode, g: &mut [f64]) {
+    fn guards(&mut self, _t: f64, y: &[f64], _mode: &Mode, g: &mut [f64]) {
         g[0] = y[2];
     }
-    fn guard_direction(&self, _guard_index: usize, mode: Mode) -> Option<Direction> {
-        Some(if mode & IN_CONTACT != 0 { Direction::Rising } else { Direction::Falling })
+    fn guard_direction(&self, _guard_index: usize, mode: &Mode) -> Option<Direction> {
+        Some(if mode.bit(0) { Direction::Rising } else { Direction::Falling })
     }
-    fn reset(&mut self, _guard_index: usize, _t: f64, y: &mut [f64], mode: Mode) -> Mode {
-        if mode & IN_CONTACT != 0 {
-            return mode & !IN_CONTACT;
+    fn reset(&mut self, _guard_index: usize, _t: f64, y: &mut [f64], mode: &Mode) -> Mode {
+        if mode.bit(0) {
+            return mode.with(0, false);
         }
         y[3] *= (self.mass_lower - self.restitution * self.shelf_mass) / (self.mass_lower + self.shelf_mass);
-        if y[3] > 0.0 { mode } else { mode | IN_CONTACT }
+        if y[3] > 0.0 { mode.clone() } else { mode.with(0, true) }
     }
 }
 
@@ -364,16 +364,16 @@ impl HybridSystem for Oscillator {
     fn n_guards(&self) -> usize {
         0
     }
-    fn rhs(&mut self, _t: f64, y: &[f64], _mode: Mode, dydt: &mut [f64]) {
+    fn rhs(&mut self, _t: f64, y: &[f64], _mode: &Mode, dydt: &mut [f64]) {
         dydt[0] = y[1];
         dydt[1] = -self.omega * self.omega * y[0];
     }
-    fn guards(&mut self, _t: f64, _y: &[f64], _mode: Mode, _g: &mut [f64]) {}
-    fn guard_direction(&self, _guard_index: usize, _mode: Mode) -> Option<Direction> {
+    fn guards(&mut self, _t: f64, _y: &[f64], _mode: &Mode, _g: &mut [f64]) {}
+    fn guard_direction(&self, _guard_index: usize, _mode: &Mode) -> Option<Direction> {
         None
     }
-    fn reset(&mut self, _guard_index: usize, _t: f64, _y: &mut [f64], mode: Mode) -> Mode {
-        mode
+    fn reset(&mut self, _guard_index: usize, _t: f64, _y: &mut [f64], mode: &Mode) -> Mode {
+        mode.clone()
     }
 }
 
@@ -393,17 +393,17 @@ impl HybridSystem for Dip {
     fn n_guards(&self) -> usize {
         1
     }
-    fn rhs(&mut self, _t: f64, _y: &[f64], _mode: Mode, dydt: &mut [f64]) {
+    fn rhs(&mut self, _t: f64, _y: &[f64], _mode: &Mode, dydt: &mut [f64]) {
         dydt[0] = 1.0;
     }
-    fn guards(&mut self, t: f64, _y: &[f64], _mode: Mode, g: &mut [f64]) {
+    fn guards(&mut self, t: f64, _y: &[f64], _mode: &Mode, g: &mut [f64]) {
         g[0] = (t - self.centre) * (t - self.centre) - self.half_width * self.half_width;
     }
-    fn guard_direction(&self, _guard_index: usize, _mode: Mode) -> Option<Direction> {
+    fn guard_direction(&self, _guard_index: usize, _mode: &Mode) -> Option<Direction> {
         Some(self.direction)
     }
-    fn reset(&mut self, _guard_index: usize, _t: f64, _y: &mut [f64], mode: Mode) -> Mode {
-        mode
+    fn reset(&mut self, _guard_index: usize, _t: f64, _y: &mut [f64], mode: &Mode) -> Mode {
+        mode.clone()
     }
 }
 
@@ -422,23 +422,23 @@ impl HybridSystem for TwoBalls {
     fn n_guards(&self) -> usize {
         2
     }
-    fn rhs(&mut self, _t: f64, y: &[f64], mode: Mode, dydt: &mut [f64]) {
+    fn rhs(&mut self, _t: f64, y: &[f64], mode: &Mode, dydt: &mut [f64]) {
         for ball in 0..2 {
-            let stuck = mode & (1 << ball) != 0;
+            let stuck = mode.bit(ball as u32);
             dydt[2 * ball] = if stuck { 0.0 } else { y[2 * ball + 1] };
             dydt[2 * ball + 1] = if stuck { 0.0 } else { -self.gravity };
         }
     }
-    fn guards(&mut self, _t: f64, y: &[f64], _mode: Mode, g: &mut [f64]) {
+    fn guards(&mut self, _t: f64, y: &[f64], _mode: &Mode, g: &mut [f64]) {
         g[0] = y[0];
         g[1] = y[2];
     }
-    fn guard_direction(&self, guard_index: usize, mode: Mode) -> Option<Direction> {
-        (mode & (1 << guard_index) == 0).then_some(Direction::Falling)
+    fn guard_direction(&self, guard_index: usize, mode: &Mode) -> Option<Direction> {
+        (!mode.bit(guard_index as u32)).then_some(Direction::Falling)
     }
-    fn reset(&mut self, guard_index: usize, _t: f64, y: &mut [f64], mode: Mode) -> Mode {
+    fn reset(&mut self, guard_index: usize, _t: f64, y: &mut [f64], mode: &Mode) -> Mode {
         y[2 * guard_index + 1] = 0.0;
-        mode | (1 << guard_index)
+        mode.with(guard_index as u32, true)
     }
 }
 
@@ -454,14 +454,14 @@ impl<F: FnMut(f64, f64) -> f64> HybridSystem for Scalar<F> {
     fn n_guards(&self) -> usize {
         0
     }
-    fn rhs(&mut self, t: f64, y: &[f64], _mode: Mode, dydt: &mut [f64]) {
+    fn rhs(&mut self, t: f64, y: &[f64], _mode: &Mode, dydt: &mut [f64]) {
         dydt[0] = (self.derivative)(t, y[0]);
     }
-    fn guards(&mut self, _t: f64, _y: &[f64], _mode: Mode, _g: &mut [f64]) {}
-    fn guard_direction(&self, _guard_index: usize, _mode: Mode) -> Option<Direction> {
+    fn guards(&mut self, _t: f64, _y: &[f64], _mode: &Mode, _g: &mut [f64]) {}
+    fn guard_direction(&self, _guard_index: usize, _mode: &Mode) -> Option<Direction> {
         None
     }
-    fn reset(&mut self, _guard_index: usize, _t: f64, _y: &mut [f64], mode: Mode) -> Mode {
-        mode
+    fn reset(&mut self, _guard_index: usize, _t: f64, _y: &mut [f64], mode: &Mode) -> Mode {
+        mode.clone()
     }
 }
