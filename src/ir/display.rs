@@ -103,10 +103,10 @@ pub fn listing(system: &System) -> String {
                 StartHow::Moving(q, v) => format!("q = {}, v = {}", p.expr(q), p.expr(v)),
                 StartHow::Settled => "settled".to_string(),
             };
-            let _ = writeln!(body, "    {}: {how}", system.states[sp.q as usize].name);
+            let _ = writeln!(body, "    {}: {how}", system.states[sp.states.q as usize].name);
         }
         if let Some(sh) = &b.shelf {
-            let _ = writeln!(body, "    {}: static deflection", system.states[sh.q as usize].name);
+            let _ = writeln!(body, "    {}: static deflection", system.states[sh.states.q as usize].name);
         }
     }
     let s = &system.simulate;

@@ -126,13 +126,13 @@ fn solve_block(
         match p.how {
             StartHow::At(h) => {
                 height[i] = Some(eval(h));
-                y[p.v as usize] = 0.0;
+                y[p.states.v as usize] = 0.0;
             }
             StartHow::Moving(q, v) => {
                 height[i] = Some(eval(q));
-                y[p.v as usize] = eval(v);
+                y[p.states.v as usize] = eval(v);
             }
-            StartHow::Settled => y[p.v as usize] = 0.0,
+            StartHow::Settled => y[p.states.v as usize] = 0.0,
         }
     }
     let mut unknowns = Vec::new();
@@ -173,14 +173,14 @@ fn solve_block(
     let q_shelf = if shelf.is_some() { solution[0] } else { 0.0 };
     for (i, p) in block.particles.iter().enumerate() {
         let q = height[i].unwrap_or_else(|| solution[index_of[&i]]);
-        if !q.is_finite() || !y[p.v as usize].is_finite() {
+        if !q.is_finite() || !y[p.states.v as usize].is_finite() {
             return Err(non_finite());
         }
-        y[p.q as usize] = q;
+        y[p.states.q as usize] = q;
     }
     if let Some(sh) = &block.shelf {
-        y[sh.q as usize] = q_shelf;
-        y[sh.v as usize] = 0.0;
+        y[sh.states.q as usize] = q_shelf;
+        y[sh.states.v as usize] = 0.0;
     }
     for (c, &(p, _, _)) in block.contacts.iter().zip(&contacts) {
         let q = height[p].unwrap_or_else(|| solution[index_of[&p]]);

@@ -120,6 +120,16 @@ pub struct StateInfo {
     pub span: Span,
 }
 
+/// The states of a body that moves along its mount's normal: its height and its velocity,
+/// indices into `y` (the velocity always right after the height).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ParticleStates {
+    /// The height above the undeformed shelf (or a flexible shelf's deflection), m.
+    pub q: u32,
+    /// Its rate, m/s.
+    pub v: u32,
+}
+
 /// One input channel.
 #[derive(Debug, Clone)]
 pub struct InputInfo {
@@ -293,10 +303,8 @@ pub struct StartBlock {
 /// A particle's start.
 #[derive(Debug, Clone)]
 pub struct StartParticle {
-    /// State index of its height.
-    pub q: u32,
-    /// State index of its velocity.
-    pub v: u32,
+    /// Its states.
+    pub states: ParticleStates,
     /// Its mass.
     pub mass: ExprId,
     /// How it starts.
@@ -330,10 +338,8 @@ pub struct StartContact {
 /// A flexible shelf, as the start solver sees it.
 #[derive(Debug, Clone)]
 pub struct StartShelf {
-    /// State index of its deflection.
-    pub q: u32,
-    /// State index of its velocity.
-    pub v: u32,
+    /// Its states (deflection and velocity).
+    pub states: ParticleStates,
     /// Its mass.
     pub mass: ExprId,
     /// Its stiffness to the hull.

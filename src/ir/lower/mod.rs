@@ -1,0 +1,261 @@
+//! Lowering: a checked [`Scenario`] to the hybrid [`System`], exactly per `docs/physics.md`.
+//!
+//! Each element kind lowers in its own module, through the [`LowerCx`](cx::LowerCx) that owns
+//! the pool, the state layout, the force sums, the mode bits, the guards and the start blocks:
+//!
+//! - `mount.rs` (§1): each mount's normal specific force and centripetal factor from its
+//!   vehicle's channels, and the acceleration of a body on it;
+//! - `particle.rs` (§2): each particle's states, start and equations;
+//! - `link.rs`: springs and dampers between particles;
+//! - `contact.rs` (§3, §4): contact forces by law, gated by the contact's mode bit; the
+//!   guard with its touchdown (momentum balance with restitution) and lift-off arms;
+//! - `shelf.rs` (§4): a flexible shelf as its own body on a spring and damper.
+//!
+//! This file strings them together in a fixed order (every particle's states, then each
+//! mount's shelf; then cargo by cargo its particles, links and contacts), replaces the
+//! checker's signal placeholders by their equations, and adds the outputs, their rates and
+//! their switching functions. Start conditions that need solving are described, not solved:
+//! that needs the parameter and input values of a run (see `ir::start`).
+
+mod contact;
+mod cx;
+mod link;
+mod mount;
+mod particle;
+mod shelf;
+
+use std::collections::HashMap;
+
+use super::system::*;
+use crate::expr::{ExprId, ExprPool, Node};
+use crate::sema::Scenario;
+use crate::sema::scenario::{FatigueBlock, Shelf, Signal};
+use crate::sema::units::{Dim, STANDARD_GRAVITY};
+use contact::{ContactSignals, Struck};
+use cx::LowerCx;
+use link::LinkKind;
+use shelf::FlexibleShelf;
+
+/// A lowered scenario: the system, and its fatigue blocks with the outputs of their stresses.
+#[derive(Debug, Clone)]
+pub struct Lowered {
+    /// The hybrid system.
+    pub system: System,
+    /// The fatigue blocks (their stress expressions are hidden outputs of the system).
+    pub fatigue: Vec<FatigueBlock>,
+    /// For each block, case and location: the index of the output holding its stress.
+    pub fatigue_outputs: Vec<Vec<Vec<usize>>>,
+}
+
+/// Lowers a checked scenario (lowering cannot fail: whatever the checker accepts lowers).
+pub fn lower(scenario: Scenario) -> Lowered {
+    let Scenario {
+        name,
+        pool,
+        params,
+        vehicles,
+        mounts,
+        cargos,
+        signals,
+        outputs,
+        simulate,
+        fatigue,
+        constraints,
+    } = scenario;
+    let inputs = input_channels(&vehicles);
+    let mut cx = LowerCx::new(pool, simulate.span);
+
+    // States: each cargo's particles (q, v), then each flexible shelf (q, v).
+    let particles: Vec<Vec<ParticleStates>> = cargos
+        .iter()
+        .map(|c| c.particles.iter().map(|p| particle::add(&mut cx, &c.name, p)).collect())
+        .collect();
+    let mut frames = Vec::with_capacity(mounts.len());
+    let mut shelves = Vec::with_capacity(mounts.len());
+    for m in &mounts {
+        frames.push(mount::frame(&mut cx, m));
+        shelves.push(match m.shelf {
+            Shelf::Rigid => None,
+            Shelf::Flexible { mass, stiffness, damping, span } => {
+                Some(FlexibleShelf::add(&mut cx, &m.name, (mass, stiffness, damping), span))
+            }
+        });
+    }
+    cx.starts = mounts
+        .iter()
+        .zip(&frames)
+        .zip(&shelves)
+        .map(|((m, frame), shelf)| StartBlock {
+            mount: m.name.clone(),
+            specific_force: frame.s,
+            particles: Vec::new(),
+            springs: Vec::new(),
+            contacts: Vec::new(),
+            shelf: shelf.as_ref().map(FlexibleShelf::start),
+            span: m.span,
+        })
+        .collect();
+
+    let mut rhs = vec![cx.zero; cx.states.len()];
+    // The contacts' signals, and the forces on each flexible shelf.
+    let mut contact_signals: HashMap<(usize, usize), ContactSignals> = HashMap::new();
+    let mut shelf_forces: Vec<Vec<ExprId>> = vec![Vec::new(); mounts.len()];
+    for (ci, c) in cargos.iter().enumerate() {
+        let block = c.mount;
+        let offset = cx.starts[block].particles.len();
+        let states = &particles[ci];
+        for (pi, p) in c.particles.iter().enumerate() {
+            particle::start(&mut cx, block, states[pi], p, &c.start, pi);
+        }
+        for (kind, links) in [(LinkKind::Spring, &c.springs), (LinkKind::Damper, &c.dampers)] {
+            for l in links {
+                link::lower(&mut cx, kind, l, (states[l.a], states[l.b]), (block, offset));
+            }
+        }
+        let shelf = shelves[c.mount].as_ref();
+        for (ki, k) in c.contacts.iter().enumerate() {
+            let struck = Struck {
+                states: states[k.particle],
+                mass: c.particles[k.particle].mass,
+                start_index: offset + k.particle,
+            };
+            let signals = contact::lower(&mut cx, format!("{}.{}", c.name, k.name), k, &struck, shelf, block);
+            if shelf.is_some() {
+                shelf_forces[c.mount].push(signals.force);
+            }
+            contact_signals.insert((ci, ki), signals);
+        }
+        for (pi, p) in c.particles.iter().enumerate() {
+            particle::equations(&mut cx, &frames[c.mount], states[pi], p, &mut rhs);
+        }
+    }
+    for (mi, shelf) in shelves.iter().enumerate() {
+        if let Some(sh) = shelf {
+            sh.equations(&mut cx, &frames[mi], &shelf_forces[mi], &mut rhs, mounts[mi].span);
+        }
+    }
+
+    // Signals: what each placeholder stands for.
+    let zero = cx.zero;
+    let gn = cx.pool.constant(STANDARD_GRAVITY, simulate.span);
+    let mut signal_defs = Vec::with_capacity(signals.len());
+    for s in &signals {
+        let def = match *s {
+            Signal::ParticleQ { cargo, particle } => {
+                cx.state(particles[cargo][particle].q, cargos[cargo].span)
+            }
+            Signal::ParticleV { cargo, particle } => {
+                cx.state(particles[cargo][particle].v, cargos[cargo].span)
+            }
+            Signal::ContactForce { cargo, contact } => contact_signals[&(cargo, contact)].force,
+            Signal::ContactGap { cargo, contact } => contact_signals[&(cargo, contact)].gap,
+            Signal::SpecificForce { mount } => frames[mount].s,
+            Signal::Gload { mount } => cx.pool.div(frames[mount].s, gn, mounts[mount].span),
+            Signal::ShelfForce { mount } => match &shelves[mount] {
+                Some(sh) => sh.load(&mut cx, mounts[mount].span),
+                None => zero,
+            },
+            Signal::ShelfQ { mount } => shelves[mount].as_ref().map_or(zero, |sh| sh.q),
+        };
+        signal_defs.push(def);
+    }
+    let LowerCx { mut pool, states, modes, guards, starts, .. } = cx;
+    let mut memo = HashMap::new();
+    let mut resolve = |pool: &mut ExprPool, e: ExprId| {
+        pool.map_leaves(e, &mut memo, &mut |_, node, _| match node {
+            Node::Signal(i) => Some(signal_defs[i as usize]),
+            _ => None,
+        })
+    };
+    let mut system_outputs: Vec<OutputDef> = outputs
+        .iter()
+        .map(|o| OutputDef {
+            name: o.name.clone(),
+            unit: unit_text(o.dim),
+            dim: o.dim,
+            expr: resolve(&mut pool, o.value),
+            visible: true,
+            span: o.span,
+        })
+        .collect();
+    let mut fatigue_outputs = Vec::with_capacity(fatigue.len());
+    for block in &fatigue {
+        let mut per_case = Vec::new();
+        for case in &block.cases {
+            let mut per_location = Vec::new();
+            for (li, &stress) in case.stress.iter().enumerate() {
+                let location = block.locations.get(li).filter(|l| !l.is_empty());
+                let name = match location {
+                    Some(l) => format!("{}.{}.{l}.stress", block.name, case.name),
+                    None => format!("{}.{}.stress", block.name, case.name),
+                };
+                per_location.push(system_outputs.len());
+                system_outputs.push(OutputDef {
+                    name,
+                    unit: "Pa".into(),
+                    dim: Dim::STRESS,
+                    expr: resolve(&mut pool, stress),
+                    visible: false,
+                    span: case.span,
+                });
+            }
+            per_case.push(per_location);
+        }
+        fatigue_outputs.push(per_case);
+    }
+
+    let mut rates = super::derivative::TimeDerivative::new(&rhs, inputs.len());
+    let output_rates = system_outputs.iter().map(|o| rates.of(&mut pool, o.expr)).collect();
+    let guard_rates = guards.iter().map(|g| rates.of(&mut pool, g.function)).collect();
+    let output_exprs: Vec<ExprId> = system_outputs.iter().map(|o| o.expr).collect();
+    let switches = super::switches::collect(&mut pool, &output_exprs);
+    let switch_rates = switches.iter().map(|s| rates.of(&mut pool, s.function)).collect();
+    let mut degree = super::switches::Degree::default();
+    let curved_outputs = output_exprs.iter().map(|&e| degree.curved(&pool, e)).collect();
+
+    let vehicles =
+        vehicles.into_iter().map(|v| VehicleInfo { name: v.name, motion: v.motion, span: v.span }).collect();
+    let system = System {
+        name,
+        pool,
+        states,
+        params,
+        inputs,
+        vehicles,
+        modes,
+        rhs,
+        guards,
+        outputs: system_outputs,
+        output_rates,
+        guard_rates,
+        switches,
+        switch_rates,
+        curved_outputs,
+        starts,
+        simulate,
+        constraints,
+    };
+    Lowered { system, fatigue, fatigue_outputs }
+}
+
+/// The input channels: nine per vehicle (specific force, angular velocity, angular
+/// acceleration, in hull axes).
+fn input_channels(vehicles: &[crate::sema::scenario::Vehicle]) -> Vec<InputInfo> {
+    let mut inputs = Vec::new();
+    for v in vehicles {
+        for (k, ch) in CHANNELS.iter().enumerate() {
+            let unit = match k {
+                0..=2 => "m/s^2",
+                3..=5 => "rad/s",
+                _ => "rad/s^2",
+            };
+            inputs.push(InputInfo { name: format!("{}.{ch}", v.name), unit });
+        }
+    }
+    inputs
+}
+
+/// The unit of an output as a column header shows it: `N`, `m/s^2`, `-` for a plain number.
+pub fn unit_text(dim: Dim) -> String {
+    if dim.is_none() { "-".to_string() } else { dim.si_unit() }
+}
