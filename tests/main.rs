@@ -6,6 +6,9 @@
 //!   more than one file on disk (import depth, `--set`, a run's stricter data-file check).
 //! - `codes`: every diagnostic code is documented and exercised, or listed as not reachable.
 //! - `docs`: `docs/language.md` agrees with the implementation (units, examples, messages).
+//! - `drop_test`: the compiled `models/drop_test.stow` meets the independent reference of
+//!   `solve/reference_sand_bag.py` (events, velocities, impulses, contact force), on both
+//!   backends.
 //! - `examples`: every file in `models/` and `stdlib/` parses (AST snapshot) and checks.
 //! - `ir`: the hybrid system of every shipped file (snapshots), and both backends agree on
 //!   every model's whole run.
@@ -36,6 +39,7 @@ mod cli;
 mod codes;
 mod conventions;
 mod docs;
+mod drop_test;
 mod examples;
 mod fatigue;
 mod figures;

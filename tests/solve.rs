@@ -6,4 +6,4 @@ mod systems;
 mod accuracy;
 mod errors;
 mod events;
-mod sand_bag;
+pub mod sand_bag;

@@ -1,18 +1,78 @@
 //! The paper's two-particle sand bag (docs/physics.md §6) written by hand: the 50 mm drop
 //! against docs/physics.md §6's figures and an independent reference
 //! (`reference_sand_bag.py`: plain-Python fixed-step RK4, h = 2 µs, bisection on the
-//! guard), and the bag driven by a rough 1 kHz specific-force input.
+//! guard), and the bag driven by a rough 1 kHz specific-force input. The reference's
+//! numbers are kept here; `tests/drop_test.rs` holds the compiled `models/drop_test.stow`
+//! to them too.
 
 use stow::solve::{Direction, Grid, Options};
 
 use super::systems::{GRAVITY, IN_CONTACT, SandBag, rough_specific_force, run};
 
-/// Event times of the drop from `reference_sand_bag.py`.
-const REFERENCE_EVENTS: [f64; 5] =
-    [0.1009637554692949, 0.22036012418842238, 0.31150145353147124, 0.44582465764986073, 0.45519773147906184];
+/// One event of the drop as `reference_sand_bag.py` prints it.
+#[derive(Debug, Clone, Copy)]
+pub struct ReferenceEvent {
+    /// When, s.
+    pub time: f64,
+    /// `touchdown` or `lift_off`, as `events.csv` names them.
+    pub kind: &'static str,
+    /// The lower particle's velocity just before, m/s.
+    pub velocity_before: f64,
+    /// ... and just after (the touchdown's momentum balance with the shelf mass).
+    pub velocity_after: f64,
+    /// `m_lower |v⁺ − v⁻|`, N·s (0 for a lift-off).
+    pub impulse: f64,
+    /// The lower particle's acceleration just before, m/s²: how fast its velocity changes
+    /// with the event's time, for the tolerance of a velocity at a located event.
+    pub acceleration_before: f64,
+}
+
+/// The drop's five events from `reference_sand_bag.py`: two bounces, then contact for good.
+pub const REFERENCE_EVENTS: [ReferenceEvent; 5] = [
+    ReferenceEvent {
+        time: 0.1009637554692949,
+        kind: "touchdown",
+        velocity_before: -0.9904544411530997,
+        velocity_after: -0.9537709433326146,
+        impulse: 1.3352793206656568,
+        acceleration_before: -9.81,
+    },
+    ReferenceEvent {
+        time: 0.22036012418842238,
+        kind: "lift_off",
+        velocity_before: 0.16831606630727414,
+        velocity_after: 0.16831606630727414,
+        impulse: 0.0,
+        acceleration_before: 6.040056402408158,
+    },
+    ReferenceEvent {
+        time: 0.31150145353147124,
+        kind: "touchdown",
+        velocity_before: -0.6588023612204627,
+        velocity_after: -0.634402273767853,
+        impulse: 0.8881631832749926,
+        acceleration_before: -10.020733811688794,
+    },
+    ReferenceEvent {
+        time: 0.44582465764986073,
+        kind: "lift_off",
+        velocity_before: 0.043162363438156603,
+        velocity_after: 0.043162363438156603,
+        impulse: 0.0,
+        acceleration_before: -10.021482115902392,
+    },
+    ReferenceEvent {
+        time: 0.45519773147906184,
+        kind: "touchdown",
+        velocity_before: -0.03955012356431087,
+        velocity_after: -0.038085304173040097,
+        impulse: 0.053319425842256095,
+        acceleration_before: -7.727328831031516,
+    },
+];
 
 /// Contact force of the drop at 1.5 s, 3 s and 5 s from `reference_sand_bag.py`.
-const REFERENCE_FORCES: [(f64, f64); 3] =
+pub const REFERENCE_FORCES: [(f64, f64); 3] =
     [(1.5, 919.1155399959531), (3.0, 905.4864971190633), (5.0, 906.4391809969624)];
 
 #[test]
@@ -38,7 +98,7 @@ fn drop_test_matches_the_sanity_figures_and_the_reference() {
     // Two bounces, then contact for good: the same five events as the reference.
     let times: Vec<f64> = recorder.events.iter().map(|e| e.time).collect();
     assert_eq!(times.len(), REFERENCE_EVENTS.len(), "{times:?}");
-    for (time, reference) in times.iter().zip(REFERENCE_EVENTS) {
+    for (time, reference) in times.iter().zip(REFERENCE_EVENTS.map(|e| e.time)) {
         assert!((time - reference).abs() < 1e-8, "{time} vs {reference}");
     }
 
