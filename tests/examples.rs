@@ -1,10 +1,11 @@
-//! Every shipped file: the syntax tree of each file in `stdlib/` and `models/` (what
-//! `stow emit --ast` prints), and a clean `stow check` of each. The stdlib embedded in the
-//! binary must be exactly the `stdlib/` folder.
+//! Every shipped file: each file in `stdlib/` and `models/` checks clean (no error, no
+//! warning), and the stdlib embedded in the binary is exactly the `stdlib/` folder. Their
+//! runs are pinned by rounded summaries in `shipped`; syntax trees are snapshotted for the
+//! parse fixtures only (`syntax`).
 
 use std::path::PathBuf;
 
-use stow::diag::{Diagnostics, Severity, SourceMap};
+use stow::diag::Severity;
 use stow::sema::{Checked, Purpose};
 
 use crate::support::{check_in_folder, crate_root, stow_files};
@@ -34,30 +35,6 @@ fn there_are_shipped_files() {
     assert!(files.iter().any(|f| f.starts_with("models")), "{files:?}");
     assert!(files.iter().any(|f| f.starts_with("stdlib")), "{files:?}");
     assert!(!stow_files(&crate_root().join("models")).is_empty());
-}
-
-#[test]
-fn ast_of_every_shipped_file() {
-    let mut settings = insta::Settings::clone_current();
-    settings.set_snapshot_path("snapshots/ast");
-    settings.set_prepend_module_to_snapshot(false);
-    for file in shipped_files() {
-        let text = std::fs::read_to_string(crate_root().join(&file)).expect("shipped files are UTF-8");
-        let mut sources = SourceMap::new();
-        let id = sources.add(file.display().to_string(), text.clone());
-        let mut diags = Diagnostics::new();
-        let tree = stow::syntax::parse_file(id, &text, &mut diags);
-        let diags = diags.into_vec();
-        assert!(
-            diags.is_empty(),
-            "{}:\n{}",
-            file.display(),
-            stow::diag::render(&sources, &diags, stow::diag::Style::Plain)
-        );
-        let json = serde_json::to_string_pretty(&tree).expect("the AST serialises");
-        let name = file.display().to_string().replace(['/', '\\'], "__");
-        settings.bind(|| insta::assert_snapshot!(name, json));
-    }
 }
 
 #[test]

@@ -9,9 +9,11 @@
 //! - `drop_test`: the compiled `models/drop_test.stow` meets the independent reference of
 //!   `solve/reference_sand_bag.py` (events, velocities, impulses, contact force), on both
 //!   backends.
-//! - `examples`: every file in `models/` and `stdlib/` parses (AST snapshot) and checks.
-//! - `ir`: the hybrid system of every shipped file (snapshots), and both backends agree on
-//!   every model's whole run.
+//! - `examples`: every file in `models/` and `stdlib/` checks clean.
+//! - `shipped`: every shipped file in rounded numbers (its system's size, its run's events,
+//!   extremes and damage), the same on both backends; both backends agree to the bit on
+//!   every model's run.
+//! - `ir`: the `emit --ir` listing of one small fixture.
 //! - `robustness`: generated hostile inputs: huge, deep, random; none may panic or hang.
 //! - `hardening`: no fixture crashes the binary; result files are bit-identical run after run
 //!   and on both backends; a failed run keeps the previous results.
@@ -53,6 +55,7 @@ mod report;
 mod robustness;
 mod run;
 mod scenarios;
+mod shipped;
 mod solve;
 mod support;
 mod sweep;

@@ -1,8 +1,9 @@
 //! The parse-stage fixtures: `fixtures/parse/err/*.stow` must each give at least one error
 //! (checked as `stow check` does, so the snapshot is what an author sees), and
 //! `fixtures/parse/ok/*.stow` must parse without a diagnostic (the snapshot is an outline of
-//! the syntax tree with every operation parenthesised; `examples` snapshots the JSON of
-//! `stow emit --ast` for the shipped files).
+//! the syntax tree with every operation parenthesised). These are the only syntax-tree
+//! snapshots: the shipped files are pinned by their results (`shipped`), and `cli` checks
+//! that `stow emit --ast` prints the tree as JSON.
 
 use std::fmt::Write as _;
 use std::path::Path;
