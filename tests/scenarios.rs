@@ -1,7 +1,7 @@
 //! What the shipped scenarios must show: the course is the tool's own and throws cargo off
-//! the floor; the stowage box's particle loads do more damage than the quasi-static loads,
-//! with the quasi-static damage near the paper's 0.27 per duty cycle; the IMU example reads
-//! the real log it ships.
+//! the floor; the stowage box's particle loads do more damage than the quasi-static loads;
+//! the quasi-static damage stays at the paper's 0.27 per duty cycle (a regression pin: the
+//! box's unit stresses were tuned to give it); the IMU example reads the real log it ships.
 
 use std::path::Path;
 
@@ -46,19 +46,39 @@ fn the_shipped_course_throws_cargo_off_the_floor_at_the_papers_mount() {
     assert!(min > -4.0 && max < 4.0, "an implausible course: {min} g to {max} g");
 }
 
-#[test]
-fn particle_loads_do_more_damage_than_quasi_static_loads() {
+/// The stowage box's fatigue cases, quasi-static then particle, on the shipped course.
+fn stowage_box_cases() -> Vec<stow::run::fatigue::CaseResult> {
     let prepared = prepare("models/stowage_box.stow");
     let params = prepared.lowered.system.default_params();
     let (record, _) =
         pipeline::run(&prepared, BackendKind::Jit, &params, &RunOptions::default()).expect("a run");
-    let results = stow::run::fatigue::evaluate(&prepared.lowered, &record, &params).expect("fatigue");
-    let cases = &results[0].cases;
+    let mut results = stow::run::fatigue::evaluate(&prepared.lowered, &record, &params).expect("fatigue");
+    let cases = results.remove(0).cases;
     assert_eq!((cases[0].name.as_str(), cases[1].name.as_str()), ("quasi_static", "particle"));
+    cases
+}
+
+#[test]
+fn particle_loads_do_more_damage_than_quasi_static_loads() {
+    // The paper's finding, and independent of the unit stresses' scale: both cases share
+    // them, and the particle loads' impacts add cycles the quasi-static load lacks.
+    let cases = stowage_box_cases();
     assert!(cases[1].damage > cases[0].damage, "{cases:?}");
     assert!(cases[1].change_pct.expect("a change") > 0.0);
-    // The unit stresses are set so that the quasi-static damage is the paper's 0.27.
+}
+
+/// A regression pin, not an independent truth. The unit stresses of
+/// `models/stowage_box.stow` (and of `stowage_box_hotspots.stow`'s bolt hole) were scaled
+/// together until the quasi-static case on the shipped course gave the seed paper's damage,
+/// 0.27 per duty cycle; so this test meeting 0.27 shows only that nothing moved the damage
+/// since that tuning (the course, the run, the rainflow count, the strain-life evaluation),
+/// not that `stow` computes the paper's number on its own. The agreement with published
+/// values is asserted in `fatigue` and `loads`.
+#[test]
+fn regression_pin_quasi_static_damage_stays_at_the_tuned_0_27() {
+    let cases = stowage_box_cases();
     assert!((cases[0].damage - 0.27).abs() < 0.02, "quasi-static damage {}", cases[0].damage);
+    // The safety range is the life over the factors 1.5 and 1.3 (this part is exact).
     let (lo, hi) = cases[0].life_safety.expect("a safety range");
     assert!((lo - cases[0].life / 1.5).abs() < 1e-12 && (hi - cases[0].life / 1.3).abs() < 1e-12);
 }
@@ -213,8 +233,9 @@ fn a_repeated_segment_is_counted_as_a_repeated_history_by_default() {
         assert!(repeat[case] > half[case], "case {case}: repeat {} half {}", repeat[case], half[case]);
         assert!(half[case] > discard[case], "case {case}: half {} discard {}", half[case], discard[case]);
     }
-    // The single-pass figures of the shipped box, from before the repeated count: the
-    // quasi-static case calibrated to the paper's 0.27.
+    // The single-pass figures of the shipped box, from before the repeated count: regression
+    // pins, the quasi-static one at the 0.27 its unit stresses were tuned to give (see
+    // `regression_pin_quasi_static_damage_stays_at_the_tuned_0_27`).
     assert!((half[0] - 0.2665).abs() < 5e-4, "{half:?}");
     assert!((half[1] / 1.967 - 1.0).abs() < 2e-3, "{half:?}");
 }
