@@ -73,10 +73,10 @@ fn prepare_with_reference_parameters() -> Prepared {
 /// Measured when this test was written: the largest time error 1.4e-8 s (the last, slow
 /// touchdown, allowed 3.8e-7 s), the largest velocity error 3.6e-8 m/s (the first lift-off,
 /// allowed 6.5e-7 m/s), the largest force error 2.8e-4 N (at 1.5 s, allowed 8.2e-3 N: about
-/// the 1e-5 of 919 N that `solve/sand_bag.rs` allows the hand-written system). `solve/sand_bag.rs` asserts 1e-8 s on every event for the
-/// hand-written system; it runs at atol 1e-10, and the shipped model's atol, ten times
-/// looser, is what sets its last bounces' errors (at atol 1e-10 the compiled model is within
-/// 1.1e-9 s of the reference too).
+/// the 1e-5 of 919 N that `solve/sand_bag.rs` allows the hand-written system). That test
+/// asserts 1e-8 s on every event of the hand-written system, which runs at atol 1e-10; the
+/// shipped model's atol, ten times looser, is what sets the errors of its last bounces (at
+/// atol 1e-10 the compiled model is within 1.2e-9 s of the reference too).
 struct Tolerances {
     /// Heights, m.
     height: f64,
