@@ -6,9 +6,14 @@
 //!   more than one file on disk (import depth, `--set`, a run's stricter data-file check).
 //! - `codes`: every diagnostic code is documented and exercised, or listed as not reachable.
 //! - `docs`: `docs/language.md` agrees with the implementation (units, examples, messages).
-//! - `examples`: every file in `models/` and `stdlib/` parses (AST snapshot) and checks.
-//! - `ir`: the hybrid system of every shipped file (snapshots), and both backends agree on
-//!   every model's whole run.
+//! - `drop_test`: the compiled `models/drop_test.stow` meets the independent reference of
+//!   `solve/reference_sand_bag.py` (events, velocities, impulses, contact force), on both
+//!   backends.
+//! - `examples`: every file in `models/` and `stdlib/` checks clean.
+//! - `shipped`: every shipped file in rounded numbers (its system's size, its run's events,
+//!   extremes and damage), the same on both backends; both backends agree to the bit on
+//!   every model's run.
+//! - `ir`: the `emit --ir` listing of one small fixture.
 //! - `robustness`: generated hostile inputs: huge, deep, random; none may panic or hang.
 //! - `hardening`: no fixture crashes the binary; result files are bit-identical run after run
 //!   and on both backends; a failed run keeps the previous results.
@@ -36,6 +41,7 @@ mod cli;
 mod codes;
 mod conventions;
 mod docs;
+mod drop_test;
 mod examples;
 mod fatigue;
 mod figures;
@@ -49,6 +55,7 @@ mod report;
 mod robustness;
 mod run;
 mod scenarios;
+mod shipped;
 mod solve;
 mod support;
 mod sweep;
