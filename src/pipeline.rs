@@ -147,6 +147,17 @@ pub fn run_with_progress(
     }
 }
 
+/// The fatigue of a completed run: every fatigue block of the scenario evaluated on the
+/// run's loads, with the parameters it ran with.
+pub fn fatigue(
+    prepared: &Prepared,
+    record: &RunRecord,
+    params: &[f64],
+) -> Result<Vec<run::fatigue::BlockResult>, Box<Diagnostic>> {
+    run::fatigue::evaluate(&prepared.lowered, record, params)
+        .map_err(|e| Box::new(Diagnostic::new(Problem::RunFailed { message: e.message }, e.span)))
+}
+
 /// The warnings of a completed run: every output that was infinite or NaN at some samples
 /// (W0702), at the operation that made it so.
 pub fn run_warnings(prepared: &Prepared, record: &RunRecord, params: &[f64]) -> Vec<Diagnostic> {

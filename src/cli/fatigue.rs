@@ -6,10 +6,9 @@ use std::fmt::Write as _;
 use super::render::{print_diagnostics, print_stdout};
 use super::run::{Prepared, RunArgs, execute, prepare, sig, table};
 use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
-use crate::diag::{Diagnostic, Problem};
 use crate::fatigue::{self, CountingMethod, RainflowOptions, RangeHistogram, Residue, StrainLife};
 use crate::run::RunRecord;
-use crate::run::fatigue::{BlockResult, evaluate};
+use crate::run::fatigue::BlockResult;
 
 /// `stow fatigue FILE`: runs the scenario and evaluates every fatigue block.
 pub fn fatigue(cx: &Context, args: &RunArgs, json_out: bool) -> u8 {
@@ -49,9 +48,8 @@ pub fn evaluate_fatigue(
     record: &RunRecord,
     params: &[f64],
 ) -> Result<Vec<BlockResult>, u8> {
-    evaluate(&prepared.inner.lowered, record, params).map_err(|e| {
-        let d = Diagnostic::new(Problem::RunFailed { message: e.message }, e.span);
-        print_diagnostics(cx, &prepared.sources, &[d]);
+    crate::pipeline::fatigue(&prepared.inner, record, params).map_err(|d| {
+        print_diagnostics(cx, &prepared.sources, &[*d]);
         EXIT_MODEL_ERROR
     })
 }

@@ -10,7 +10,7 @@ mod data;
 pub use data::parse_column;
 mod fatigue;
 mod fit;
-mod fs;
+use crate::fs;
 mod interrupt;
 mod plot;
 mod progress;

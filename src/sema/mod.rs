@@ -15,6 +15,7 @@ mod impulses;
 mod items;
 pub mod loader;
 mod model;
+pub mod registry;
 pub mod scenario;
 pub mod units;
 mod unused;

@@ -7,6 +7,7 @@
 
 use super::Checker;
 use super::eval::{Scope, describe, dims_agree, found_text};
+use super::registry::{self, Property, PropertyKind};
 use super::scenario::{Cargo, Constraint, Contact, ContactLaw, Link, Output, Particle, Rule, Start};
 use super::units::Dim;
 use super::value::{CallArg, Ref, Value};
@@ -127,6 +128,36 @@ impl Checker<'_> {
         };
         let context = format!("the {name} of a {element}");
         self.expect_param_expr(value, span, &context, dim)
+    }
+
+    /// Every numeric property of an element of `kind`, in the registry's order, each with
+    /// its dimension and default from the registry (`None`: in error or missing, reported).
+    pub(super) fn numbers(
+        &mut self,
+        props: &mut Props,
+        kind: &registry::ElementKind,
+    ) -> Vec<(&'static Property, Option<ExprId>)> {
+        let mut values = Vec::new();
+        for p in kind.properties {
+            if let PropertyKind::Number { dim, default, .. } = p.kind {
+                values.push((p, self.num_prop(props, p.name, kind.keyword, dim, default)));
+            }
+        }
+        values
+    }
+
+    /// Constrains each numeric property to its registry range: `the WORDS of ELEMENT`.
+    pub(super) fn constrain_numbers(
+        &mut self,
+        values: &[(&'static Property, Option<ExprId>)],
+        element: &str,
+        span: Span,
+    ) {
+        for &(p, value) in values {
+            if let (PropertyKind::Number { rule, words, .. }, Some(e)) = (p.kind, value) {
+                self.constrain(e, rule, &format!("the {words} of {element}"), span);
+            }
+        }
     }
 
     /// A number of the given dimension that may depend on parameters only.
@@ -472,31 +503,28 @@ impl Checker<'_> {
                 }
                 ElementKind::Spring { a, b, body } | ElementKind::Damper { a, b, body } => {
                     let is_spring = matches!(element.kind, ElementKind::Spring { .. });
-                    let (kind, prop, dim) = if is_spring {
-                        ("spring", "stiffness", Dim::STIFFNESS)
-                    } else {
-                        ("damper", "damping", Dim::DAMPING)
-                    };
+                    let kind = if is_spring { &registry::SPRING } else { &registry::DAMPER };
                     let pa = self.endpoint(c, scope, a);
                     let pb = self.endpoint(c, scope, b);
-                    let mut props = self.props(scope, body, kind, &[prop]);
-                    let coefficient = self.num_prop(&mut props, prop, kind, dim, None);
-                    let (Some(pa), Some(pb), Some(coefficient)) = (pa, pb, coefficient) else { continue };
+                    let mut props = self.props(scope, body, kind.keyword, &kind.property_names());
+                    let values = self.numbers(&mut props, kind);
+                    let (Some(pa), Some(pb), Some(coefficient)) = (pa, pb, values[0].1) else { continue };
                     if pa == pb {
                         let particle = self.particle_name(c, pa);
-                        self.report(Problem::SelfConnection { element: kind, particle }, a.span.to(b.span));
+                        self.report(
+                            Problem::SelfConnection { element: kind.keyword, particle },
+                            a.span.to(b.span),
+                        );
                         continue;
                     }
-                    let what = format!(
-                        "the {prop} of the {kind} `{} -- {}` of {}",
+                    let words = format!(
+                        "the {} `{} -- {}` of {}",
+                        kind.keyword,
                         self.particle_name(c, pa),
                         self.particle_name(c, pb),
                         self.owner(c)
                     );
-                    // Zero is allowed for both: the paper's first identification stage holds
-                    // the spring and the damper at zero, and a fit must be able to return
-                    // what `stow run` accepts.
-                    self.constrain(coefficient, Rule::NonNegative, &what, body.span);
+                    self.constrain_numbers(&values, &words, body.span);
                     let link = Link { a: pa, b: pb, coefficient, span: element.span };
                     if is_spring {
                         self.cargos[c].springs.push(link);
@@ -612,14 +640,16 @@ impl Checker<'_> {
             self.report(Problem::TooManyParticles { count: total, limit: super::MAX_PARTICLES }, name.span);
             return;
         }
-        let mut props = self.props(scope, body, "particle", &["mass"]);
-        let Some(mass) = self.num_prop(&mut props, "mass", "particle", Dim::MASS, None) else {
+        let kind = &registry::PARTICLE;
+        let mut props = self.props(scope, body, kind.keyword, &kind.property_names());
+        let values = self.numbers(&mut props, kind);
+        let Some(mass) = values[0].1 else {
             // Still declare it, so later elements do not report it as unknown.
             self.declare_particles(c, scope, name, count, None, body.span);
             return;
         };
-        let what = format!("the mass of particle `{}` of {}", name.name, self.owner(c));
-        self.constrain(mass, Rule::Positive, &what, body.span);
+        let element = format!("particle `{}` of {}", name.name, self.owner(c));
+        self.constrain_numbers(&values, &element, body.span);
         self.declare_particles(c, scope, name, count, Some(mass), body.span);
     }
 
@@ -742,41 +772,28 @@ impl Checker<'_> {
         span: Span,
     ) {
         let p = self.endpoint(c, scope, particle);
-        let mut props = self.props(
-            scope,
-            body,
-            "contact",
-            &["stiffness", "damping", "law", "shelf_mass", "restitution", "rest_speed"],
-        );
-        let stiffness = self.num_prop(&mut props, "stiffness", "contact", Dim::STIFFNESS, None);
-        let damping = self.num_prop(&mut props, "damping", "contact", Dim::DAMPING, Some(0.0));
-        let shelf_mass = self.num_prop(&mut props, "shelf_mass", "contact", Dim::MASS, Some(0.0));
-        let restitution = self.num_prop(&mut props, "restitution", "contact", Dim::NONE, Some(0.0));
-        let rest_speed =
-            self.num_prop(&mut props, "rest_speed", "contact", Dim::VELOCITY, Some(DEFAULT_REST_SPEED));
+        let kind = &registry::CONTACT;
+        let mut props = self.props(scope, body, kind.keyword, &kind.property_names());
+        let values = self.numbers(&mut props, kind);
+        let value = |name: &str| values.iter().find(|(p, _)| p.name == name).and_then(|&(_, v)| v);
+        let (stiffness, damping, shelf_mass) = (value("stiffness"), value("damping"), value("shelf_mass"));
+        let (restitution, rest_speed) = (value("restitution"), value("rest_speed"));
         let law = match props.take("law") {
             None => Some(ContactLaw::CompressionOnly),
-            Some((v, s)) => self
-                .expect_choice(&v, s, "contact law", &["compression_only", "clipped", "linear"])
-                .map(|w| match w {
+            Some((v, s)) => {
+                let choices = match kind.property("law").map(|p| p.kind) {
+                    Some(PropertyKind::Choice { choices, .. }) => choices,
+                    _ => &[],
+                };
+                self.expect_choice(&v, s, "contact law", choices).map(|w| match w {
                     "clipped" => ContactLaw::Clipped,
                     "linear" => ContactLaw::Linear,
                     _ => ContactLaw::CompressionOnly,
-                }),
+                })
+            }
         };
         let element = format!("contact `{}` of {}", name.name, self.owner(c));
-        let checks = [
-            (stiffness, Rule::Positive, "stiffness"),
-            (damping, Rule::NonNegative, "damping"),
-            (shelf_mass, Rule::NonNegative, "shelf mass"),
-            (restitution, Rule::UnitInterval, "restitution"),
-            (rest_speed, Rule::NonNegative, "rest speed"),
-        ];
-        for (value, rule, property) in checks {
-            if let Some(e) = value {
-                self.constrain(e, rule, &format!("the {property} of {element}"), body.span);
-            }
-        }
+        self.constrain_numbers(&values, &element, body.span);
         if self.cargos[c].contacts.iter().any(|k| k.name == name.name) {
             self.report(Problem::Duplicate { kind: "contact", name: name.name.clone() }, name.span);
             return;

@@ -1,5 +1,7 @@
-//! File access for the compiler: the [`Loader`] that reads model and data files from disk,
-//! with the stdlib embedded in the binary or taken from `--stdlib DIR`.
+//! File access for the compiler: [`FsLoader`], the [`Loader`] that reads model and data files
+//! from disk, with the stdlib embedded in the library or taken from a folder; and the
+//! bounded reads every data file goes through (regular files only, within a size limit).
+//! The only module of the library that reads files.
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -24,7 +26,7 @@ const MAX_MODEL_READ_BYTES: u64 = crate::syntax::MAX_FILE_BYTES as u64 + 1;
 /// Reads files from disk, and remembers which: a command's outputs may not overwrite them.
 #[derive(Debug, Default)]
 pub struct FsLoader {
-    /// `--stdlib DIR`, replacing the embedded stdlib.
+    /// A folder replacing the embedded stdlib (`--stdlib DIR` on the command line).
     pub stdlib_dir: Option<PathBuf>,
     /// Every file read so far, in order.
     pub read: Vec<PathBuf>,
