@@ -235,5 +235,6 @@ fn expr(e: &Expr) -> String {
                 props.iter().map(|p| format!("{} = {}", p.name.name, expr(&p.value))).collect();
             format!("{{{}}}", list.join(", "))
         }
+        ExprKind::Error => "<error>".into(),
     }
 }

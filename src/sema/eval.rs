@@ -75,13 +75,9 @@ impl Checker<'_> {
     pub(super) fn eval(&mut self, scope: &Scope, e: &Expr) -> Value {
         let span = e.span;
         match &e.kind {
-            ExprKind::Number(v) => {
-                if v.is_nan() {
-                    // The parser's placeholder after a reported syntax error.
-                    return Value::Error;
-                }
-                Value::num(self.pool.constant(*v, span), Dim::NONE)
-            }
+            ExprKind::Number(v) => Value::num(self.pool.constant(*v, span), Dim::NONE),
+            // The parser reported why this node could not be built: nothing more to say.
+            ExprKind::Error => Value::Error,
             ExprKind::Quantity { value, unit } => {
                 let inner = self.eval(scope, value);
                 // `10 N / g` with a value `g` in scope: the grammar reads newtons per gram. Units

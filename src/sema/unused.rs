@@ -157,7 +157,7 @@ impl Names {
     /// Every name in `expr` (the parser bounds its depth, so recursion is safe).
     fn expr(&mut self, expr: &Expr) {
         match &expr.kind {
-            ExprKind::Number(_) | ExprKind::Str(_) => {}
+            ExprKind::Number(_) | ExprKind::Str(_) | ExprKind::Error => {}
             ExprKind::Name(name) => self.seen.push(name.clone()),
             ExprKind::Quantity { value, .. } => self.expr(value),
             ExprKind::Vector(items) => {

@@ -219,6 +219,18 @@ pub enum ExprKind {
     Range { lo: Box<Expr>, hi: Box<Expr> },
     /// `{ name = value, ... }`
     Record(Vec<Property>),
+    /// What could not be built: an expression the parser already reported an error about
+    /// (a number out of range, nesting too deep, a malformed node). The checker takes it as
+    /// that reported error and says nothing more; it never reaches evaluation. `emit --ast`
+    /// writes it as `"error"` (and emits a tree only when there was no error).
+    Error,
+}
+
+impl Expr {
+    /// The node standing in for one that could not be built, after its error was reported.
+    pub fn error(span: Span) -> Expr {
+        Expr { kind: ExprKind::Error, span }
+    }
 }
 
 /// The binary operators.
