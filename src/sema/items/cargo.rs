@@ -1,0 +1,264 @@
+//! Cargos: a model instantiated in a mount, with its start (`settled`, `drop(h)`, or
+//! per-particle heights and velocities), and the check that each particle has a path
+//! through springs and dampers to a contact.
+
+use crate::diag::{Problem, Span, suggest};
+use crate::expr::ExprId;
+use crate::sema::Checker;
+use crate::sema::eval::Scope;
+use crate::sema::scenario::*;
+use crate::sema::units::Dim;
+use crate::sema::value::{CallArg, Ref, Value};
+use crate::syntax::ast;
+
+impl Checker<'_> {
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn cargo(
+        &mut self,
+        scope: &mut Scope,
+        name: &ast::Ident,
+        model: &ast::Ident,
+        args: &[ast::Arg],
+        mount: &ast::Ident,
+        body: &ast::Block,
+        span: Span,
+    ) {
+        let mount_index = match scope.get(&mount.name) {
+            Some(Value::Ref(Ref::Mount(m))) => Some(*m),
+            Some(other) => {
+                let found = other.kind_name();
+                self.report(
+                    Problem::WrongKind { name: mount.name.clone(), expected: "a mount", found },
+                    mount.span,
+                );
+                None
+            }
+            None => {
+                let names: Vec<&str> = self.mounts.iter().map(|m| m.name.as_str()).collect();
+                let suggestion = suggest(&mount.name, names);
+                self.report(Problem::UnknownName { name: mount.name.clone(), suggestion }, mount.span);
+                None
+            }
+        };
+        let Some(def) = self.models.get(&model.name).map(|d| d.def.clone()) else {
+            if self.materials.contains_key(&model.name) {
+                self.report(
+                    Problem::WrongKind { name: model.name.clone(), expected: "a model", found: "a material" },
+                    model.span,
+                );
+            } else {
+                let names: Vec<&str> = self.models.keys().map(String::as_str).collect();
+                let suggestion = suggest(&model.name, names);
+                self.report(Problem::UnknownFunction { name: model.name.clone(), suggestion }, model.span);
+            }
+            // Bound all the same, so its uses do not report it as unknown again.
+            self.bind_top(scope, name, Value::Error);
+            return;
+        };
+        let Some(mount_index) = mount_index else {
+            self.bind_top(scope, name, Value::Error);
+            return;
+        };
+        let mut evaluated = Vec::with_capacity(args.len());
+        for a in args {
+            let value = self.eval(scope, &a.value);
+            let name_span = a.name.as_ref().map_or(a.value.span, |n| n.span);
+            evaluated.push(CallArg {
+                name: a.name.as_ref().map(|n| n.name.clone()),
+                value,
+                span: name_span.to(a.value.span),
+                name_span,
+            });
+        }
+        let c = self.new_cargo(&name.name, &model.name, mount_index, span);
+        // The model's own names are offered while it is instantiated; then the scenario's again.
+        let scenario_names = std::mem::take(&mut self.current_scope_names);
+        self.instantiate_model(c, &def, evaluated, model.span, false);
+        self.current_scope_names = scenario_names;
+        let start = self.start(scope, c, body);
+        self.cargos[c].start = start;
+        self.check_supported(c);
+        self.bind_top(scope, name, Value::Ref(Ref::Cargo(c)));
+    }
+
+    /// `start = drop(h) | settled | { particle = height, ... }`, `velocity = { ... }`.
+    fn start(&mut self, scope: &Scope, c: usize, body: &ast::Block) -> Start {
+        let mut props = self.props(scope, body, "cargo", &["start", "velocity"]);
+        let velocity = props.take("velocity");
+        let start = match props.take("start") {
+            None => Start::Settled,
+            Some((v, s)) => match v {
+                Value::Symbol(ref w) if w == "settled" => Start::Settled,
+                Value::Call { ref name, .. } if name == "settled" => Start::Settled,
+                Value::Call { name, args } if name == "drop" => {
+                    let mut a = self.call_props("drop", &["height"], args, s);
+                    match a.take("height") {
+                        Some((h, hs)) => {
+                            match self.expect_param_expr(h, hs, "the height of a drop", Dim::LENGTH) {
+                                Some(h) => {
+                                    let what = format!("the drop height of `{}`", self.cargos[c].name);
+                                    self.constrain(h, Rule::NonNegative, &what, hs);
+                                    Start::Drop(h)
+                                }
+                                None => Start::Settled,
+                            }
+                        }
+                        None => {
+                            self.report(
+                                Problem::MissingArgument { callee: "drop".into(), name: "height".into() },
+                                s,
+                            );
+                            Start::Settled
+                        }
+                    }
+                }
+                Value::Record(entries) => self.explicit_start(c, entries, s, Dim::LENGTH),
+                Value::Error => Start::Settled,
+                other => {
+                    self.type_mismatch("a start", "`drop(h)`, `settled` or a record of heights", &other, s);
+                    Start::Settled
+                }
+            },
+        };
+        match (velocity, start) {
+            (None, start) => start,
+            (Some((Value::Record(entries), s)), Start::Explicit { q, .. }) => {
+                match self.explicit_start(c, entries, s, Dim::VELOCITY) {
+                    Start::Explicit { q: v, .. } => Start::Explicit { q, v },
+                    other => other,
+                }
+            }
+            (Some((_, s)), start) => {
+                self.report(
+                    Problem::NotAllowedHere {
+                        what: "`velocity`".into(),
+                        place: "a cargo that does not start from explicit heights",
+                    },
+                    s,
+                );
+                start
+            }
+        }
+    }
+
+    /// Per-particle start values from a record; particles not named start at 0. A particle
+    /// array is named as a whole (`p = (0, 10, 20) mm`, one value per element, or one value
+    /// for every element).
+    fn explicit_start(
+        &mut self,
+        c: usize,
+        entries: Vec<(String, Value, Span)>,
+        span: Span,
+        dim: Dim,
+    ) -> Start {
+        let n = self.cargos[c].particles.len();
+        let zero = self.pool.constant(0.0, span);
+        let mut values = vec![None; n];
+        let mut spans = vec![span; n];
+        let what = if dim == Dim::LENGTH { "a start height" } else { "a start velocity" };
+        for (name, value, s) in entries {
+            if let Some(i) = self.cargos[c].particles.iter().position(|p| p.name == name) {
+                values[i] = self.expect_param_expr(value, s, what, dim);
+                spans[i] = s;
+                continue;
+            }
+            let prefix = format!("{name}[");
+            let elements: Vec<usize> =
+                (0..n).filter(|&i| self.cargos[c].particles[i].name.starts_with(&prefix)).collect();
+            if elements.is_empty() {
+                let names: Vec<String> = self.cargos[c].particles.iter().map(|p| p.name.clone()).collect();
+                let suggestion = suggest(&name, names.iter().map(String::as_str));
+                self.report(Problem::UnknownParticle { name, suggestion }, s);
+                continue;
+            }
+            let per_element: Vec<Value> = match value {
+                Value::Vector { e, dim: d } if e.len() == elements.len() => {
+                    e.into_iter().map(|e| Value::Num { e, dim: d, unit: None }).collect()
+                }
+                Value::Vector { .. } => {
+                    self.report(
+                        Problem::TypeMismatch {
+                            context: format!("the start values of the particle array `{name}`"),
+                            expected: "one value per element, or one value for all",
+                            found: "a vector of another length",
+                        },
+                        s,
+                    );
+                    // Reported: the elements are not missing as well.
+                    for i in elements {
+                        values[i] = Some(zero);
+                    }
+                    continue;
+                }
+                one => vec![one; elements.len()],
+            };
+            for (i, value) in elements.into_iter().zip(per_element) {
+                values[i] = self.expect_param_expr(value, s, what, dim);
+                spans[i] = s;
+            }
+        }
+        if dim == Dim::LENGTH {
+            for (i, v) in values.iter().enumerate() {
+                if v.is_none() {
+                    let name = self.cargos[c].particles[i].name.clone();
+                    self.report(Problem::MissingStartValue { particle: name }, span);
+                }
+            }
+            // A particle with a contact that starts below the shelf is inside it, in the free
+            // mode: its gap never crosses zero downwards, so it would fall through unseen.
+            // Refused like `drop(-h)`.
+            let mut has_contact = vec![false; n];
+            for k in &self.cargos[c].contacts {
+                if let Some(slot) = has_contact.get_mut(k.particle) {
+                    *slot = true;
+                }
+            }
+            for (i, v) in values.iter().enumerate() {
+                if let Some(e) = *v
+                    && has_contact[i]
+                {
+                    let cargo = &self.cargos[c];
+                    let what = format!("the start height of `{}.{}`", cargo.name, cargo.particles[i].name);
+                    self.constrain(e, Rule::NonNegative, &what, spans[i]);
+                }
+            }
+        }
+        let q: Vec<ExprId> = values.into_iter().map(|v| v.unwrap_or(zero)).collect();
+        let v = vec![zero; n];
+        Start::Explicit { q, v }
+    }
+
+    /// Warns about particles with no path through springs and dampers to a contact.
+    pub(super) fn check_supported(&mut self, c: usize) {
+        let cargo = &self.cargos[c];
+        let n = cargo.particles.len();
+        // Neighbours through springs and dampers, built once: a search that scanned every
+        // link for every particle took minutes for a column of 100,000 particles.
+        let mut neighbours: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for l in cargo.springs.iter().chain(&cargo.dampers) {
+            if l.a < n && l.b < n {
+                neighbours[l.a].push(l.b);
+                neighbours[l.b].push(l.a);
+            }
+        }
+        let mut supported = vec![false; n];
+        let mut stack: Vec<usize> = cargo.contacts.iter().map(|k| k.particle).filter(|&p| p < n).collect();
+        while let Some(p) = stack.pop() {
+            if supported[p] {
+                continue;
+            }
+            supported[p] = true;
+            stack.extend(neighbours[p].iter().copied().filter(|&q| !supported[q]));
+        }
+        let unsupported: Vec<(String, Span)> = cargo
+            .particles
+            .iter()
+            .zip(&supported)
+            .filter(|(_, s)| !**s)
+            .map(|(p, _)| (p.name.clone(), p.span))
+            .collect();
+        for (particle, span) in unsupported {
+            self.report(Problem::Unsupported { particle }, span);
+        }
+    }
+}
