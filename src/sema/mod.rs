@@ -127,7 +127,7 @@ pub fn material_constants(text: &str, loader: &mut dyn Loader) -> Result<crate::
     let span = Span::new(file, 0..text.len());
     let def = syntax::parse_value(file, text, &mut checker.diags)
         .map(|e| checker.eval(&Scope::new(), &e))
-        .and_then(|v| checker.material_value(&Scope::new(), v, span));
+        .and_then(|v| checker.material_value(v, span));
     let values = def.as_ref().map(|d| {
         let value = |e| checker.eval_now(e).unwrap_or(f64::NAN);
         crate::fatigue::Material {
@@ -148,12 +148,6 @@ pub fn material_constants(text: &str, loader: &mut dyn Loader) -> Result<crate::
     }
 }
 
-/// A model or material definition.
-#[derive(Debug, Clone)]
-struct Definition<T> {
-    def: T,
-}
-
 /// The state of one check: everything found so far.
 pub(crate) struct Checker<'a> {
     loader: &'a mut dyn Loader,
@@ -165,8 +159,8 @@ pub(crate) struct Checker<'a> {
     params: Vec<ParamDef>,
     signals: Vec<Signal>,
     signal_ids: HashMap<Signal, u32>,
-    models: HashMap<String, Definition<ast::Model>>,
-    materials: HashMap<String, Definition<ast::Material>>,
+    models: HashMap<String, ast::Model>,
+    materials: HashMap<String, ast::Material>,
     vehicles: Vec<Vehicle>,
     mounts: Vec<Mount>,
     cargos: Vec<Cargo>,
@@ -352,7 +346,7 @@ impl<'a> Checker<'a> {
             match &item.kind {
                 ast::ItemKind::Model(m) => {
                     if let Some(prev) = self.models.get(&m.name.name) {
-                        let prev_span = prev.def.name.span;
+                        let prev_span = prev.name.span;
                         let d = crate::diag::Diagnostic::new(
                             Problem::Duplicate { kind: "model", name: m.name.name.clone() },
                             m.name.span,
@@ -361,11 +355,11 @@ impl<'a> Checker<'a> {
                         self.diags.push(d);
                         continue;
                     }
-                    self.models.insert(m.name.name.clone(), Definition { def: m.clone() });
+                    self.models.insert(m.name.name.clone(), m.clone());
                 }
                 ast::ItemKind::Material(m) => {
                     if let Some(prev) = self.materials.get(&m.name.name) {
-                        let prev_span = prev.def.name.span;
+                        let prev_span = prev.name.span;
                         let d = crate::diag::Diagnostic::new(
                             Problem::Duplicate { kind: "material", name: m.name.name.clone() },
                             m.name.span,
@@ -374,7 +368,7 @@ impl<'a> Checker<'a> {
                         self.diags.push(d);
                         continue;
                     }
-                    self.materials.insert(m.name.name.clone(), Definition { def: m.clone() });
+                    self.materials.insert(m.name.name.clone(), m.clone());
                 }
                 ast::ItemKind::Use { .. } => {}
                 _ if !is_root => {

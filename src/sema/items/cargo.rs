@@ -40,7 +40,7 @@ impl Checker<'_> {
                 None
             }
         };
-        let Some(def) = self.models.get(&model.name).map(|d| d.def.clone()) else {
+        let Some(def) = self.models.get(&model.name).cloned() else {
             if self.materials.contains_key(&model.name) {
                 self.report(
                     Problem::WrongKind { name: model.name.clone(), expected: "a model", found: "a material" },

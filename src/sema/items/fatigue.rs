@@ -48,7 +48,7 @@ impl Checker<'_> {
             Some((v, s)) => self.method(v, s),
         };
         let material = match props.take("material") {
-            Some((v, s)) => self.material_value(scope, v, s),
+            Some((v, s)) => self.material_value(v, s),
             None => {
                 if matches!(method, Some(Method::StrainLife { .. })) {
                     self.missing_property(&props, "fatigue block", "material");

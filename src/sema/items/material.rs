@@ -12,12 +12,7 @@ use crate::syntax::ast;
 
 impl Checker<'_> {
     /// `material = steel_uml(uts = 300 MPa)` or a material name.
-    pub(in crate::sema) fn material_value(
-        &mut self,
-        scope: &Scope,
-        v: Value,
-        span: Span,
-    ) -> Option<MaterialDef> {
+    pub(in crate::sema) fn material_value(&mut self, v: Value, span: Span) -> Option<MaterialDef> {
         let (name, args) = match v {
             Value::Symbol(s) => (s, Vec::new()),
             Value::Call { name, args } => (name, args),
@@ -32,7 +27,7 @@ impl Checker<'_> {
                 return None;
             }
         };
-        let Some(def) = self.materials.get(&name).map(|d| d.def.clone()) else {
+        let Some(def) = self.materials.get(&name).cloned() else {
             if self.models.contains_key(&name) {
                 self.report(Problem::WrongKind { name, expected: "a material", found: "a model" }, span);
             } else {
@@ -43,13 +38,12 @@ impl Checker<'_> {
             return None;
         };
         let written = self.sources.snippet(span).to_string();
-        self.instantiate_material(scope, &def, args, span, false, &written)
+        self.instantiate_material(&def, args, span, false, &written)
     }
 
     /// Evaluates a material's properties with its arguments bound.
     pub(super) fn instantiate_material(
         &mut self,
-        _scope: &Scope,
         def: &ast::Material,
         args: Vec<CallArg>,
         span: Span,

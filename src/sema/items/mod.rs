@@ -42,8 +42,7 @@ impl Checker<'_> {
                     self.cargos.truncate(c);
                 }
                 ItemKind::Material(m) => {
-                    let scope = Scope::new();
-                    let _ = self.instantiate_material(&scope, m, Vec::new(), m.name.span, true, &m.name.name);
+                    let _ = self.instantiate_material(m, Vec::new(), m.name.span, true, &m.name.name);
                 }
                 _ => {}
             }
@@ -134,10 +133,6 @@ impl Checker<'_> {
         for item in items {
             if let ItemKind::Output { name, value } = &item.kind {
                 let v = self.eval(&scope, value);
-                let unit = match &v {
-                    Value::Num { unit: Some(u), .. } => Some(u.clone()),
-                    _ => None,
-                };
                 let Some((e, dim)) = self.expect_num(v, value.span, "an output", None) else { continue };
                 if let Some(prev) = output_index.get(name.name.as_str()).map(|&i| &outputs[i]) {
                     let d = Diagnostic::new(
@@ -149,7 +144,6 @@ impl Checker<'_> {
                     continue;
                 }
                 let dim = dim.unwrap_or(Dim::NONE);
-                let _ = unit;
                 output_index.insert(&name.name, outputs.len());
                 outputs.push(Output {
                     name: name.name.clone(),
