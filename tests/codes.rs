@@ -14,11 +14,11 @@ use crate::support::{check_in_folder, crate_root, stow_files};
 /// list (the test below fails if a listed code is produced).
 const NOT_REACHABLE: &[(&str, &str)] = &[];
 
-/// The codes in the `code` match of `src/diag.rs`, read from the source so a new variant
+/// The codes in the `code` match of `src/diag/problem.rs`, read from the source so a new variant
 /// cannot be forgotten here.
 fn all_codes() -> BTreeSet<String> {
-    let source = include_str!("../src/diag.rs");
-    let start = source.find("pub fn code(&self)").expect("diag.rs has Problem::code");
+    let source = include_str!("../src/diag/problem.rs");
+    let start = source.find("pub fn code(&self)").expect("diag/problem.rs has Problem::code");
     let end = start + source[start..].find("pub fn severity").expect("code() is followed by severity()");
     let body = &source[start..end];
     let codes: BTreeSet<String> = body
