@@ -1,5 +1,6 @@
-//! Writing result files whole or not at all, and checking where they go before any work is
-//! done.
+//! Writing result files so that none is ever seen half-written and a set of them is
+//! replaced together or, when a step fails, not at all; and checking where they go before
+//! any work is done.
 //!
 //! **Before the work**, [`OutputPath::check`] resolves an output path: through a symlink to
 //! the file it names (so the link stays and its target is written), refusing a folder, a
@@ -7,15 +8,23 @@
 //! file the same command reads (`-o model.stow`). A long sweep then cannot fail at its end
 //! because of a typo in `-o`.
 //!
-//! **Writing** stages and rolls back: each file of a [`FileSet`] is written to a temporary
-//! file with an unpredictable name, created exclusively beside its target. The commit then
-//! renames them into place one by one, each old file first moved aside to a backup; if any
-//! rename fails, the files already replaced get their backups back and the new ones are
-//! removed, so the folder holds the whole old set again. Only after every file is in place
-//! are the backups deleted. A failure before the commit (a full disk) removes the temporary
-//! files and leaves the previous results as they were. Stage-and-roll-back was chosen over
-//! writing a new folder and swapping it in because a result folder may hold other files of
-//! the user's, which a swap would take away.
+//! **Writing** stages and rolls back: each file of a [`FileSet`] is written (and synced) to a
+//! temporary file with an unpredictable name, created exclusively beside its target. The
+//! commit then renames them into place one by one, each old file first moved aside to a
+//! backup; if any rename fails, the files already replaced get their backups back and the
+//! new ones are removed, so the folder holds the old set again. Only after every file is in
+//! place are the backups deleted. A failure before the commit (a full disk) removes the
+//! temporary files and leaves the previous results as they were. Stage-and-roll-back was
+//! chosen over writing a new folder and swapping it in because a result folder may hold
+//! other files of the user's, which a swap would take away.
+//!
+//! What this does not promise: it is not an atomic replacement, of a set or of one file.
+//! Between moving an old file aside and renaming the new one in, the target's name names no
+//! file for a moment. The roll-back is best effort: a rename back that fails too is not
+//! reported. A process killed during the commit (SIGKILL, a power cut) can leave part of the
+//! new set in place and old files under their `.NAME.*.old` backup names, and the folder is
+//! not synced, so after a power cut a rename may not have reached the disk. All-or-none holds
+//! against the errors the process sees, not against a crash.
 //!
 //! Ctrl-C, SIGTERM and SIGHUP while a set is open are only recorded (see `interrupt`): the
 //! commit checks for them before it starts, and abandons the set instead.
@@ -296,7 +305,8 @@ impl Drop for FileSet {
     }
 }
 
-/// Writes one file atomically.
+/// Writes one file as a set of one: never seen half-written, and the old file kept when
+/// the writing fails (not an atomic replacement: see the module docs).
 pub fn write_file(path: &OutputPath, bytes: &[u8]) -> Result<(), String> {
     let mut set = FileSet::new();
     set.add(path, bytes)?;
