@@ -89,3 +89,22 @@ fn out_of_range_numbers_are_errors() {
     let (_, diags) = parse("param x = 1e400\nparam y = 1e-400\nparam z = 0.0e5\n");
     assert_eq!(diags.error_count(), 2);
 }
+
+#[test]
+fn a_node_that_could_not_be_built_is_an_error_node() {
+    let (file, diags) = parse("param x = 1e400\nparam y = 2 * 1e-400\n");
+    assert_eq!(diags.error_count(), 2);
+    let values: Vec<&Expr> = file
+        .items
+        .iter()
+        .filter_map(|i| match &i.kind {
+            ItemKind::Param { value, .. } => Some(value),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(values[0].kind, ExprKind::Error);
+    assert!(matches!(&values[1].kind, ExprKind::Binary { right, .. } if right.kind == ExprKind::Error));
+    // `emit --ast` writes it as the word "error", not as a number.
+    let json = serde_json::to_value(&file).expect("the tree serialises");
+    assert_eq!(json["items"][0]["kind"]["value"]["kind"], "error");
+}
