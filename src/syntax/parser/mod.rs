@@ -16,18 +16,18 @@
 //! wording of syntax errors in the author's terms. This is the only module that names pest
 //! types.
 
+mod expr;
+mod items;
+mod recovery;
+#[cfg(test)]
+mod tests;
+
 use pest::Parser as _;
 use pest::iterators::Pair;
 
 use super::ast::*;
 use crate::diag::{Diagnostics, FileId, Problem, Span};
 use recovery::{next_item_start, report_syntax_error, scan_brackets};
-
-mod expr;
-mod items;
-mod recovery;
-#[cfg(test)]
-mod tests;
 
 #[derive(pest_derive::Parser)]
 #[grammar = "../grammar/stow.pest"]
