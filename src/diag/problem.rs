@@ -128,8 +128,6 @@ pub enum Problem {
     UnknownOutput { cargo: String, name: String, choices: Vec<String>, suggestion: Option<String> },
     /// A particle with no path through springs and dampers to any contact (warning).
     Unsupported { particle: String },
-    /// More contacts than mode bits.
-    TooManyContacts { count: usize, limit: usize },
     /// A mount normal of zero length.
     ZeroNormal,
     /// An output that is infinite or NaN at some samples of a run (warning).
@@ -223,7 +221,6 @@ impl Problem {
             UnknownOutput { .. } => "E0406",
             Unsupported { .. } => "W0407",
             ZeroNormal => "E0408",
-            TooManyContacts { .. } => "E0413",
             EndWithoutTable => "E0410",
             MissingStartValue { .. } => "E0411",
             NotNegativeExponent { .. } => "E0412",
@@ -317,9 +314,6 @@ impl Problem {
                 format!("the loops of this model run {count} times; the limit is {limit}")
             }
             DependsOnState { what } => format!("{what} must be known before the run starts"),
-            TooManyContacts { count, limit } => {
-                format!("the scenario has {count} contacts; the limit is {limit}")
-            }
             EndWithoutTable => "`until = end` needs a vehicle whose motion is a table or a course".into(),
             MissingStartValue { particle } => format!("the start gives no height for `{particle}`"),
             NotNegativeExponent { what, value } => format!("{what} must be negative, but it is {value}"),
@@ -414,7 +408,6 @@ impl Problem {
             TooManyIterations { .. } => "too many iterations".into(),
             DependsOnState { .. } => "depends on the simulation state".into(),
             EndWithoutTable => "needs a motion table".into(),
-            TooManyContacts { .. } => "one contact too many".into(),
             MissingStartValue { .. } => "incomplete start".into(),
             NotNegativeExponent { .. } => "not negative".into(),
             NotPositive { .. } => "not positive".into(),
