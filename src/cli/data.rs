@@ -1,10 +1,11 @@
 //! Reading one numeric column of a CSV file (for `stow rainflow`), with errors that name the
-//! file, the line and the column. The column is found as every reader finds one
-//! (`data::csv`): by its whole header or by its name before ` [unit]`.
+//! file, the line and the column. The column is found, the lines counted and the cells
+//! parsed as every reader does (`data::csv`): by its whole header or by its name before
+//! ` [unit]`.
 
 use std::path::Path;
 
-use crate::data::csv::{Header, find_column, line_of_record};
+use crate::data::csv::{CsvError, Table};
 
 /// Why a column could not be read, and the exit status that goes with it.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -48,47 +49,16 @@ pub fn parse_column(bytes: &[u8], file: &str, name: &str) -> Result<Vec<f64>, Co
 
 /// [`parse_column`], the error flagged `true` when it is the column asked for that is wrong.
 fn parse_values(bytes: &[u8], file: &str, name: &str) -> Result<Vec<f64>, (String, bool)> {
-    let data = |m: String| (m, false);
-    let mut reader = csv::ReaderBuilder::new().has_headers(true).flexible(true).from_reader(bytes);
-    let headers = reader.headers().map_err(|e| data(format!("{file}: line 1: {e}")))?.clone();
-    let parsed: Vec<Header> = headers.iter().map(Header::parse).collect();
-    let index = find_column(&parsed, name, bytes).map_err(|e| (format!("{file}: line 1: {e}"), true))?;
-    let name = parsed[index].text.as_str();
-    // Lines as an editor counts them (blank lines too), from the byte offset of a row: found
-    // only for a message (a scan per row would make a long column take quadratic time).
-    let line_of =
-        |position: Option<&csv::Position>| position.map_or(0, |p| line_of_record(bytes, p.byte() as usize));
+    let data = |error: CsvError| (error.to_string(), false);
+    let mut table = Table::open(bytes, file).map_err(data)?;
+    let index = table.find(name).map_err(|error| (error.to_string(), true))?;
+    let header = table.headers()[index].text.clone();
     let mut values = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| data(format!("{file}: line {}: {e}", line_of(e.position()))))?;
-        let line = || line_of(record.position());
-        if record.len() != headers.len() {
-            return Err(data(format!(
-                "{file}: line {}: {} cells, but the header row has {}",
-                line(),
-                record.len(),
-                headers.len()
-            )));
-        }
-        let cell = record.get(index).unwrap_or("").trim();
-        let value: f64 = cell.parse().map_err(|_| {
-            data(format!(
-                "{file}: line {}, column {} (`{name}`): `{cell}` is not a number",
-                line(),
-                index + 1
-            ))
-        })?;
-        if !value.is_finite() {
-            return Err(data(format!(
-                "{file}: line {}, column {} (`{name}`): `{cell}` is not a finite number",
-                line(),
-                index + 1
-            )));
-        }
-        values.push(value);
+    while let Some(row) = table.next_row().map_err(data)? {
+        values.push(row.number(index).map_err(data)?);
     }
     if values.is_empty() {
-        return Err(data(format!("{file}: the column `{name}` has no values")));
+        return Err((format!("{file}: the column `{header}` has no values"), false));
     }
     Ok(values)
 }

@@ -11,13 +11,18 @@
 //! the join, re-runs the plain sequential parse so that the error reported is exactly the
 //! first one in the file. Line numbers are not tracked per row: the byte offset where the
 //! csv reader began each row is kept and turned into a line number only when a message
-//! needs it (the csv crate's own line count leaves out skipped blank lines).
+//! needs it, by `data::csv`'s line counter, as every reader counts lines.
+//!
+//! The header row, the cells' number syntax and the line numbers are `data::csv`'s; the
+//! column lookup here is exact (a motion table's columns carry no units: a layout's names
+//! and factors say what each is).
 //!
 //! This file knows nothing about channels or units beyond multiplying by a factor to check
 //! finiteness and time order.
 
 use super::error::DataError;
 use super::reader::ColumnSpec;
+use crate::data::csv::{CsvProblem, header_fields, is_all_numbers, line_of_record, parse_number, separator_hint};
 
 /// Inputs smaller than this are parsed on one thread (spawning costs more than it saves).
 const PARALLEL_THRESHOLD_BYTES: usize = 1 << 22;
@@ -80,8 +85,8 @@ pub(crate) fn parse_columns(
     if !has_header {
         return Err(DataError::MissingHeader { name: name.to_string() });
     }
-    let headers = header_names(&record);
-    if headers.iter().all(|header| !header.is_empty() && header.parse::<f64>().is_ok()) {
+    let headers = header_fields(&record);
+    if is_all_numbers(&headers) {
         return Err(DataError::MissingHeader { name: name.to_string() });
     }
     let positions = find_positions(name, &headers, requests).map_err(|e| match e {
@@ -91,7 +96,7 @@ pub(crate) fn parse_columns(
             let candidates = headers.iter().map(String::as_str).filter(|h| !others.contains(h));
             let close = crate::diag::suggest(&column, candidates)
                 .map(|s| format!("did you mean `{s}`? (the names are matched exactly)"));
-            let hint = crate::data::csv::separator_hint(bytes).or(close);
+            let hint = separator_hint(bytes).or(close);
             DataError::MissingColumn { name, column, hint }
         }
         other => other,
@@ -133,19 +138,6 @@ fn check_scales(name: &str, requests: &[ColumnRequest<'_>]) -> Result<(), DataEr
         }
     }
     Ok(())
-}
-
-/// Header names, trimmed, with a UTF-8 byte-order mark removed from the first.
-fn header_names(record: &csv::ByteRecord) -> Vec<String> {
-    record
-        .iter()
-        .enumerate()
-        .map(|(position, field)| {
-            let field =
-                if position == 0 { field.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(field) } else { field };
-            String::from_utf8_lossy(field).trim().to_string()
-        })
-        .collect()
 }
 
 /// The 0-based file position of every requested column that is present.
@@ -262,7 +254,7 @@ impl RowParser<'_> {
             if record.len() != self.width {
                 return Err(DataError::RaggedRow {
                     name: self.name.to_string(),
-                    line: line_of_offset(self.bytes, offset),
+                    line: line_of_record(self.bytes, offset),
                     expected: self.width,
                     found: record.len(),
                 });
@@ -280,7 +272,7 @@ impl RowParser<'_> {
                     if time <= previous_time {
                         return Err(DataError::TimeNotIncreasing {
                             name: self.name.to_string(),
-                            line: line_of_offset(self.bytes, offset),
+                            line: line_of_record(self.bytes, offset),
                             column: request.spec.name.clone(),
                             column_index: position + 1,
                             previous: previous_time,
@@ -305,15 +297,20 @@ impl RowParser<'_> {
         position: usize,
     ) -> DataError {
         let name = self.name.to_string();
-        let line = line_of_offset(self.bytes, offset);
+        let line = line_of_record(self.bytes, offset);
         let column = column.to_string();
         let column_index = position + 1;
-        let text = String::from_utf8_lossy(raw.trim_ascii()).into_owned();
         match problem {
-            CellProblem::Empty => DataError::EmptyCell { name, line, column, column_index },
-            CellProblem::NotANumber => DataError::NonNumericCell { name, line, column, column_index, text },
-            CellProblem::NotFinite => DataError::NonFiniteCell { name, line, column, column_index, text },
+            CellProblem::Csv(CsvProblem::EmptyCell) => DataError::EmptyCell { name, line, column, column_index },
+            CellProblem::Csv(CsvProblem::NotFinite { text }) => {
+                DataError::NonFiniteCell { name, line, column, column_index, text }
+            }
+            CellProblem::Csv(CsvProblem::NotANumber { text }) => {
+                DataError::NonNumericCell { name, line, column, column_index, text }
+            }
+            CellProblem::Csv(other) => DataError::Unreadable { name, reason: other.to_string() },
             CellProblem::ScaledNotFinite(factor) => {
+                let text = String::from_utf8_lossy(raw.trim_ascii()).into_owned();
                 DataError::ScaledCellNotFinite { name, line, column, column_index, text, factor }
             }
         }
@@ -332,80 +329,20 @@ fn unreadable(name: &str, error: csv::Error) -> DataError {
     DataError::Unreadable { name: name.to_string(), reason: error.to_string() }
 }
 
-/// What is wrong with a cell, before its position is attached.
+/// What is wrong with a cell, before its position is attached: a problem every CSV reader
+/// reports, or a finite number that overflows by the column's unit factor.
 enum CellProblem {
-    Empty,
-    NotANumber,
-    NotFinite,
+    Csv(CsvProblem),
     ScaledNotFinite(f64),
 }
 
 /// The cell's number as written, checked to be finite also after the unit factor.
 fn parse_cell(bytes: &[u8], scale: f64) -> Result<f64, CellProblem> {
-    let bytes = bytes.trim_ascii();
-    if bytes.is_empty() {
-        return Err(CellProblem::Empty);
-    }
-    let value = std::str::from_utf8(bytes)
-        .ok()
-        .and_then(|text| text.parse::<f64>().ok())
-        .ok_or(CellProblem::NotANumber)?;
-    if !value.is_finite() {
-        return Err(CellProblem::NotFinite);
-    }
+    let value = parse_number(bytes).map_err(CellProblem::Csv)?;
     if !(value * scale).is_finite() {
         return Err(CellProblem::ScaledNotFinite(scale));
     }
     Ok(value)
-}
-
-/// Line numbers as an editor shows them, from the byte offsets where the csv reader starts
-/// each record (which is before any blank lines it then skips).
-pub(crate) struct LineCounter<'a> {
-    bytes: &'a [u8],
-    /// Offset up to which newlines have been counted.
-    scanned: usize,
-    /// Line number at `scanned`.
-    line: u64,
-}
-
-impl<'a> LineCounter<'a> {
-    pub fn new(bytes: &'a [u8]) -> Self {
-        LineCounter { bytes, scanned: 0, line: 1 }
-    }
-
-    /// The line of the record whose reading starts at `offset`; successive calls must not
-    /// decrease the offset.
-    pub fn line_of_record_at(&mut self, offset: usize) -> u64 {
-        let offset = offset.clamp(self.scanned, self.bytes.len());
-        self.line += count_newlines(&self.bytes[self.scanned..offset]);
-        let mut position = offset;
-        while let Some(&byte) = self.bytes.get(position) {
-            match byte {
-                b'\n' => self.line += 1,
-                b'\r' => {}
-                _ => break,
-            }
-            position += 1;
-        }
-        self.scanned = position;
-        self.line
-    }
-}
-
-/// The number of `\n` bytes, counted in chunks with a byte-wide accumulator (which the
-/// compiler vectorises) because a counter may scan the whole input.
-fn count_newlines(bytes: &[u8]) -> u64 {
-    bytes
-        .chunks(255)
-        .map(|chunk| u64::from(chunk.iter().fold(0_u8, |count, &byte| count + u8::from(byte == b'\n'))))
-        .sum()
-}
-
-/// The line of the record whose reading starts at `offset` (one scan from the start; for
-/// messages).
-pub(crate) fn line_of_offset(bytes: &[u8], offset: usize) -> u64 {
-    LineCounter::new(bytes).line_of_record_at(offset)
 }
 
 #[cfg(test)]
@@ -480,21 +417,11 @@ mod tests {
         text.push_str(&new_row);
         text.push_str(&clean[row_end..]);
         assert_eq!(text.len(), clean.len());
-        let line = 1 + count_newlines(&bytes[..split]);
+        let line = crate::data::csv::line_of_offset(bytes, split);
         let error = parse_columns(text.as_bytes(), "big", &requests).expect_err("time");
         assert!(
             matches!(error, DataError::TimeNotIncreasing { line: found, .. } if found == line),
             "{error:?}"
         );
-    }
-
-    #[test]
-    fn line_numbers_count_blank_lines_and_crlf() {
-        let text = b"a\r\n\r\nb\n\n\nc";
-        let mut counter = LineCounter::new(text);
-        assert_eq!(counter.line_of_record_at(0), 1);
-        assert_eq!(counter.line_of_record_at(3), 3);
-        assert_eq!(counter.line_of_record_at(7), 6);
-        assert_eq!(count_newlines(&[b'\n'; 1000]), 1000);
     }
 }

@@ -25,12 +25,13 @@
 use std::io::Read;
 
 use super::canonical::CanonicalLayout;
-use super::columns::{LineCounter, ParsedColumns, line_of_offset};
+use super::columns::ParsedColumns;
 use super::error::DataError;
 use super::imu::ImuLayout;
 use super::kinematics::KinematicsLayout;
 use super::spikes::{SpikeWarning, find_spikes};
 use super::table::{Channels, MotionTable};
+use crate::data::csv::{LineCounter, line_of_record};
 
 /// A column to read: its header name and the factor that converts its unit to SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -200,7 +201,7 @@ fn finish(
     let mut table = MotionTable::new(times, rows).map_err(|error| match error {
         DataError::TableNotFinite { index, channel } => DataError::DerivedNotFinite {
             name: name.to_string(),
-            line: line_of_offset(bytes, parsed.record_offsets[index]),
+            line: line_of_record(bytes, parsed.record_offsets[index]),
             channel,
         },
         other => other,

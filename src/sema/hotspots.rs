@@ -1,9 +1,11 @@
 //! The unit-stress table of a fatigue block's `hotspots = table("file.csv")`: one row per
 //! location, a `location` column with its name, and one column per unit stress headed
 //! `NAME [UNIT]`. Values are returned in SI with their dimension; errors name the line and
-//! the column.
+//! the column. The header split, the units (the language's, `data::csv::unit_factor`), the
+//! line numbers and the cells are every CSV reader's (`data::csv`).
 
 use super::units::Dim;
+use crate::data::csv::{CsvError, CsvProblem, Table, unit_factor};
 
 /// One location's unit stresses.
 #[derive(Debug, Clone, PartialEq)]
@@ -14,68 +16,59 @@ pub struct HotspotRow {
     pub values: Vec<(String, f64, Dim)>,
 }
 
-/// Parses the table. `file` names it in messages.
+/// Parses the table. `file` names it in messages; the message leaves the file out (the
+/// caller's diagnostic names it).
 pub fn parse(bytes: &[u8], file: &str) -> Result<Vec<HotspotRow>, String> {
-    let mut reader = csv::ReaderBuilder::new().has_headers(true).from_reader(bytes);
-    let headers = reader.headers().map_err(|e| format!("line 1: {e}"))?.clone();
-    let mut columns = Vec::with_capacity(headers.len());
-    for (i, h) in headers.iter().enumerate() {
-        let h = h.trim();
+    read(bytes, file).map_err(|error| error.located().to_string())
+}
+
+/// Parses the table, with the error typed.
+pub fn read(bytes: &[u8], file: &str) -> Result<Vec<HotspotRow>, CsvError> {
+    let mut table = Table::open(bytes, file)?;
+    let content = |message: String| CsvProblem::Content(message);
+    let mut columns: Vec<(String, f64, Dim)> = Vec::with_capacity(table.headers().len());
+    for (i, header) in table.headers().iter().enumerate() {
         if i == 0 {
-            if h != "location" {
-                return Err(format!("line 1, column 1: the first column must be `location`, not `{h}`"));
+            if header.text != "location" {
+                let message = format!("the first column must be `location`, not `{}`", header.text);
+                return Err(table.header_error(0, content(message)));
             }
             continue;
         }
-        let (name, unit) = match h.split_once('[') {
-            Some((name, rest)) => (name.trim(), rest.trim_end_matches(']').trim()),
-            None => (h, ""),
-        };
+        let name = header.name.as_str();
         if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
-            return Err(format!(
-                "line 1, column {}: `{h}` is not a column name such as `load [MPa/N]`",
-                i + 1
-            ));
+            let message = format!("`{}` is not a column name such as `load [MPa/N]`", header.text);
+            return Err(table.header_error(i, content(message)));
         }
         if columns.iter().any(|(n, _, _)| n == name) {
-            return Err(format!("line 1, column {}: the column `{name}` appears twice", i + 1));
+            let message = format!("the column `{name}` appears twice");
+            return Err(table.header_error(i, content(message)));
         }
-        let (factor, dim) = crate::data::csv::unit_factor(unit)
-            .map_err(|m| format!("line 1, column {} (`{h}`): {m}", i + 1))?;
+        let (factor, dim) = unit_factor(header.unit.as_deref().unwrap_or(""))
+            .map_err(|reason| table.header_error(i, CsvProblem::HeaderUnit(reason)))?;
         columns.push((name.to_string(), factor, dim));
     }
     if columns.is_empty() {
-        return Err("line 1: the table has no unit-stress column beside `location`".into());
+        let message = "the table has no unit-stress column beside `location`".to_string();
+        return Err(CsvError::at_line(file, table.header_line(), content(message)));
     }
     let mut rows: Vec<HotspotRow> = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| format!("line {}: {e}", e.position().map_or(0, |p| p.line())))?;
-        let line = record.position().map_or(0, |p| p.line());
-        let location = record.get(0).unwrap_or("").trim().to_string();
+    while let Some(row) = table.next_row()? {
+        let location = row.cell(0).trim().to_string();
         if location.is_empty() {
-            return Err(format!("line {line}, column 1: the location has no name"));
+            return Err(row.error(0, content("the location has no name".into())));
         }
         if rows.iter().any(|r| r.location == location) {
-            return Err(format!("line {line}, column 1: the location `{location}` appears twice"));
+            return Err(row.error(0, content(format!("the location `{location}` appears twice"))));
         }
         let mut values = Vec::with_capacity(columns.len());
         for (i, (name, factor, dim)) in columns.iter().enumerate() {
-            let cell = record.get(i + 1).unwrap_or("").trim();
-            let v: f64 = cell
-                .parse()
-                .map_err(|_| format!("line {line}, column {} (`{name}`): `{cell}` is not a number", i + 2))?;
-            if !v.is_finite() {
-                return Err(format!(
-                    "line {line}, column {} (`{name}`): `{cell}` is not a finite number",
-                    i + 2
-                ));
-            }
-            values.push((name.clone(), v * factor, *dim));
+            values.push((name.clone(), row.number(i + 1)? * factor, *dim));
         }
         rows.push(HotspotRow { location, values });
     }
     if rows.is_empty() {
-        return Err(format!("the table `{file}` has no locations"));
+        return Err(CsvError::in_file(file, content(format!("the table `{file}` has no locations"))));
     }
     Ok(rows)
 }
@@ -105,7 +98,7 @@ mod tests {
                 .contains("`furlongs` is not a unit")
         );
         let e = parse(b"location,load [MPa/N]\nx,1\ny,z\n", "u.csv").unwrap_err();
-        assert_eq!(e, "line 3, column 2 (`load`): `z` is not a number");
+        assert_eq!(e, "line 3, column 2 (`load [MPa/N]`): `z` is not a number");
         assert!(parse(b"location,load [MPa/N]\nx,1\nx,2\n", "u.csv").unwrap_err().contains("appears twice"));
         assert!(parse(b"location,load [MPa/N]\n", "u.csv").unwrap_err().contains("no locations"));
     }

@@ -4,7 +4,8 @@
 //! logger.
 //!
 //! A column is found by its whole header or by the header's name before a ` [unit]` suffix
-//! (`contact` finds `contact [N]`), as every reader finds one (`data::csv`); the unit, when
+//! (`contact` finds `contact [N]`), as every reader finds one (`data::csv`, which also
+//! numbers the lines and parses the cells); the unit, when
 //! there is one, is returned for the caller to convert. The time column's unit is honoured
 //! (`t [ms]`; seconds without one). Times must increase strictly; values must be finite.
 //! Text in, values out.
@@ -12,7 +13,7 @@
 use std::fmt;
 
 use super::signal::Series;
-use crate::data::csv::{Header, factor_to, find_column, line_of_record};
+use crate::data::csv::{CsvError, CsvProblem, Table, factor_to};
 use crate::sema::units::Dim;
 
 /// A reference signal as read.
@@ -29,11 +30,9 @@ pub struct ReferenceColumn {
 /// Why a reference cannot be used.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ReferenceError {
-    /// Not CSV.
-    Csv {
-        /// Why.
-        reason: String,
-    },
+    /// Not a table of numbers: no header, a row of another width, a cell that is not a
+    /// finite number (with its line and column), text that is not CSV.
+    Data(CsvError),
     /// No column of that name (or two).
     NoColumn {
         /// Why, with the columns there are.
@@ -48,19 +47,10 @@ pub enum ReferenceError {
     },
     /// The named column is the time column.
     TimeColumn,
-    /// A field is not a finite number.
-    Number {
-        /// The line (from 1).
-        line: usize,
-        /// The column.
-        column: String,
-        /// The text.
-        text: String,
-    },
     /// Times do not increase.
     Time {
-        /// The line (from 1).
-        line: usize,
+        /// The line, as an editor shows it.
+        line: u64,
         /// The time there, s.
         time: f64,
         /// The time before, s.
@@ -76,15 +66,13 @@ pub enum ReferenceError {
 impl fmt::Display for ReferenceError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ReferenceError::Csv { reason } => write!(f, "not a CSV table: {reason}"),
+            // The caller names the file.
+            ReferenceError::Data(error) => write!(f, "{}", error.located()),
             ReferenceError::NoColumn { reason } => f.write_str(reason),
             ReferenceError::TimeUnit { header, reason } => {
                 write!(f, "the first column `{header}` must be the time: {reason}")
             }
             ReferenceError::TimeColumn => write!(f, "the first column is the time; name a signal column"),
-            ReferenceError::Number { line, column, text } => {
-                write!(f, "line {line}, column `{column}`: `{text}` is not a finite number")
-            }
             ReferenceError::Time { line, time, before } => {
                 write!(
                     f,
@@ -103,50 +91,27 @@ pub use crate::data::csv::split_header;
 /// Reads the column `column` of a reference CSV. Its times are converted to seconds by the
 /// time column's unit (`t [ms]`); the signal's unit is returned for the caller to convert.
 pub fn read(text: &str, column: &str) -> Result<ReferenceColumn, ReferenceError> {
-    let bytes = text.as_bytes();
-    let mut reader =
-        csv::ReaderBuilder::new().has_headers(true).flexible(true).trim(csv::Trim::All).from_reader(bytes);
-    let headers: Vec<Header> = reader
-        .headers()
-        .map_err(|e| ReferenceError::Csv { reason: e.to_string() })?
-        .iter()
-        .map(Header::parse)
-        .collect();
-    let index = find_column(&headers, column, bytes)
-        .map_err(|e| ReferenceError::NoColumn { reason: e.to_string() })?;
+    let mut table = Table::open(text.as_bytes(), "reference").map_err(ReferenceError::Data)?;
+    let index = table.find(column).map_err(|error| match error.problem {
+        CsvProblem::Column(error) => ReferenceError::NoColumn { reason: error.to_string() },
+        _ => ReferenceError::Data(error),
+    })?;
     if index == 0 {
         return Err(ReferenceError::TimeColumn);
     }
+    let headers = table.headers();
     let time_scale = factor_to(headers[0].unit.as_deref(), Dim::TIME)
         .map_err(|reason| ReferenceError::TimeUnit { header: headers[0].text.clone(), reason })?;
     let header = headers[index].text.clone();
     let unit = headers[index].unit.clone();
     let (mut times, mut values) = (Vec::new(), Vec::new());
-    for record in reader.records() {
-        let record = record.map_err(|e| ReferenceError::Csv { reason: e.to_string() })?;
-        // Found only for a message: a scan per row would take quadratic time.
-        let line = || record.position().map_or(0, |p| line_of_record(bytes, p.byte() as usize));
-        if record.len() != headers.len() {
-            let reason =
-                format!("line {}: {} cells, but the header row has {}", line(), record.len(), headers.len());
-            return Err(ReferenceError::Csv { reason });
-        }
-        let number = |c: usize| -> Result<f64, ReferenceError> {
-            let text = record.get(c).unwrap_or("");
-            match text.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(ReferenceError::Number {
-                    line: line(),
-                    column: headers[c].text.clone(),
-                    text: text.to_string(),
-                }),
-            }
-        };
-        let (t, v) = (number(0)? * time_scale, number(index)?);
+    while let Some(row) = table.next_row().map_err(ReferenceError::Data)? {
+        let t = row.number(0).map_err(ReferenceError::Data)? * time_scale;
+        let v = row.number(index).map_err(ReferenceError::Data)?;
         if let Some(&before) = times.last()
             && t <= before
         {
-            return Err(ReferenceError::Time { line: line(), time: t, before });
+            return Err(ReferenceError::Time { line: row.line, time: t, before });
         }
         times.push(t);
         values.push(v);
@@ -176,10 +141,8 @@ mod tests {
     #[test]
     fn reports_what_is_wrong() {
         let text = "t [s],contact [N]\n0,1\n0.001,x\n";
-        assert_eq!(
-            read(text, "contact").unwrap_err(),
-            ReferenceError::Number { line: 3, column: "contact [N]".into(), text: "x".into() }
-        );
+        let not_a_number = read(text, "contact").unwrap_err();
+        assert_eq!(not_a_number.to_string(), "line 3, column 2 (`contact [N]`): `x` is not a number");
         assert!(matches!(read(text, "force").unwrap_err(), ReferenceError::NoColumn { .. }));
         let ms = read("t [ms],f\n0,1\n2.5,2\n", "f").unwrap();
         assert_eq!(ms.series.times, vec![0.0, 0.0025]);
@@ -191,7 +154,9 @@ mod tests {
             ReferenceError::Time { line: 4, time: 0.001, before: 0.002 }
         );
         assert_eq!(read("t,f\n0,1\n", "f").unwrap_err(), ReferenceError::TooShort { samples: 1 });
-        assert!(matches!(read("t,f\n0,1\n1,2,3\n", "f").unwrap_err(), ReferenceError::Csv { .. }));
-        assert!(matches!(read("t,f\n0,inf\n1,2\n", "f").unwrap_err(), ReferenceError::Number { .. }));
+        let ragged = read("t,f\n0,1\n1,2,3\n", "f").unwrap_err();
+        assert_eq!(ragged.to_string(), "line 3: 3 cells, but the header row has 2");
+        let infinite = read("t,f\n0,inf\n1,2\n", "f").unwrap_err();
+        assert_eq!(infinite.to_string(), "line 2, column 2 (`f`): `inf` is not a finite number");
     }
 }

@@ -20,6 +20,7 @@
 use std::fmt;
 
 use super::reliability::{Proportion, failure_probability};
+use crate::data::csv::{CsvError, CsvProblem, Table};
 use super::spec::Target;
 use super::sweep::{Columns, EVENT_KINDS, Row};
 
@@ -230,6 +231,17 @@ impl fmt::Display for MergeError {
     }
 }
 
+impl MergeError {
+    /// A problem every CSV reader finds (a row of another width, text that is not CSV), as
+    /// a merge reports it: a row's with its line, the file's otherwise.
+    fn from_csv(error: CsvError) -> MergeError {
+        match error.line {
+            Some(line) => MergeError::Row { file: error.file, line: line as usize, reason: error.problem.to_string() },
+            None => MergeError::Unreadable { file: error.file, reason: error.problem.to_string() },
+        }
+    }
+}
+
 /// A file's header and rows, checked.
 struct Parsed {
     header: Vec<String>,
@@ -287,11 +299,13 @@ fn columns(header: &[String]) -> Vec<Column> {
 
 fn parse(name: &str, text: &str) -> Result<Parsed, MergeError> {
     let unreadable = |reason: String| MergeError::Unreadable { file: name.to_string(), reason };
-    // Flexible: a row of another width is reported below with its line, not as a CSV error.
-    let mut reader = csv::ReaderBuilder::new().has_headers(true).flexible(true).from_reader(text.as_bytes());
-    let header: Vec<String> =
-        reader.headers().map_err(|e| unreadable(e.to_string()))?.iter().map(str::to_string).collect();
-    if header.is_empty() || header.iter().all(String::is_empty) {
+    let mut table = match Table::open(text.as_bytes(), name) {
+        Ok(table) => table,
+        Err(CsvError { problem: CsvProblem::MissingHeader, .. }) => return Err(unreadable("it is empty".into())),
+        Err(error) => return Err(MergeError::from_csv(error)),
+    };
+    let header: Vec<String> = table.headers().iter().map(|h| h.text.clone()).collect();
+    if header.iter().all(String::is_empty) {
         return Err(unreadable("it is empty".into()));
     }
     if header[0] != "variant" {
@@ -307,13 +321,10 @@ fn parse(name: &str, text: &str) -> Result<Parsed, MergeError> {
     let kinds = columns(&header);
     let mut rows = Vec::new();
     let mut study: Option<(String, usize, usize)> = None;
-    for record in reader.records() {
-        let record = record.map_err(|e| unreadable(e.to_string()))?;
-        let line = record.position().map_or(0, |p| p.line() as usize);
+    while let Some(row) = table.next_row().map_err(MergeError::from_csv)? {
+        let line = row.line as usize;
+        let record: Vec<&str> = row.cells().collect();
         let row_error = |reason: String| MergeError::Row { file: name.to_string(), line, reason };
-        if record.len() != n {
-            return Err(row_error(format!("{} fields where the header has {n}", record.len())));
-        }
         let total: usize = record[n - 1]
             .parse()
             .map_err(|_| row_error(format!("the study size `{}` is not a whole number", &record[n - 1])))?;
@@ -366,7 +377,7 @@ fn parse(name: &str, text: &str) -> Result<Parsed, MergeError> {
                 return Err(row_error(format!("the cell `{cell}` of `{column}` must be {expected}")));
             }
         }
-        rows.push((variant, line, record.iter().map(str::to_string).collect()));
+        rows.push((variant, line, record.iter().map(|cell| cell.to_string()).collect()));
     }
     Ok(Parsed { header, rows, study })
 }

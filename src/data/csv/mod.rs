@@ -7,13 +7,28 @@
 //! - **Units** in headers are parsed by the language's own unit parser (`MPa/N`, `m/s^2`,
 //!   `1/s`), so a header unit means what it means in a model file.
 //! - **Lines** are numbered as a text editor numbers them, the header being line 1 and
-//!   blank lines counted.
+//!   blank lines counted (`lines.rs`; the csv crate's own count skips blank lines).
+//! - **Cells** that hold numbers are finite numbers in Rust's float syntax, surrounding
+//!   whitespace allowed (`reader.rs`).
+//! - **Errors** are one type, [`CsvError`]: the file, the line, the column by index and
+//!   header, and what is wrong (`error.rs`).
 //! - **Separators**: `stow` reads commas and a decimal point. A file whose header has no
 //!   comma but a semicolon, a tab or a bar gets a hint saying so, instead of "no column".
 //!
-//! Bytes in, values out: this file opens no files and knows no channel.
+//! Every reader goes through this module: the motion tables (`motion::columns`), a fit's
+//! reference (`study::reference`), hot spots (`sema::hotspots`), sweep shards
+//! (`study::table`) and the column `stow rainflow` counts (`cli::data`). Bytes in, values
+//! out: this module opens no files and knows no channel.
 
 use std::fmt;
+
+mod error;
+mod lines;
+mod reader;
+
+pub use error::{ColumnAt, CsvError, CsvProblem, Located};
+pub use lines::{LineCounter, count_newlines, line_of_offset, line_of_record};
+pub use reader::{Row, Table, header_fields, is_all_numbers, parse_number};
 
 use crate::sema::units::{self, Dim};
 
@@ -220,22 +235,6 @@ pub fn factor_to(unit: Option<&str>, dim: Dim) -> Result<f64, String> {
     Ok(factor)
 }
 
-/// The 1-based line of a byte offset, as an editor counts (blank lines included).
-pub fn line_of_offset(bytes: &[u8], offset: usize) -> usize {
-    1 + bytes[..offset.min(bytes.len())].iter().filter(|&&b| b == b'\n').count()
-}
-
-/// The line of the record the csv reader began reading at `offset`: the reader's offset is
-/// before any blank lines it skipped, so they are skipped here too. It scans from the start:
-/// call it for a message, not for every row.
-pub fn line_of_record(bytes: &[u8], offset: usize) -> usize {
-    let mut position = offset.min(bytes.len());
-    while matches!(bytes.get(position), Some(b'\n' | b'\r')) {
-        position += 1;
-    }
-    line_of_offset(bytes, position)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -282,7 +281,5 @@ mod tests {
         assert!(unit_factor("furlongs").unwrap_err().contains("`furlongs` is not a unit"));
         assert_eq!(factor_to(Some("min"), Dim::TIME).unwrap(), 60.0);
         assert!(factor_to(Some("kg"), Dim::TIME).unwrap_err().contains("a mass"));
-        assert_eq!(line_of_offset(b"a\n\nb\n", 3), 3);
-        assert_eq!(line_of_record(b"a\n\nb\n", 2), 3);
     }
 }
