@@ -10,7 +10,7 @@
 //! that need solving (`settled`), and the meaning of signals such as a contact force.
 
 mod eval;
-mod hotspots;
+pub(crate) mod hotspots;
 mod impulses;
 mod items;
 pub mod loader;

@@ -283,3 +283,6 @@ mod tests {
         assert!(factor_to(Some("kg"), Dim::TIME).unwrap_err().contains("a mass"));
     }
 }
+
+#[cfg(all(test, feature = "cli"))]
+mod every_reader;
