@@ -918,22 +918,13 @@ impl fmt::Display for Problem {
 /// exponent form when it is very large or very small (`1e17`, `2.5e-9`), so that no
 /// message prints a number of 300 digits.
 pub fn number(v: f64) -> String {
-    if v.is_infinite() {
-        return if v > 0.0 { "inf".into() } else { "-inf".into() };
-    }
-    let a = v.abs();
-    if a != 0.0 && !(1e-4..1e9).contains(&a) { format!("{v:e}") } else { format!("{v}") }
+    crate::data::number::format_number(v, &crate::data::number::NumberFormat::EXACT)
 }
 
 /// An estimate as messages show it: three significant digits (`1e15`, `3.3e-15`, `2.94e4`),
 /// so that a rounded figure does not pass for an exact one.
 pub fn approx(v: f64) -> String {
-    if !v.is_finite() || v == 0.0 {
-        return number(v);
-    }
-    let text = format!("{v:.2e}");
-    // Shortest form of the rounded value: `1.00e15` is `1e15`.
-    text.parse::<f64>().map_or(text, number)
+    crate::data::number::format_number(v, &crate::data::number::NumberFormat::Approximate { significant: 3 })
 }
 
 /// The closest candidate to `name` by edit distance, if it is close enough to be a likely typo.

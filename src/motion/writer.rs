@@ -3,17 +3,18 @@
 //! Header `t,fx,fy,fz,wx,wy,wz,alpha_x,alpha_y,alpha_z`, one row per sample, `\n` line
 //! ends. Numbers use Rust's shortest round-trip formatting: plain decimal for magnitudes in
 //! `[1e-5, 1e16)` and zero, scientific (`1.5e-7`) otherwise, so reading the file back with
-//! the canonical layout gives the table bit for bit (negative zero included).
+//! the canonical layout gives the table bit for bit (negative zero included). The numbers
+//! are `data::number`'s `NumberFormat::MOTION_TABLE`.
 //!
 //! This file does not open files: it writes to any `impl Write`. Wrap a file in a
 //! `BufWriter`; the writer formats each row into one reused buffer and writes it whole.
 
-use std::fmt::Write as _;
 use std::io::Write;
 
 use super::canonical::TIME_COLUMN;
 use super::error::DataError;
 use super::table::{CHANNEL_NAMES, MotionTable};
+use crate::data::number::{NumberFormat, write_number};
 
 /// Writes `table` in the canonical layout, see the module docs.
 pub fn write_canonical<W: Write>(table: &MotionTable, mut writer: W) -> Result<(), DataError> {
@@ -48,13 +49,7 @@ fn unwritable(error: std::io::Error) -> DataError {
 
 /// Appends the shortest text that parses back to exactly `value`.
 fn push_number(line: &mut String, value: f64) {
-    let magnitude = value.abs();
-    // Writing to a String cannot fail, so the fmt::Result is always Ok.
-    let _ = if magnitude == 0.0 || (1e-5..1e16).contains(&magnitude) {
-        write!(line, "{value}")
-    } else {
-        write!(line, "{value:e}")
-    };
+    write_number(line, value, &NumberFormat::MOTION_TABLE);
 }
 
 #[cfg(test)]

@@ -20,16 +20,7 @@ pub fn escape(text: &str) -> String {
 
 /// A number with six significant digits, exponent form outside `1e-3 ..1e6`.
 pub fn number(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return if v == 0.0 { "0".into() } else { format!("{v}") };
-    }
-    let a = v.abs();
-    if (1e-3..1e6).contains(&a) {
-        let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
-        format!("{v:.decimals$}")
-    } else {
-        format!("{v:.5e}")
-    }
+    crate::data::number::format_number(v, &crate::data::number::NumberFormat::Table { significant: 6 })
 }
 
 /// A table with a header row; `cells` are HTML already (escaped by the caller). Columns in

@@ -21,6 +21,7 @@ use std::fmt;
 
 use super::reliability::{Proportion, failure_probability};
 use crate::data::csv::{CsvError, CsvProblem, Table};
+use crate::data::number::{NumberFormat, format_number};
 use super::spec::Target;
 use super::sweep::{Columns, EVENT_KINDS, Row};
 
@@ -66,7 +67,7 @@ pub fn header(targets: &[&Target], columns: &Columns) -> Vec<String> {
 
 /// A number as the CSV writes it: see the module docs.
 fn number(v: f64) -> String {
-    crate::diag::number(v)
+    format_number(v, &NumberFormat::EXACT)
 }
 
 /// The fields of one row.

@@ -297,14 +297,5 @@ fn push_field(bytes: &mut Vec<u8>, text: &str, width: usize) {
 
 /// The shortest text that reads back to exactly `value`, in the form `1.0E-03`.
 pub(super) fn format_number(value: f64) -> String {
-    let text = format!("{value:E}");
-    let (mantissa, exponent) = text.split_once('E').unwrap_or((text.as_str(), "0"));
-    let exponent: i32 = exponent.parse().unwrap_or(0);
-    let sign = if exponent < 0 { '-' } else { '+' };
-    let magnitude = exponent.unsigned_abs();
-    if mantissa.contains('.') {
-        format!("{mantissa}E{sign}{magnitude:02}")
-    } else {
-        format!("{mantissa}.0E{sign}{magnitude:02}")
-    }
+    crate::data::number::format_number(value, &crate::data::number::NumberFormat::Fortran)
 }
