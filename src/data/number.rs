@@ -122,22 +122,19 @@ mod tests {
         assert_eq!((exact(f64::INFINITY), exact(f64::NEG_INFINITY)), ("inf".into(), "-inf".into()));
         assert_eq!(exact(-0.0), "-0");
         let table = |v| format_number(v, &NumberFormat::MOTION_TABLE);
-        assert_eq!((table(1e15), table(1e16), table(2e-5), table(2e-6)), (
-            "1000000000000000".into(),
-            "1e16".into(),
-            "0.00002".into(),
-            "2e-6".into()
-        ));
+        assert_eq!(
+            (table(1e15), table(1e16), table(2e-5), table(2e-6)),
+            ("1000000000000000".into(), "1e16".into(), "0.00002".into(), "2e-6".into())
+        );
     }
 
     #[test]
     fn approximate_numbers_have_their_significant_digits_and_no_more() {
         let approx = |v| format_number(v, &NumberFormat::Approximate { significant: 3 });
-        assert_eq!((approx(1.0004e15), approx(3.3e-15), approx(29_417.0)), (
-            "1e15".into(),
-            "3.3e-15".into(),
-            "29400".into()
-        ));
+        assert_eq!(
+            (approx(1.0004e15), approx(3.3e-15), approx(29_417.0)),
+            ("1e15".into(), "3.3e-15".into(), "29400".into())
+        );
         assert_eq!(approx(f64::INFINITY), "inf");
     }
 
@@ -153,10 +150,9 @@ mod tests {
     #[test]
     fn fortran_numbers_have_a_point_and_a_signed_two_digit_exponent() {
         let fortran = |v| format_number(v, &NumberFormat::Fortran);
-        assert_eq!((fortran(0.001), fortran(1.0), fortran(-2.5e12)), (
-            "1.0E-03".into(),
-            "1.0E+00".into(),
-            "-2.5E+12".into()
-        ));
+        assert_eq!(
+            (fortran(0.001), fortran(1.0), fortran(-2.5e12)),
+            ("1.0E-03".into(), "1.0E+00".into(), "-2.5E+12".into())
+        );
     }
 }

@@ -22,7 +22,9 @@
 
 use super::error::DataError;
 use super::reader::ColumnSpec;
-use crate::data::csv::{CsvProblem, header_fields, is_all_numbers, line_of_record, parse_number, separator_hint};
+use crate::data::csv::{
+    CsvProblem, header_fields, is_all_numbers, line_of_record, parse_number, separator_hint,
+};
 
 /// Inputs smaller than this are parsed on one thread (spawning costs more than it saves).
 const PARALLEL_THRESHOLD_BYTES: usize = 1 << 22;
@@ -301,7 +303,9 @@ impl RowParser<'_> {
         let column = column.to_string();
         let column_index = position + 1;
         match problem {
-            CellProblem::Csv(CsvProblem::EmptyCell) => DataError::EmptyCell { name, line, column, column_index },
+            CellProblem::Csv(CsvProblem::EmptyCell) => {
+                DataError::EmptyCell { name, line, column, column_index }
+            }
             CellProblem::Csv(CsvProblem::NotFinite { text }) => {
                 DataError::NonFiniteCell { name, line, column, column_index, text }
             }

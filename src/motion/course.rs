@@ -28,6 +28,9 @@
 //! portable maths, fixed operation order). Cost is O(n log n) in the lap's sample count.
 //! This file does not write files ([`super::writer`] writes the table to any `impl Write`).
 
+// The platform maths library differs between platforms in the last bit (see clippy.toml).
+#![deny(clippy::disallowed_methods)]
+
 use super::error::DataError;
 use super::road::{RoadClass, RoadProfile};
 use super::table::{Channels, MAX_TABLE_SAMPLES, MotionTable, STANDARD_GRAVITY};

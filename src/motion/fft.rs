@@ -12,6 +12,9 @@
 //! This file is not a general FFT library: no real-input specialisation, no SIMD, no
 //! planning; it is private to the motion module.
 
+// The platform maths library differs between platforms in the last bit (see clippy.toml).
+#![deny(clippy::disallowed_methods)]
+
 use super::portable_math::cos_sin_of_turn_fraction;
 
 /// A complex number, just enough arithmetic for the transforms.
@@ -166,6 +169,8 @@ impl InverseDft {
 }
 
 #[cfg(test)]
+// The platform's functions are the tests' independent reference (or a test input), not course output.
+#[allow(clippy::disallowed_methods)]
 mod tests {
     use super::*;
 

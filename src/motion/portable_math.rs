@@ -12,6 +12,17 @@
 //!
 //! This file is not a general maths library: no special handling of huge trigonometric
 //! arguments (Payne–Hanek), no correctly-rounded guarantees.
+//!
+//! Why not the `libm` crate (fdlibm in Rust, as portable as this file): its results differ
+//! from these in the last bits, on 16 % of the cosines, 14 % of the sines, 7 % of the
+//! exponentials and 11 % of the logarithms of the course's arguments (at most 3 units in
+//! the last place; measured 2026-12-23 over 200,000 arguments each), so it would change
+//! every generated course and the shipped `models/data/course_e_21mph.csv`, which the tests
+//! pin, and every result computed on it. These functions stay; `clippy.toml` keeps the
+//! platform's out of the course.
+
+// The platform maths library differs between platforms in the last bit (see clippy.toml).
+#![deny(clippy::disallowed_methods)]
 
 /// π/2 split into parts whose products with a reduction count of up to 2²⁰ are exact
 /// (fdlibm `pio2_1`, `pio2_2`, `pio2_3`, `pio2_3t`).
@@ -195,6 +206,8 @@ pub fn bessel_k1(x: f64) -> f64 {
 }
 
 #[cfg(test)]
+// The platform's functions are the tests' independent reference (or a test input), not course output.
+#[allow(clippy::disallowed_methods)]
 mod tests {
     use super::*;
     use proptest::prelude::*;

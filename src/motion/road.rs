@@ -43,6 +43,9 @@
 //! This file does not drive a vehicle over the road ([`super::course`] does) and does not
 //! estimate spectra (the tests do).
 
+// The platform maths library differs between platforms in the last bit (see clippy.toml).
+#![deny(clippy::disallowed_methods)]
+
 use rand_chacha::ChaCha20Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 
@@ -331,6 +334,8 @@ fn add_pair(spectrum: &mut [Complex], bin: usize, first: Complex, second: Comple
 }
 
 #[cfg(test)]
+// The platform's functions are the tests' independent reference (or a test input), not course output.
+#[allow(clippy::disallowed_methods)]
 mod tests {
     use super::*;
 

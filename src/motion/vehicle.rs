@@ -54,6 +54,9 @@
 //! ([`super::course`]). It does not model tyre lift-off, bump stops, suspension geometry,
 //! longitudinal or lateral dynamics.
 
+// The platform maths library differs between platforms in the last bit (see clippy.toml).
+#![deny(clippy::disallowed_methods)]
+
 use super::error::DataError;
 use super::portable_math::cos_sin;
 use super::table::{CHANNEL_COUNT, Channels};
@@ -406,6 +409,8 @@ fn symmetric_eigenvalues(mut matrix: [[f64; DOF]; DOF]) -> [f64; DOF] {
 }
 
 #[cfg(test)]
+// The platform's functions are the tests' independent reference (or a test input), not course output.
+#[allow(clippy::disallowed_methods)]
 mod tests {
     use super::*;
 

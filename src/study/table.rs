@@ -20,10 +20,10 @@
 use std::fmt;
 
 use super::reliability::{Proportion, failure_probability};
-use crate::data::csv::{CsvError, CsvProblem, Table};
-use crate::data::number::{NumberFormat, format_number};
 use super::spec::Target;
 use super::sweep::{Columns, EVENT_KINDS, Row};
+use crate::data::csv::{CsvError, CsvProblem, Table};
+use crate::data::number::{NumberFormat, format_number};
 
 /// What every row of a study carries: its fingerprint and its size.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -237,7 +237,9 @@ impl MergeError {
     /// a merge reports it: a row's with its line, the file's otherwise.
     fn from_csv(error: CsvError) -> MergeError {
         match error.line {
-            Some(line) => MergeError::Row { file: error.file, line: line as usize, reason: error.problem.to_string() },
+            Some(line) => {
+                MergeError::Row { file: error.file, line: line as usize, reason: error.problem.to_string() }
+            }
             None => MergeError::Unreadable { file: error.file, reason: error.problem.to_string() },
         }
     }
@@ -302,7 +304,9 @@ fn parse(name: &str, text: &str) -> Result<Parsed, MergeError> {
     let unreadable = |reason: String| MergeError::Unreadable { file: name.to_string(), reason };
     let mut table = match Table::open(text.as_bytes(), name) {
         Ok(table) => table,
-        Err(CsvError { problem: CsvProblem::MissingHeader, .. }) => return Err(unreadable("it is empty".into())),
+        Err(CsvError { problem: CsvProblem::MissingHeader, .. }) => {
+            return Err(unreadable("it is empty".into()));
+        }
         Err(error) => return Err(MergeError::from_csv(error)),
     };
     let header: Vec<String> = table.headers().iter().map(|h| h.text.clone()).collect();

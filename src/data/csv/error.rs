@@ -26,8 +26,8 @@ pub enum CsvProblem {
     Syntax(String),
     /// The input is empty, or its first line holds only numbers.
     MissingHeader,
-    /// The column asked for is not there, or is there twice.
-    Column(ColumnError),
+    /// The column asked for is not there, or is there twice (boxed: it lists the headers).
+    Column(Box<ColumnError>),
     /// A header's unit is not a unit, or not of the dimension the column needs.
     HeaderUnit(String),
     /// A row has another number of cells than the header row.

@@ -43,13 +43,15 @@ fn a_ragged_row_after_blank_lines_is_on_the_same_line_in_every_reader() {
     let error = read_motion_bytes(motion.as_bytes(), "m.csv", &Layout::default(), &ReadOptions::default())
         .expect_err("a short row");
     assert_eq!(error.to_string(), "m.csv: line 5: 2 cells, but the header row has 7");
-    let reference = crate::study::reference::read(&with_blank_lines("t,f", "0,1", "1"), "f").expect_err("short");
+    let reference =
+        crate::study::reference::read(&with_blank_lines("t,f", "0,1", "1"), "f").expect_err("short");
     assert_eq!(reference.to_string(), "line 5: 1 cells, but the header row has 2");
-    let hotspots = crate::sema::hotspots::parse(with_blank_lines("location,a [MPa]", "w,1", "b").as_bytes(), "h")
-        .expect_err("short");
+    let hotspots =
+        crate::sema::hotspots::parse(with_blank_lines("location,a [MPa]", "w,1", "b").as_bytes(), "h")
+            .expect_err("short");
     assert_eq!(hotspots, "line 5: 1 cells, but the header row has 2");
-    let rainflow =
-        crate::cli::parse_column(with_blank_lines("t,s", "0,1", "1").as_bytes(), "r.csv", "s").expect_err("short");
+    let rainflow = crate::cli::parse_column(with_blank_lines("t,s", "0,1", "1").as_bytes(), "r.csv", "s")
+        .expect_err("short");
     assert_eq!(rainflow.message(), "r.csv: line 5: 1 cells, but the header row has 2");
     let shard = with_blank_lines("variant,k [N/m],error,study,variants", "0,1,,0123456789abcdef,2", "1,1");
     let merge = crate::study::table::merge(&[("s.csv".to_string(), shard)]).expect_err("short");

@@ -21,7 +21,8 @@ pub fn header_fields(record: &csv::ByteRecord) -> Vec<String> {
         .iter()
         .enumerate()
         .map(|(position, field)| {
-            let field = if position == 0 { field.strip_prefix(BYTE_ORDER_MARK).unwrap_or(field) } else { field };
+            let field =
+                if position == 0 { field.strip_prefix(BYTE_ORDER_MARK).unwrap_or(field) } else { field };
             String::from_utf8_lossy(field).trim().to_string()
         })
         .collect()
@@ -97,8 +98,9 @@ impl<'a> Table<'a> {
 
     /// The index of the column `wanted`, found as [`find_column`] finds it.
     pub fn find(&self, wanted: &str) -> Result<usize, CsvError> {
-        find_column(&self.headers, wanted, self.bytes)
-            .map_err(|error| CsvError::at_line(self.file, self.header_line, CsvProblem::Column(error)))
+        find_column(&self.headers, wanted, self.bytes).map_err(|error| {
+            CsvError::at_line(self.file, self.header_line, CsvProblem::Column(Box::new(error)))
+        })
     }
 
     /// An error about the header cell `index` (0-based).
@@ -110,7 +112,9 @@ impl<'a> Table<'a> {
     /// The next row, of the header's width; `None` at the end.
     pub fn next_row(&mut self) -> Result<Option<Row<'_>>, CsvError> {
         let more = self.reader.read_record(&mut self.record).map_err(|error| {
-            let line = error.position().map_or(self.header_line, |p| self.lines.line_of_record_at(p.byte() as usize));
+            let line = error
+                .position()
+                .map_or(self.header_line, |p| self.lines.line_of_record_at(p.byte() as usize));
             CsvError::at_line(self.file, line, CsvProblem::Syntax(error.to_string()))
         })?;
         if !more {
@@ -178,7 +182,10 @@ mod tests {
         let second = table.next_row().expect("a row").expect("not the end");
         assert_eq!((second.line, second.number(1)), (5, Ok(2.0)));
         let third = table.next_row().expect("a row").expect("not the end");
-        assert_eq!(third.number(1).unwrap_err().to_string(), "a.csv: line 6, column 2 (`x`): `zz` is not a number");
+        assert_eq!(
+            third.number(1).unwrap_err().to_string(),
+            "a.csv: line 6, column 2 (`x`): `zz` is not a number"
+        );
         assert!(table.next_row().expect("the end").is_none());
         let ragged = Table::open(b"a,b\n\n1\n", "r.csv").expect("a header").next_row().err().expect("ragged");
         assert_eq!(ragged.to_string(), "r.csv: line 3: 1 cells, but the header row has 2");
