@@ -15,8 +15,9 @@
 //! are numbered as a text editor shows them, the header being line 1.
 //!
 //! [`read_motion`] reads its input to the end first; [`read_motion_bytes`] takes text
-//! already in memory. Cell parsing, line numbers and the speed measures are in
-//! `columns.rs`.
+//! already in memory. The columns, the two-thread parse and their errors are in
+//! `columns.rs`; the header row, the cells' number syntax and the line numbers are every
+//! CSV reader's (`data::csv`).
 //!
 //! This file does not open files (the caller does, and raises
 //! [`DataError::MissingFile`]), and it does not know the physics of a layout; the layout
