@@ -23,7 +23,8 @@
 use super::error::DataError;
 use super::reader::ColumnSpec;
 use crate::data::csv::{
-    CsvProblem, header_fields, is_all_numbers, line_of_record, parse_number, separator_hint,
+    ColumnError, CsvProblem, find_exact_column, header_fields, is_all_numbers, line_of_record, parse_number,
+    separator_hint,
 };
 
 /// Inputs smaller than this are parsed on one thread (spawning costs more than it saves).
@@ -150,20 +151,14 @@ fn find_positions(
 ) -> Result<Vec<Option<usize>>, DataError> {
     let mut positions = Vec::with_capacity(requests.len());
     for request in requests {
-        let mut matches = headers
-            .iter()
-            .enumerate()
-            .filter(|(_, header)| **header == request.spec.name)
-            .map(|(position, _)| position);
-        let first = matches.next();
-        if let (Some(first), Some(second)) = (first, matches.next()) {
-            return Err(DataError::DuplicateColumn {
-                name: name.to_string(),
-                column: request.spec.name.clone(),
-                first_index: first + 1,
-                second_index: second + 1,
-            });
-        }
+        let first = find_exact_column(headers, &request.spec.name).map_err(|error| match error {
+            ColumnError::Twice { name: column, columns: (first_index, second_index) } => {
+                DataError::DuplicateColumn { name: name.to_string(), column, first_index, second_index }
+            }
+            missing => {
+                DataError::MissingColumn { name: name.to_string(), column: missing.to_string(), hint: None }
+            }
+        })?;
         if first.is_none() && request.required {
             return Err(DataError::MissingColumn {
                 name: name.to_string(),

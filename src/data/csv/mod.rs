@@ -162,6 +162,19 @@ pub fn find_column(headers: &[Header], wanted: &str, bytes: &[u8]) -> Result<usi
     }
 }
 
+/// The index of the header that is exactly `wanted` (trimmed), `None` if there is none: the
+/// lookup of a motion table, whose layouts name their columns without units and give each
+/// its factor. A header found twice is [`ColumnError::Twice`].
+pub fn find_exact_column(headers: &[String], wanted: &str) -> Result<Option<usize>, ColumnError> {
+    let mut matches = headers.iter().enumerate().filter(|(_, header)| *header == wanted).map(|(i, _)| i);
+    match (matches.next(), matches.next()) {
+        (Some(first), Some(second)) => {
+            Err(ColumnError::Twice { name: wanted.to_string(), columns: (first + 1, second + 1) })
+        }
+        (first, _) => Ok(first),
+    }
+}
+
 /// A hint when the first line looks separated by something else than commas (`;`, a tab or
 /// `|`, as spreadsheets in many locales write), or numbers have a decimal comma.
 pub fn separator_hint(bytes: &[u8]) -> Option<String> {
@@ -253,6 +266,13 @@ mod tests {
         assert_eq!(
             e.to_string(),
             "there is no column `contakt`; the columns are t [s], contact [N], gload [-] (did you mean `contact`?)"
+        );
+        let exact = ["t".to_string(), "fz".to_string(), "fz".to_string()];
+        assert_eq!(find_exact_column(&exact, "t"), Ok(Some(0)));
+        assert_eq!(find_exact_column(&exact, "f"), Ok(None));
+        assert_eq!(
+            find_exact_column(&exact, "fz"),
+            Err(ColumnError::Twice { name: "fz".into(), columns: (2, 3) })
         );
         let twice = headers(&["f [N]", "f [kN]"]);
         assert_eq!(
