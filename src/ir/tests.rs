@@ -109,7 +109,7 @@ simulate {{ until = 1 s }}
     let p = sys.default_params();
     let u = inputs([0.0, 0.0, 9.80665], [0.0; 3], [0.0; 3]);
     let mut y = [0.0, -1.0, 0.0, -1.0];
-    let stays = interp.reset(0, 0, 0.0, &mut y, &u, &p, &Mode::from_bits(0)).bit(0 as u32);
+    let stays = interp.reset(0, 0, 0.0, &mut y, &u, &p, &Mode::from_bits(0)).bit(0);
     assert_eq!(y[1], -1.0, "the upper particle does not jump");
     (y[3], stays)
 }
@@ -156,7 +156,7 @@ fn flexible_shelf_impact_keeps_momentum_and_reverses_the_relative_velocity() {
     let (mp, msh, e) = (5.0, 10.0, 0.7);
     let (vp, vsh) = (-2.0, 0.5);
     let mut y = [0.0, vp, 0.0, vsh];
-    let stays = interp.reset(0, 0, 0.0, &mut y, &u, &p, &Mode::from_bits(0)).bit(0 as u32);
+    let stays = interp.reset(0, 0, 0.0, &mut y, &u, &p, &Mode::from_bits(0)).bit(0);
     let momentum_before = mp * vp + msh * vsh;
     let momentum_after = mp * y[1] + msh * y[3];
     assert!(close(momentum_after, momentum_before, 1e-14), "{momentum_after} vs {momentum_before}");
@@ -193,7 +193,7 @@ fn a_plastic_impact_on_a_flexible_shelf_leaves_no_relative_velocity() {
     let u = inputs([0.0, 0.0, 9.80665], [0.0; 3], [0.0; 3]);
     for (vp, vsh) in [(-0.39727657015871004, -0.0123), (-2.0, 0.5), (-1e-3, 3e-4), (-0.99, 0.0)] {
         let mut y = [0.0, vp, 0.0, vsh];
-        let stays = interp.reset(0, 0, 0.0, &mut y, &u, &p, &Mode::from_bits(0)).bit(0 as u32);
+        let stays = interp.reset(0, 0, 0.0, &mut y, &u, &p, &Mode::from_bits(0)).bit(0);
         assert_eq!(y[1].to_bits(), y[3].to_bits(), "{vp} {vsh}: {} vs {}", y[1], y[3]);
         let common = (5.0 * vp + 10.0 * vsh) / 15.0;
         assert!(close(y[1], common, 1e-14), "{} vs {common}", y[1]);

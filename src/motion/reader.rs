@@ -15,8 +15,9 @@
 //! are numbered as a text editor shows them, the header being line 1.
 //!
 //! [`read_motion`] reads its input to the end first; [`read_motion_bytes`] takes text
-//! already in memory. Cell parsing, line numbers and the speed measures are in
-//! `columns.rs`.
+//! already in memory. The columns, the two-thread parse and their errors are in
+//! `columns.rs`; the header row, the cells' number syntax and the line numbers are every
+//! CSV reader's (`data::csv`).
 //!
 //! This file does not open files (the caller does, and raises
 //! [`DataError::MissingFile`]), and it does not know the physics of a layout; the layout
@@ -25,12 +26,13 @@
 use std::io::Read;
 
 use super::canonical::CanonicalLayout;
-use super::columns::{LineCounter, ParsedColumns, line_of_offset};
+use super::columns::ParsedColumns;
 use super::error::DataError;
 use super::imu::ImuLayout;
 use super::kinematics::KinematicsLayout;
 use super::spikes::{SpikeWarning, find_spikes};
 use super::table::{Channels, MotionTable};
+use crate::data::csv::{LineCounter, line_of_record};
 
 /// A column to read: its header name and the factor that converts its unit to SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -200,7 +202,7 @@ fn finish(
     let mut table = MotionTable::new(times, rows).map_err(|error| match error {
         DataError::TableNotFinite { index, channel } => DataError::DerivedNotFinite {
             name: name.to_string(),
-            line: line_of_offset(bytes, parsed.record_offsets[index]),
+            line: line_of_record(bytes, parsed.record_offsets[index]),
             channel,
         },
         other => other,

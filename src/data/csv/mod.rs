@@ -7,13 +7,28 @@
 //! - **Units** in headers are parsed by the language's own unit parser (`MPa/N`, `m/s^2`,
 //!   `1/s`), so a header unit means what it means in a model file.
 //! - **Lines** are numbered as a text editor numbers them, the header being line 1 and
-//!   blank lines counted.
+//!   blank lines counted (`lines.rs`; the csv crate's own count skips blank lines).
+//! - **Cells** that hold numbers are finite numbers in Rust's float syntax, surrounding
+//!   whitespace allowed (`reader.rs`).
+//! - **Errors** are one type, [`CsvError`]: the file, the line, the column by index and
+//!   header, and what is wrong (`error.rs`).
 //! - **Separators**: `stow` reads commas and a decimal point. A file whose header has no
 //!   comma but a semicolon, a tab or a bar gets a hint saying so, instead of "no column".
 //!
-//! Bytes in, values out: this file opens no files and knows no channel.
+//! Every reader goes through this module: the motion tables (`motion::columns`), a fit's
+//! reference (`study::reference`), hot spots (`sema::hotspots`), sweep shards
+//! (`study::table`) and the column `stow rainflow` counts (`cli::data`). Bytes in, values
+//! out: this module opens no files and knows no channel.
 
 use std::fmt;
+
+mod error;
+mod lines;
+mod reader;
+
+pub use error::{ColumnAt, CsvError, CsvProblem, Located};
+pub use lines::{LineCounter, count_newlines, line_of_offset, line_of_record};
+pub use reader::{Row, Table, header_fields, is_all_numbers, parse_number};
 
 use crate::sema::units::{self, Dim};
 
@@ -147,6 +162,19 @@ pub fn find_column(headers: &[Header], wanted: &str, bytes: &[u8]) -> Result<usi
     }
 }
 
+/// The index of the header that is exactly `wanted` (trimmed), `None` if there is none: the
+/// lookup of a motion table, whose layouts name their columns without units and give each
+/// its factor. A header found twice is [`ColumnError::Twice`].
+pub fn find_exact_column(headers: &[String], wanted: &str) -> Result<Option<usize>, ColumnError> {
+    let mut matches = headers.iter().enumerate().filter(|(_, header)| *header == wanted).map(|(i, _)| i);
+    match (matches.next(), matches.next()) {
+        (Some(first), Some(second)) => {
+            Err(ColumnError::Twice { name: wanted.to_string(), columns: (first + 1, second + 1) })
+        }
+        (first, _) => Ok(first),
+    }
+}
+
 /// A hint when the first line looks separated by something else than commas (`;`, a tab or
 /// `|`, as spreadsheets in many locales write), or numbers have a decimal comma.
 pub fn separator_hint(bytes: &[u8]) -> Option<String> {
@@ -220,22 +248,6 @@ pub fn factor_to(unit: Option<&str>, dim: Dim) -> Result<f64, String> {
     Ok(factor)
 }
 
-/// The 1-based line of a byte offset, as an editor counts (blank lines included).
-pub fn line_of_offset(bytes: &[u8], offset: usize) -> usize {
-    1 + bytes[..offset.min(bytes.len())].iter().filter(|&&b| b == b'\n').count()
-}
-
-/// The line of the record the csv reader began reading at `offset`: the reader's offset is
-/// before any blank lines it skipped, so they are skipped here too. It scans from the start:
-/// call it for a message, not for every row.
-pub fn line_of_record(bytes: &[u8], offset: usize) -> usize {
-    let mut position = offset.min(bytes.len());
-    while matches!(bytes.get(position), Some(b'\n' | b'\r')) {
-        position += 1;
-    }
-    line_of_offset(bytes, position)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -254,6 +266,13 @@ mod tests {
         assert_eq!(
             e.to_string(),
             "there is no column `contakt`; the columns are t [s], contact [N], gload [-] (did you mean `contact`?)"
+        );
+        let exact = ["t".to_string(), "fz".to_string(), "fz".to_string()];
+        assert_eq!(find_exact_column(&exact, "t"), Ok(Some(0)));
+        assert_eq!(find_exact_column(&exact, "f"), Ok(None));
+        assert_eq!(
+            find_exact_column(&exact, "fz"),
+            Err(ColumnError::Twice { name: "fz".into(), columns: (2, 3) })
         );
         let twice = headers(&["f [N]", "f [kN]"]);
         assert_eq!(
@@ -282,7 +301,8 @@ mod tests {
         assert!(unit_factor("furlongs").unwrap_err().contains("`furlongs` is not a unit"));
         assert_eq!(factor_to(Some("min"), Dim::TIME).unwrap(), 60.0);
         assert!(factor_to(Some("kg"), Dim::TIME).unwrap_err().contains("a mass"));
-        assert_eq!(line_of_offset(b"a\n\nb\n", 3), 3);
-        assert_eq!(line_of_record(b"a\n\nb\n", 2), 3);
     }
 }
+
+#[cfg(all(test, feature = "cli"))]
+mod every_reader;
