@@ -6,7 +6,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use crate::codegen::Jit;
-use crate::diag::{Diagnostic, Diagnostics, Problem, Severity, SourceMap};
+use crate::diag::{Diagnostic, Diagnostics, Problem, Remedy, Severity, SourceMap};
 use crate::ir::{self, Backend, Interpreter, Lowered};
 use crate::motion::Motion;
 use crate::run::{self, RunOptions, RunRecord};
@@ -138,8 +138,9 @@ pub fn run_with_progress(
         BackendKind::Jit => {
             let backend = Jit::compile(system).map_err(|e| {
                 let message =
-                    format!("the JIT cannot compile this scenario here: {e}; run it with `--backend interp`");
-                Box::new(Diagnostic::new(Problem::RunFailed { message }, system.simulate.span))
+                    format!("the JIT cannot compile this scenario here: {e}; the interpreter can run it");
+                let d = Diagnostic::new(Problem::RunFailed { message }, system.simulate.span);
+                Box::new(d.with_remedy(Remedy::Interpreter))
             })?;
             let build_s = started.elapsed().as_secs_f64();
             run_on_with_progress(prepared, &backend, params, options, progress).map(|r| (r, build_s))
@@ -195,6 +196,10 @@ pub fn run_on_with_progress<B: Backend>(
     run::simulate_with_progress(system, backend, motions, params, options, &mut Workspace::new(), progress)
         .map_err(|e| {
             let span = e.span.unwrap_or(system.simulate.span);
-            Box::new(Diagnostic::new(Problem::RunFailed { message: e.message }, span))
+            let d = Diagnostic::new(Problem::RunFailed { message: e.message }, span);
+            Box::new(match e.limit {
+                Some(run::Limit::OutputValues) => d.with_remedy(Remedy::LiftOutputLimit),
+                None => d,
+            })
         })
 }

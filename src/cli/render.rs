@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use codespan_reporting::term::termcolor::{ColorChoice, StandardStream};
 
 use super::Context;
-use crate::diag::{self, Diagnostic, Severity, SourceMap, Style};
+use crate::diag::{self, Diagnostic, Remedy, Severity, SourceMap, Style};
 
 /// The most diagnostics printed in full; the rest are counted (a file with thousands of the
 /// same mistake, on a line thousands of characters long, would otherwise print gigabytes).
@@ -17,6 +17,14 @@ pub fn stderr_color() -> bool {
     std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()) && std::io::stderr().is_terminal()
 }
 
+/// A remedy in the command line's terms.
+fn remedy_flag(remedy: Remedy) -> String {
+    match remedy {
+        Remedy::LiftOutputLimit => "`--force` runs it anyway".into(),
+        Remedy::Interpreter => "run it with `--backend interp`".into(),
+    }
+}
+
 /// Prints diagnostics to stderr: at most [`MAX_PRINTED_DIAGNOSTICS`], then a count of the
 /// rest; without the warnings under `--no-warnings`. Control characters from the files
 /// (an escape sequence in a comment) are shown escaped, never sent to the terminal.
@@ -24,7 +32,11 @@ pub fn print_diagnostics(cx: &Context, sources: &SourceMap, diagnostics: &[Diagn
     let shown: Vec<Diagnostic> = diagnostics
         .iter()
         .filter(|d| !(cx.no_warnings && d.severity() == Severity::Warning))
-        .cloned()
+        .map(|d| {
+            let mut d = d.clone();
+            d.notes.extend(d.remedy.map(remedy_flag));
+            d
+        })
         .collect();
     if shown.is_empty() {
         return;

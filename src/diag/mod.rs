@@ -132,17 +132,37 @@ pub struct Diagnostic {
     pub span: Span,
     /// Further places that explain the problem, with their label text.
     pub related: Vec<(Span, String)>,
+    /// What the caller could change to go on, for it to word in its own terms.
+    pub remedy: Option<Remedy>,
+    /// Further hints, after the problem's own (a caller's wording of the remedy).
+    pub notes: Vec<String>,
+}
+
+/// What a caller could change to go on after a refused run, for it to word in its own terms
+/// (a command-line flag, an option of an API): the library's messages name no flag.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Remedy {
+    /// The output-size limit refused the run; `RunOptions::force` lifts it.
+    LiftOutputLimit,
+    /// The JIT cannot compile the scenario on this host; the interpreter runs it.
+    Interpreter,
 }
 
 impl Diagnostic {
     /// A diagnostic of `problem` at `span`.
     pub fn new(problem: Problem, span: Span) -> Diagnostic {
-        Diagnostic { problem, span, related: Vec::new() }
+        Diagnostic { problem, span, related: Vec::new(), remedy: None, notes: Vec::new() }
     }
 
     /// Adds a related place with a label.
     pub fn with_related(mut self, span: Span, label: impl Into<String>) -> Diagnostic {
         self.related.push((span, label.into()));
+        self
+    }
+
+    /// The diagnostic with a remedy.
+    pub fn with_remedy(mut self, remedy: Remedy) -> Diagnostic {
+        self.remedy = Some(remedy);
         self
     }
 

@@ -13,6 +13,8 @@ use super::Severity;
 /// Variants carry what the message needs; text is produced by [`Problem::message`],
 /// [`Problem::label`] and [`Problem::hint`].
 #[derive(Clone, Debug, PartialEq)]
+// The variants' fields are the values their messages show; `message` words each.
+#[allow(missing_docs)]
 pub enum Problem {
     // ---- reading and parsing: E01xx ----
     /// The parser met something it did not expect.

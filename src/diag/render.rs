@@ -58,6 +58,7 @@ impl Diagnostic {
         if let Some(hint) = self.problem.hint() {
             notes.push(format!("hint: {hint}"));
         }
+        notes.extend(self.notes.iter().map(|n| format!("hint: {n}")));
         CsDiagnostic::new(severity)
             .with_code(self.problem.code())
             .with_message(self.problem.message())

@@ -255,8 +255,9 @@ impl EventKind {
 /// error names as the likely cause of endless impacts.
 #[derive(Debug, Clone)]
 pub struct ImpactCause {
-    /// The contact's restitution and rest speed.
+    /// The contact's restitution.
     pub restitution: ExprId,
+    /// Its rest speed, m/s.
     pub rest_speed: ExprId,
     /// The mass the particle strikes (the lumped shelf mass, or the flexible shelf's).
     pub struck_mass: ExprId,

@@ -23,9 +23,23 @@ pub enum PropertyKind {
     /// A number of a dimension, over parameters: its default (`None`: required) and the
     /// physical range every parameter vector must keep it in, with the words a violation
     /// names it by (`shelf mass`).
-    Number { dim: Dim, default: Option<f64>, rule: Rule, words: &'static str },
+    Number {
+        /// Its dimension.
+        dim: Dim,
+        /// Its default, `None` when it is required.
+        default: Option<f64>,
+        /// Its physical range.
+        rule: Rule,
+        /// The words a message names it by.
+        words: &'static str,
+    },
     /// One of a few words, the first the default.
-    Choice { what: &'static str, choices: &'static [&'static str] },
+    Choice {
+        /// What a message calls it: `contact law`.
+        what: &'static str,
+        /// The words it takes.
+        choices: &'static [&'static str],
+    },
 }
 
 /// An element kind: its keyword and its properties, in the order the checker reads them.

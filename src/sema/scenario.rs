@@ -327,8 +327,10 @@ pub enum Start {
     },
 }
 
-/// What a placeholder signal stands for.
+/// What a placeholder signal stands for. The fields are indices into the scenario's cargos,
+/// their particles and contacts, and its mounts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[allow(missing_docs)]
 pub enum Signal {
     /// A particle's height above the undeformed shelf, m.
     ParticleQ { cargo: usize, particle: usize },

@@ -32,6 +32,8 @@ pub struct Item {
 /// The kinds of top-level item.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 #[serde(tag = "item", rename_all = "snake_case")]
+// The fields of a variant are the parts of its syntax, as the grammar names them.
+#[allow(missing_docs)]
 pub enum ItemKind {
     /// `use a.b`
     Use { path: Vec<Ident> },
@@ -111,6 +113,8 @@ pub struct Element {
 /// The kinds of model element.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 #[serde(tag = "element", rename_all = "snake_case")]
+// The fields of a variant are the parts of its syntax, as the grammar names them.
+#[allow(missing_docs)]
 pub enum ElementKind {
     /// `particle NAME[len] { ... }`
     Particle { name: Ident, len: Option<Expr>, body: Block },
@@ -192,6 +196,8 @@ pub struct Expr {
 /// The kinds of expression.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 #[serde(rename_all = "snake_case")]
+// The fields of a variant are the parts of its syntax, as the grammar names them.
+#[allow(missing_docs)]
 pub enum ExprKind {
     /// A number as written, `12.5`.
     Number(f64),
