@@ -105,6 +105,7 @@ fn random_case(sys: &System, rng: &mut Rng, special: bool) -> Case {
 /// Runs every function of the system on both backends for `cases` random cases and panics,
 /// naming the function, the index and both values, at the first bit that differs.
 fn assert_backends_agree(sys: &System, what: &str, cases: usize, special: bool) {
+    assert!(sys.signals_resolved(), "{what}: a checker placeholder reaches the backends");
     let mut interp = Interpreter::new(sys);
     let mut jit = Jit::compile(sys).unwrap_or_else(|e| panic!("{what}: {e}"));
     let mut rng = Rng(0x5705_u64 ^ sys.n_states() as u64);

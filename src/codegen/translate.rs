@@ -240,7 +240,8 @@ impl<'f, 'c> FunctionTranslator<'f, 'c> {
                 let bit = self.builder.ins().band_imm_u(shifted, 1);
                 self.builder.ins().fcvt_from_sint(types::F64, bit)
             }
-            // The interpreter evaluates a signal the lowering left behind to NaN; so does this.
+            // Never reached: the lowering resolves every signal (`System::signals_resolved`,
+            // asserted on every model); the interpreter would read one as NaN too.
             Node::Signal(_) => self.builder.ins().f64const(f64::NAN),
             Node::Unary(f, a) => self.unary(f, a),
             Node::Binary(f, a, b) => self.binary(f, a, b),

@@ -71,6 +71,7 @@ impl Tape {
                     Node::Mode(i) => Op::Mode(i),
                     // The lowering replaces every signal; a leftover one evaluates to NaN, which
                     // the integrator reports as a non-finite value with the node's span.
+                    // Never reached: the lowering resolves every signal (`System::signals_resolved`).
                     Node::Signal(_) => Op::Const(f64::NAN),
                     Node::Unary(f, a) => Op::Unary(f, s(a)),
                     Node::Binary(f, a, b) => Op::Binary(f, s(a), s(b)),

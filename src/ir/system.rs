@@ -407,6 +407,31 @@ impl System {
         Ok(())
     }
 
+    /// Every expression a backend compiles: the right-hand side, the guards and their resets,
+    /// the outputs, the switching functions and all their rates.
+    pub fn roots(&self) -> Vec<ExprId> {
+        let mut roots = self.rhs.clone();
+        for g in &self.guards {
+            roots.push(g.function);
+            for arm in &g.arms {
+                roots.extend(arm.reset.jumps.iter().chain(&arm.reset.modes).map(|&(_, e)| e));
+            }
+        }
+        roots.extend(self.outputs.iter().map(|o| o.expr));
+        roots.extend(self.switches.iter().map(|s| s.function));
+        roots.extend(self.output_rates.iter().chain(&self.guard_rates).chain(&self.switch_rates));
+        roots
+    }
+
+    /// Whether every checker placeholder is resolved: no [`Node::Signal`](crate::expr::Node)
+    /// reaches a backend (the lowering replaces each by its equation; a backend would read
+    /// one as NaN).
+    pub fn signals_resolved(&self) -> bool {
+        self.roots()
+            .into_iter()
+            .all(|e| self.pool.depends_only_on(e, |n| !matches!(n, crate::expr::Node::Signal(_))))
+    }
+
     /// The index of a parameter by its full name.
     pub fn param_index(&self, name: &str) -> Option<usize> {
         self.params.iter().position(|p| p.name == name)

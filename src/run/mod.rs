@@ -578,7 +578,7 @@ pub fn explain(system: &System, params: &[f64], e: &SolveError) -> RunError {
         },
         SolveError::ZenoBehaviour { time, guard_index, events, window, .. } => RunError {
             message: format!(
-                "`{}` had {events} impacts within {window:.3e} s at t = {time:.9} s (Zeno behaviour): {}",
+                "`{}` had {events} touchdowns and lift-offs within {window:.3e} s at t = {time:.9} s (Zeno behaviour): {}",
                 guard_name(*guard_index),
                 system
                     .guards

@@ -391,3 +391,40 @@ fn a_scenario_with_a_hundred_contacts_runs() {
     };
     assert_eq!(bits(&records[0]), bits(&records[1]), "both backends, bit for bit");
 }
+
+/// A hundred and fifty identical balls land at one instant: 150 events in a nanosecond, but
+/// one per contact, which is no accumulation (the Zeno check counts each guard's own events).
+/// Each lands at `√(2h/g)` and every ball's events are the first ball's, bit for bit.
+#[test]
+fn many_contacts_landing_together_are_not_zeno() {
+    let n = 150;
+    let mut text = String::from(
+        "model ball(m = 1 kg, k = 1 MN/m) {\n    particle p { mass = m }\n    contact floor: p on shelf { stiffness = k; shelf_mass = 5 kg; restitution = 0.5 }\n}\n\
+         vehicle ground { motion = stationary(g = 9.81 m/s^2) }\nmount box on ground { at = (0, 0, 0) m }\n",
+    );
+    for i in 0..n {
+        text.push_str(&format!("cargo b{i} = ball() in box {{ start = drop(10 mm) }}\n"));
+    }
+    text.push_str(
+        "output last = b149.floor.force\nsimulate { until = 60 ms; sample = 1 kHz; rtol = 1e-8 }\n",
+    );
+    let landing = (2.0 * 0.01 / 9.81f64).sqrt();
+    for which in BACKENDS {
+        let (_, record) = run(&text, which);
+        let of = |i: usize| {
+            record
+                .events
+                .iter()
+                .filter(|e| e.guard == i)
+                .map(|e| (e.time.to_bits(), e.kind))
+                .collect::<Vec<_>>()
+        };
+        let first = of(0);
+        assert!(first.len() >= 2, "{which:?}: {first:?}");
+        let t0 = f64::from_bits(first[0].0);
+        assert!((t0 - landing).abs() < 1e-9, "{which:?}: lands at {t0}, closed form {landing}");
+        for i in 1..n {
+            assert_eq!(of(i), first, "{which:?}: ball {i}");
+        }
+    }
+}

@@ -118,6 +118,18 @@ pub const ELEMENT_KINDS: [ElementKind; 4] = [PARTICLE, SPRING, DAMPER, CONTACT];
 mod tests {
     use super::*;
 
+    /// The parser resumes after an error at exactly the registry's element keywords and the
+    /// model body's own statements (`output`, `let`, `for`).
+    #[test]
+    fn the_parser_knows_every_element_keyword() {
+        let statements = ["output", "let", "for"];
+        let mut registered: Vec<&str> = ELEMENT_KINDS.iter().map(|k| k.keyword).chain(statements).collect();
+        let mut parser: Vec<&str> = crate::syntax::ELEMENT_KEYWORDS.to_vec();
+        registered.sort_unstable();
+        parser.sort_unstable();
+        assert_eq!(parser, registered);
+    }
+
     /// Every kind's keyword is a keyword of the grammar, and every property is documented in
     /// the language reference.
     #[test]

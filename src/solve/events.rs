@@ -263,38 +263,59 @@ pub(super) fn order_simultaneous(
     out.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
 }
 
-/// Watches event times for Zeno behaviour: more than `limit` events within the window.
+/// Watches event times for Zeno behaviour: more than `limit` events of one guard within the
+/// window. Each guard counts its own events (simultaneous events of many guards, such as a
+/// hundred cargos landing together, are not an accumulation): a ring buffer of its last
+/// `limit` event times, made when the guard first fires.
 #[derive(Clone, Debug, Default)]
 pub(super) struct ZenoMonitor {
-    /// Ring buffer of the last `limit` event times.
+    /// The number of events a guard may have within the window.
+    limit: usize,
+    /// Per guard: where its ring starts in `times`, if it has fired; its oldest entry; how
+    /// many times it holds (at most `limit`).
+    rings: Vec<Ring>,
+    /// The rings, `limit` times each, in the order the guards first fired.
     times: Vec<f64>,
-    /// Index of the oldest time once the buffer is full.
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+struct Ring {
+    start: Option<usize>,
     head: usize,
-    /// Number of times stored (at most `limit`).
     count: usize,
 }
 
 impl ZenoMonitor {
-    /// Empty the monitor and size it for `limit` events (allocates only when growing).
-    pub(super) fn reset(&mut self, limit: usize) {
+    /// Empty the monitor and size it for `n_guards` guards of `limit` events each (keeps its
+    /// allocations).
+    pub(super) fn reset(&mut self, n_guards: usize, limit: usize) {
+        self.limit = limit;
+        self.rings.clear();
+        self.rings.resize(n_guards, Ring::default());
         self.times.clear();
-        self.times.resize(limit, 0.0);
-        self.head = 0;
-        self.count = 0;
     }
 
-    /// Record an event at `time`; `true` when it is the `limit + 1`-th event within
-    /// `window` seconds.
-    pub(super) fn record(&mut self, time: f64, window: f64) -> bool {
-        let limit = self.times.len();
-        if self.count < limit {
-            self.times[(self.head + self.count) % limit] = time;
-            self.count += 1;
+    /// Record an event of `guard` at `time`; `true` when it is the guard's `limit + 1`-th
+    /// event within `window` seconds.
+    pub(super) fn record(&mut self, guard: usize, time: f64, window: f64) -> bool {
+        let limit = self.limit;
+        if limit == 0 {
+            return true;
+        }
+        let ring = &mut self.rings[guard];
+        let start = *ring.start.get_or_insert_with(|| {
+            self.times.resize(self.times.len() + limit, 0.0);
+            self.times.len() - limit
+        });
+        let times = &mut self.times[start..start + limit];
+        if ring.count < limit {
+            times[(ring.head + ring.count) % limit] = time;
+            ring.count += 1;
             return false;
         }
-        let oldest = self.times[self.head];
-        self.times[self.head] = time;
-        self.head = (self.head + 1) % limit;
+        let oldest = times[ring.head];
+        times[ring.head] = time;
+        ring.head = (ring.head + 1) % limit;
         time - oldest <= window
     }
 }
@@ -464,13 +485,28 @@ mod tests {
     #[test]
     fn zeno_monitor_counts_events_in_the_window() {
         let mut monitor = ZenoMonitor::default();
-        monitor.reset(3);
-        assert!(!monitor.record(0.0, 1.0));
-        assert!(!monitor.record(0.5, 1.0));
-        assert!(!monitor.record(0.9, 1.0));
+        monitor.reset(2, 3);
+        assert!(!monitor.record(0, 0.0, 1.0));
+        assert!(!monitor.record(0, 0.5, 1.0));
+        assert!(!monitor.record(0, 0.9, 1.0));
         // Fourth event: 0.0 .. 1.5 spans more than the window.
-        assert!(!monitor.record(1.5, 1.0));
+        assert!(!monitor.record(0, 1.5, 1.0));
         // Fifth: 0.5 .. 1.5 = 1.0 <= window: four events within the window.
-        assert!(monitor.record(1.5, 1.0));
+        assert!(monitor.record(0, 1.5, 1.0));
+    }
+
+    #[test]
+    fn zeno_monitor_counts_each_guard_on_its_own() {
+        let mut monitor = ZenoMonitor::default();
+        monitor.reset(1000, 3);
+        // A thousand guards firing at the same instant: one event each, no accumulation.
+        for guard in 0..1000 {
+            assert!(!monitor.record(guard, 1.0, 1e-9));
+        }
+        // Guard 7 firing again and again at that instant is one.
+        for _ in 0..2 {
+            assert!(!monitor.record(7, 1.0, 1e-9));
+        }
+        assert!(monitor.record(7, 1.0, 1e-9));
     }
 }

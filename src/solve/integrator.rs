@@ -552,7 +552,7 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
                 state_after: &ws.y_event,
             });
             let window = self.options.zeno_window * t_event.abs().max(1.0);
-            if ws.zeno.record(t_event, window) {
+            if ws.zeno.record(guard_index, t_event, window) {
                 return Err(SolveError::ZenoBehaviour {
                     time: t_event,
                     guard_index,

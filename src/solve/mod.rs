@@ -136,7 +136,7 @@
 //! the first step after the event; a bounce that rises and sinks back before that
 //! point is not seen.)
 //!
-//! **Zeno.** More than [`Options::max_events_in_window`] events (default 100) within
+//! **Zeno.** More than [`Options::max_events_in_window`] events of one guard (default 100) within
 //! `zeno_window · max(1, |t|)` seconds (default `1e-9 · max(1, |t|)`, relative because
 //! event times near `t` are resolved only to about `ε|t|`) end the run with
 //! [`SolveError::ZenoBehaviour`], naming the guard and the time of the last event.

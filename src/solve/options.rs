@@ -148,8 +148,9 @@ pub struct Options {
     /// are also checked, so that two crossings inside one step are not both missed.
     /// Default 3.
     pub event_interior_points: usize,
-    /// Zeno limit: more than this many events within the Zeno window end the run.
-    /// Default 100.
+    /// Zeno limit: more than this many events of one guard within the Zeno window end the
+    /// run (events of different guards at one instant are not an accumulation). Each guard
+    /// that fires keeps this many event times. Default 100.
     pub max_events_in_window: usize,
     /// Relative Zeno window: the window at time `t` is `zeno_window * max(1, |t|)`
     /// seconds (relative, because event times near `t` are resolved only to about

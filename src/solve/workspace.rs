@@ -125,6 +125,6 @@ impl Workspace {
         self.candidates.reserve(n_guards);
         self.fired.clear();
         self.fired.reserve(n_guards);
-        self.zeno.reset(max_events_in_window);
+        self.zeno.reset(n_guards, max_events_in_window);
     }
 }

@@ -6,4 +6,5 @@
 pub mod ast;
 mod parser;
 
+pub(crate) use parser::ELEMENT_KEYWORDS;
 pub use parser::{MAX_DEPTH, MAX_FILE_BYTES, UNIT_NAMES, parse_file, parse_value};

@@ -43,8 +43,10 @@ pub const MAX_FILE_BYTES: usize = 4 << 20;
 const ITEM_KEYWORDS: [&str; 10] =
     ["use", "param", "model", "material", "vehicle", "mount", "cargo", "output", "simulate", "fatigue"];
 
-/// Words that start an element of a model body.
-const ELEMENT_KEYWORDS: [&str; 7] = ["particle", "spring", "damper", "contact", "output", "let", "for"];
+/// Words that start an element of a model body: the element kinds of `sema::registry` (a
+/// test there holds them equal) and the model body's own statements.
+pub(crate) const ELEMENT_KEYWORDS: [&str; 7] =
+    ["particle", "spring", "damper", "contact", "output", "let", "for"];
 
 /// The unit names the grammar knows, for suggestions.
 pub const UNIT_NAMES: [&str; 32] = [
