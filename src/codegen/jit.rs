@@ -17,8 +17,9 @@ use crate::ir::backend::Backend;
 use crate::ir::system::System;
 use crate::solve::Mode;
 
-/// Every function of a system: `(t, y, u, p, mode words, out)`; only a reset writes `y`.
-type NativeFn = unsafe extern "C" fn(f64, *mut f64, *const f64, *const f64, *const u64, *mut f64);
+/// Every function of a system: `(t, y, u, p, the mode's first word, its other words, out)`;
+/// only a reset writes `y`.
+type NativeFn = unsafe extern "C" fn(f64, *mut f64, *const f64, *const f64, u64, *const u64, *mut f64);
 
 /// The native code of one system, with what its functions need of their arguments.
 struct NativeCode {
@@ -172,14 +173,38 @@ impl Jit {
         self.code.n_outputs
     }
 
-    /// Checks the argument slices every function reads.
+    /// Checks the argument slices every function reads (the check inlined, its panic not).
+    #[inline(always)]
     fn check(&self, y: usize, u: &[f64], p: &[f64], mode: &Mode) {
         let c = &self.code;
-        let words = mode.words().len();
-        assert!(words >= c.mode_words, "the JIT needs {} mode words, got {words}", c.mode_words);
+        // The first mode word is always there (an argument by value); only a system of more
+        // than 64 mode bits reads words after it.
+        let words_ok = c.mode_words <= 1 || 1 + mode.rest_words().len() >= c.mode_words;
+        if !(words_ok && y >= c.y_len && u.len() >= c.u_len && p.len() >= c.p_len) {
+            self.refuse(y, u.len(), p.len(), 1 + mode.rest_words().len());
+        }
+    }
+
+    /// The mode's words after the first, for the code to read: only a system of more than
+    /// 64 mode bits reads them (the pointer of an empty slice otherwise, never read).
+    #[inline(always)]
+    fn rest_words(&self, mode: &Mode) -> *const u64 {
+        if self.code.mode_words > 1 {
+            mode.rest_words().as_ptr()
+        } else {
+            std::ptr::NonNull::dangling().as_ptr()
+        }
+    }
+
+    /// The panic of [`Self::check`]: which argument is too short.
+    #[cold]
+    #[inline(never)]
+    fn refuse(&self, y: usize, u: usize, p: usize, words: usize) -> ! {
+        let c = &self.code;
         assert!(y >= c.y_len, "the JIT needs {} states, got {y}", c.y_len);
-        assert!(u.len() >= c.u_len, "the JIT needs {} inputs, got {}", c.u_len, u.len());
-        assert!(p.len() >= c.p_len, "the JIT needs {} parameters, got {}", c.p_len, p.len());
+        assert!(u >= c.u_len, "the JIT needs {} inputs, got {u}", c.u_len);
+        assert!(p >= c.p_len, "the JIT needs {} parameters, got {p}", c.p_len);
+        panic!("the JIT needs {} mode words, got {words}", c.mode_words)
     }
 
     /// Calls `f`, one of the functions that write `n` values and read `u` to `u_len` (the
@@ -197,13 +222,21 @@ impl Jit {
         assert!(u.len() >= u_len, "the JIT needs {u_len} inputs (and slopes), got {}", u.len());
         assert!(out.len() >= n, "the JIT writes {n} {what}");
         // SAFETY: every function reads no more than `y[..y_len]`, `u[..u_len]`, `p[..p_len]`
-        // and `mode.words()[..mode_words]` (the extents `SystemModule` recorded; a rate
+        // and the mode's first `mode_words` words (the extents `SystemModule` recorded; a rate
         // function's `u` extent is `rates_u_len`) and writes `out[..n]`, all checked above;
         // `out` is a distinct `&mut` slice, so it overlaps none of the inputs. A function that
         // is not a reset never writes through its `y` pointer, so casting a shared slice's
         // pointer to `*mut` is sound.
         unsafe {
-            f(t, y.as_ptr().cast_mut(), u.as_ptr(), p.as_ptr(), mode.words().as_ptr(), out.as_mut_ptr())
+            f(
+                t,
+                y.as_ptr().cast_mut(),
+                u.as_ptr(),
+                p.as_ptr(),
+                mode.first_word(),
+                self.rest_words(mode),
+                out.as_mut_ptr(),
+            )
         }
     }
 }
@@ -243,10 +276,13 @@ impl Backend for Jit {
             &mut wide
         };
         // SAFETY: a reset reads and writes no more than `y[..y_len]` (the extent covers every
-        // state it jumps), reads `u[..u_len]`, `p[..p_len]` and `mode.words()[..mode_words]`,
+        // state it jumps), reads `u[..u_len]`, `p[..p_len]` and the mode's first `mode_words` words,
         // all checked above, and writes `out[..bits.len()]`, which `out` holds; `y` and `out`
         // are `&mut` slices, so they overlap nothing else.
-        unsafe { reset(t, y.as_mut_ptr(), u.as_ptr(), p.as_ptr(), mode.words().as_ptr(), out.as_mut_ptr()) };
+        unsafe {
+            let rest = self.rest_words(mode);
+            reset(t, y.as_mut_ptr(), u.as_ptr(), p.as_ptr(), mode.first_word(), rest, out.as_mut_ptr())
+        };
         let mut after = mode.clone();
         for (&bit, &v) in bits.iter().zip(out.iter()) {
             after.set(bit, v != 0.0);

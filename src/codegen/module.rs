@@ -6,10 +6,11 @@
 //! share one signature,
 //!
 //! ```text
-//! extern "C" fn(t: f64, y: *mut f64, u: *const f64, p: *const f64, mode: *const u64, out: *mut f64)
+//! extern "C" fn(t: f64, y: *mut f64, u: *const f64, p: *const f64, mode: u64, rest: *const u64, out: *mut f64)
 //! ```
 //!
-//! (`mode` the mode's words, bit `k` in word `k / 64`). The evaluating ones write their
+//! (`mode` the mode's first word, bits 0 to 63, in a register; `rest` its words after the
+//! first, bit `k ≥ 64` in `rest[k / 64 − 1]`). The evaluating ones write their
 //! values to `out` in the system's order and only read `y`; a reset evaluates its jumps on the
 //! state before the event, writes them into `y`, and then evaluates its mode bits on the new
 //! `y` (as the interpreter does), writing them to `out`. This file builds and links; it does
@@ -170,9 +171,16 @@ impl<'s> SystemModule<'s> {
         builder.append_block_params_for_function_params(block);
         builder.switch_to_block(block);
         builder.seal_block(block);
-        // `signature` gives every function these six parameters.
+        // `signature` gives every function these seven parameters.
         let params = builder.block_params(block).to_vec();
-        let args = Arguments { t: params[0], y: params[1], u: params[2], p: params[3], mode: params[4] };
+        let args = Arguments {
+            t: params[0],
+            y: params[1],
+            u: params[2],
+            p: params[3],
+            mode: params[4],
+            rest: params[5],
+        };
         self.memo.clear();
         let runtime =
             RuntimeImports { module: &mut self.module, ids: &self.runtime, refs: [None; Runtime::ALL.len()] };
@@ -186,7 +194,7 @@ impl<'s> SystemModule<'s> {
             runtime,
             writes_states,
         );
-        let out = params[5];
+        let out = params[6];
         match &plan.body {
             Body::Values(roots) => {
                 for (i, &root) in roots.iter().enumerate() {
@@ -265,7 +273,9 @@ impl<'s> SystemModule<'s> {
         let pointer = self.module.target_config().pointer_type();
         let mut signature = self.module.make_signature();
         signature.params.push(AbiParam::new(types::F64));
-        signature.params.extend([pointer, pointer, pointer, pointer, pointer].map(AbiParam::new));
+        signature.params.extend([pointer, pointer, pointer].map(AbiParam::new));
+        signature.params.push(AbiParam::new(types::I64));
+        signature.params.extend([pointer, pointer].map(AbiParam::new));
         signature
     }
 }

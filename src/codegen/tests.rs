@@ -781,9 +781,9 @@ fn the_clif_text_names_every_function_and_its_signature() {
     );
     let signatures: Vec<&str> = text.lines().filter(|l| l.starts_with("function ")).collect();
     assert_eq!(signatures.len(), 11);
-    // One signature for all: `(t, y, u, p, mode words, out)`.
+    // One signature for all: `(t, y, u, p, mode, mode words, out)`.
     for signature in &signatures {
-        assert!(signature.ends_with("(f64, i64, i64, i64, i64, i64) system_v {"), "{signature}");
+        assert!(signature.ends_with("(f64, i64, i64, i64, i64, i64, i64) system_v {"), "{signature}");
     }
     assert!(signatures[2].starts_with("function %reset_0_0("), "{}", signatures[2]);
 }

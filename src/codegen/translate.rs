@@ -34,8 +34,10 @@ pub(super) struct Arguments {
     pub(super) u: Value,
     /// `p: *const f64`
     pub(super) p: Value,
-    /// `mode: *const u64`, the mode's words
+    /// `mode: u64`, the mode's first word
     pub(super) mode: Value,
+    /// `rest: *const u64`, the mode's words after the first
+    pub(super) rest: Value,
 }
 
 /// The cranelift value of each expression already translated in the current function.
@@ -226,13 +228,18 @@ impl<'f, 'c> FunctionTranslator<'f, 'c> {
                 self.load(self.args.y, i, self.state_flags)
             }
             Node::Mode(k) => {
-                // `((mode[k / 64] >> (k % 64)) & 1) as f64`; the signed conversion is exact (and
-                // shorter than the unsigned one) because the value is 0 or 1.
+                // `((word >> (k % 64)) & 1) as f64`, the word `mode` (in a register) for the
+                // first 64 bits and `rest[k / 64 - 1]` beyond; the signed conversion is exact
+                // (and shorter than the unsigned one) because the value is 0 or 1.
                 let word_index = k / 64;
                 self.extent.mode_words = self.extent.mode_words.max(word_index as usize + 1);
-                // A word is as wide as an `f64`, so `address` serves.
-                let (address, offset) = self.address(self.args.mode, word_index as usize);
-                let word = self.builder.ins().load(types::I64, self.readonly_flags, address, offset);
+                let word = if word_index == 0 {
+                    self.args.mode
+                } else {
+                    // A word is as wide as an `f64`, so `address` serves.
+                    let (address, offset) = self.address(self.args.rest, word_index as usize - 1);
+                    self.builder.ins().load(types::I64, self.readonly_flags, address, offset)
+                };
                 let shifted = match k % 64 {
                     0 => word,
                     shift => self.builder.ins().ushr_imm_u(word, i64::from(shift)),

@@ -107,7 +107,6 @@ impl Tape {
         mode: &Mode,
         out: &mut [f64],
     ) {
-        let words = mode.words();
         slots.resize(self.ops.len(), 0.0);
         for i in 0..self.ops.len() {
             let v = match self.ops[i] {
@@ -116,9 +115,7 @@ impl Tape {
                 Op::Param(k) => p[k as usize],
                 Op::Input(k) => u[k as usize],
                 Op::State(k) => y[k as usize],
-                Op::Mode(k) => {
-                    f64::from(words.get(k as usize / 64).is_some_and(|w| (w >> (k % 64)) & 1 == 1))
-                }
+                Op::Mode(k) => f64::from(mode.bit(k)),
                 Op::Unary(f, a) => eval1(f, slots[a as usize]),
                 Op::Binary(f, a, b) => eval2(f, slots[a as usize], slots[b as usize]),
                 Op::Select(c, a, b) => {

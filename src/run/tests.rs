@@ -325,7 +325,7 @@ fn the_zeno_error_names_the_likely_cause_from_the_parameters() {
     let flexible = "shelf = flexible(mass = 10 kg, stiffness = 1e6 N/m, damping = 100 N*s/m)";
     // No rest speed: the rebounds never end.
     let m = zeno_message(&model("shelf_mass = 5 kg; restitution = 0.9; rest_speed = 0 m/s", rigid));
-    assert!(m.contains("`b.floor` had 101 impacts"), "{m}");
+    assert!(m.contains("`b.floor` had 101 touchdowns and lift-offs"), "{m}");
     assert!(m.contains("restitution is 0.9") && m.contains("`rest_speed` is 0"), "{m}");
     assert!(m.contains("5 kg under 2 kg"), "{m}");
     // A rest speed that the rebounds stay above.

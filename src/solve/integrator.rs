@@ -124,12 +124,19 @@ fn evaluate_guards<S: HybridSystem>(
     if all_finite(out) {
         return Ok(());
     }
-    Err(SolveError::NonFiniteGuard {
+    Err(non_finite_guard(t, y, mode, out))
+}
+
+/// The error of a guard that is not finite (cold: kept out of the inlined check).
+#[cold]
+#[inline(never)]
+fn non_finite_guard(t: f64, y: &[f64], mode: &Mode, g: &[f64]) -> SolveError {
+    SolveError::NonFiniteGuard {
         time: t,
         mode: mode.clone(),
-        guard_index: first_non_finite(out).unwrap_or(0),
+        guard_index: first_non_finite(g).unwrap_or(0),
         state: y.to_vec(),
-    })
+    }
 }
 
 /// The `θ` of a crossing that comes and goes inside `(lo, hi)`: an armed guard whose rate

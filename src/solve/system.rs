@@ -13,66 +13,77 @@
 /// contact in `stow`: bit `i` set, contact `i` is in contact). The integrator never
 /// interprets the bits; it passes the mode to the system and stores what resets return.
 ///
-/// Up to 64 bits live inline, so a mode is copied without allocating; a wider mode shares
-/// its words (a reset that changes one builds a new set, which happens only at events).
-#[derive(Clone)]
+/// The first 64 bits are a plain word, so a mode of up to 64 bits is copied and read as
+/// cheaply as an integer; the words beyond are shared (a reset that changes one builds a new
+/// set, which happens only at events).
+#[derive(Clone, Default)]
 pub struct Mode {
-    words: Words,
-}
-
-#[derive(Clone)]
-enum Words {
-    Inline(u64),
-    Wide(std::sync::Arc<[u64]>),
+    /// Bits 0 to 63.
+    first: u64,
+    /// Bits 64 and up, 64 to a word (`None`: all clear).
+    rest: Option<std::sync::Arc<[u64]>>,
 }
 
 impl Mode {
     /// The mode of `bits` bits, all clear.
     pub fn empty(bits: usize) -> Mode {
-        let words =
-            if bits <= 64 { Words::Inline(0) } else { Words::Wide(vec![0; bits.div_ceil(64)].into()) };
-        Mode { words }
+        let rest = (bits > 64).then(|| vec![0; bits.div_ceil(64) - 1].into());
+        Mode { first: 0, rest }
     }
 
     /// The mode whose first 64 bits are `bits` (a system of at most 64 bits).
     pub const fn from_bits(bits: u64) -> Mode {
-        Mode { words: Words::Inline(bits) }
+        Mode { first: bits, rest: None }
     }
 
     /// Whether bit `i` is set (a bit beyond the mode's width is clear).
     #[inline]
     pub fn bit(&self, i: u32) -> bool {
-        let word = self.words().get(i as usize / 64).copied().unwrap_or(0);
-        (word >> (i % 64)) & 1 == 1
+        (self.word(i as usize / 64) >> (i % 64)) & 1 == 1
+    }
+
+    /// Word `index` of the bits: bits `64 index` to `64 index + 63` (0 beyond the width).
+    #[inline]
+    pub fn word(&self, index: usize) -> u64 {
+        match index {
+            0 => self.first,
+            _ => self.rest_words().get(index - 1).copied().unwrap_or(0),
+        }
+    }
+
+    /// Bits 0 to 63, as one word.
+    #[inline]
+    pub fn first_word(&self) -> u64 {
+        self.first
+    }
+
+    /// The words after the first: bit `k ≥ 64` is in word `k / 64 − 1` of these.
+    #[inline]
+    pub fn rest_words(&self) -> &[u64] {
+        self.rest.as_deref().unwrap_or(&[])
     }
 
     /// Sets bit `i` to `on`; the mode widens if `i` is beyond it.
     pub fn set(&mut self, i: u32, on: bool) {
         let (index, mask) = (i as usize / 64, 1u64 << (i % 64));
-        match &mut self.words {
-            Words::Inline(word) if index == 0 => {
-                if on {
-                    *word |= mask
-                } else {
-                    *word &= !mask
-                }
+        if index == 0 {
+            if on {
+                self.first |= mask
+            } else {
+                self.first &= !mask
             }
-            words => {
-                let mut all = match words {
-                    Words::Inline(word) => vec![*word],
-                    Words::Wide(shared) => shared.to_vec(),
-                };
-                if all.len() <= index {
-                    all.resize(index + 1, 0);
-                }
-                if on {
-                    all[index] |= mask
-                } else {
-                    all[index] &= !mask
-                }
-                *words = Words::Wide(all.into());
-            }
+            return;
         }
+        let mut rest = self.rest_words().to_vec();
+        if rest.len() < index {
+            rest.resize(index, 0);
+        }
+        if on {
+            rest[index - 1] |= mask
+        } else {
+            rest[index - 1] &= !mask
+        }
+        self.rest = Some(rest.into());
     }
 
     /// The mode with bit `i` set to `on`.
@@ -82,59 +93,38 @@ impl Mode {
         mode
     }
 
-    /// The bits, 64 to a word, bit `i` in word `i / 64` at position `i % 64`.
-    #[inline]
-    pub fn words(&self) -> &[u64] {
-        match &self.words {
-            Words::Inline(word) => std::slice::from_ref(word),
-            Words::Wide(words) => words,
-        }
-    }
-
     /// Whether no bit is set.
     pub fn is_empty(&self) -> bool {
-        self.words().iter().all(|&w| w == 0)
+        self.first == 0 && self.rest_words().iter().all(|&w| w == 0)
     }
-}
 
-impl Mode {
-    /// The words without the clear ones at the top: two modes with the same bits set are
-    /// equal whatever their width.
-    fn significant(&self) -> &[u64] {
-        let words = self.words();
-        &words[..words.iter().rposition(|&w| w != 0).map_or(0, |top| top + 1)]
+    /// The words after the first without the clear ones at the top: two modes with the same
+    /// bits set are equal whatever their width.
+    fn significant_rest(&self) -> &[u64] {
+        let rest = self.rest_words();
+        &rest[..rest.iter().rposition(|&w| w != 0).map_or(0, |top| top + 1)]
     }
 }
 
 impl PartialEq for Mode {
     fn eq(&self, other: &Mode) -> bool {
-        self.significant() == other.significant()
+        self.first == other.first && self.significant_rest() == other.significant_rest()
     }
 }
 
 impl Eq for Mode {}
 
+impl std::hash::Hash for Mode {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.first.hash(state);
+        self.significant_rest().hash(state);
+    }
+}
+
 /// A mode equals a number when its bits are the number's.
 impl PartialEq<u64> for Mode {
     fn eq(&self, bits: &u64) -> bool {
-        match self.significant() {
-            [] => *bits == 0,
-            [word] => word == bits,
-            _ => false,
-        }
-    }
-}
-
-impl std::hash::Hash for Mode {
-    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
-        self.significant().hash(state);
-    }
-}
-
-impl Default for Mode {
-    /// No bit set.
-    fn default() -> Mode {
-        Mode::from_bits(0)
+        self.first == *bits && self.significant_rest().is_empty()
     }
 }
 
@@ -147,16 +137,20 @@ impl From<u64> for Mode {
 /// `0x1`: the bits as one hexadecimal number, the highest word first.
 impl std::fmt::LowerHex for Mode {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let words = self.words();
-        let top = words.iter().rposition(|&w| w != 0).unwrap_or(0);
         if f.alternate() {
             f.write_str("0x")?;
         }
-        write!(f, "{:x}", words[top])?;
-        for word in words[..top].iter().rev() {
-            write!(f, "{word:016x}")?;
+        let rest = self.significant_rest();
+        match rest.split_last() {
+            None => write!(f, "{:x}", self.first),
+            Some((top, below)) => {
+                write!(f, "{top:x}")?;
+                for word in below.iter().rev() {
+                    write!(f, "{word:016x}")?;
+                }
+                write!(f, "{:016x}", self.first)
+            }
         }
-        Ok(())
     }
 }
 

@@ -6,5 +6,6 @@
 pub mod ast;
 mod parser;
 
+#[cfg(test)]
 pub(crate) use parser::ELEMENT_KEYWORDS;
 pub use parser::{MAX_DEPTH, MAX_FILE_BYTES, UNIT_NAMES, parse_file, parse_value};
