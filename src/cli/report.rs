@@ -1,7 +1,7 @@
 //! `stow report FILE -o report.html`: run a scenario (and its fatigue blocks) and write one
 //! self-contained HTML page about it, atomically.
 //!
-//! This file gathers the values: the scenario as checked (mounts, cargos, parameters), the
+//! This file gathers the values: the scenario as lowered (mounts, cargos, parameters), the
 //! g-load at each mount from the loaded motions, the run's outputs and events, the fatigue
 //! results, the figures (rendered by the same builders as `stow plot`). `crate::report`
 //! turns them into HTML.
@@ -10,20 +10,19 @@ use std::path::Path;
 
 use super::atomic::{OutputPath, write_file};
 use super::fatigue::evaluate_fatigue;
-use super::fs::FsLoader;
 use super::plot::{damage_figure, time_history};
-use super::run::{BackendChoice, RunArgs, execute, overrides, prepare};
+use super::run::{BackendChoice, RunArgs, execute, prepare};
 use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
-use crate::diag::SourceMap;
 use crate::diag::number as fmt_num;
+use crate::ir::System;
+use crate::ir::system::CargoStart;
 use crate::motion::{Motion, mount};
 use crate::plot::{MaterialFigure, render_svg};
 use crate::report::{FatigueRow, MountRow, ParamRow, Report, ReportFigure, SignalRow, render_html};
 use crate::run::fatigue::BlockResult;
 use crate::run::{RunRecord, summarize};
-use crate::sema::scenario::{MotionSpec, Scenario, Shelf, Start};
+use crate::sema::scenario::MotionSpec;
 use crate::sema::units::STANDARD_GRAVITY;
-use crate::sema::{self, Checked, Purpose};
 
 /// Half the width of the report's close-up of a long run, s.
 const ZOOM_HALF_WIDTH_S: f64 = 2.5;
@@ -45,10 +44,6 @@ pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> u8 {
             return EXIT_USAGE;
         }
     };
-    let Some(scenario) = checked_scenario(cx, args) else {
-        eprintln!("error: `{}` could not be checked a second time", args.file.display());
-        return EXIT_MODEL_ERROR;
-    };
     let lowered = &prepared.inner.lowered;
     let system = &lowered.system;
     let params = system.default_params();
@@ -67,8 +62,8 @@ pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> u8 {
         command: command_line(args, output),
         ..Report::default()
     };
-    describe_scenario(&mut page, &scenario, system);
-    page.inputs = mount_gloads(&scenario, &prepared.inner.motions, &record.times);
+    describe_scenario(&mut page, system);
+    page.inputs = mount_gloads(system, &prepared.inner.motions, &record.times);
     page.outputs = record
         .names
         .iter()
@@ -93,17 +88,6 @@ pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> u8 {
         eprintln!("wrote {}", output.display());
     }
     0
-}
-
-/// The scenario as checked, for what lowering leaves out (mount poses, cargo starts).
-fn checked_scenario(cx: &Context, args: &RunArgs) -> Option<Scenario> {
-    let overrides = overrides(&args.set).ok()?;
-    let mut loader = FsLoader::new(cx.stdlib.clone());
-    let mut sources = SourceMap::new();
-    match sema::check(&args.file, &mut loader, &mut sources, Purpose::Check, &overrides).0 {
-        Some(Checked::Scenario(s)) => Some(*s),
-        _ => None,
-    }
 }
 
 /// A word that needs no quoting in a POSIX shell stays as it is; any other is single-quoted.
@@ -139,13 +123,13 @@ fn command_line(args: &RunArgs, output: &Path) -> String {
     words.join(" ")
 }
 
-fn eval(scenario: &Scenario, e: crate::expr::ExprId) -> f64 {
-    let values: Vec<f64> = scenario.params.iter().map(|p| p.value).collect();
-    scenario.pool.eval_params(e, &values).unwrap_or(f64::NAN)
+/// A number of the system at its compiled parameter values.
+fn eval(system: &System, e: crate::expr::ExprId) -> f64 {
+    system.pool.eval_params(e, &system.default_params()).unwrap_or(f64::NAN)
 }
 
-fn describe_scenario(page: &mut Report, scenario: &Scenario, system: &crate::ir::System) {
-    page.vehicles = scenario
+fn describe_scenario(page: &mut Report, system: &System) {
+    page.vehicles = system
         .vehicles
         .iter()
         .map(|v| {
@@ -163,35 +147,35 @@ fn describe_scenario(page: &mut Report, scenario: &Scenario, system: &crate::ir:
             (v.name.clone(), motion)
         })
         .collect();
-    page.mounts = scenario
+    page.mounts = system
         .mounts
         .iter()
         .map(|m| {
-            let at = m.at.map(|e| eval(scenario, e));
-            let normal = mount::normalise(m.normal.map(|e| eval(scenario, e))).unwrap_or([f64::NAN; 3]);
-            let shelf = match &m.shelf {
-                Shelf::Rigid => "rigid".to_string(),
-                Shelf::Flexible { mass, stiffness, damping, .. } => format!(
+            let at = m.at.map(|e| eval(system, e));
+            let normal = mount::normalise(m.normal.map(|e| eval(system, e))).unwrap_or([f64::NAN; 3]);
+            let shelf = match m.flexible_shelf {
+                None => "rigid".to_string(),
+                Some([mass, stiffness, damping]) => format!(
                     "flexible: {} kg, {} N/m, {} N·s/m",
-                    fmt_num(eval(scenario, *mass)),
-                    fmt_num(eval(scenario, *stiffness)),
-                    fmt_num(eval(scenario, *damping))
+                    fmt_num(eval(system, mass)),
+                    fmt_num(eval(system, stiffness)),
+                    fmt_num(eval(system, damping))
                 ),
             };
-            let vehicle = scenario.vehicles.get(m.vehicle).map_or(String::new(), |v| v.name.clone());
+            let vehicle = system.vehicles.get(m.vehicle).map_or(String::new(), |v| v.name.clone());
             MountRow { name: m.name.clone(), vehicle, at, normal, shelf }
         })
         .collect();
-    page.cargos = scenario
+    page.cargos = system
         .cargos
         .iter()
         .map(|c| {
-            let start = match &c.start {
-                Start::Drop(h) => format!("dropped from {} m", fmt_num(eval(scenario, *h))),
-                Start::Settled => "settled (static equilibrium)".to_string(),
-                Start::Explicit { .. } => "explicit heights and velocities".to_string(),
+            let start = match c.start {
+                CargoStart::Drop(h) => format!("dropped from {} m", fmt_num(eval(system, h))),
+                CargoStart::Settled => "settled (static equilibrium)".to_string(),
+                CargoStart::Explicit => "explicit heights and velocities".to_string(),
             };
-            let mount = scenario.mounts.get(c.mount).map_or(String::new(), |m| format!(" in {}", m.name));
+            let mount = system.mounts.get(c.mount).map_or(String::new(), |m| format!(" in {}", m.name));
             (c.name.clone(), format!("{}{mount}", c.model), start)
         })
         .collect();
@@ -225,14 +209,14 @@ fn summary_row(name: &str, unit: &str, s: &crate::run::OutputSummary) -> SignalR
 }
 
 /// The g-load `s / g_n` at each mount at the sample times (docs/physics.md §1).
-fn mount_gloads(scenario: &Scenario, motions: &[Motion], times: &[f64]) -> Vec<SignalRow> {
-    scenario
+fn mount_gloads(system: &System, motions: &[Motion], times: &[f64]) -> Vec<SignalRow> {
+    system
         .mounts
         .iter()
         .filter_map(|m| {
             let motion = motions.get(m.vehicle)?;
-            let at = m.at.map(|e| eval(scenario, e));
-            let normal = mount::normalise(m.normal.map(|e| eval(scenario, e))).ok()?;
+            let at = m.at.map(|e| eval(system, e));
+            let normal = mount::normalise(m.normal.map(|e| eval(system, e))).ok()?;
             let mut cursor = 0;
             let gload: Vec<f64> = times
                 .iter()

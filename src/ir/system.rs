@@ -66,6 +66,10 @@ pub struct System {
     pub curved_outputs: Vec<bool>,
     /// How each cargo starts.
     pub starts: Vec<StartBlock>,
+    /// The mounts, as a report shows them (their frames are in the equations).
+    pub mounts: Vec<MountInfo>,
+    /// The cargos, as a report shows them.
+    pub cargos: Vec<CargoInfo>,
     /// The integrator settings.
     pub simulate: Simulate,
     /// The physical constraints every parameter vector must meet (checked for the compiled
@@ -108,6 +112,45 @@ impl std::fmt::Display for StructuralChange {
 }
 
 impl std::error::Error for StructuralChange {}
+
+/// A mount as a report shows it; numbers over the parameters.
+#[derive(Debug, Clone)]
+pub struct MountInfo {
+    /// Its name.
+    pub name: String,
+    /// The index of its vehicle.
+    pub vehicle: usize,
+    /// The shelf point in hull axes, m.
+    pub at: [ExprId; 3],
+    /// The unit shelf normal in hull axes.
+    pub normal: [ExprId; 3],
+    /// A flexible shelf's mass, stiffness and damping; `None` for a rigid one.
+    pub flexible_shelf: Option<[ExprId; 3]>,
+}
+
+/// A cargo as a report shows it.
+#[derive(Debug, Clone)]
+pub struct CargoInfo {
+    /// Its name.
+    pub name: String,
+    /// The model it instantiates.
+    pub model: String,
+    /// The index of its mount.
+    pub mount: usize,
+    /// How it starts.
+    pub start: CargoStart,
+}
+
+/// How a cargo starts, as a report says it.
+#[derive(Debug, Clone, Copy)]
+pub enum CargoStart {
+    /// Dropped from this height, m.
+    Drop(ExprId),
+    /// In static equilibrium.
+    Settled,
+    /// At heights and velocities given per particle.
+    Explicit,
+}
 
 /// One state variable.
 #[derive(Debug, Clone)]

@@ -29,7 +29,7 @@ use std::collections::HashMap;
 use super::system::*;
 use crate::expr::{ExprId, ExprPool, Node};
 use crate::sema::Scenario;
-use crate::sema::scenario::{FatigueBlock, Shelf, Signal};
+use crate::sema::scenario::{FatigueBlock, Shelf, Signal, Start};
 use crate::sema::units::{Dim, STANDARD_GRAVITY};
 use contact::{ContactSignals, Struck};
 use cx::LowerCx;
@@ -213,6 +213,32 @@ pub fn lower(scenario: Scenario) -> Lowered {
     let mut degree = super::switches::Degree::default();
     let curved_outputs = output_exprs.iter().map(|&e| degree.curved(&pool, e)).collect();
 
+    let mount_infos = mounts
+        .iter()
+        .map(|m| MountInfo {
+            name: m.name.clone(),
+            vehicle: m.vehicle,
+            at: m.at,
+            normal: m.normal,
+            flexible_shelf: match m.shelf {
+                Shelf::Rigid => None,
+                Shelf::Flexible { mass, stiffness, damping, .. } => Some([mass, stiffness, damping]),
+            },
+        })
+        .collect();
+    let cargo_infos = cargos
+        .iter()
+        .map(|c| CargoInfo {
+            name: c.name.clone(),
+            model: c.model.clone(),
+            mount: c.mount,
+            start: match c.start {
+                Start::Drop(h) => CargoStart::Drop(h),
+                Start::Settled => CargoStart::Settled,
+                Start::Explicit { .. } => CargoStart::Explicit,
+            },
+        })
+        .collect();
     let vehicles =
         vehicles.into_iter().map(|v| VehicleInfo { name: v.name, motion: v.motion, span: v.span }).collect();
     let system = System {
@@ -232,6 +258,8 @@ pub fn lower(scenario: Scenario) -> Lowered {
         switch_rates,
         curved_outputs,
         starts,
+        mounts: mount_infos,
+        cargos: cargo_infos,
         simulate,
         constraints,
     };
