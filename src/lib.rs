@@ -63,5 +63,7 @@ pub mod report;
 pub mod run;
 pub mod sema;
 pub mod solve;
+pub mod spec;
 pub mod study;
 pub mod syntax;
+pub mod units;

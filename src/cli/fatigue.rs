@@ -300,7 +300,7 @@ pub fn material(
             return EXIT_MODEL_ERROR;
         }
     };
-    let swt_value = match swt.map(|s| crate::sema::constant(s, crate::sema::units::Dim::STRESS)).transpose() {
+    let swt_value = match swt.map(|s| crate::sema::constant(s, crate::units::Dim::STRESS)).transpose() {
         Ok(v) => v,
         Err(e) => {
             eprintln!("error: `--swt`: {e} (give σmax·εa as a stress, e.g. `2.5 MPa`)");

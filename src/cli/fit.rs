@@ -20,13 +20,13 @@ use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
 use crate::codegen::Jit;
 use crate::ir::{Backend, Interpreter};
 use crate::run::RunOptions;
-use crate::sema::units::Dim;
 use crate::solve::Workspace;
 use crate::study::fit::{self, Bounds, FitOptions, FitParameter, FitResult, Objective};
 use crate::study::scenario::{Scenario, parameters, signal};
 use crate::study::signal::{Reference, Series};
 use crate::study::spec::{self, Target};
 use crate::study::{reference, spec::SpecError};
+use crate::units::Dim;
 
 /// What `--objective` takes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]

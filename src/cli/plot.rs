@@ -241,7 +241,7 @@ fn chosen_outputs(system: &System, asked: &[String]) -> Result<(Vec<String>, boo
 
 fn parse_time(flag: &str, text: &Option<String>) -> Result<Option<f64>, u8> {
     let Some(text) = text else { return Ok(None) };
-    match crate::sema::constant(text, crate::sema::units::Dim::TIME) {
+    match crate::sema::constant(text, crate::units::Dim::TIME) {
         Ok(t) => Ok(Some(t)),
         Err(m) => {
             eprintln!("error: `{flag} {text}`: {m}");

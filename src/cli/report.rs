@@ -21,8 +21,8 @@ use crate::plot::{MaterialFigure, render_svg};
 use crate::report::{FatigueRow, MountRow, ParamRow, Report, ReportFigure, SignalRow, render_html};
 use crate::run::fatigue::BlockResult;
 use crate::run::{RunRecord, summarize};
-use crate::sema::scenario::MotionSpec;
-use crate::sema::units::STANDARD_GRAVITY;
+use crate::spec::MotionSpec;
+use crate::units::STANDARD_GRAVITY;
 
 /// Half the width of the report's close-up of a long run, s.
 const ZOOM_HALF_WIDTH_S: f64 = 2.5;

@@ -108,7 +108,7 @@ pub fn prepare(cx: &Context, args: &RunArgs) -> Result<Prepared, u8> {
 /// Parses `--until`.
 pub fn until(args: &RunArgs) -> Result<Option<f64>, u8> {
     let Some(text) = &args.until else { return Ok(None) };
-    match crate::sema::constant(text, crate::sema::units::Dim::TIME) {
+    match crate::sema::constant(text, crate::units::Dim::TIME) {
         Ok(t) if t > 0.0 => Ok(Some(t)),
         Ok(t) => {
             eprintln!("error: `--until {text}` must be after 0 s, not {t} s");

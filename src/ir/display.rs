@@ -111,8 +111,8 @@ pub fn listing(system: &System) -> String {
     }
     let s = &system.simulate;
     let until = match s.until {
-        crate::sema::scenario::Until::Time(t) => format!("{} s", fmt_num(t)),
-        crate::sema::scenario::Until::End => "end of the motion".into(),
+        crate::spec::Until::Time(t) => format!("{} s", fmt_num(t)),
+        crate::spec::Until::End => "end of the motion".into(),
     };
     let _ = writeln!(
         body,

@@ -55,7 +55,7 @@ impl fmt::Display for StartError {
             StartError::NoWeight { mount, specific_force } => write!(
                 f,
                 "the cargo on `{mount}` cannot settle: its g-load at t = 0 is {} (a normal specific force of {} m/s²), so nothing presses it onto the shelf; `settled` needs a g-load above 0 at the start",
-                crate::diag::approx(specific_force / crate::sema::units::STANDARD_GRAVITY),
+                crate::diag::approx(specific_force / crate::units::STANDARD_GRAVITY),
                 crate::diag::approx(*specific_force)
             ),
         }

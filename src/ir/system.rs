@@ -15,9 +15,9 @@
 use crate::diag::{Problem, Span};
 use crate::expr::{ExprId, ExprPool};
 use crate::ir::switches::Switch;
-use crate::sema::scenario::{Constraint, MotionSpec, ParamDef, Simulate};
-use crate::sema::units::Dim;
 use crate::solve::Mode;
+use crate::spec::{Constraint, MotionSpec, ParamDef, Simulate};
+use crate::units::Dim;
 
 /// The nine input channels of a vehicle, in order: specific force, angular velocity and
 /// angular acceleration of the hull at its centre of mass, in hull axes.

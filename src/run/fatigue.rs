@@ -14,7 +14,7 @@ use crate::fatigue::{
 };
 use crate::ir::Lowered;
 use crate::run::RunRecord;
-use crate::sema::scenario::{self, FatigueBlock, MaterialDef, MeanStress, Method};
+use crate::spec::{self, FatigueBlock, MaterialDef, MeanStress, Method};
 
 /// One case's result at the critical location.
 #[derive(Debug, Clone, PartialEq)]
@@ -154,8 +154,8 @@ pub fn damage_model(
         }
     };
     let miner = match block.miner {
-        scenario::Miner::Elementary => Miner::Elementary,
-        scenario::Miner::Original => Miner::Original,
+        spec::Miner::Elementary => Miner::Elementary,
+        spec::Miner::Original => Miner::Original,
     };
     fatigue::DamageModel::new(&method, &material, miner).map_err(|e| fail(e.to_string()))
 }
@@ -181,9 +181,9 @@ fn evaluate_block(
     record: &RunRecord,
 ) -> Result<BlockResult, FatigueEvalError> {
     let residue = match block.residue {
-        scenario::ResidueRule::Repeat => fatigue::Residue::Repeat,
-        scenario::ResidueRule::Half => fatigue::Residue::Half,
-        scenario::ResidueRule::Discard => fatigue::Residue::Discard,
+        spec::ResidueRule::Repeat => fatigue::Residue::Repeat,
+        spec::ResidueRule::Half => fatigue::Residue::Half,
+        spec::ResidueRule::Discard => fatigue::Residue::Discard,
     };
     let rainflow = RainflowOptions { residue, ..RainflowOptions::default() };
     // damage[case][location], per duty cycle.

@@ -33,8 +33,8 @@ use crate::diag::Span;
 use crate::ir::system::{Crossing, Guard, ImpactCause};
 use crate::ir::{Backend, System, start};
 use crate::motion::Motion;
-use crate::sema::scenario::Until;
 use crate::solve::{self, Direction, Grid, HybridSystem, Mode, Options, Problem, SolveError, Workspace};
+use crate::spec::Until;
 use recorder::{Recorder, leaf_value};
 
 /// A run's progress is reported every this many output samples (never per step or per
@@ -170,9 +170,9 @@ fn weight_source(system: &System, motions: &[Motion]) -> String {
     for (vehicle, motion) in system.vehicles.iter().zip(motions) {
         let f = motion.at(0.0, &mut 0);
         let origin = match &vehicle.motion {
-            crate::sema::scenario::MotionSpec::Table(t) => format!("the first row of `{}`", t.written),
-            crate::sema::scenario::MotionSpec::Course(_) => "the course's first sample".to_string(),
-            crate::sema::scenario::MotionSpec::Stationary { .. } => "`stationary`".to_string(),
+            crate::spec::MotionSpec::Table(t) => format!("the first row of `{}`", t.written),
+            crate::spec::MotionSpec::Course(_) => "the course's first sample".to_string(),
+            crate::spec::MotionSpec::Stationary { .. } => "`stationary`".to_string(),
         };
         parts.push(format!(
             "`{}` starts with f = ({}, {}, {}) m/s² from {origin}",

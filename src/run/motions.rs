@@ -10,7 +10,7 @@ use crate::motion::{
     ReadOptions, RoadClass, SpikeWarning,
 };
 use crate::sema::Loader;
-use crate::sema::scenario::{CourseSpec, MotionSpec, TableFormat, TableSpec};
+use crate::spec::{CourseSpec, MotionSpec, TableFormat, TableSpec};
 
 /// A motion that could not be made.
 #[derive(Debug, Clone, PartialEq)]

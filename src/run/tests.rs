@@ -18,7 +18,7 @@ enum Which {
 const BACKENDS: [Which; 2] = [Which::Interpreter, Which::Jit];
 
 fn motions(lowered: &Lowered) -> Vec<Motion> {
-    use crate::sema::scenario::MotionSpec;
+    use crate::spec::MotionSpec;
     lowered
         .system
         .vehicles

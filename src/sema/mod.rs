@@ -17,7 +17,7 @@ pub mod loader;
 mod model;
 pub mod registry;
 pub mod scenario;
-pub mod units;
+pub use crate::units;
 mod unused;
 mod value;
 

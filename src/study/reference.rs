@@ -14,7 +14,7 @@ use std::fmt;
 
 use super::signal::Series;
 use crate::data::csv::{CsvError, CsvProblem, Table, factor_to};
-use crate::sema::units::Dim;
+use crate::units::Dim;
 
 /// A reference signal as read.
 #[derive(Debug, Clone, PartialEq)]

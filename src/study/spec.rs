@@ -16,8 +16,8 @@ use super::fit::{Bounds, FitParameter};
 use super::sample::Distribution;
 use crate::expr::Node;
 use crate::ir::System;
-use crate::sema::scenario::Rule;
-use crate::sema::units::Dim;
+use crate::spec::Rule;
+use crate::units::Dim;
 
 /// A runtime parameter named on the command line.
 #[derive(Debug, Clone, PartialEq)]

@@ -214,7 +214,7 @@ impl Columns {
                 .fatigue
                 .iter()
                 .flat_map(|b| {
-                    let miner = !matches!(b.method, crate::sema::scenario::Method::PseudoDamage { .. });
+                    let miner = !matches!(b.method, crate::spec::Method::PseudoDamage { .. });
                     b.cases.iter().map(move |c| (format!("{}.{}", b.name, c.name), miner))
                 })
                 .collect(),
@@ -416,7 +416,7 @@ impl<B: Backend> WorkerState<B> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sema::units::Dim;
+    use crate::units::Dim;
 
     fn target(name: &str, index: usize) -> Target {
         Target { name: name.into(), index, dim: Dim::NONE, value: 0.0 }

@@ -30,7 +30,7 @@ pub use error::{ColumnAt, CsvError, CsvProblem, Located};
 pub use lines::{LineCounter, count_newlines, line_of_offset, line_of_record};
 pub use reader::{Row, Table, header_fields, is_all_numbers, parse_number};
 
-use crate::sema::units::{self, Dim};
+use crate::units::{self, Dim};
 
 /// A column header, split into its name and unit.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -30,7 +30,7 @@ use super::system::*;
 use crate::expr::{ExprId, ExprPool, Node};
 use crate::sema::Scenario;
 use crate::sema::scenario::{FatigueBlock, Shelf, Signal, Start};
-use crate::sema::units::{Dim, STANDARD_GRAVITY};
+use crate::units::{Dim, STANDARD_GRAVITY};
 use contact::{ContactSignals, Struck};
 use cx::LowerCx;
 use link::LinkKind;

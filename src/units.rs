@@ -249,7 +249,7 @@ mod tests {
 
     #[test]
     fn grammar_and_table_list_the_same_units() {
-        let grammar = include_str!("../../grammar/stow.pest");
+        let grammar = include_str!("../grammar/stow.pest");
         let rule = grammar.split("unit_name = @{").nth(1).and_then(|r| r.split('}').next()).unwrap();
         let mut in_grammar: Vec<&str> = rule.split('"').skip(1).step_by(2).collect();
         let mut in_table: Vec<&str> = UNITS.iter().map(|u| u.name).collect();
