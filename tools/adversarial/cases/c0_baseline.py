@@ -477,10 +477,14 @@ add(dict(id="base.free_fall_no_contact", cat="0", expect="runs",
          cmd=["stow", "run", "m.stow", "--json"],
          checks=[json_close("outputs.q.max", 9 / (2 * 9.81), rel=1e-6), json_close("outputs.q.min", 3 - 0.5 * 9.81, rel=1e-6)],
          why="thrown up at 3 m/s: apex v^2/2g, q(1 s) = 3 - g/2"))
-add(dict(id="base.contacts_limit_65", cat="0", expect="refused",
+# More contacts than one 64-bit word of mode bits: the mode is as wide as the scenario needs.
+add(dict(id="base.contacts_130_settled", cat="0", expect="runs",
          files={"m.stow": "model w() {\n    particle p { mass = 1 kg }\n    contact f: p on shelf { stiffness = 1 MN/m }\n}\nvehicle g { motion = stationary }\nmount b on g { at = (0, 0, 0) m }\n"
-                + "".join(f"cargo c{i} = w() in b\n" for i in range(65)) + "simulate { until = 0.1 s }\n"},
-         cmd=["stow", "run", "m.stow"], checks=[stderr_has(r"E0413|64", "the 64-contact limit")]))
+                + "".join(f"cargo c{i} = w() in b {{ start = settled }}\n" for i in range(130))
+                + "output first = c0.f.force\noutput last = c129.f.force\nsimulate { until = 0.1 s }\n"},
+         cmd=["stow", "run", "m.stow", "--json"],
+         checks=[json_close("outputs.first.mean", 9.80665, rel=1e-9), json_close("outputs.last.mean", 9.80665, rel=1e-9)],
+         why="130 settled particles, each on its own contact: every contact (bit 129 too) carries m g"))
 
 
 # --- The JIT and the interpreter agree to the bit (ARCHITECTURE.md), on odd expressions too. ---
