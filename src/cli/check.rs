@@ -4,24 +4,26 @@ use std::path::{Path, PathBuf};
 
 use super::fs::FsLoader;
 use super::render::{escape_control, print_diagnostics, print_stdout};
-use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
+use super::{Context, Error};
 use crate::diag::{Diagnostics, Severity, SourceMap};
 use crate::sema::{self, Checked, Purpose};
 use crate::syntax;
 
 /// `stow check FILE...`: exit 0 when every file is clean, 1 when any has errors. With
 /// `json`, the results go to stdout as one JSON document instead of text on stderr.
-pub fn check(cx: &Context, files: &[PathBuf], json: bool) -> u8 {
-    let mut status = 0;
+pub fn check(cx: &Context, files: &[PathBuf], json: bool) -> Result<(), Error> {
+    let mut unreadable = false;
+    let mut failed = false;
     let mut reports = Vec::new();
     for file in files {
-        if let Err(message) = readable(file) {
-            eprintln!("error: {message}");
-            status = status.max(EXIT_USAGE);
+        if let Err(error) = readable(file) {
+            // The other files are checked all the same.
+            error.print();
+            unreadable = true;
             if json {
                 reports.push(serde_json::json!({
                     "file": file.display().to_string(), "ok": false, "errors": 0, "warnings": 0,
-                    "diagnostics": [], "message": message,
+                    "diagnostics": [], "message": error.to_string(),
                 }));
             }
             continue;
@@ -32,9 +34,7 @@ pub fn check(cx: &Context, files: &[PathBuf], json: bool) -> u8 {
         let diags = diags.into_vec();
         let errors = diags.iter().filter(|d| d.severity() == Severity::Error).count();
         let warnings = diags.len() - errors;
-        if checked.is_none() {
-            status = status.max(EXIT_MODEL_ERROR);
-        }
+        failed |= checked.is_none();
         if json {
             reports.push(file_json(file, &sources, &diags, checked.as_ref(), errors, warnings));
             continue;
@@ -68,7 +68,13 @@ pub fn check(cx: &Context, files: &[PathBuf], json: bool) -> u8 {
         let doc = serde_json::json!({ "files": reports });
         print_stdout(&(serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"));
     }
-    status
+    if unreadable {
+        Err(Error::CommandLine)
+    } else if failed {
+        Err(Error::Model)
+    } else {
+        Ok(())
+    }
 }
 
 /// One checked file as JSON: `{"file", "ok", "errors", "warnings", "diagnostics": [...]}`.
@@ -110,25 +116,16 @@ fn file_json(
 }
 
 /// `stow emit --ast|--ir|--clif FILE`.
-pub fn emit(cx: &Context, file: &Path, ast: bool, ir: bool, clif: bool) -> u8 {
-    if let Err(message) = readable(file) {
-        eprintln!("error: {message}");
-        return EXIT_USAGE;
-    }
+pub fn emit(cx: &Context, file: &Path, ast: bool, ir: bool, clif: bool) -> Result<(), Error> {
+    readable(file)?;
     if ir || clif {
         return emit_lowered(cx, file, clif);
     }
     if !ast {
-        eprintln!("error: say which stage to emit: --ast, --ir or --clif");
-        return EXIT_USAGE;
+        return Err(Error::NoStage);
     }
-    let bytes = match super::fs::read_file(file, super::fs::MAX_DATA_BYTES) {
-        Ok(b) => b,
-        Err(e) => {
-            eprintln!("error: cannot read `{}`: {e}", file.display());
-            return EXIT_USAGE;
-        }
-    };
+    let bytes = super::fs::read_file(file, super::fs::MAX_DATA_BYTES)
+        .map_err(|e| Error::CannotRead { path: file.to_path_buf(), reason: e.to_string() })?;
     let mut sources = SourceMap::new();
     let mut diags = Diagnostics::new();
     let text = String::from_utf8_lossy(&bytes).into_owned();
@@ -137,29 +134,20 @@ pub fn emit(cx: &Context, file: &Path, ast: bool, ir: bool, clif: bool) -> u8 {
     let diags = diags.into_vec();
     print_diagnostics(cx, &sources, &diags);
     if diags.iter().any(|d| d.severity() == Severity::Error) {
-        return EXIT_MODEL_ERROR;
+        return Err(Error::Model);
     }
-    match serde_json::to_string_pretty(&tree) {
-        Ok(json) => {
-            print_stdout(&format!("{json}\n"));
-            0
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            EXIT_USAGE
-        }
-    }
+    let json = serde_json::to_string_pretty(&tree).map_err(|e| Error::Usage(e.to_string()))?;
+    print_stdout(&format!("{json}\n"));
+    Ok(())
 }
 
 /// Checks that a path names a readable file, for a usage error before any compiling.
-pub fn readable(path: &Path) -> Result<(), String> {
+pub fn readable(path: &Path) -> Result<(), Error> {
     match std::fs::metadata(path) {
         Ok(m) if m.is_file() => Ok(()),
-        Ok(_) => Err(format!("`{}` is not a file", path.display())),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            Err(format!("`{}` does not exist", path.display()))
-        }
-        Err(e) => Err(format!("cannot read `{}`: {e}", path.display())),
+        Ok(_) => Err(Error::NotAFile(path.to_path_buf())),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(Error::Missing(path.to_path_buf())),
+        Err(e) => Err(Error::CannotRead { path: path.to_path_buf(), reason: e.to_string() }),
     }
 }
 
@@ -172,7 +160,7 @@ fn warning_note(n: usize) -> String {
 }
 
 /// `stow emit --ir FILE`, or with `clif`, `stow emit --clif FILE`.
-fn emit_lowered(cx: &Context, file: &Path, clif: bool) -> u8 {
+fn emit_lowered(cx: &Context, file: &Path, clif: bool) -> Result<(), Error> {
     let mut loader = FsLoader::new(cx.stdlib.clone());
     let mut sources = SourceMap::new();
     let (checked, diags) = sema::check(file, &mut loader, &mut sources, Purpose::Check, &[]);
@@ -180,30 +168,21 @@ fn emit_lowered(cx: &Context, file: &Path, clif: bool) -> u8 {
         Some(Checked::Scenario(s)) => Some(crate::ir::lower(*s)),
         Some(Checked::Library) => {
             print_diagnostics(cx, &sources, &diags.into_vec());
-            eprintln!(
-                "error: `{}` is a library (models and materials only): there is no system to emit",
-                file.display()
-            );
-            return EXIT_USAGE;
+            return Err(Error::Library { file: file.to_path_buf(), what: "there is no system to emit" });
         }
         None => None,
     };
     print_diagnostics(cx, &sources, &diags.into_vec());
     match lowered {
-        Some(l) if clif => match crate::codegen::clif_text(&l.system) {
-            Ok(text) => {
-                print!("{text}");
-                0
-            }
-            Err(e) => {
-                eprintln!("error: {e}");
-                EXIT_USAGE
-            }
-        },
+        Some(l) if clif => {
+            let text = crate::codegen::clif_text(&l.system).map_err(|e| Error::Usage(e.to_string()))?;
+            print!("{text}");
+            Ok(())
+        }
         Some(l) => {
             print_stdout(&crate::ir::display::listing(&l.system));
-            0
+            Ok(())
         }
-        None => EXIT_MODEL_ERROR,
+        None => Err(Error::Model),
     }
 }

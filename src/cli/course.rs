@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::EXIT_USAGE;
+use super::Error;
 use super::atomic::{OutputPath, write_file};
 use crate::motion::{self, RoadClass};
 use crate::sema::{self, units::Dim};
@@ -16,18 +16,9 @@ pub fn course(
     rate: Option<&str>,
     out: &Path,
     quiet: bool,
-) -> u8 {
-    let target = match OutputPath::check(out, &[]) {
-        Ok(t) => t,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_USAGE;
-        }
-    };
-    let Some(class) = RoadClass::from_letter(class.to_ascii_uppercase()) else {
-        eprintln!("error: `--class {class}` is not an ISO 8608 road class (A to H)");
-        return EXIT_USAGE;
-    };
+) -> Result<(), Error> {
+    let target = OutputPath::check(out, &[]).map_err(Error::Usage)?;
+    let class = RoadClass::from_letter(class.to_ascii_uppercase()).ok_or(Error::RoadClass(class))?;
     let value = |text: &str, dim: Dim, what: &str| match sema::constant(text, dim) {
         Ok(v) if v > 0.0 => Ok(v),
         Ok(v) => Err(format!("{what} must be positive, not {v}")),
@@ -39,34 +30,17 @@ pub fn course(
         let rate = rate.map(|r| value(r, Dim::FREQUENCY, "the sample rate")).transpose()?;
         Ok((speed, length, rate))
     })();
-    let (speed, length, rate) = match parsed {
-        Ok(v) => v,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_USAGE;
-        }
-    };
+    let (speed, length, rate) = parsed.map_err(Error::Usage)?;
     let mut spec = motion::CourseSpec::new(class, speed, length, seed);
     if let Some(rate) = rate {
         spec.sample_rate = rate;
     }
-    let table = match spec.generate() {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return EXIT_USAGE;
-        }
-    };
+    let table = spec.generate().map_err(|e| Error::Usage(e.to_string()))?;
     let mut bytes = Vec::new();
-    if let Err(e) = motion::write_canonical(&table, &mut bytes) {
-        eprintln!("error: {e}");
-        return EXIT_USAGE;
-    }
-    if let Err(m) = write_file(&target, &bytes) {
-        return super::interrupt::write_failed(&m);
-    }
+    motion::write_canonical(&table, &mut bytes).map_err(|e| Error::Usage(e.to_string()))?;
+    write_file(&target, &bytes).map_err(Error::write_failed)?;
     if quiet {
-        return 0;
+        return Ok(());
     }
     eprintln!(
         "wrote {}: class {} at {speed:.4} m/s over {:.3} m, {} samples ({:.3} s)",
@@ -76,5 +50,5 @@ pub fn course(
         table.len(),
         table.duration()
     );
-    0
+    Ok(())
 }

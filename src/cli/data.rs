@@ -7,7 +7,8 @@ use std::path::Path;
 
 use crate::data::csv::{CsvError, Table};
 
-/// Why a column could not be read, and the exit status that goes with it.
+/// Why a column could not be read; as a command's [`Error`](super::Error), a usage or a data
+/// error.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum ColumnError {
     /// The file cannot be read, or has no such column: the command line is wrong (exit 2).
@@ -21,14 +22,6 @@ impl ColumnError {
     pub fn message(&self) -> &str {
         match self {
             ColumnError::Usage(m) | ColumnError::Data(m) => m,
-        }
-    }
-
-    /// The exit status.
-    pub fn status(&self) -> u8 {
-        match self {
-            ColumnError::Usage(_) => super::EXIT_USAGE,
-            ColumnError::Data(_) => super::EXIT_MODEL_ERROR,
         }
     }
 }

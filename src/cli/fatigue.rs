@@ -5,33 +5,29 @@ use std::fmt::Write as _;
 
 use super::render::{print_diagnostics, print_stdout};
 use super::run::{Prepared, RunArgs, execute, prepare, sig, table};
-use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
+use super::{Context, Error};
 use crate::fatigue::{self, CountingMethod, RainflowOptions, RangeHistogram, Residue, StrainLife};
 use crate::run::RunRecord;
 use crate::run::fatigue::BlockResult;
 
 /// `stow fatigue FILE`: runs the scenario and evaluates every fatigue block.
-pub fn fatigue(cx: &Context, args: &RunArgs, json_out: bool) -> u8 {
-    let (_, results) = match run_fatigue(cx, args) {
-        Ok(r) => r,
-        Err(status) => return status,
-    };
+pub fn fatigue(cx: &Context, args: &RunArgs, json_out: bool) -> Result<(), Error> {
+    let (_, results) = run_fatigue(cx, args)?;
     if json_out {
         print_stdout(&(serde_json::to_string_pretty(&fatigue_json(&results)).unwrap_or_default() + "\n"));
     } else {
         print_stdout(&fatigue_text(&results));
     }
-    0
+    Ok(())
 }
 
 /// Prepares and runs the scenario of `args`, then evaluates its fatigue blocks (for `stow
-/// fatigue` and `stow plot fatigue`). Diagnostics are printed; the error is the exit status.
-pub fn run_fatigue(cx: &Context, args: &RunArgs) -> Result<(Prepared, Vec<BlockResult>), u8> {
+/// fatigue` and `stow plot fatigue`). Diagnostics are printed.
+pub fn run_fatigue(cx: &Context, args: &RunArgs) -> Result<(Prepared, Vec<BlockResult>), Error> {
     let prepared = prepare(cx, args)?;
     let lowered = &prepared.inner.lowered;
     if lowered.fatigue.is_empty() {
-        eprintln!("error: `{}` has no `fatigue` block", args.file.display());
-        return Err(EXIT_USAGE);
+        return Err(Error::NoFatigueBlock(args.file.clone()));
     }
     let params = lowered.system.default_params();
     // Fatigue needs the reversals, not the samples.
@@ -40,17 +36,16 @@ pub fn run_fatigue(cx: &Context, args: &RunArgs) -> Result<(Prepared, Vec<BlockR
     Ok((prepared, results))
 }
 
-/// The fatigue blocks of a run evaluated; a failure is printed as a located diagnostic and
-/// the error is the exit status.
+/// The fatigue blocks of a run evaluated; a failure is printed as a located diagnostic.
 pub fn evaluate_fatigue(
     cx: &Context,
     prepared: &Prepared,
     record: &RunRecord,
     params: &[f64],
-) -> Result<Vec<BlockResult>, u8> {
+) -> Result<Vec<BlockResult>, Error> {
     crate::pipeline::fatigue(&prepared.inner, record, params).map_err(|d| {
         print_diagnostics(cx, &prepared.sources, &[*d]);
-        EXIT_MODEL_ERROR
+        Error::Model
     })
 }
 
@@ -205,44 +200,27 @@ pub fn rainflow_options(method: MethodChoice, residue: ResidueChoice, hysteresis
 pub const MAX_BINS: usize = 10_000;
 
 /// `stow rainflow FILE.csv --column NAME`.
-pub fn rainflow(args: &RainflowArgs) -> u8 {
+pub fn rainflow(args: &RainflowArgs) -> Result<(), Error> {
     if args.bins == 0 || args.bins > MAX_BINS {
-        eprintln!("error: `--bins {}`: the histogram takes 1 to {MAX_BINS} bins", args.bins);
-        return EXIT_USAGE;
+        return Err(Error::RainflowBins(args.bins));
     }
-    if let Err(m) = super::check::readable(&args.file) {
-        eprintln!("error: {m}");
-        return EXIT_USAGE;
-    }
-    let values = match super::data::read_column(&args.file, &args.column) {
-        Ok(v) => v,
-        Err(e) => {
-            eprintln!("error: {}", e.message());
-            return e.status();
-        }
-    };
+    super::check::readable(&args.file)?;
+    let values = super::data::read_column(&args.file, &args.column)?;
     let options = rainflow_options(args.method, args.residue, args.hysteresis);
-    let cycles = match fatigue::rainflow(&values, &options) {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: `{}`, column `{}`: {e}", args.file.display(), args.column);
-            return EXIT_MODEL_ERROR;
-        }
+    let cycles_error = |e: &dyn std::fmt::Display| Error::ColumnCycles {
+        file: args.file.clone(),
+        column: args.column.clone(),
+        reason: e.to_string(),
     };
+    let cycles = fatigue::rainflow(&values, &options).map_err(|e| cycles_error(&e))?;
     let count = fatigue::total_count(&cycles);
-    let pseudo = match fatigue::pseudo_damage(&cycles, 5.0) {
-        Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: `{}`, column `{}`: {e}", args.file.display(), args.column);
-            return EXIT_MODEL_ERROR;
-        }
-    };
+    let pseudo = fatigue::pseudo_damage(&cycles, 5.0).map_err(|e| cycles_error(&e))?;
     if args.json {
         let list: Vec<Json> =
             cycles.iter().map(|c| json!([c.range, c.mean, c.count, c.start_index, c.end_index])).collect();
         let doc = json!({"cycles": list, "total": {"count": count, "pseudo_damage_m5": pseudo}});
         print_stdout(&(serde_json::to_string(&doc).unwrap_or_default() + "\n"));
-        return 0;
+        return Ok(());
     }
     let mut out = String::new();
     let _ = writeln!(
@@ -267,14 +245,11 @@ pub fn rainflow(args: &RainflowArgs) -> u8 {
                 out.push('\n');
                 out.push_str(&table(&rows));
             }
-            Err(e) => {
-                eprintln!("error: {e}");
-                return EXIT_USAGE;
-            }
+            Err(e) => return Err(Error::Usage(e.to_string())),
         }
     }
     print_stdout(&out);
-    0
+    Ok(())
 }
 
 /// `stow material 'steel_uml(uts = 300 MPa)'`.
@@ -284,48 +259,30 @@ pub fn material(
     strain_amplitude: Option<f64>,
     swt: Option<&str>,
     json_out: bool,
-) -> u8 {
+) -> Result<(), Error> {
     let mut loader = super::fs::FsLoader::new(cx.stdlib.clone());
-    let m = match crate::sema::material_constants(text, &mut loader) {
-        Ok(m) => m,
-        Err(rendered) => {
-            eprint!("{rendered}");
-            return EXIT_MODEL_ERROR;
-        }
-    };
-    let curve = match StrainLife::new(&m) {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: `{text}`: {e}");
-            return EXIT_MODEL_ERROR;
-        }
-    };
-    let swt_value = match swt.map(|s| crate::sema::constant(s, crate::units::Dim::STRESS)).transpose() {
-        Ok(v) => v,
-        Err(e) => {
-            eprintln!("error: `--swt`: {e} (give σmax·εa as a stress, e.g. `2.5 MPa`)");
-            return EXIT_USAGE;
-        }
-    };
+    let m = crate::sema::material_constants(text, &mut loader).map_err(|rendered| {
+        // The material's diagnostics, rendered by the checker.
+        eprint!("{rendered}");
+        Error::Model
+    })?;
+    let curve = StrainLife::new(&m)
+        .map_err(|e| Error::MaterialCurve { material: text.to_string(), reason: e.to_string() })?;
+    let swt_value = swt
+        .map(|s| crate::sema::constant(s, crate::units::Dim::STRESS))
+        .transpose()
+        .map_err(Error::SwtNotAStress)?;
     // An amplitude is a size: a negative or NaN one is a mistake, not an infinite life; and it
     // is a fraction, so 1 or more (100 % strain) is a percentage or a microstrain mistyped.
     if let Some(ea) = strain_amplitude
         && !(0.0..1.0).contains(&ea)
     {
-        eprintln!(
-            "error: `--strain-amplitude {}`: a strain amplitude is a fraction from 0 to below 1 (0.002 is 0.2 %, or 2000 µε)",
-            crate::diag::number(ea)
-        );
-        return EXIT_USAGE;
+        return Err(Error::StrainAmplitude(ea));
     }
     if let Some(p) = swt_value
         && (p.is_nan() || p < 0.0)
     {
-        eprintln!(
-            "error: `--swt`: the Smith–Watson–Topper parameter σmax·εa must be at least 0, not {} Pa",
-            crate::diag::number(p)
-        );
-        return EXIT_USAGE;
+        return Err(Error::SwtNegative(p));
     }
     let life_at_strain = strain_amplitude.map(|ea| curve.life_from_strain_amplitude(ea));
     let life_at_swt = swt_value.map(|p| curve.life_swt(p, 1.0));
@@ -338,7 +295,7 @@ pub fn material(
             "life_at_swt": life_at_swt.map(finite_or_null),
         });
         print_stdout(&(serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"));
-        return 0;
+        return Ok(());
     }
     let mut out = format!("{text}\n\n");
     let rows = vec![
@@ -383,5 +340,5 @@ pub fn material(
         );
     }
     print_stdout(&out);
-    0
+    Ok(())
 }

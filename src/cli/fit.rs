@@ -16,7 +16,7 @@ use serde_json::{Value as Json, json};
 
 use super::render::print_stdout;
 use super::run::{BackendChoice, RunArgs, prepare, sig, table, until};
-use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
+use super::{Context, Error};
 use crate::codegen::Jit;
 use crate::ir::{Backend, Interpreter};
 use crate::run::RunOptions;
@@ -99,61 +99,37 @@ struct Setup {
 }
 
 /// `stow fit`.
-pub fn fit(cx: &Context, args: &FitArgs) -> u8 {
+pub fn fit(cx: &Context, args: &FitArgs) -> Result<(), Error> {
     let text = super::fs::read_text_data(&args.reference)
         .map_err(|e| e.to_string())
         .and_then(|b| String::from_utf8(b).map_err(|_| "it is not UTF-8 text".to_string()));
-    let text = match text {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!("error: cannot read `{}`: {e}", args.reference.display());
-            return EXIT_USAGE;
-        }
-    };
-    let column = match reference::read(&text, &args.column) {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: `{}`: {e}", args.reference.display());
-            // The column asked for is not there: the command line is wrong. Anything else is
-            // a data file with errors, as for a motion table.
-            let usage = matches!(
-                e,
-                reference::ReferenceError::NoColumn { .. } | reference::ReferenceError::TimeColumn
-            );
-            return if usage { EXIT_USAGE } else { EXIT_MODEL_ERROR };
-        }
-    };
-    let prepared = match prepare(cx, &args.run) {
-        Ok(p) => p,
-        Err(status) => return status,
-    };
-    let until = match until(&args.run) {
-        Ok(u) => u,
-        Err(status) => return status,
-    };
+    let text = text.map_err(|reason| Error::CannotRead { path: args.reference.clone(), reason })?;
+    let column = reference::read(&text, &args.column).map_err(|e| Error::Reference {
+        file: args.reference.clone(),
+        reason: e.to_string(),
+        // The column asked for is not there: the command line is wrong. Anything else is a
+        // data file with errors, as for a motion table.
+        usage: matches!(
+            e,
+            reference::ReferenceError::NoColumn { .. } | reference::ReferenceError::TimeColumn
+        ),
+    })?;
+    let prepared = prepare(cx, &args.run)?;
+    let until = until(&args.run)?;
     let lowered = &prepared.inner.lowered;
     let system = &lowered.system;
-    let setup = match setup(system, args, &column) {
-        Ok(s) => s,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_USAGE;
-        }
-    };
+    let setup = setup(system, args, &column)?;
     let mut series = column.series.clone();
     for v in &mut series.values {
         *v *= setup.scale;
     }
-    let reference = match Reference::new(series) {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: `{}`: {e}", args.reference.display());
-            return EXIT_MODEL_ERROR;
-        }
-    };
+    let reference = Reference::new(series).map_err(|e| Error::Reference {
+        file: args.reference.clone(),
+        reason: e.to_string(),
+        usage: false,
+    })?;
     if args.max_evaluations == 0 {
-        eprintln!("error: `--max-evaluations` must be at least 1");
-        return EXIT_USAGE;
+        return Err(Error::NoEvaluations);
     }
     let output = setup.output;
     let scenario = Scenario {
@@ -177,25 +153,14 @@ pub fn fit(cx: &Context, args: &FitArgs) -> u8 {
     let result = match args.run.backend {
         BackendChoice::Jit => match Jit::compile(system) {
             Ok(jit) => run_fit(&scenario, &jit, output, &setup, &reference, &options),
-            Err(e) => {
-                eprintln!(
-                    "error: the JIT cannot compile this scenario here: {e}; fit it with `--backend interp`"
-                );
-                return EXIT_MODEL_ERROR;
-            }
+            Err(e) => return Err(Error::JitUnavailable { reason: e.to_string(), command: "fit" }),
         },
         BackendChoice::Interp => {
             run_fit(&scenario, &Interpreter::new(system), output, &setup, &reference, &options)
         }
     };
     let elapsed = started.elapsed().as_secs_f64();
-    let result = match result {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return EXIT_MODEL_ERROR;
-        }
-    };
+    let result = result.map_err(|e| Error::Data(e.to_string()))?;
     let set_line = set_line(args, &setup, &result);
     if args.json {
         let report = report_json(args, &setup, &reference, &result, &set_line, elapsed);
@@ -211,7 +176,7 @@ pub fn fit(cx: &Context, args: &FitArgs) -> u8 {
             elapsed,
         ));
     }
-    0
+    Ok(())
 }
 
 /// Resolves the fitted and held parameters, the output and the reference's unit.
@@ -219,48 +184,47 @@ fn setup(
     system: &crate::ir::System,
     args: &FitArgs,
     column: &reference::ReferenceColumn,
-) -> Result<Setup, String> {
-    let targets = spec::fit_parameters(system, &args.vary).map_err(|e| e.to_string())?;
+) -> Result<Setup, Error> {
+    let usage = |e: &dyn std::fmt::Display| Error::Usage(e.to_string());
+    let targets = spec::fit_parameters(system, &args.vary).map_err(|e| usage(&e))?;
     let mut held = Vec::new();
     for f in &args.fix {
         let (name, value) = f
             .split_once('=')
-            .ok_or_else(|| SpecError::Form { text: f.clone(), expected: "NAME=VALUE" }.to_string())?;
-        let t = spec::target(system, name).map_err(|e| e.to_string())?;
+            .ok_or_else(|| usage(&SpecError::Form { text: f.clone(), expected: "NAME=VALUE" }))?;
+        let t = spec::target(system, name).map_err(|e| usage(&e))?;
         if targets.iter().any(|(v, _)| v.name == t.name) {
-            return Err(format!("`{}` is both fitted (`--vary`) and held (`--fix`)", t.name));
+            return Err(Error::FittedAndHeld(t.name));
         }
-        let v = spec::value(&t, value).map_err(|e| e.to_string())?;
+        let v = spec::value(&t, value).map_err(|e| usage(&e))?;
         held.push((t, v));
     }
     // The held values, then each fitted parameter's bounds, must be physical: a fit never
     // searches, or returns, values that `stow run` refuses.
     let base: Vec<(usize, f64)> = held.iter().map(|(t, v)| (t.index, *v)).collect();
-    crate::study::scenario::parameters(system, &base)?;
+    crate::study::scenario::parameters(system, &base).map_err(Error::Usage)?;
     for (t, p) in &targets {
         if let fit::Bounds::Interval { lo, hi } = p.bounds {
-            crate::study::scenario::check_bounds(system, &base, t.index, lo, hi)?;
+            crate::study::scenario::check_bounds(system, &base, t.index, lo, hi).map_err(Error::Usage)?;
         }
     }
     let output_name =
         args.output.clone().unwrap_or_else(|| reference::split_header(&column.header).0.to_string());
     let Some((output_index, output)) = system.visible_outputs().find(|(_, o)| o.name == output_name) else {
-        let names: Vec<&str> = system.visible_outputs().map(|(_, o)| o.name.as_str()).collect();
-        return Err(format!(
-            "the scenario has no output `{output_name}` to compare with the column `{}`; its outputs are: {} (choose one with `--output`)",
-            column.header,
-            names.join(", ")
-        ));
+        let outputs = system.visible_outputs().map(|(_, o)| o.name.clone()).collect();
+        return Err(Error::NoOutputForColumn { output: output_name, column: column.header.clone(), outputs });
     };
     let scale = match column.unit.as_deref() {
         None => 1.0,
         Some(u) if u == output.unit => 1.0,
-        Some(u) => crate::sema::constant(&format!("1 {u}"), output.dim).map_err(|m| {
-            format!(
-                "the column `{}` is in `{u}`, which does not convert to the output's `{}`: {m}",
-                column.header, output.unit
-            )
-        })?,
+        Some(u) => {
+            crate::sema::constant(&format!("1 {u}"), output.dim).map_err(|reason| Error::ColumnUnit {
+                column: column.header.clone(),
+                unit: u.to_string(),
+                output_unit: output.unit.clone(),
+                reason,
+            })?
+        }
     };
     Ok(Setup {
         targets,

@@ -50,15 +50,3 @@ impl Drop for Writing {
         WRITING.fetch_sub(1, Ordering::SeqCst);
     }
 }
-
-/// Reports a failed write and gives the exit status: 130 if it failed because of Ctrl-C,
-/// else 2 (an IO error).
-pub fn write_failed(message: &str) -> u8 {
-    if interrupted() {
-        eprintln!("interrupted: the previous results are as they were");
-        EXIT_INTERRUPTED
-    } else {
-        eprintln!("error: {message}");
-        super::EXIT_USAGE
-    }
-}

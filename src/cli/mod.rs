@@ -2,12 +2,15 @@
 //!
 //! This is the only module that touches files, the terminal or the process's exit status.
 //! Exit statuses: 0 success, 1 the model (or a data file) has errors, 2 usage or IO errors.
+//! A command returns an `Error` (`error.rs`), printed here once with its exit status.
 
 mod atomic;
 mod check;
 mod course;
 mod data;
 pub use data::parse_column;
+mod error;
+use error::Error;
 mod fatigue;
 mod fit;
 use crate::fs;
@@ -235,7 +238,7 @@ pub fn main() -> ExitCode {
         quiet: cli.quiet,
         no_warnings: cli.no_warnings,
     };
-    let status = match cli.command {
+    let result = match cli.command {
         Command::Check { files, json } => check::check(&context, &files, json),
         Command::Emit { ast, ir, clif, file } => check::emit(&context, &file, ast, ir, clif),
         Command::Run { args, out, reversals, json } => {
@@ -255,13 +258,19 @@ pub fn main() -> ExitCode {
             let mut out = Vec::new();
             clap_complete::generate(shell, &mut command(), "stow", &mut out);
             render::print_stdout(&String::from_utf8_lossy(&out));
-            0
+            Ok(())
         }
         Command::Course { class, speed, length, seed, sample, output } => {
             course::course(class, &speed, &length, seed, sample.as_deref(), &output, context.quiet)
         }
     };
-    ExitCode::from(status)
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            e.print();
+            ExitCode::from(e.status())
+        }
+    }
 }
 
 /// The command line's definition, with the exit statuses under every command's help.

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use super::atomic::{OutputPath, write_file};
 use super::fatigue::{MethodChoice, ResidueChoice, rainflow_options, run_fatigue};
 use super::run::{RunArgs, execute, prepare};
-use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
+use super::{Context, Error};
 use crate::fatigue::{self, Material};
 use crate::ir::System;
 use crate::plot::{
@@ -101,7 +101,7 @@ pub struct FigureArgs {
 }
 
 /// `stow plot ...`.
-pub fn plot(cx: &Context, command: &PlotCommand) -> u8 {
+pub fn plot(cx: &Context, command: &PlotCommand) -> Result<(), Error> {
     match command {
         PlotCommand::Run { args, outputs, from, to, figure } => plot_run(cx, args, outputs, from, to, figure),
         PlotCommand::Material { material, figure } => plot_material(cx, material, figure),
@@ -124,24 +124,12 @@ pub struct FigureTarget {
 }
 
 /// Checks the output's format, size and path (see [`OutputPath::check`]; `inputs` are the
-/// files the command reads) before any work: `Err` is the exit status.
-fn target(figure: &FigureArgs, inputs: &[PathBuf]) -> Result<FigureTarget, u8> {
+/// files the command reads) before any work.
+fn target(figure: &FigureArgs, inputs: &[PathBuf]) -> Result<FigureTarget, Error> {
     let name = figure.output.to_string_lossy();
-    let Some(format) = Format::from_file_name(&name) else {
-        eprintln!("error: `{name}`: the figure's file name must end in `.svg` or `.png`");
-        return Err(EXIT_USAGE);
-    };
-    let size = match figure.size.as_deref().map(parse_size).transpose() {
-        Ok(size) => size,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return Err(EXIT_USAGE);
-        }
-    };
-    let output = OutputPath::check(&figure.output, inputs).map_err(|m| {
-        eprintln!("error: {m}");
-        EXIT_USAGE
-    })?;
+    let format = Format::from_file_name(&name).ok_or_else(|| Error::FigureExtension(name.to_string()))?;
+    let size = figure.size.as_deref().map(parse_size).transpose().map_err(Error::Usage)?;
+    let output = OutputPath::check(&figure.output, inputs).map_err(Error::Usage)?;
     Ok(FigureTarget { format, size, output })
 }
 
@@ -153,22 +141,14 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
     parsed.ok_or_else(|| format!("`--size {text}` must be WIDTHxHEIGHT in pixels, e.g. `1600x900`"))
 }
 
-/// Renders and writes a figure; the exit status.
-fn write_figure<F: Figure>(cx: &Context, figure: &F, target: &FigureTarget) -> u8 {
-    let bytes = match render(figure, target.format, target.size) {
-        Ok(b) => b,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return EXIT_MODEL_ERROR;
-        }
-    };
-    if let Err(m) = write_file(&target.output, &bytes) {
-        return super::interrupt::write_failed(&m);
-    }
+/// Renders and writes a figure.
+fn write_figure<F: Figure>(cx: &Context, figure: &F, target: &FigureTarget) -> Result<(), Error> {
+    let bytes = render(figure, target.format, target.size).map_err(|e| Error::Data(e.to_string()))?;
+    write_file(&target.output, &bytes).map_err(Error::write_failed)?;
     if !cx.quiet {
         eprintln!("wrote {}", target.output.given.display());
     }
-    0
+    Ok(())
 }
 
 /// An output's unit as an axis shows it, and the factor from SI: stresses in MPa.
@@ -217,12 +197,12 @@ pub fn time_history(
     TimeHistoryFigure { title, series, events: event_marks(record), window }
 }
 
-/// Resolves `--outputs` against the system: `Ok((names, any hidden))`, or the message.
-fn chosen_outputs(system: &System, asked: &[String]) -> Result<(Vec<String>, bool), String> {
+/// Resolves `--outputs` against the system: `Ok((names, any hidden))`.
+fn chosen_outputs(system: &System, asked: &[String]) -> Result<(Vec<String>, bool), Error> {
     if asked.is_empty() {
         let names: Vec<String> = system.visible_outputs().map(|(_, o)| o.name.clone()).collect();
         if names.is_empty() {
-            return Err(format!("`{}` has no `output`: name one with `--outputs`", system.name));
+            return Err(Error::NoVisibleOutput(system.name.clone()));
         }
         return Ok((names, false));
     }
@@ -231,22 +211,19 @@ fn chosen_outputs(system: &System, asked: &[String]) -> Result<(Vec<String>, boo
         match system.outputs.iter().find(|o| &o.name == name) {
             Some(o) => hidden |= !o.visible,
             None => {
-                let known: Vec<&str> = system.outputs.iter().map(|o| o.name.as_str()).collect();
-                return Err(format!("there is no output `{name}`; the outputs are {}", known.join(", ")));
+                let outputs = system.outputs.iter().map(|o| o.name.clone()).collect();
+                return Err(Error::NoSuchOutput { name: name.clone(), outputs });
             }
         }
     }
     Ok((asked.to_vec(), hidden))
 }
 
-fn parse_time(flag: &str, text: &Option<String>) -> Result<Option<f64>, u8> {
+fn parse_time(flag: &'static str, text: &Option<String>) -> Result<Option<f64>, Error> {
     let Some(text) = text else { return Ok(None) };
     match crate::sema::constant(text, crate::units::Dim::TIME) {
         Ok(t) => Ok(Some(t)),
-        Err(m) => {
-            eprintln!("error: `{flag} {text}`: {m}");
-            Err(EXIT_USAGE)
-        }
+        Err(reason) => Err(Error::FlagValue { flag, text: text.clone(), reason }),
     }
 }
 
@@ -257,35 +234,23 @@ fn plot_run(
     from: &Option<String>,
     to: &Option<String>,
     figure_args: &FigureArgs,
-) -> u8 {
-    if let Err(status) = target(figure_args, std::slice::from_ref(&args.file)) {
-        return status;
-    }
+) -> Result<(), Error> {
+    target(figure_args, std::slice::from_ref(&args.file))?;
     let (from, to) = match (parse_time("--from", from), parse_time("--to", to)) {
         (Ok(f), Ok(t)) => (f, t),
-        (Err(s), _) | (_, Err(s)) => return s,
-    };
-    let prepared = match prepare(cx, args) {
-        Ok(p) => p,
-        Err(status) => return status,
-    };
-    let target = match target(figure_args, &prepared.inputs) {
-        Ok(t) => t,
-        Err(status) => return status,
-    };
-    let system = &prepared.inner.lowered.system;
-    let (names, hidden) = match chosen_outputs(system, outputs) {
-        Ok(c) => c,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_USAGE;
+        (Err(e), Ok(_)) | (Ok(_), Err(e)) => return Err(e),
+        // Both are reported.
+        (Err(from), Err(to)) => {
+            from.print();
+            return Err(to);
         }
     };
+    let prepared = prepare(cx, args)?;
+    let target = target(figure_args, &prepared.inputs)?;
+    let system = &prepared.inner.lowered.system;
+    let (names, hidden) = chosen_outputs(system, outputs)?;
     let params = system.default_params();
-    let record = match execute(cx, &prepared, args, &params, hidden, true) {
-        Ok(r) => r,
-        Err(status) => return status,
-    };
+    let record = execute(cx, &prepared, args, &params, hidden, true)?;
     let window = match (from, to) {
         (None, None) => None,
         (f, t) => Some((f.unwrap_or(0.0), t.unwrap_or(record.t_end))),
@@ -294,26 +259,25 @@ fn plot_run(
     write_figure(cx, &time_history(&record, &names, title, window), &target)
 }
 
-/// The material figure of a material written as in a fatigue block; `Err` is the message.
-pub fn material_figure(cx: &Context, text: &str, title: Option<String>) -> Result<MaterialFigure, String> {
+/// The material figure of a material written as in a fatigue block (its diagnostics are
+/// printed).
+fn material_figure(cx: &Context, text: &str, title: Option<String>) -> Result<MaterialFigure, Error> {
     let mut loader = super::fs::FsLoader::new(cx.stdlib.clone());
-    let material: Material = crate::sema::material_constants(text, &mut loader)?;
-    material.validate().map_err(|e| format!("error: `{text}`: {e}\n"))?;
+    let material: Material = crate::sema::material_constants(text, &mut loader).map_err(|rendered| {
+        // The material's diagnostics, rendered by the checker.
+        eprint!("{rendered}");
+        Error::Model
+    })?;
+    material
+        .validate()
+        .map_err(|e| Error::MaterialCurve { material: text.to_string(), reason: e.to_string() })?;
     Ok(MaterialFigure { title: title.unwrap_or_else(|| format!("Material {text}")), material })
 }
 
-fn plot_material(cx: &Context, text: &str, figure_args: &FigureArgs) -> u8 {
-    let target = match target(figure_args, &[]) {
-        Ok(t) => t,
-        Err(status) => return status,
-    };
-    match material_figure(cx, text, figure_args.title.clone()) {
-        Ok(figure) => write_figure(cx, &figure, &target),
-        Err(rendered) => {
-            eprint!("{rendered}");
-            EXIT_MODEL_ERROR
-        }
-    }
+fn plot_material(cx: &Context, text: &str, figure_args: &FigureArgs) -> Result<(), Error> {
+    let target = target(figure_args, &[])?;
+    let figure = material_figure(cx, text, figure_args.title.clone())?;
+    write_figure(cx, &figure, &target)
 }
 
 fn plot_rainflow(
@@ -323,35 +287,18 @@ fn plot_rainflow(
     bins: usize,
     options: &fatigue::RainflowOptions,
     figure_args: &FigureArgs,
-) -> u8 {
-    let target = match target(figure_args, &[file.to_path_buf()]) {
-        Ok(t) => t,
-        Err(status) => return status,
-    };
+) -> Result<(), Error> {
+    let target = target(figure_args, &[file.to_path_buf()])?;
     if bins == 0 || bins > MAX_PLOT_BINS {
-        eprintln!(
-            "error: `--bins {bins}`: the figure takes 1 to {MAX_PLOT_BINS} bins (the range–mean matrix has their square)"
-        );
-        return EXIT_USAGE;
+        return Err(Error::PlotBins(bins));
     }
-    if let Err(m) = super::check::readable(file) {
-        eprintln!("error: {m}");
-        return EXIT_USAGE;
-    }
-    let values = match super::data::read_column(file, column) {
-        Ok(v) => v,
-        Err(e) => {
-            eprintln!("error: {}", e.message());
-            return e.status();
-        }
-    };
-    let cycles = match fatigue::rainflow(&values, options) {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: `{}`, column `{column}`: {e}", file.display());
-            return EXIT_MODEL_ERROR;
-        }
-    };
+    super::check::readable(file)?;
+    let values = super::data::read_column(file, column)?;
+    let cycles = fatigue::rainflow(&values, options).map_err(|e| Error::ColumnCycles {
+        file: file.to_path_buf(),
+        column: column.to_string(),
+        reason: e.to_string(),
+    })?;
     let title = figure_args.title.clone().unwrap_or_else(|| {
         let name = file.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned());
         format!("Rainflow cycles of {column} ({name})")
@@ -385,19 +332,11 @@ pub fn damage_figure(results: &[BlockResult], title: String) -> DamageFigure {
     DamageFigure { title, blocks }
 }
 
-fn plot_fatigue(cx: &Context, args: &RunArgs, figure_args: &FigureArgs) -> u8 {
-    if let Err(status) = target(figure_args, std::slice::from_ref(&args.file)) {
-        return status;
-    }
-    let (prepared, results) = match run_fatigue(cx, args) {
-        Ok(r) => r,
-        Err(status) => return status,
-    };
+fn plot_fatigue(cx: &Context, args: &RunArgs, figure_args: &FigureArgs) -> Result<(), Error> {
+    target(figure_args, std::slice::from_ref(&args.file))?;
+    let (prepared, results) = run_fatigue(cx, args)?;
     // Checked again with every file the run read (its tables): none may be replaced.
-    let target = match target(figure_args, &prepared.inputs) {
-        Ok(t) => t,
-        Err(status) => return status,
-    };
+    let target = target(figure_args, &prepared.inputs)?;
     let lowered = &prepared.inner.lowered;
     let title = figure_args
         .title

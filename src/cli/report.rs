@@ -12,7 +12,7 @@ use super::atomic::{OutputPath, write_file};
 use super::fatigue::evaluate_fatigue;
 use super::plot::{damage_figure, time_history};
 use super::run::{BackendChoice, RunArgs, execute, prepare};
-use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
+use super::{Context, Error};
 use crate::diag::number as fmt_num;
 use crate::ir::System;
 use crate::ir::system::CargoStart;
@@ -28,33 +28,17 @@ use crate::units::STANDARD_GRAVITY;
 const ZOOM_HALF_WIDTH_S: f64 = 2.5;
 
 /// `stow report FILE -o report.html`.
-pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> u8 {
+pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> Result<(), Error> {
     if !output.to_string_lossy().to_ascii_lowercase().ends_with(".html") {
-        eprintln!("error: `{}`: the report's file name must end in `.html`", output.display());
-        return EXIT_USAGE;
+        return Err(Error::ReportExtension(output.to_path_buf()));
     }
-    let prepared = match prepare(cx, args) {
-        Ok(p) => p,
-        Err(status) => return status,
-    };
-    let target = match OutputPath::check(output, &prepared.inputs) {
-        Ok(t) => t,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_USAGE;
-        }
-    };
+    let prepared = prepare(cx, args)?;
+    let target = OutputPath::check(output, &prepared.inputs).map_err(Error::Usage)?;
     let lowered = &prepared.inner.lowered;
     let system = &lowered.system;
     let params = system.default_params();
-    let record = match execute(cx, &prepared, args, &params, true, true) {
-        Ok(r) => r,
-        Err(status) => return status,
-    };
-    let results = match evaluate_fatigue(cx, &prepared, &record, &params) {
-        Ok(r) => r,
-        Err(status) => return status,
-    };
+    let record = execute(cx, &prepared, args, &params, true, true)?;
+    let results = evaluate_fatigue(cx, &prepared, &record, &params)?;
     let mut page = Report {
         scenario: system.name.clone(),
         file: args.file.display().to_string(),
@@ -76,18 +60,13 @@ pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> u8 {
     page.first_touchdown = record.first_touchdown();
     page.solver = solver_rows(args, system, &record, prepared.inner.compile_s);
     page.fatigue = fatigue_rows(&results);
-    if let Err(m) = add_figures(&mut page, lowered, &record, &results, &params) {
-        eprintln!("error: {m}");
-        return EXIT_MODEL_ERROR;
-    }
+    add_figures(&mut page, lowered, &record, &results, &params).map_err(Error::Data)?;
     let html = render_html(&page);
-    if let Err(m) = write_file(&target, html.as_bytes()) {
-        return super::interrupt::write_failed(&m);
-    }
+    write_file(&target, html.as_bytes()).map_err(Error::write_failed)?;
     if !cx.quiet {
         eprintln!("wrote {}", output.display());
     }
-    0
+    Ok(())
 }
 
 /// A word that needs no quoting in a POSIX shell stays as it is; any other is single-quoted.

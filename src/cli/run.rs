@@ -8,7 +8,7 @@ use serde_json::{Map, Value as Json, json};
 use super::atomic::{FileSet, OutputPath, check_result_folder, create_result_folder};
 use super::fs::FsLoader;
 use super::render::{print_diagnostics, print_stdout};
-use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
+use super::{Context, Error};
 use crate::diag::SourceMap;
 use crate::diag::number as fmt_num;
 use crate::ir::System;
@@ -68,16 +68,10 @@ pub fn overrides(set: &[String]) -> Result<Vec<Override>, String> {
         .collect()
 }
 
-/// Compiles the scenario and loads its motions, printing diagnostics. `Err` is the exit status.
-pub fn prepare(cx: &Context, args: &RunArgs) -> Result<Prepared, u8> {
-    if let Err(message) = super::check::readable(&args.file) {
-        eprintln!("error: {message}");
-        return Err(EXIT_USAGE);
-    }
-    let overrides = overrides(&args.set).map_err(|m| {
-        eprintln!("error: {m}");
-        EXIT_USAGE
-    })?;
+/// Compiles the scenario and loads its motions, printing diagnostics.
+pub fn prepare(cx: &Context, args: &RunArgs) -> Result<Prepared, Error> {
+    super::check::readable(&args.file)?;
+    let overrides = overrides(&args.set).map_err(Error::Usage)?;
     let mut loader = FsLoader::new(cx.stdlib.clone());
     let mut sources = SourceMap::new();
     let (preparation, diags) = pipeline::prepare(&args.file, &mut loader, &mut sources, &overrides);
@@ -85,11 +79,7 @@ pub fn prepare(cx: &Context, args: &RunArgs) -> Result<Prepared, u8> {
     match preparation {
         Preparation::Ready(inner) => Ok(Prepared { sources, inner: *inner, inputs: loader.read }),
         Preparation::Library => {
-            eprintln!(
-                "error: `{}` is a library (models and materials only): there is nothing to run",
-                args.file.display()
-            );
-            Err(EXIT_USAGE)
+            Err(Error::Library { file: args.file.clone(), what: "there is nothing to run" })
         }
         // Errors only of the command line (`--set` naming nothing, or a value there that is
         // bad or does not even parse) are usage errors; any in the model or its data makes
@@ -99,30 +89,23 @@ pub fn prepare(cx: &Context, args: &RunArgs) -> Result<Prepared, u8> {
                 d.problem.code().starts_with("E06") || sources.file(d.span.file).name.starts_with("--set ")
             }) =>
         {
-            Err(EXIT_USAGE)
+            Err(Error::CommandLine)
         }
-        Preparation::Failed => Err(EXIT_MODEL_ERROR),
+        Preparation::Failed => Err(Error::Model),
     }
 }
 
 /// Parses `--until`.
-pub fn until(args: &RunArgs) -> Result<Option<f64>, u8> {
+pub fn until(args: &RunArgs) -> Result<Option<f64>, Error> {
     let Some(text) = &args.until else { return Ok(None) };
     match crate::sema::constant(text, crate::units::Dim::TIME) {
         Ok(t) if t > 0.0 => Ok(Some(t)),
-        Ok(t) => {
-            eprintln!("error: `--until {text}` must be after 0 s, not {t} s");
-            Err(EXIT_USAGE)
-        }
-        Err(m) => {
-            eprintln!("error: `--until {text}`: {m}");
-            Err(EXIT_USAGE)
-        }
+        Ok(t) => Err(Error::UntilNotPositive { text: text.clone(), seconds: t }),
+        Err(m) => Err(Error::FlagValue { flag: "--until", text: text.clone(), reason: m }),
     }
 }
 
-/// Runs a prepared scenario with the chosen backend. `Err` is the exit status (the
-/// diagnostic is printed).
+/// Runs a prepared scenario with the chosen backend; a failure's diagnostic is printed.
 pub fn execute(
     cx: &Context,
     prepared: &Prepared,
@@ -130,7 +113,7 @@ pub fn execute(
     params: &[f64],
     hidden_outputs: bool,
     keep_series: bool,
-) -> Result<RunRecord, u8> {
+) -> Result<RunRecord, Error> {
     let options = RunOptions {
         until: until(args)?,
         force: args.force,
@@ -166,40 +149,35 @@ pub fn execute(
                 }
             }
             print_diagnostics(cx, &prepared.sources, &[d]);
-            Err(EXIT_MODEL_ERROR)
+            Err(Error::Model)
         }
     }
 }
 
 /// `stow run`.
-pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, reversals: bool, json: bool) -> u8 {
-    let prepared = match prepare(cx, args) {
-        Ok(p) => p,
-        Err(status) => return status,
-    };
+pub fn run(
+    cx: &Context,
+    args: &RunArgs,
+    out: Option<&Path>,
+    reversals: bool,
+    json: bool,
+) -> Result<(), Error> {
+    let prepared = prepare(cx, args)?;
     // Where the results go is checked before the run, not after it.
     let mut files = RESULT_FILES.to_vec();
     if reversals {
         files.push(REVERSALS_FILE);
     }
-    let targets = match out.map(|dir| check_result_folder(dir, &files, &prepared.inputs)).transpose() {
-        Ok(t) => t,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_USAGE;
-        }
-    };
+    let targets = out
+        .map(|dir| check_result_folder(dir, &files, &prepared.inputs))
+        .transpose()
+        .map_err(Error::Usage)?;
     let system = &prepared.inner.lowered.system;
     let params = system.default_params();
-    let record = match execute(cx, &prepared, args, &params, false, true) {
-        Ok(r) => r,
-        Err(status) => return status,
-    };
+    let record = execute(cx, &prepared, args, &params, false, true)?;
     let summary = summary_json(system, &record, prepared.inner.compile_s);
-    if let (Some(dir), Some(targets)) = (out, &targets)
-        && let Err(m) = write_results(dir, targets, system, &record, &summary)
-    {
-        return super::interrupt::write_failed(&m);
+    if let (Some(dir), Some(targets)) = (out, &targets) {
+        write_results(dir, targets, system, &record, &summary).map_err(Error::write_failed)?;
     }
     if json {
         print_stdout(&(serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n"));
@@ -211,7 +189,7 @@ pub fn run(cx: &Context, args: &RunArgs, out: Option<&Path>, reversals: bool, js
         let extra = if reversals { ", reversals.csv" } else { "" };
         eprintln!("wrote {}/timeseries.csv, events.csv{extra} and summary.json", dir.display());
     }
-    0
+    Ok(())
 }
 
 /// The files `run --out DIR` writes, in the order they are put in place.

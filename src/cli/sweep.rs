@@ -18,7 +18,7 @@ use serde_json::{Value as Json, json};
 use super::atomic::{OutputPath, write_file};
 use super::render::print_stdout;
 use super::run::{BackendChoice, RunArgs, prepare, table, until};
-use super::{Context, EXIT_MODEL_ERROR, EXIT_USAGE};
+use super::{Context, Error};
 use crate::codegen::Jit;
 use crate::ir::Interpreter;
 use crate::motion::Motion;
@@ -92,62 +92,42 @@ pub struct MergeArgs {
 }
 
 /// `stow sweep`.
-pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
+pub fn sweep(cx: &Context, args: &SweepArgs) -> Result<(), Error> {
     if !args.vary.is_empty() && !args.sample.is_empty() {
-        eprintln!("error: a sweep is a grid (`--vary`) or a Monte Carlo sample (`--sample`), not both");
-        return EXIT_USAGE;
+        return Err(Error::GridAndSample);
     }
     if !args.sample.is_empty() && args.samples.is_none() {
-        eprintln!("error: `--sample` needs `--samples N`, the number of variants");
-        return EXIT_USAGE;
+        return Err(Error::SampleWithoutCount);
     }
     if args.sample.is_empty() && args.samples.is_some() {
-        eprintln!("error: `--samples` counts Monte Carlo variants: give the distributions with `--sample`");
-        return EXIT_USAGE;
+        return Err(Error::CountWithoutSample);
     }
     if args.sample.is_empty() && args.seed.is_some() {
-        eprintln!("error: `--seed` seeds a Monte Carlo sample (`--sample`); a grid (`--vary`) draws nothing");
-        return EXIT_USAGE;
+        return Err(Error::SeedWithoutSample);
     }
     // A parameter both set and varied would be set for nothing: the sweep's value wins.
     let varied =
         args.vary.iter().chain(&args.sample).filter_map(|v| v.split_once('=').map(|(n, _)| n.trim()));
     for name in varied {
         if args.run.set.iter().any(|s| s.split_once('=').is_some_and(|(n, _)| n.trim() == name)) {
-            eprintln!("error: `{name}` is both set (`--set`) and varied: drop one");
-            return EXIT_USAGE;
+            return Err(Error::SetAndVaried(name.to_string()));
         }
     }
-    let shard = match args.shard.as_deref().map(Shard::parse).transpose() {
-        Ok(s) => s.unwrap_or(Shard::ALL),
-        Err(e) => {
-            eprintln!("error: {e}");
-            return EXIT_USAGE;
-        }
-    };
+    let shard = args
+        .shard
+        .as_deref()
+        .map(Shard::parse)
+        .transpose()
+        .map_err(|e| Error::Usage(e.to_string()))?
+        .unwrap_or(Shard::ALL);
     let jobs = match args.jobs {
-        Some(n) if n == 0 || n > MAX_JOBS => {
-            eprintln!("error: `--jobs {n}`: the number of worker threads must be 1 to {MAX_JOBS}");
-            return EXIT_USAGE;
-        }
+        Some(n) if n == 0 || n > MAX_JOBS => return Err(Error::Jobs(n)),
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let prepared = match prepare(cx, &args.run) {
-        Ok(p) => p,
-        Err(status) => return status,
-    };
-    let target = match OutputPath::check(&args.out, &prepared.inputs) {
-        Ok(t) => t,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_USAGE;
-        }
-    };
-    let until = match until(&args.run) {
-        Ok(u) => u,
-        Err(status) => return status,
-    };
+    let prepared = prepare(cx, &args.run)?;
+    let target = OutputPath::check(&args.out, &prepared.inputs).map_err(Error::Usage)?;
+    let until = until(&args.run)?;
     let lowered = &prepared.inner.lowered;
     let system = &lowered.system;
     let plan = if args.sample.is_empty() {
@@ -159,23 +139,13 @@ pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
             Plan::monte_carlo(a, args.samples.unwrap_or(0), args.seed.unwrap_or(1)).map_err(|e| e.to_string())
         })
     };
-    let plan = match plan {
-        Ok(p) => p,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_USAGE;
-        }
-    };
+    let plan = plan.map_err(Error::Usage)?;
     // The rows of one run are held in memory until the file is written: a study larger than
     // that is split across runs.
     let in_this_run = plan.len().div_ceil(shard.count);
     if in_this_run > MAX_VARIANTS_PER_RUN {
         let shards = plan.len().div_ceil(MAX_VARIANTS_PER_RUN);
-        eprintln!(
-            "error: this run would have {in_this_run} of the study's {} variants; one `stow sweep` runs at most {MAX_VARIANTS_PER_RUN}: split it with `--shard I/{shards}` (or more shards) and join the files with `stow merge`",
-            plan.len()
-        );
-        return EXIT_USAGE;
+        return Err(Error::TooManyVariants { in_this_run, variants: plan.len(), shards });
     }
     let variants: Vec<usize> = shard.variants(plan.len()).collect();
     // More threads than variants would only wait.
@@ -201,10 +171,7 @@ pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
             Ok(jit) => sweep::run(&scenario, &jit, &plan, &variants, jobs, &tick),
             Err(e) => {
                 bar.finish_and_clear();
-                eprintln!(
-                    "error: the JIT cannot compile this scenario here: {e}; sweep it with `--backend interp`"
-                );
-                return EXIT_MODEL_ERROR;
+                return Err(Error::JitUnavailable { reason: e.to_string(), command: "sweep" });
             }
         },
         BackendChoice::Interp => {
@@ -213,19 +180,11 @@ pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
     };
     let elapsed = started.elapsed().as_secs_f64();
     bar.finish_and_clear();
-    let rows = match rows {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return EXIT_USAGE;
-        }
-    };
+    let rows = rows.map_err(|e| Error::Usage(e.to_string()))?;
     let header = sweep_table::header(&plan.targets(), &sweep::Columns::of(lowered));
     let study = Study { fingerprint: fingerprint(&prepared, args, &plan), variants: plan.len() };
     let text = sweep_table::csv(&header, &rows, &study);
-    if let Err(m) = write_file(&target, text.as_bytes()) {
-        return super::interrupt::write_failed(&m);
-    }
+    write_file(&target, text.as_bytes()).map_err(Error::write_failed)?;
     report_failures(&rows);
     let reliability = sweep_table::reliability(&args.out.display().to_string(), &text).unwrap_or_default();
     let failed = rows.iter().filter(|r| r.outcome.is_err()).count();
@@ -246,7 +205,8 @@ pub fn sweep(cx: &Context, args: &SweepArgs) -> u8 {
     } else {
         print_stdout(&summary.text());
     }
-    if failed > 0 && failed == rows.len() { EXIT_MODEL_ERROR } else { 0 }
+    // Every variant failed: each was reported as a warning above.
+    if failed > 0 && failed == rows.len() { Err(Error::Model) } else { Ok(()) }
 }
 
 /// The study's fingerprint (see `study::fingerprint`): the model's sources, the overrides,
@@ -417,38 +377,19 @@ fn reliability_json(reliability: &[(String, Proportion)]) -> Json {
 }
 
 /// `stow merge`.
-pub fn merge(args: &MergeArgs) -> u8 {
-    let target = match OutputPath::check(&args.output, &args.files) {
-        Ok(t) => t,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_USAGE;
-        }
-    };
+pub fn merge(args: &MergeArgs) -> Result<(), Error> {
+    let target = OutputPath::check(&args.output, &args.files).map_err(Error::Usage)?;
     let mut files = Vec::with_capacity(args.files.len());
     for path in &args.files {
         let text = super::fs::read_text_data(path)
             .map_err(|e| e.to_string())
             .and_then(|b| String::from_utf8(b).map_err(|_| "it is not UTF-8 text".to_string()));
-        match text {
-            Ok(text) => files.push((path.display().to_string(), text)),
-            Err(e) => {
-                eprintln!("error: cannot read `{}`: {e}", path.display());
-                return EXIT_USAGE;
-            }
-        }
+        let text = text.map_err(|reason| Error::CannotRead { path: path.clone(), reason })?;
+        files.push((path.display().to_string(), text));
     }
-    let (merged, rows) = match sweep_table::merge(&files) {
-        Ok(m) => m,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return EXIT_MODEL_ERROR;
-        }
-    };
-    if let Err(m) = write_file(&target, merged.as_bytes()) {
-        eprintln!("error: {m}");
-        return EXIT_USAGE;
-    }
+    let (merged, rows) = sweep_table::merge(&files).map_err(|e| Error::Data(e.to_string()))?;
+    // A merge's write failure is reported as an error even when Ctrl-C caused it.
+    write_file(&target, merged.as_bytes()).map_err(Error::Write)?;
     let name = args.output.display().to_string();
     let reliability = sweep_table::reliability(&name, &merged).unwrap_or_default();
     if args.json {
@@ -464,5 +405,5 @@ pub fn merge(args: &MergeArgs) -> u8 {
         out.push_str(&reliability_text(&reliability));
         print_stdout(&out);
     }
-    0
+    Ok(())
 }
