@@ -28,8 +28,7 @@ pub(super) struct Recorder<'a, B: Backend> {
     system: &'a System,
     progress: &'a mut dyn FnMut(f64),
     samples_since_progress: usize,
-    /// Each guard's particle mass, kg, for the impulses.
-    /// Each guard's body mass, for the events' impulses.
+    /// Each guard's body mass, kg, for the events' impulses.
     body_masses: Vec<f64>,
     /// Whether the samples are kept (`RunOptions::keep_series`).
     keep_series: bool,
@@ -598,7 +597,8 @@ impl<B: Backend> Observer for Recorder<'_, B> {
 
     fn event(&mut self, e: &solve::EventRecord<'_>) {
         let g = &self.system.guards[e.guard_index];
-        // The arm that fired: the one armed in the mode before.
+        // The arm that fired: the one armed in the mode before (the integrator resets only an
+        // armed guard, so there is one).
         let kind = g.armed(e.mode_before).map_or(EventKind::Touchdown, |a| g.arms[a].kind);
         let v = g.body.0 as usize;
         let (before, after) = (e.state_before[v], e.state_after[v]);

@@ -13,8 +13,8 @@ use super::value::{CallArg, Ref, Value};
 use crate::diag::{Problem, Span, suggest};
 use crate::expr::{ExprId, Func1, Func2};
 use crate::sema::scenario::Signal;
-use crate::sema::units::{self, Dim};
 use crate::syntax::ast::{BinOp, Expr, ExprKind};
+use crate::units::{self, Dim};
 
 /// Lexical scopes: a stack of name → value maps, innermost last.
 #[derive(Debug, Default, Clone)]

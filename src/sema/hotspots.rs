@@ -4,8 +4,8 @@
 //! the column. The header split, the units (the language's, `data::csv::unit_factor`), the
 //! line numbers and the cells are every CSV reader's (`data::csv`).
 
-use super::units::Dim;
 use crate::data::csv::{CsvError, CsvProblem, Table, unit_factor};
+use crate::units::Dim;
 
 /// One location's unit stresses.
 #[derive(Debug, Clone, PartialEq)]

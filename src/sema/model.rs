@@ -9,11 +9,11 @@ use super::Checker;
 use super::eval::{Scope, describe, dims_agree, found_text};
 use super::registry::{self, Property, PropertyKind};
 use super::scenario::{Cargo, Constraint, Contact, ContactLaw, Link, Output, Particle, Rule, Start};
-use super::units::Dim;
 use super::value::{CallArg, Ref, Value};
 use crate::diag::{Diagnostic, Problem, Span, suggest};
 use crate::expr::{ExprId, Node};
 use crate::syntax::ast::{self, ElementKind};
+use crate::units::Dim;
 
 /// The most loop iterations one model may unroll, in total.
 pub const MAX_ITERATIONS: usize = 1_000_000;

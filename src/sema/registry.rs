@@ -6,7 +6,7 @@
 
 use super::model::DEFAULT_REST_SPEED;
 use super::scenario::Rule;
-use super::units::Dim;
+use crate::units::Dim;
 
 /// One property of an element kind.
 #[derive(Debug, Clone, Copy)]

@@ -8,7 +8,7 @@
 
 use crate::diag::Span;
 use crate::expr::ExprId;
-use crate::sema::units::Dim;
+use crate::units::Dim;
 
 /// A checked value.
 #[derive(Debug, Clone)]

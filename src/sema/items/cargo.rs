@@ -7,9 +7,9 @@ use crate::expr::ExprId;
 use crate::sema::Checker;
 use crate::sema::eval::Scope;
 use crate::sema::scenario::*;
-use crate::sema::units::Dim;
 use crate::sema::value::{CallArg, Ref, Value};
 use crate::syntax::ast;
+use crate::units::Dim;
 
 impl Checker<'_> {
     #[allow(clippy::too_many_arguments)]

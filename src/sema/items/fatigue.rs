@@ -5,10 +5,10 @@
 use crate::diag::{Problem, Span, suggest};
 use crate::sema::eval::Scope;
 use crate::sema::scenario::*;
-use crate::sema::units::Dim;
 use crate::sema::value::{CallArg, Value};
 use crate::sema::{Checker, Purpose};
 use crate::syntax::ast;
+use crate::units::Dim;
 
 impl Checker<'_> {
     /// A safety factor on life: a constant of at least 1 (a factor below 1 would lengthen

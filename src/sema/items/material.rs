@@ -6,9 +6,9 @@ use crate::expr::ExprId;
 use crate::sema::Checker;
 use crate::sema::eval::Scope;
 use crate::sema::scenario::*;
-use crate::sema::units::Dim;
 use crate::sema::value::{CallArg, Value};
 use crate::syntax::ast;
+use crate::units::Dim;
 
 impl Checker<'_> {
     /// `material = steel_uml(uts = 300 MPa)` or a material name.

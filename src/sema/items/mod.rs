@@ -19,12 +19,12 @@ use std::collections::{HashMap, HashSet};
 use super::eval::{Scope, found_text};
 use super::model::Props;
 use super::scenario::*;
-use super::units::{Dim, STANDARD_GRAVITY};
 use super::value::{CallArg, Ref, Value};
 use super::{Checker, Loaded};
 use crate::diag::{Diagnostic, Problem, Span, suggest};
 use crate::expr::{ExprId, Node};
 use crate::syntax::ast::{self, ItemKind};
+use crate::units::{Dim, STANDARD_GRAVITY};
 
 impl Checker<'_> {
     /// Checks each model and material of the root file on its own, with its defaults.

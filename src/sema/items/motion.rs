@@ -9,10 +9,10 @@ use std::path::Path;
 use crate::diag::{Problem, Span, suggest};
 use crate::sema::eval::Scope;
 use crate::sema::scenario::*;
-use crate::sema::units::{Dim, STANDARD_GRAVITY};
 use crate::sema::value::{CallArg, Value};
 use crate::sema::{Checker, Purpose};
 use crate::syntax::ast;
+use crate::units::{Dim, STANDARD_GRAVITY};
 
 impl Checker<'_> {
     /// `motion = stationary(...) | table(...) | course(...)`.
@@ -146,7 +146,7 @@ impl Checker<'_> {
                         // A unit is written as a quantity of one: `1 gn`, `1 deg/s`, or a bare
                         // unit name, which the grammar reads as a name: `gn`.
                         let factor = match &value {
-                            Value::Symbol(word) => match crate::sema::units::unit(word) {
+                            Value::Symbol(word) => match crate::units::unit(word) {
                                 Some(u) if u.dim == want => Some(u.factor),
                                 Some(u) => {
                                     self.report(

@@ -6,9 +6,9 @@ use crate::expr::{ExprId, Func1, Func2};
 use crate::sema::Checker;
 use crate::sema::eval::Scope;
 use crate::sema::scenario::*;
-use crate::sema::units::Dim;
 use crate::sema::value::Value;
 use crate::syntax::ast;
+use crate::units::Dim;
 
 impl Checker<'_> {
     pub(super) fn mount(

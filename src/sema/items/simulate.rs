@@ -6,10 +6,10 @@
 use crate::diag::{Problem, Span};
 use crate::sema::eval::Scope;
 use crate::sema::scenario::*;
-use crate::sema::units::Dim;
 use crate::sema::value::Value;
 use crate::sema::{Checker, Loaded};
 use crate::syntax::ast::{self, ItemKind};
+use crate::units::Dim;
 
 impl Checker<'_> {
     pub(super) fn simulate(&mut self, scope: &Scope, items: &[ast::Item], root: &Loaded) -> Option<Simulate> {
