@@ -3,7 +3,7 @@
 use serde_json::{Map, Value as Json, json};
 use std::fmt::Write as _;
 
-use super::render::{print_diagnostics, print_stdout};
+use super::render::{print_diagnostics, print_stdout, print_stdout_with};
 use super::run::{Prepared, RunArgs, execute, prepare, sig, table};
 use super::{Context, Error};
 use crate::fatigue::{self, CountingMethod, RainflowOptions, RangeHistogram, Residue, StrainLife};
@@ -47,6 +47,33 @@ pub fn evaluate_fatigue(
         print_diagnostics(cx, &prepared.sources, &[*d]);
         Error::Model
     })
+}
+
+/// `stow rainflow --json`: `{"cycles": [[range, mean, count, start, end], ...], "total": {...}}`.
+#[derive(serde::Serialize)]
+struct RainflowJson<'a> {
+    cycles: CycleRows<'a>,
+    total: Total,
+}
+
+#[derive(serde::Serialize)]
+struct Total {
+    count: f64,
+    pseudo_damage_m5: f64,
+}
+
+/// The cycles, each as the array `[range, mean, count, start_index, end_index]`.
+struct CycleRows<'a>(&'a [fatigue::Cycle]);
+
+impl serde::Serialize for CycleRows<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeSeq;
+        let mut seq = serializer.serialize_seq(Some(self.0.len()))?;
+        for c in self.0 {
+            seq.serialize_element(&(c.range, c.mean, c.count, c.start_index, c.end_index))?;
+        }
+        seq.end()
+    }
 }
 
 /// The fatigue results as JSON: `{"fatigue": {BLOCK: {"critical", "cases": {CASE: {...}}}}}`.
@@ -216,10 +243,11 @@ pub fn rainflow(args: &RainflowArgs) -> Result<(), Error> {
     let count = fatigue::total_count(&cycles);
     let pseudo = fatigue::pseudo_damage(&cycles, 5.0).map_err(|e| cycles_error(&e))?;
     if args.json {
-        let list: Vec<Json> =
-            cycles.iter().map(|c| json!([c.range, c.mean, c.count, c.start_index, c.end_index])).collect();
-        let doc = json!({"cycles": list, "total": {"count": count, "pseudo_damage_m5": pseudo}});
-        print_stdout(&(serde_json::to_string(&doc).unwrap_or_default() + "\n"));
+        // Streamed: a million cycles are written as they are serialised, with no tree of
+        // values in between (the bytes are `json!`'s, which built one).
+        let doc =
+            RainflowJson { cycles: CycleRows(&cycles), total: Total { count, pseudo_damage_m5: pseudo } };
+        print_stdout_with(|out| serde_json::to_writer(&mut *out, &doc).map_err(std::io::Error::other));
         return Ok(());
     }
     let mut out = String::new();
@@ -341,4 +369,33 @@ pub fn material(
     }
     print_stdout(&out);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The streamed document is the bytes the tree of values gave, odd numbers included.
+    #[test]
+    fn the_streamed_rainflow_json_is_the_tree_of_values() {
+        let cycle = |range: f64, mean: f64, count: f64, start_index, end_index| fatigue::Cycle {
+            range,
+            mean,
+            count,
+            start_index,
+            end_index,
+        };
+        let cycles =
+            [cycle(1.5, -0.0, 1.0, 0, 3), cycle(1e300, 2.5e-320, 0.5, 7, 2), cycle(0.1, -3.25, 0.5, 9, 10)];
+        for (count, pseudo) in [(2.0, 7.5e12), (0.0, f64::INFINITY), (-0.0, f64::NAN)] {
+            let doc =
+                RainflowJson { cycles: CycleRows(&cycles), total: Total { count, pseudo_damage_m5: pseudo } };
+            let list: Vec<Json> = cycles
+                .iter()
+                .map(|c| json!([c.range, c.mean, c.count, c.start_index, c.end_index]))
+                .collect();
+            let tree = json!({"cycles": list, "total": {"count": count, "pseudo_damage_m5": pseudo}});
+            assert_eq!(serde_json::to_string(&doc).unwrap(), serde_json::to_string(&tree).unwrap());
+        }
+    }
 }

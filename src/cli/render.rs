@@ -86,6 +86,14 @@ pub fn escape_control(text: &str) -> String {
         .collect()
 }
 
+/// Writes to stdout through `write` (buffered), then a newline. A closed pipe is not an
+/// error, as for [`print_stdout`].
+pub fn print_stdout_with(write: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>) {
+    use std::io::Write;
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+    let _ = write(&mut out).and_then(|()| out.write_all(b"\n")).and_then(|()| out.flush());
+}
+
 /// Writes to stdout. A closed pipe (`stow run --json | head`) is not an error worth a panic:
 /// the output is simply cut short.
 pub fn print_stdout(text: &str) {
