@@ -69,6 +69,8 @@ impl Drop for NativeCode {
 #[derive(Clone)]
 pub struct Jit {
     code: Arc<NativeCode>,
+    /// A reset's mode-bit values (each clone its own).
+    scratch: Vec<f64>,
 }
 
 impl std::fmt::Debug for Jit {
@@ -160,7 +162,7 @@ impl Jit {
             n_outputs: system.outputs.len(),
             n_switches: system.switches.len(),
         };
-        Ok(Jit { code: Arc::new(code) })
+        Ok(Jit { code: Arc::new(code), scratch: Vec::new() })
     }
 
     /// The number of guards.
@@ -267,27 +269,17 @@ impl Backend for Jit {
     ) -> Mode {
         self.check(y.len(), u, p, mode);
         let (reset, bits) = &self.code.resets[guard][arm];
-        let mut values = [0.0; 4];
-        let mut wide = Vec::new();
-        let out: &mut [f64] = if bits.len() <= values.len() {
-            &mut values
-        } else {
-            wide.resize(bits.len(), 0.0);
-            &mut wide
-        };
+        let rest = self.rest_words(mode);
+        self.scratch.resize(bits.len(), 0.0);
+        let out = &mut self.scratch[..];
         // SAFETY: a reset reads and writes no more than `y[..y_len]` (the extent covers every
         // state it jumps), reads `u[..u_len]`, `p[..p_len]` and the mode's first `mode_words` words,
         // all checked above, and writes `out[..bits.len()]`, which `out` holds; `y` and `out`
         // are `&mut` slices, so they overlap nothing else.
         unsafe {
-            let rest = self.rest_words(mode);
             reset(t, y.as_mut_ptr(), u.as_ptr(), p.as_ptr(), mode.first_word(), rest, out.as_mut_ptr())
         };
-        let mut after = mode.clone();
-        for (&bit, &v) in bits.iter().zip(out.iter()) {
-            after.set(bit, v != 0.0);
-        }
-        after
+        crate::ir::backend::mode_after(mode, bits, out)
     }
 
     fn outputs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]) {

@@ -6,6 +6,16 @@
 
 use crate::solve::Mode;
 
+/// The mode after a reset: `mode` with each of `bits` set where its value (computed on the new
+/// state) is non-zero and cleared where it is zero. Both backends end their reset with it.
+pub fn mode_after(mode: &Mode, bits: &[u32], values: &[f64]) -> Mode {
+    let mut after = mode.clone();
+    for (&bit, &v) in bits.iter().zip(values) {
+        after.set(bit, v != 0.0);
+    }
+    after
+}
+
 /// The functions of a compiled hybrid system.
 pub trait Backend: Clone + Send {
     /// `dy/dt`.

@@ -237,11 +237,7 @@ impl Backend for Interpreter {
             y[s as usize] = v;
         }
         r.modes.run(&mut self.slots, t, y, u, p, mode, &mut self.values);
-        let mut after = mode.clone();
-        for (&bit, &v) in r.bits.iter().zip(&self.values) {
-            after.set(bit, v != 0.0);
-        }
-        after
+        super::backend::mode_after(mode, &r.bits, &self.values)
     }
 
     fn outputs(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]) {
