@@ -4,6 +4,12 @@
 //! physics of stowage needs; angles are dimensionless, as in SI). Every unit name the grammar
 //! accepts is listed once in [`UNITS`] with its factor to SI and its dimension. Messages name
 //! dimensions in an engineer's words ("a stiffness (N/m)") through [`Dim::describe`].
+//!
+//! Modal data carry half powers (a participation factor is in kg^½). The language has no
+//! such quantity, so a [`Dim`] keeps integer exponents and a [`HalfDim`] holds a dimension
+//! that may have half exponents as its square, which always has integer ones: kg^½ is the
+//! `HalfDim` whose square is kg. The CSV headers (`data::csv::half_unit_factor`) are the one
+//! place that reads them.
 
 use std::fmt;
 
@@ -158,6 +164,77 @@ impl fmt::Display for Dim {
     }
 }
 
+/// A dimension whose exponents may be halves (kg^0.5, Pa/(kg^0.5·m)), held as its square,
+/// whose exponents are whole: the square of kg^0.5 is kg.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub struct HalfDim {
+    squared: Dim,
+}
+
+impl HalfDim {
+    /// No dimension: a plain number.
+    pub const NONE: HalfDim = HalfDim { squared: Dim::NONE };
+
+    /// The dimension whose square is `squared`.
+    pub const fn from_squared(squared: Dim) -> HalfDim {
+        HalfDim { squared }
+    }
+
+    /// A whole dimension as a `HalfDim`, `None` if its square overflows the exponents.
+    pub fn of(dim: Dim) -> Option<HalfDim> {
+        Some(HalfDim { squared: dim.pow(2)? })
+    }
+
+    /// The square of this dimension (whole exponents).
+    pub fn squared(self) -> Dim {
+        self.squared
+    }
+
+    /// This dimension as a [`Dim`], if no exponent is a half.
+    pub fn whole(self) -> Option<Dim> {
+        self.squared.sqrt()
+    }
+
+    /// The SI unit in base units with half powers where there are: `kg^0.5`, `1/kg^0.5`,
+    /// `kg^0.5/m^2/s^2`; a whole dimension is named as [`Dim::si_unit`] names it.
+    pub fn si_unit(self) -> String {
+        if let Some(whole) = self.whole() {
+            return whole.si_unit();
+        }
+        let squared = self.squared;
+        let mut num = Vec::new();
+        let mut den = Vec::new();
+        for (name, twice) in [("kg", squared.mass), ("m", squared.length), ("s", squared.time)] {
+            let power = |twice: i8| match (twice % 2 == 0, twice / 2) {
+                (true, 1) => name.to_string(),
+                (true, half) => format!("{name}^{half}"),
+                (false, _) => format!("{name}^{}", f64::from(twice) / 2.0),
+            };
+            match twice.cmp(&0) {
+                std::cmp::Ordering::Greater => num.push(power(twice)),
+                std::cmp::Ordering::Less => den.push(power(-twice)),
+                std::cmp::Ordering::Equal => {}
+            }
+        }
+        let num = if num.is_empty() { "1".to_string() } else { num.join("*") };
+        if den.is_empty() { num } else { format!("{num}/{}", den.join("/")) }
+    }
+
+    /// As [`Dim::describe`] for a whole dimension, else "a quantity in kg^0.5".
+    pub fn describe(self) -> String {
+        match self.whole() {
+            Some(whole) => whole.describe(),
+            None => format!("a quantity in {}", self.si_unit()),
+        }
+    }
+}
+
+impl fmt::Display for HalfDim {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.si_unit())
+    }
+}
+
 /// A unit name, its factor to SI and its dimension.
 #[derive(Clone, Copy, Debug)]
 pub struct UnitDef {
@@ -191,6 +268,7 @@ pub const UNITS: &[UnitDef] = &[
     u("kg", 1.0, Dim::MASS),
     u("g", 1e-3, Dim::MASS),
     u("t", 1e3, Dim::MASS),
+    u("tonne", 1e3, Dim::MASS),
     u("N", 1.0, Dim::FORCE),
     u("kN", 1e3, Dim::FORCE),
     u("MN", 1e6, Dim::FORCE),
@@ -256,6 +334,21 @@ mod tests {
         in_grammar.sort_unstable();
         in_table.sort_unstable();
         assert_eq!(in_grammar, in_table);
+    }
+
+    #[test]
+    fn half_dimensions_are_held_squared() {
+        let root_kg = HalfDim::from_squared(Dim::MASS);
+        assert_eq!(root_kg.whole(), None);
+        assert_eq!(root_kg.si_unit(), "kg^0.5");
+        assert_eq!(HalfDim::from_squared(dim(0, -1, 0)).si_unit(), "1/kg^0.5");
+        // Pa/(kg^0.5*m): squared, Pa^2/(kg*m^2).
+        let modal_stress = HalfDim::from_squared(dim(-4, 1, -4));
+        assert_eq!(modal_stress.describe(), "a quantity in kg^0.5/m^2/s^2");
+        assert_eq!(HalfDim::from_squared(dim(0, 3, 0)).si_unit(), "kg^1.5");
+        assert_eq!(HalfDim::of(Dim::STIFFNESS).and_then(HalfDim::whole), Some(Dim::STIFFNESS));
+        assert_eq!(HalfDim::of(Dim::FORCE).map(HalfDim::describe).as_deref(), Some("a force (N)"));
+        assert_eq!(HalfDim::of(dim(100, 0, 0)), None);
     }
 
     #[test]

@@ -4,8 +4,9 @@
 //! - **Headers** are `name` or `name [unit]`; a column is found by its whole header or, when
 //!   that is unique, by its name alone (`contact` finds `contact [N]`), with a suggestion
 //!   when neither matches.
-//! - **Units** in headers are parsed by the language's own unit parser (`MPa/N`, `m/s^2`,
-//!   `1/s`), so a header unit means what it means in a model file.
+//! - **Units** in headers are the language's unit names (`MPa/N`, `m/s^2`, `1/s`), so a
+//!   header unit means what it means in a model file; headers may also group with
+//!   parentheses and, for modal data, take half powers (`MPa/(kg^0.5*m)`: `unit.rs`).
 //! - **Lines** are numbered as a text editor numbers them, the header being line 1 and
 //!   blank lines counted (`lines.rs`; the csv crate's own count skips blank lines).
 //! - **Cells** that hold numbers are finite numbers in Rust's float syntax, surrounding
@@ -25,12 +26,12 @@ use std::fmt;
 mod error;
 mod lines;
 mod reader;
+mod unit;
 
 pub use error::{ColumnAt, CsvError, CsvProblem, Located};
 pub use lines::{LineCounter, count_newlines, line_of_offset, line_of_record};
 pub use reader::{Row, Table, header_fields, is_all_numbers, parse_number};
-
-use crate::units::{self, Dim};
+pub use unit::{factor_to, half_unit_factor, unit_factor};
 
 /// A column header, split into its name and unit.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -202,52 +203,6 @@ pub fn separator_hint(bytes: &[u8]) -> Option<String> {
     None
 }
 
-/// The factor to SI and the dimension of a unit written as in a column header (`MPa/N`,
-/// `N*s/m`, `m/s^2`, `1/s`), with the language's units; empty or `-` is a plain number.
-pub fn unit_factor(text: &str) -> Result<(f64, Dim), String> {
-    let text = text.trim();
-    if text.is_empty() || text == "-" {
-        return Ok((1.0, Dim::NONE));
-    }
-    let mut factors = Vec::new();
-    let mut sign = 1;
-    let mut rest = text;
-    loop {
-        let end = rest.find(['*', '/']).unwrap_or(rest.len());
-        let part = rest[..end].trim();
-        let (name, power) = match part.split_once('^') {
-            Some((n, p)) => {
-                (n.trim(), p.trim().parse::<i32>().map_err(|_| format!("`{p}` is not a whole-number power"))?)
-            }
-            None => (part, 1),
-        };
-        // `1/s`: a leading `1` is no unit.
-        if name != "1" || power != 1 {
-            if units::unit(name).is_none() {
-                return Err(format!("`{name}` is not a unit"));
-            }
-            factors.push((name.to_string(), sign * power));
-        }
-        if end == rest.len() {
-            break;
-        }
-        sign = if rest.as_bytes()[end] == b'/' { -1 } else { 1 };
-        rest = &rest[end + 1..];
-    }
-    units::resolve(&factors).map_err(|name| format!("`{name}` is not a unit"))
-}
-
-/// The factor that converts a header's unit to the SI unit of `dim` (1 without a unit): an
-/// error names both when the dimensions differ.
-pub fn factor_to(unit: Option<&str>, dim: Dim) -> Result<f64, String> {
-    let Some(unit) = unit else { return Ok(1.0) };
-    let (factor, found) = unit_factor(unit)?;
-    if found != dim {
-        return Err(format!("`{unit}` is {}, not {}", found.describe(), dim.describe()));
-    }
-    Ok(factor)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -290,17 +245,6 @@ mod tests {
         assert_eq!(separator_hint(b"t,fz\n0,9.81\n"), None);
         let h = headers(&["t;fz"]);
         assert!(find_column(&h, "fz", semicolons).unwrap_err().to_string().contains("semicolons"));
-    }
-
-    #[test]
-    fn header_units_are_the_languages() {
-        assert_eq!(unit_factor("MPa/N").unwrap(), (1e6, Dim { length: -2, mass: 0, time: 0 }));
-        assert_eq!(unit_factor("ms").unwrap(), (1e-3, Dim::TIME));
-        assert_eq!(unit_factor("1/s").unwrap(), (1.0, Dim::FREQUENCY));
-        assert_eq!(unit_factor("").unwrap(), (1.0, Dim::NONE));
-        assert!(unit_factor("furlongs").unwrap_err().contains("`furlongs` is not a unit"));
-        assert_eq!(factor_to(Some("min"), Dim::TIME).unwrap(), 60.0);
-        assert!(factor_to(Some("kg"), Dim::TIME).unwrap_err().contains("a mass"));
     }
 }
 

@@ -49,9 +49,9 @@ pub(crate) const ELEMENT_KEYWORDS: [&str; 7] =
     ["particle", "spring", "damper", "contact", "output", "let", "for"];
 
 /// The unit names the grammar knows, for suggestions.
-pub const UNIT_NAMES: [&str; 32] = [
-    "m", "mm", "cm", "km", "um", "s", "ms", "us", "min", "h", "kg", "g", "t", "N", "kN", "MN", "Pa", "kPa",
-    "MPa", "GPa", "J", "kJ", "W", "kW", "rad", "deg", "Hz", "kHz", "MHz", "mph", "gn", "km/h",
+pub const UNIT_NAMES: [&str; 33] = [
+    "m", "mm", "cm", "km", "um", "s", "ms", "us", "min", "h", "kg", "g", "t", "tonne", "N", "kN", "MN", "Pa",
+    "kPa", "MPa", "GPa", "J", "kJ", "W", "kW", "rad", "deg", "Hz", "kHz", "MHz", "mph", "gn", "km/h",
 ];
 
 /// Parses a whole file. Errors go to `diags`; the returned tree holds every item that parsed.
