@@ -1,7 +1,8 @@
 //! Data files exchanged with other durability tools: bytes in, values out.
 //!
 //! `csv` holds the conventions every CSV reader shares (headers with units, column lookup,
-//! line numbers, separator hints, one error type); `number` is the one number formatter of
+//! line numbers, separator hints, one error type); `modal` reads a structure's modal data
+//! file (its modes from a finite-element run); `number` is the one number formatter of
 //! the crate (files and messages); `rpc3` reads and writes MTS RPC III files. Each is a pure
 //! function over byte slices, with a typed error whose messages say where in the bytes the
 //! problem is. This module does not
@@ -9,5 +10,6 @@
 //! `motion` decides which channel drives what.
 
 pub mod csv;
+pub mod modal;
 pub mod number;
 pub mod rpc3;

@@ -17,7 +17,8 @@
 //!   comma but a semicolon, a tab or a bar gets a hint saying so, instead of "no column".
 //!
 //! Every reader goes through this module: the motion tables (`motion::columns`), a fit's
-//! reference (`study::reference`), hot spots (`sema::hotspots`), sweep shards
+//! reference (`study::reference`), hot spots (`sema::hotspots`), modal data
+//! (`data::modal`), sweep shards
 //! (`study::table`) and the column `stow rainflow` counts (`cli::data`). Bytes in, values
 //! out: this module opens no files and knows no channel.
 

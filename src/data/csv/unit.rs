@@ -297,7 +297,7 @@ mod tests {
         let error = |text: &str| half_unit_factor(text).unwrap_err();
         assert_eq!(error("kg^0.3"), "`0.3` is not a whole or half power (such as `2`, `-1` or `0.5`)");
         assert_eq!(error("kg^x"), "`kg^x` has a `^` without a power such as `2`, `-1` or `0.5`");
-        assert_eq!(error("(kg^0.5)^0.5"), "`(kg^0.5)^0.5` has a power finer than a half (at `(kg^0.5)`)");
+        assert_eq!(error("(kg^0.5)^0.5"), "`(kg^0.5)^0.5` has a power finer than a half (at `(kg^0.5)^0.5`)");
         assert_eq!(error("MPa/(kg^0.5*m"), "`MPa/(kg^0.5*m` has a `(` that is not closed");
         assert_eq!(error("kg)"), "`kg)` is not a unit: `)` was not expected after `kg`");
         assert_eq!(error("kg*"), "`kg*` is not a unit: it ends where a unit was expected");
