@@ -22,6 +22,8 @@
 //! - `scenarios`: what the shipped scenarios must show (the course, the damage, the IMU log).
 //! - `motion`: the hull-motion readers, their errors, the BorealTC logs, the synthetic course.
 //! - `solve`: the integrator on hand-written systems, against closed forms.
+//! - `fe_box`: the stowage box's finite-element model (plate floor, rigid shell, bolted
+//!   joints), checked against closed forms, which makes `models/data/box_modes.csv`.
 //! - `fatigue`: rainflow, materials, strain-life and damage against published values.
 //! - `loads`: the loads fatigue counts, against closed forms: a stiff impact's peak between
 //!   samples, damage independent of `sample`, rebounds that end at the rest speed, impulses.
@@ -44,6 +46,7 @@ mod docs;
 mod drop_test;
 mod examples;
 mod fatigue;
+mod fe_box;
 mod figures;
 mod fit;
 mod hardening;
