@@ -20,6 +20,9 @@
 //! - `cli`: the built `stow` binary: exit statuses, stderr, no colour when piped.
 //! - `run`: the run fixtures (`fixtures/run/{ok,err}`): bad motion tables, failed runs.
 //! - `scenarios`: what the shipped scenarios must show (the course, the damage, the IMU log).
+//! - `modal`: issue 17's modal structure against independent references: lumped structures
+//!   in physical coordinates solved exactly (matrix exponential, events by bisection), their
+//!   exact modes as a modal file; the reference checked against closed forms.
 //! - `motion`: the hull-motion readers, their errors, the BorealTC logs, the synthetic course.
 //! - `solve`: the integrator on hand-written systems, against closed forms.
 //! - `fatigue`: rainflow, materials, strain-life and damage against published values.
@@ -49,6 +52,7 @@ mod fit;
 mod hardening;
 mod ir;
 mod loads;
+mod modal;
 mod motion;
 mod plot;
 mod report;
