@@ -6,13 +6,14 @@
 //! ramp of specific force, the momentum and energy of an impact, energy conservation of an
 //! undamped elastic run); the comparisons of the compiled modal scenarios with it follow.
 
+mod compare;
 mod exact;
 mod lumped;
 
 use nalgebra::DVector;
 
 use exact::{Cargo, Contact, Event, Kind, Law, Motion, Output, Physical};
-use lumped::{Structure, chain, frame};
+use lumped::{End, HotSpot, Spring, Structure, chain, frame};
 
 /// The stationary hull's gravity, m/s².
 const GRAVITY: f64 = 9.81;
@@ -268,5 +269,75 @@ fn an_undamped_elastic_reference_conserves_energy_through_contacts_and_impacts()
     for t in times {
         let now = energy(&physical, &structure, &physical.state_at(&solution, t));
         assert!((now - start).abs() < 1e-9 * 36.4 * GRAVITY * 0.05, "at {t} s: {now} against {start}");
+    }
+}
+
+/// A one-node structure: the flexible shelf of MODEL.md §4 as a lumped model (mass on a
+/// spring to the mount, damping `c = a m`: Rayleigh with `b = 0`), with its spring's force
+/// over 1 m² as a hot spot.
+fn shelf(mass: f64, stiffness: f64, damping: f64) -> Structure {
+    Structure {
+        nodes: vec![("floor", mass)],
+        springs: vec![Spring { a: End::Node(0), b: End::Ground, stiffness, direction: (0.0, 1.0) }],
+        hot_spots: vec![HotSpot { name: "spring", spring: 0, area: 1.0 }],
+        rayleigh: (damping / mass, 0.0),
+        planar: false,
+    }
+}
+
+/// The drop of the bag onto `models/sand_column_drop.stow`'s floor (12.6 kg on 5 MN/m, 2 %
+/// damping), written as a scenario whose mount carries `support`.
+fn shelf_drop_scenario(support: &str, point: &str, outputs: &str, restitution: f64) -> String {
+    format!(
+        "{}
+vehicle ground {{ motion = stationary(g = 9.81 m/s^2) }}
+mount box on ground {{
+    at     = (0, 0, 0) m
+    normal = (0, 0, 1)
+    {support}
+}}
+cargo bag = bag() in box {{ start = drop(50 mm){point} }}
+output contact = bag.force
+{outputs}
+simulate {{
+    until  = 0.8 s
+    sample = 1 kHz
+    rtol   = 1e-10
+    atol   = 1e-12
+}}
+",
+        compare::sand_bag_model(restitution)
+    )
+}
+
+#[test]
+fn the_reference_meets_todays_flexible_shelf() {
+    // The reference's one-node structure is MODEL.md §4's shelf, which the crate has run for
+    // long: this holds the reference and this module's comparisons to an implementation
+    // written apart from them, before any modal structure exists. Measured: events exact
+    // (5 at e = 0, 41 at e = 0.5), the worst relative difference 2.3e-9 (a velocity at
+    // e = 0.5; event times within 1e-10, extremes within 1e-9), the same on both backends.
+    // The reference's shelf 1e-5 heavier fails it (2e-6 in the extremes).
+    let (mass, stiffness, damping) = (12.6, 5e6, 500.0);
+    let structure = shelf(mass, stiffness, damping);
+    let folder = tempfile::tempdir().expect("a temporary folder");
+    for restitution in [0.0, 0.5] {
+        let support = format!(
+            "shelf  = flexible(mass = {mass} kg, stiffness = {stiffness} N/m, damping = {damping} N*s/m)"
+        );
+        let text = shelf_drop_scenario(&support, "", "output sag = box.shelf.q", restitution);
+        let runs = compare::run_both(folder.path(), &[("scenario.stow", text)]);
+        let outputs = vec![Output::ContactForce, Output::Displacement(0)];
+        let cargo = sand_bag(0, restitution, 0.05);
+        let physical =
+            Physical { structure: &structure, cargo, motion: Motion::stationary(GRAVITY, 0.8), outputs };
+        let reference = physical.solve();
+        for (backend, record) in &runs {
+            let mut agreement = compare::Agreement::default();
+            agreement.of_events(record, &reference.events);
+            agreement.of_extremes(record, "contact", &reference.extremes[0]);
+            agreement.of_extremes(record, "sag", &reference.extremes[1]);
+            assert!(agreement.worst() < 1e-6, "e = {restitution}, {backend:?}: {agreement:?}");
+        }
     }
 }
