@@ -4,7 +4,10 @@
 //! reference itself against closed forms (the modes' orthogonality and completeness, the
 //! static deflection of a chain, free fall to the first touchdown, each mode's response to a
 //! ramp of specific force, the momentum and energy of an impact, energy conservation of an
-//! undamped elastic run); the comparisons of the compiled modal scenarios with it follow.
+//! undamped elastic run), then against today's flexible shelf (MODEL.md §4, a one-node
+//! structure) through the pipeline on both backends. The comparisons of the compiled modal
+//! structure with it (all modes kept: 1e-6; one mode against the flexible shelf: 1e-12) are
+//! written and wait, ignored, for the modal structure to land on main.
 
 mod compare;
 mod exact;
@@ -256,6 +259,8 @@ fn an_undamped_elastic_reference_conserves_energy_through_contacts_and_impacts()
     let mut cargo = sand_bag(node, 1.0, 0.05);
     cargo.dampers.clear();
     cargo.contact.damping = 0.0;
+    // Undamped, the linear law is compression-only's force; it takes the other phase logic.
+    cargo.contact.law = Law::Linear;
     cargo.contact.rest_speed = 0.0;
     let physical =
         Physical { structure: &structure, cargo, motion: Motion::stationary(GRAVITY, 0.6), outputs: vec![] };
@@ -314,23 +319,33 @@ simulate {{
 fn the_reference_meets_todays_flexible_shelf() {
     // The reference's one-node structure is MODEL.md §4's shelf, which the crate has run for
     // long: this holds the reference and this module's comparisons to an implementation
-    // written apart from them, before any modal structure exists. Measured: events exact
-    // (5 at e = 0, 41 at e = 0.5), the worst relative difference 2.3e-9 (a velocity at
-    // e = 0.5; event times within 1e-10, extremes within 1e-9), the same on both backends.
+    // written apart from them, before any modal structure exists: dropped on a hull at rest
+    // (e = 0 and 0.5) and on the driven hull of `DRIVEN`. Measured: events exact (5 at e = 0,
+    // 41 at e = 0.5, 5 driven), the worst relative difference 2.3e-9 (a velocity at e = 0.5;
+    // event times within 3e-10, extremes within 1e-9), the same on both backends.
     // The reference's shelf 1e-5 heavier fails it (2e-6 in the extremes).
     let (mass, stiffness, damping) = (12.6, 5e6, 500.0);
     let structure = shelf(mass, stiffness, damping);
     let folder = tempfile::tempdir().expect("a temporary folder");
-    for restitution in [0.0, 0.5] {
+    let driven = "vehicle ground { motion = table(\"motion.csv\", spike_threshold = off) }";
+    for (restitution, hull) in [(0.0, None), (0.5, None), (0.0, Some(driven))] {
         let support = format!(
             "shelf  = flexible(mass = {mass} kg, stiffness = {stiffness} N/m, damping = {damping} N*s/m)"
         );
-        let text = shelf_drop_scenario(&support, "", "output sag = box.shelf.q", restitution);
-        let runs = compare::run_both(folder.path(), &[("scenario.stow", text)]);
+        let mut text = shelf_drop_scenario(&support, "", "output sag = box.shelf.q", restitution);
+        let motion = match hull {
+            None => Motion::stationary(GRAVITY, 0.8),
+            Some(vehicle) => {
+                text = text.replace("vehicle ground { motion = stationary(g = 9.81 m/s^2) }", vehicle);
+                text = text.replace("until  = 0.8 s", "until  = 0.6 s");
+                Motion { samples: DRIVEN.to_vec() }
+            }
+        };
+        let runs =
+            compare::run_both(folder.path(), &[("scenario.stow", text), ("motion.csv", driven_table())]);
         let outputs = vec![Output::ContactForce, Output::Displacement(0)];
         let cargo = sand_bag(0, restitution, 0.05);
-        let physical =
-            Physical { structure: &structure, cargo, motion: Motion::stationary(GRAVITY, 0.8), outputs };
+        let physical = Physical { structure: &structure, cargo, motion, outputs };
         let reference = physical.solve();
         for (backend, record) in &runs {
             let mut agreement = compare::Agreement::default();
@@ -338,6 +353,161 @@ fn the_reference_meets_todays_flexible_shelf() {
             agreement.of_extremes(record, "contact", &reference.extremes[0]);
             agreement.of_extremes(record, "sag", &reference.extremes[1]);
             assert!(agreement.worst() < 1e-6, "e = {restitution}, {backend:?}: {agreement:?}");
+        }
+    }
+}
+
+// The comparisons with the compiled modal structure (issue 17's language: `structure =
+// modal("modes.csv")` on a mount, `point = "NODE"` on the cargo, the outputs
+// `box.structure.stress.HOTSPOT` and `box.structure.u.POINT`). They wait, ignored, for the
+// modal structure to land on main; each is the reference run above against the scenario's.
+
+/// The hull motion of the driven case: vertical and lateral specific force, no rotation.
+const DRIVEN: [(f64, f64, f64); 9] = [
+    (0.0, 0.0, GRAVITY),
+    (0.05, 2.0, 11.0),
+    (0.1, -3.0, 8.0),
+    (0.15, 4.0, 13.0),
+    (0.2, -1.0, 7.0),
+    (0.3, 2.0, 10.0),
+    (0.4, 0.0, 12.0),
+    (0.5, -2.0, 9.0),
+    (0.6, 0.0, GRAVITY),
+];
+
+/// `DRIVEN` as a canonical motion table.
+fn driven_table() -> String {
+    let mut text = String::from("t,fx,fy,fz,wx,wy,wz\n");
+    for (t, f1, f3) in DRIVEN {
+        text.push_str(&format!("{t:e},{f1:e},0,{f3:e},0,0,0\n"));
+    }
+    text
+}
+
+/// The scenario of a modal structure from `modes.csv`, the bag at `point`, under `motion`.
+fn modal_scenario(
+    motion: &str,
+    point: &str,
+    outputs: &[(&str, String)],
+    restitution: f64,
+    until: f64,
+) -> String {
+    let outputs: String = outputs.iter().map(|(name, of)| format!("output {name} = {of}\n")).collect();
+    format!(
+        "{}
+vehicle hull {{ motion = {motion} }}
+mount box on hull {{
+    at        = (0, 0, 0) m
+    normal    = (0, 0, 1)
+    structure = modal(\"modes.csv\")
+}}
+cargo bag = bag() in box {{ start = drop(50 mm); point = \"{point}\" }}
+output contact = bag.force
+{outputs}
+simulate {{
+    until  = {until} s
+    sample = 1 kHz
+    rtol   = 1e-10
+    atol   = 1e-12
+}}
+",
+        compare::sand_bag_model(restitution)
+    )
+}
+
+/// Runs the physical `structure` with the bag on node `point` and its modal file through
+/// the pipeline, and bounds every difference by 1e-6 relative, on both backends.
+fn modal_equals_physical(
+    structure: &Structure,
+    point: &str,
+    motion: Motion,
+    table: Option<String>,
+    restitution: f64,
+) {
+    let node = structure.node(point);
+    let until = motion.samples.last().expect("a sample").0;
+    let mut outputs = vec![Output::ContactForce, Output::Displacement(node)];
+    let mut names = vec![("u".to_string(), format!("box.structure.u.{point}"))];
+    for (h, spot) in structure.hot_spots.iter().enumerate() {
+        outputs.push(Output::Stress(h));
+        names.push((format!("stress_{}", spot.name), format!("box.structure.stress.{}", spot.name)));
+    }
+    let physical = Physical { structure, cargo: sand_bag(node, restitution, 0.05), motion, outputs };
+    let reference = physical.solve();
+    let motion_text = if table.is_some() {
+        "table(\"motion.csv\", spike_threshold = off)"
+    } else {
+        "stationary(g = 9.81 m/s^2)"
+    };
+    let named: Vec<(&str, String)> = names.iter().map(|(n, o)| (n.as_str(), o.clone())).collect();
+    let scenario = modal_scenario(motion_text, point, &named, restitution, until);
+    let mut files =
+        vec![("scenario.stow", scenario), ("modes.csv", lumped::modal_file(structure, &structure.modes()))];
+    files.extend(table.map(|t| ("motion.csv", t)));
+    let folder = tempfile::tempdir().expect("a temporary folder");
+    for (backend, record) in compare::run_both(folder.path(), &files) {
+        let mut agreement = compare::Agreement::default();
+        agreement.of_events(&record, &reference.events);
+        agreement.of_extremes(&record, "contact", &reference.extremes[0]);
+        for (k, (name, _)) in names.iter().enumerate() {
+            agreement.of_extremes(&record, name, &reference.extremes[k + 1]);
+        }
+        eprintln!("{point}, e = {restitution}, {backend:?}: {} events, {agreement:?}", record.events.len());
+        assert!(agreement.worst() < 1e-6, "{point}, e = {restitution}, {backend:?}: {agreement:?}");
+    }
+}
+
+#[test]
+#[ignore = "until the modal structure lands on main"]
+fn the_modal_drop_equals_the_physical_chain() {
+    for restitution in [0.0, 0.4] {
+        modal_equals_physical(&chain(), "node3", Motion::stationary(GRAVITY, 0.8), None, restitution);
+    }
+}
+
+#[test]
+#[ignore = "until the modal structure lands on main"]
+fn the_modal_hull_driven_case_equals_the_physical_frame() {
+    // The frame's modes take part along e1, so the lateral specific force moves the lid.
+    let motion = Motion { samples: DRIVEN.to_vec() };
+    modal_equals_physical(&frame(), "lid", motion, Some(driven_table()), 0.0);
+}
+
+#[test]
+#[ignore = "until the modal structure lands on main"]
+fn the_one_mode_structure_equals_the_flexible_shelf() {
+    // MODEL.md §7's one-mode case is §4's shelf: φ = 1/√m, Γ3 = √m, ω² = k/m,
+    // ζ = c/(2√(k m)), and a hot spot with σ = k φ (the spring's force over 1 m²). Compared
+    // without hull rotation: §7's structure feels none, §4's shelf has an m W² q term.
+    let (mass, stiffness, damping) = (12.6_f64, 5e6_f64, 500.0_f64);
+    let modes = format!(
+        "mode,f [Hz],zeta,gamma_1 [kg^0.5],gamma_2 [kg^0.5],gamma_3 [kg^0.5],phi:floor [kg^-0.5],stress:spring [MPa/(kg^0.5*m)]\n1,{:e},{:e},0,0,{:e},{:e},{:e}\n",
+        (stiffness / mass).sqrt() / (2.0 * std::f64::consts::PI),
+        damping / (2.0 * (stiffness * mass).sqrt()),
+        mass.sqrt(),
+        1.0 / mass.sqrt(),
+        stiffness / mass.sqrt() / 1e6,
+    );
+    let folder = tempfile::tempdir().expect("a temporary folder");
+    for restitution in [0.0, 0.5] {
+        let support = format!(
+            "shelf  = flexible(mass = {mass} kg, stiffness = {stiffness} N/m, damping = {damping} N*s/m)"
+        );
+        let shelf_text = shelf_drop_scenario(&support, "", "output sag = box.shelf.q", restitution);
+        let shelf_runs = compare::run_both(folder.path(), &[("scenario.stow", shelf_text)]);
+        let modal_text = shelf_drop_scenario(
+            "structure = modal(\"modes.csv\")",
+            "; point = \"floor\"",
+            "output sag = box.structure.u.floor",
+            restitution,
+        );
+        let modal_runs =
+            compare::run_both(folder.path(), &[("scenario.stow", modal_text), ("modes.csv", modes.clone())]);
+        for ((backend, shelf), (_, modal)) in shelf_runs.iter().zip(&modal_runs) {
+            let agreement =
+                compare::Agreement::between(shelf, modal, &[("contact", "contact"), ("sag", "sag")]);
+            eprintln!("e = {restitution}, {backend:?}: {} events, {agreement:?}", shelf.events.len());
+            assert!(agreement.worst() < 1e-12, "e = {restitution}, {backend:?}: {agreement:?}");
         }
     }
 }

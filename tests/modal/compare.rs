@@ -109,3 +109,30 @@ impl Agreement {
             self.extremes.max((max - truth.max.1).abs() / scale).max((min - truth.min.1).abs() / scale);
     }
 }
+
+impl Agreement {
+    /// Measures run `b` against run `a` of another scenario: the same events, and the extremes
+    /// of outputs `names` (`(name in a, name in b)`).
+    pub fn between(a: &RunRecord, b: &RunRecord, names: &[(&str, &str)]) -> Agreement {
+        let mut agreement = Agreement::default();
+        let kinds = |r: &RunRecord| r.events.iter().map(|e| e.kind.name()).collect::<Vec<_>>();
+        assert_eq!(kinds(a), kinds(b), "the events differ: {:?}\nagainst {:?}", a.events, b.events);
+        for (x, y) in a.events.iter().zip(&b.events) {
+            agreement.event_time = agreement.event_time.max(relative(x.time, y.time));
+            let velocity = relative(x.velocity_before, y.velocity_before)
+                .max(relative(x.velocity_after, y.velocity_after));
+            agreement.velocity = agreement.velocity.max(velocity);
+            agreement.impulse = agreement.impulse.max(relative(x.impulse, y.impulse));
+        }
+        for (name_a, name_b) in names {
+            let summary = |r: &RunRecord, name: &str| {
+                let column =
+                    r.names.iter().position(|n| n == name).unwrap_or_else(|| panic!("no output {name}"));
+                r.summaries[column].finish()
+            };
+            let (x, y) = (summary(a, name_a), summary(b, name_b));
+            agreement.extremes = agreement.extremes.max(relative(x.max, y.max)).max(relative(x.min, y.min));
+        }
+        agreement
+    }
+}

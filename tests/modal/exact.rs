@@ -368,9 +368,7 @@ impl Physical<'_> {
         solution.pieces.push(Piece { time, z: z.clone(), phase, segment });
         while time < t_end {
             let key = (phase, segment);
-            if !solution.linear.contains_key(&key) {
-                solution.linear.insert(key, self.linear(phase, segment));
-            }
+            solution.linear.entry(key).or_insert_with(|| self.linear(phase, segment));
             let linear = &solution.linear[&key];
             let segment_end = self.motion.samples[segment + 1].0.min(t_end);
             let step = SCAN.min(segment_end - time);
@@ -466,13 +464,6 @@ impl Physical<'_> {
         for (k, &output) in self.outputs.iter().enumerate() {
             solution.extremes[k].add(time, self.output_row(output, phase).dot(z));
         }
-    }
-
-    /// Output `output` at time `time` (the side after an event at exactly that time).
-    pub fn value_at(&self, solution: &Solution, output: Output, time: f64) -> f64 {
-        let z = self.state_at(solution, time);
-        let piece = solution.pieces.iter().rev().find(|p| p.time <= time).expect("a piece");
-        self.output_row(output, piece.phase).dot(&z)
     }
 
     /// The state at `time`: positions first (cargo, then the structure), then velocities.
