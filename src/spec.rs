@@ -38,6 +38,8 @@ pub enum Rule {
     UnitInterval,
     /// `< 0` (a strain-life exponent).
     Negative,
+    /// In `[0, 1)` (a damping ratio).
+    Fraction,
 }
 
 impl Constraint {
@@ -56,6 +58,9 @@ impl Constraint {
                 Some(Problem::OutsideRange { what, value: text, range: "[0, 1]" })
             }
             Rule::Negative if value >= 0.0 => Some(Problem::NotNegativeExponent { what, value: text }),
+            Rule::Fraction if !(0.0..1.0).contains(&value) => {
+                Some(Problem::OutsideRange { what, value: text, range: "[0, 1)" })
+            }
             _ => None,
         }
     }

@@ -198,6 +198,7 @@ pub fn scenario_summary(s: &Scenario) -> String {
             match m.shelf {
                 stow::sema::scenario::Shelf::Rigid => "rigid",
                 stow::sema::scenario::Shelf::Flexible { .. } => "flexible",
+                stow::sema::scenario::Shelf::Modal(_) => "modal",
             }
         );
     }

@@ -15,7 +15,7 @@ use super::run::{BackendChoice, RunArgs, execute, prepare};
 use super::{Context, Error};
 use crate::diag::number as fmt_num;
 use crate::ir::System;
-use crate::ir::system::CargoStart;
+use crate::ir::system::{CargoStart, MountStructure};
 use crate::motion::{Motion, mount};
 use crate::plot::{MaterialFigure, render_svg};
 use crate::report::{FatigueRow, MountRow, ParamRow, Report, ReportFigure, SignalRow, render_html};
@@ -132,13 +132,22 @@ fn describe_scenario(page: &mut Report, system: &System) {
         .map(|m| {
             let at = m.at.map(|e| eval(system, e));
             let normal = mount::normalise(m.normal.map(|e| eval(system, e))).unwrap_or([f64::NAN; 3]);
-            let shelf = match m.flexible_shelf {
-                None => "rigid".to_string(),
-                Some([mass, stiffness, damping]) => format!(
+            let shelf = match &m.structure {
+                MountStructure::Rigid => "rigid".to_string(),
+                MountStructure::FlexibleShelf([mass, stiffness, damping]) => format!(
                     "flexible: {} kg, {} N/m, {} N·s/m",
-                    fmt_num(eval(system, mass)),
-                    fmt_num(eval(system, stiffness)),
-                    fmt_num(eval(system, damping))
+                    fmt_num(eval(system, *mass)),
+                    fmt_num(eval(system, *stiffness)),
+                    fmt_num(eval(system, *damping))
+                ),
+                MountStructure::Modal { file, frequencies, points, hotspots } => format!(
+                    "modal (`{file}`): {} mode{} from {} to {} Hz; points {}; hot spots {}",
+                    frequencies.len(),
+                    if frequencies.len() == 1 { "" } else { "s" },
+                    fmt_num(frequencies.iter().copied().fold(f64::INFINITY, f64::min)),
+                    fmt_num(frequencies.iter().copied().fold(0.0, f64::max)),
+                    points.join(", "),
+                    if hotspots.is_empty() { "none".to_string() } else { hotspots.join(", ") }
                 ),
             };
             let vehicle = system.vehicles.get(m.vehicle).map_or(String::new(), |v| v.name.clone());

@@ -132,6 +132,17 @@ pub enum Problem {
     Unsupported { particle: String },
     /// A mount normal of zero length.
     ZeroNormal,
+    /// A contact point or hot spot that a modal structure's data file does not list.
+    UnknownPoint {
+        mount: String,
+        what: &'static str,
+        found: String,
+        choices: Vec<String>,
+    },
+    /// A mount's `forward` along its normal: the mount frame has no `e1`.
+    ParallelForward { mount: String },
+    /// A cargo on a modal structure of several contact points that names none.
+    MissingPoint { cargo: String, mount: String, choices: Vec<String> },
     /// An output that is infinite or NaN at some samples of a run (warning).
     NonFiniteOutput { output: String, count: usize, total: usize, time: String, operation: String },
     /// `until = end` without a motion table to end with.
@@ -223,6 +234,9 @@ impl Problem {
             UnknownOutput { .. } => "E0406",
             Unsupported { .. } => "W0407",
             ZeroNormal => "E0408",
+            UnknownPoint { .. } => "E0415",
+            ParallelForward { .. } => "E0416",
+            MissingPoint { .. } => "E0417",
             EndWithoutTable => "E0410",
             MissingStartValue { .. } => "E0411",
             NotNegativeExponent { .. } => "E0412",
@@ -340,6 +354,17 @@ impl Problem {
             }
             Unsupported { particle } => format!("the particle `{particle}` rests on nothing"),
             ZeroNormal => "the shelf normal has zero length".into(),
+            UnknownPoint { mount, what, found, .. } => {
+                format!("the modal structure of `{mount}` has no {what} `{found}`")
+            }
+            ParallelForward { mount } => {
+                format!("the `forward` of mount `{mount}` is parallel to its normal")
+            }
+            MissingPoint { cargo, mount, .. } => {
+                format!(
+                    "the cargo `{cargo}` stands on the modal structure of `{mount}` but names no contact point"
+                )
+            }
             MissingItem { what } => format!("the scenario has no {what}"),
             MissingDataFile { path, reason } => format!("cannot read the data file `{path}`: {reason}"),
             DataFile { path, message } => format!("in the data file `{path}`: {message}"),
@@ -423,6 +448,9 @@ impl Problem {
             UnknownOutput { .. } => "unknown output".into(),
             Unsupported { .. } => "no spring or damper path to a contact".into(),
             ZeroNormal => "zero vector".into(),
+            UnknownPoint { what, .. } => format!("unknown {what}"),
+            ParallelForward { .. } => "parallel to the normal".into(),
+            MissingPoint { .. } => "needs `point`".into(),
             MissingItem { .. } => String::new(),
             MissingDataFile { .. } | DataFile { .. } | Motion { .. } | Spike { .. } => {
                 "referred to here".into()
@@ -499,6 +527,24 @@ impl Problem {
             }
             Unsupported { .. } => Some("connect it to a contact, or it falls forever".into()),
             ZeroNormal => Some("give the direction the shelf faces, e.g. `(0, 0, 1)`".into()),
+            UnknownPoint { found, choices, .. } => {
+                did_you_mean(&super::suggest(found, choices.iter().map(String::as_str))).or_else(|| {
+                    Some(if choices.is_empty() {
+                        "its modal data file lists none".to_string()
+                    } else {
+                        format!("the choices are {}", list_choices(choices))
+                    })
+                })
+            }
+            ParallelForward { .. } => Some(
+                "`forward` (hull x, `(1, 0, 0)`, unless given) sets the mount frame's e1 and needs a part across the normal: \
+                 give a direction along the shelf"
+                    .into(),
+            ),
+            MissingPoint { choices, .. } => Some(format!(
+                "say where it stands with `point = \"...\"` (or `point = {{ CONTACT = \"...\" }}` per contact); the points are {}",
+                list_choices(choices)
+            )),
             DependsOnState { .. } => Some(
                 "masses, stiffnesses and start values may use parameters, not outputs such as forces".into(),
             ),

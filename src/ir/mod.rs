@@ -18,4 +18,6 @@ pub use lower::{Lowered, lower};
 pub use system::System;
 
 #[cfg(test)]
+mod modal_tests;
+#[cfg(test)]
 mod tests;

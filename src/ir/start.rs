@@ -94,7 +94,33 @@ pub fn initial_state(system: &System, p: &[f64], u0: &[f64]) -> Result<(Vec<f64>
 #[derive(Clone, Copy, PartialEq)]
 enum Unknown {
     Shelf,
+    /// Mode `j` of a modal structure.
+    Mode(usize),
     Particle(usize),
+}
+
+/// What the structure under the cargo is, with its values at the start.
+struct Structure<'a> {
+    /// A flexible shelf's mass and stiffness.
+    shelf: Option<(f64, f64)>,
+    /// A modal structure's modes: `ω²` and the static load `−Γ · f_B(0)`.
+    modes: Vec<(f64, f64)>,
+    /// Per contact, the mode shapes at its point (on a modal structure).
+    points: Vec<Option<&'a [f64]>>,
+}
+
+impl Structure<'_> {
+    /// The e3 displacement under contact `c` from the unknowns' `solution`.
+    fn surface(&self, c: usize, solution: &[f64]) -> f64 {
+        if self.shelf.is_some() {
+            return solution[0];
+        }
+        match self.points[c] {
+            // The modes are the first unknowns.
+            Some(phi) => phi.iter().zip(solution).map(|(p, eta)| p * eta).sum(),
+            None => 0.0,
+        }
+    }
 }
 
 fn solve_block(
@@ -110,7 +136,15 @@ fn solve_block(
     let contacts: Vec<(usize, f64, f64)> =
         block.contacts.iter().map(|c| (c.particle, eval(c.stiffness), eval(c.shelf_mass))).collect();
     let shelf = block.shelf.as_ref().map(|sh| (eval(sh.mass), eval(sh.stiffness)));
-    if !s.is_finite() || masses.iter().any(|m| !m.is_finite()) {
+    let structure = Structure {
+        shelf,
+        modes: block.modes.iter().map(|m| (m.stiffness, eval(m.load))).collect(),
+        points: block.contacts.iter().map(|c| c.point.as_deref()).collect(),
+    };
+    if !s.is_finite()
+        || masses.iter().any(|m| !m.is_finite())
+        || structure.modes.iter().any(|m| !m.1.is_finite())
+    {
         return Err(non_finite());
     }
     // Without weight towards the shelf a settled particle rests on nothing, which the
@@ -139,13 +173,14 @@ fn solve_block(
     if shelf.is_some() {
         unknowns.push(Unknown::Shelf);
     }
+    unknowns.extend((0..block.modes.len()).map(Unknown::Mode));
     unknowns.extend((0..block.particles.len()).filter(|&i| height[i].is_none()).map(Unknown::Particle));
     let index_of: HashMap<usize, usize> = unknowns
         .iter()
         .enumerate()
         .filter_map(|(k, u)| match u {
             Unknown::Particle(i) => Some((*i, k)),
-            Unknown::Shelf => None,
+            Unknown::Shelf | Unknown::Mode(_) => None,
         })
         .collect();
 
@@ -154,14 +189,17 @@ fn solve_block(
     let mut solution = vec![0.0; unknowns.len()];
     for _ in 0..MAX_ACTIVE_SET_ITERATIONS {
         solution =
-            solve_static(&unknowns, &index_of, &height, &masses, &springs, &contacts, shelf, &active, s)
+            solve_static(&unknowns, &index_of, &height, &masses, &springs, &contacts, &structure, &active, s)
                 .ok_or_else(|| StartError::NoEquilibrium {
                     mount: block.mount.clone(),
                     reason: "a settled particle is not held by any contact or spring",
                 })?;
-        let q_shelf = if shelf.is_some() { solution[0] } else { 0.0 };
         let q_of = |i: usize| height[i].unwrap_or_else(|| solution[index_of[&i]]);
-        let next: Vec<bool> = contacts.iter().map(|&(p, _, _)| q_of(p) - q_shelf < 0.0).collect();
+        let next: Vec<bool> = contacts
+            .iter()
+            .enumerate()
+            .map(|(c, &(p, _, _))| q_of(p) - structure.surface(c, &solution) < 0.0)
+            .collect();
         if next == active {
             break;
         }
@@ -170,7 +208,6 @@ fn solve_block(
     if solution.iter().any(|v| !v.is_finite()) {
         return Err(non_finite());
     }
-    let q_shelf = if shelf.is_some() { solution[0] } else { 0.0 };
     for (i, p) in block.particles.iter().enumerate() {
         let q = height[i].unwrap_or_else(|| solution[index_of[&i]]);
         if !q.is_finite() || !y[p.states.v as usize].is_finite() {
@@ -179,12 +216,16 @@ fn solve_block(
         y[p.states.q as usize] = q;
     }
     if let Some(sh) = &block.shelf {
-        y[sh.states.q as usize] = q_shelf;
+        y[sh.states.q as usize] = solution[0];
         y[sh.states.v as usize] = 0.0;
     }
-    for (c, &(p, _, _)) in block.contacts.iter().zip(&contacts) {
+    for (j, m) in block.modes.iter().enumerate() {
+        y[m.states.q as usize] = solution[j];
+        y[m.states.v as usize] = 0.0;
+    }
+    for (ci, (c, &(p, _, _))) in block.contacts.iter().zip(&contacts).enumerate() {
         let q = height[p].unwrap_or_else(|| solution[index_of[&p]]);
-        if q - q_shelf < 0.0 {
+        if q - structure.surface(ci, &solution) < 0.0 {
             mode.set(c.bit, true);
         }
     }
@@ -200,7 +241,7 @@ fn solve_static(
     masses: &[f64],
     springs: &[(usize, usize, f64)],
     contacts: &[(usize, f64, f64)],
-    shelf: Option<(f64, f64)>,
+    structure: &Structure,
     active: &[bool],
     s: f64,
 ) -> Option<Vec<f64>> {
@@ -208,6 +249,7 @@ fn solve_static(
     if n == 0 {
         return Some(Vec::new());
     }
+    let shelf = structure.shelf;
     let shelf_index = shelf.map(|_| 0usize);
     // Equations, one per unknown: Σ (stiffness terms) q = load. Entries collected sparsely.
     let mut entries: Vec<(usize, usize, f64)> = Vec::new();
@@ -220,6 +262,11 @@ fn solve_static(
                 let (m_sh, k_sh) = shelf?;
                 load[k] -= m_sh * s;
                 entries.push((k, k, k_sh));
+            }
+            Unknown::Mode(j) => {
+                let (omega2, static_load) = structure.modes[*j];
+                load[k] += static_load;
+                entries.push((k, k, omega2));
             }
         }
     }
@@ -254,6 +301,31 @@ fn solve_static(
     }
     for (c, &(p, k_c, m_s)) in contacts.iter().enumerate() {
         if !active[c] {
+            continue;
+        }
+        if let Some(phi) = structure.points[c] {
+            // The contact spring between the particle and the structure's point, u = Σ φ_j η_j
+            // (the modes are unknowns 0..): k (q_p − u) on the particle, −φ_j times it on mode j.
+            let modes = || phi.iter().enumerate().filter(|(_, f)| **f != 0.0);
+            match unknown_of(p) {
+                Some(ip) => {
+                    entries.push((ip, ip, k_c));
+                    for (j, &f) in modes() {
+                        entries.push((ip, j, -k_c * f));
+                        entries.push((j, ip, -k_c * f));
+                    }
+                }
+                None => {
+                    for (j, &f) in modes() {
+                        load[j] += k_c * f * known_of(p);
+                    }
+                }
+            }
+            for (j, &fj) in modes() {
+                for (i, &fi) in modes() {
+                    entries.push((j, i, k_c * fj * fi));
+                }
+            }
             continue;
         }
         // The contact spring between the particle and the shelf (q = 0 for a rigid shelf).

@@ -124,8 +124,28 @@ pub struct MountInfo {
     pub at: [ExprId; 3],
     /// The unit shelf normal in hull axes.
     pub normal: [ExprId; 3],
-    /// A flexible shelf's mass, stiffness and damping; `None` for a rigid one.
-    pub flexible_shelf: Option<[ExprId; 3]>,
+    /// What the cargo stands on.
+    pub structure: MountStructure,
+}
+
+/// What a mount's cargo stands on, as a report shows it.
+#[derive(Debug, Clone)]
+pub enum MountStructure {
+    /// A rigid shelf.
+    Rigid,
+    /// A flexible shelf: its mass, stiffness and damping.
+    FlexibleShelf([ExprId; 3]),
+    /// A modal structure.
+    Modal {
+        /// Its modal data file, as written.
+        file: String,
+        /// The modes' frequencies, Hz.
+        frequencies: Vec<f64>,
+        /// Its contact points.
+        points: Vec<String>,
+        /// Its hot spots.
+        hotspots: Vec<String>,
+    },
 }
 
 /// A cargo as a report shows it.
@@ -159,6 +179,10 @@ pub struct StateInfo {
     pub name: String,
     /// Its SI unit.
     pub unit: &'static str,
+    /// Its absolute tolerance in units of the run's `atol`: 1 for heights and velocities
+    /// (metres, metres per second); for a structure's mode, the modal coordinate that moves
+    /// its contact points by 1 m (`1 / max_c |φ_j(c)|`), so that `atol` means metres there too.
+    pub tolerance_scale: f64,
     /// Where the element it belongs to is declared.
     pub span: Span,
 }
@@ -302,10 +326,33 @@ pub struct ImpactCause {
     pub restitution: ExprId,
     /// Its rest speed, m/s.
     pub rest_speed: ExprId,
-    /// The mass the particle strikes (the lumped shelf mass, or the flexible shelf's).
+    /// The mass the particle strikes (the lumped shelf mass, the flexible shelf's, or a
+    /// modal structure's effective mass at the point, `1 / Σ φ_j²`).
     pub struck_mass: ExprId,
-    /// Whether the particle strikes a flexible shelf.
-    pub flexible_shelf: bool,
+    /// What the particle strikes.
+    pub struck: Struck,
+}
+
+/// What a contact's particle strikes at a touchdown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Struck {
+    /// A rigid shelf, with the contact's lumped mass.
+    LumpedMass,
+    /// A flexible shelf (docs/physics.md §4).
+    FlexibleShelf,
+    /// A modal structure at a contact point (§7).
+    ModalStructure,
+}
+
+impl Struck {
+    /// The words for messages: "the flexible shelf".
+    pub fn words(self) -> &'static str {
+        match self {
+            Struck::LumpedMass => "the shelf's lumped mass",
+            Struck::FlexibleShelf => "the flexible shelf",
+            Struck::ModalStructure => "the modal structure",
+        }
+    }
 }
 
 /// A named output.
@@ -340,6 +387,8 @@ pub struct StartBlock {
     pub contacts: Vec<StartContact>,
     /// The flexible shelf, if the mount has one.
     pub shelf: Option<StartShelf>,
+    /// The modes of a modal structure, if the mount has one (docs/physics.md §7).
+    pub modes: Vec<StartMode>,
     /// Where the mount is declared.
     pub span: Span,
 }
@@ -377,6 +426,19 @@ pub struct StartContact {
     pub shelf_mass: ExprId,
     /// The contact's mode bit.
     pub bit: u32,
+    /// On a modal structure, the mode shapes `φ_j` at its point, one per mode of the block.
+    pub point: Option<Vec<f64>>,
+}
+
+/// One mode of a modal structure, as the start solver sees it: `ω² η = −Γ · f_B(0) − Σ φ F`.
+#[derive(Debug, Clone)]
+pub struct StartMode {
+    /// Its modal coordinate and rate.
+    pub states: ParticleStates,
+    /// `ω²`, 1/s².
+    pub stiffness: f64,
+    /// `−Γ · f_B`, the static load of the mount's specific force (over inputs), kg^½·m/s².
+    pub load: ExprId,
 }
 
 /// A flexible shelf, as the start solver sees it.

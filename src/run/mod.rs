@@ -30,7 +30,7 @@ pub use record::{
 };
 
 use crate::diag::Span;
-use crate::ir::system::{Crossing, Guard, ImpactCause};
+use crate::ir::system::{Crossing, Guard, ImpactCause, Struck};
 use crate::ir::{Backend, System, start};
 use crate::motion::Motion;
 use crate::solve::{self, Direction, Grid, HybridSystem, Mode, Options, Problem, SolveError, Workspace};
@@ -448,6 +448,10 @@ pub fn simulate_with_progress<B: Backend>(
     );
     recorder.start(0.0, &y0, &mode0);
     let mut solver_options = Options::with_tolerances(s.rtol, s.atol);
+    if system.states.iter().any(|st| st.tolerance_scale != 1.0) {
+        let per_state = system.states.iter().map(|st| s.atol * st.tolerance_scale).collect();
+        solver_options.absolute_tolerance = solve::Tolerance::PerState(per_state);
+    }
     solver_options.max_step = s.max_step;
     // The inputs are continuous at their sample times (only their slopes jump), so the
     // derivative at a breakpoint equals the last stage's: no need to evaluate it again.
@@ -485,7 +489,7 @@ fn zeno_cause(system: &System, params: &[f64], g: &Guard, cause: &ImpactCause) -
     let n = crate::diag::number;
     let (e, rest, m_p, m_s) =
         (value(cause.restitution), value(cause.rest_speed), value(g.body.1), value(cause.struck_mass));
-    let struck = if cause.flexible_shelf { "the flexible shelf" } else { "the shelf's lumped mass" };
+    let struck = cause.struck.words();
     if e > 0.0 && m_s > 0.0 && rest == 0.0 {
         format!(
             "its restitution is {} and its `rest_speed` is 0, so nothing ends the rebounds on {struck} ({} kg under {} kg): \
@@ -504,10 +508,16 @@ fn zeno_cause(system: &System, params: &[f64], g: &Guard, cause: &ImpactCause) -
             n(m_p),
             n(rest)
         )
-    } else if cause.flexible_shelf {
+    } else if cause.struck != Struck::LumpedMass {
+        let (what, check) = match cause.struck {
+            Struck::ModalStructure => {
+                ("the modal structure (an effective", "its modes' damping and the contact's stiffness")
+            }
+            _ => ("the flexible shelf (", "the shelf's mass, stiffness and damping"),
+        };
         format!(
-            "its impacts leave no rebound, yet the bodies part at once after each: the flexible shelf ({} kg under {} kg) \
-             springs back from under the particle; check the shelf's mass, stiffness and damping",
+            "its impacts leave no rebound, yet the bodies part at once after each: {what}{} kg under {} kg) \
+             springs back from under the particle; check {check}",
             n(m_s),
             n(m_p)
         )

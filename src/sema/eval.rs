@@ -297,10 +297,16 @@ impl Checker<'_> {
                 "gload" => self.signal(Signal::Gload { mount: m }, Dim::NONE, span),
                 "specific_force" => self.signal(Signal::SpecificForce { mount: m }, Dim::ACCELERATION, span),
                 "shelf" if self.mount_is_flexible(m) => Value::Ref(Ref::Shelf(m)),
+                "structure" if self.mount_structure(m).is_some() => Value::Ref(Ref::Structure(m)),
+                // Reported where the structure failed to read.
+                "structure" if self.unread_structures.contains(&m) => Value::Error,
                 _ => {
                     let mut choices = vec!["gload".to_string(), "specific_force".to_string()];
                     if self.mount_is_flexible(m) {
                         choices.push("shelf".into());
+                    }
+                    if self.mount_structure(m).is_some() {
+                        choices.push("structure".into());
                     }
                     let name = self.mounts[m].name.clone();
                     unknown(self, name, choices)
@@ -314,6 +320,34 @@ impl Checker<'_> {
                     unknown(self, name, vec!["force".into(), "q".into()])
                 }
             },
+            Value::Ref(Ref::Structure(m)) => match field {
+                "stress" => Value::Ref(Ref::StructureStresses(m)),
+                "u" => Value::Ref(Ref::StructureDisplacements(m)),
+                _ => {
+                    let name = format!("{}.structure", self.mounts[m].name);
+                    unknown(self, name, vec!["stress".into(), "u".into()])
+                }
+            },
+            Value::Ref(Ref::StructureStresses(m)) => self.structure_stress(m, field, field_span, span),
+            Value::Ref(Ref::StructureDisplacements(m)) => {
+                let points: Vec<String> = self
+                    .mount_structure(m)
+                    .map(|s| s.points.iter().map(|(n, _)| n.clone()).collect())
+                    .unwrap_or_default();
+                match points.iter().position(|n| n == field) {
+                    Some(point) => self.signal(Signal::StructureU { mount: m, point }, Dim::LENGTH, span),
+                    None => {
+                        let problem = Problem::UnknownPoint {
+                            mount: self.mounts[m].name.clone(),
+                            what: "contact point",
+                            found: field.to_string(),
+                            choices: points,
+                        };
+                        self.report(problem, field_span);
+                        Value::Error
+                    }
+                }
+            }
             Value::Ref(Ref::Cargo(c)) => match self.cargo_field(c, field) {
                 Some(v) => v,
                 None => {
@@ -357,6 +391,27 @@ impl Checker<'_> {
                     &other,
                     *base_span,
                 );
+                Value::Error
+            }
+        }
+    }
+
+    /// `box.structure.stress.HOT_SPOT`: the stress at a hot spot of a modal structure, Pa.
+    pub(super) fn structure_stress(&mut self, m: usize, hotspot: &str, at: Span, span: Span) -> Value {
+        let names: Vec<String> = self
+            .mount_structure(m)
+            .map(|s| s.hotspots.iter().map(|(n, _)| n.clone()).collect())
+            .unwrap_or_default();
+        match names.iter().position(|n| n == hotspot) {
+            Some(h) => self.signal(Signal::StructureStress { mount: m, hotspot: h }, Dim::STRESS, span),
+            None => {
+                let problem = Problem::UnknownPoint {
+                    mount: self.mounts[m].name.clone(),
+                    what: "hot spot",
+                    found: hotspot.to_string(),
+                    choices: names,
+                };
+                self.report(problem, at);
                 Value::Error
             }
         }

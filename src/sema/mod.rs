@@ -178,6 +178,9 @@ pub(crate) struct Checker<'a> {
     current_scope_names: Vec<String>,
     /// Folders of the files being checked, innermost last (data paths are relative to them).
     base_dirs: Vec<PathBuf>,
+    /// Mounts whose `structure` is in error (reported) or could not be read by `check`: their
+    /// cargos' `point`s are not checked against it.
+    unread_structures: HashSet<usize>,
 }
 
 /// One loaded, parsed file.
@@ -214,6 +217,7 @@ impl<'a> Checker<'a> {
             param_names: Vec::new(),
             current_scope_names: Vec::new(),
             base_dirs: Vec::new(),
+            unread_structures: HashSet::new(),
         }
     }
 
@@ -519,6 +523,13 @@ impl<'a> Checker<'a> {
 
     fn mount_is_flexible(&self, m: usize) -> bool {
         matches!(self.mounts.get(m).map(|m| &m.shelf), Some(scenario::Shelf::Flexible { .. }))
+    }
+
+    fn mount_structure(&self, m: usize) -> Option<&scenario::ModalStructure> {
+        match self.mounts.get(m).map(|m| &m.shelf) {
+            Some(scenario::Shelf::Modal(structure)) => Some(structure),
+            _ => None,
+        }
     }
 
     fn particle_name(&self, cargo: usize, index: usize) -> String {

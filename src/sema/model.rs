@@ -817,6 +817,7 @@ impl Checker<'_> {
             shelf_mass: shelf_mass.unwrap_or(placeholder),
             restitution: restitution.unwrap_or(placeholder),
             rest_speed: rest_speed.unwrap_or(placeholder),
+            point: None,
             span,
         });
         if scope.bind(&name.name, Value::Ref(Ref::Contact { cargo: c, index })) {

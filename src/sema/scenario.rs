@@ -66,7 +66,7 @@ pub struct Mount {
     pub at: [ExprId; 3],
     /// The unit shelf normal in hull axes (already normalised).
     pub normal: [ExprId; 3],
-    /// The shelf's own degree of freedom, if any.
+    /// The shelf's own degrees of freedom, if any.
     pub shelf: Shelf,
     /// Where it is declared.
     pub span: Span,
@@ -88,6 +88,42 @@ pub enum Shelf {
         /// Where it is written.
         span: Span,
     },
+    /// The box's structure by its modes (docs/physics.md §7).
+    Modal(ModalStructure),
+}
+
+/// A structure given by its modes from a finite-element normal-modes analysis, in the mount
+/// frame, mass-normalised (docs/physics.md §7).
+#[derive(Debug, Clone)]
+pub struct ModalStructure {
+    /// The modal data file as written in the model.
+    pub file: String,
+    /// The mount frame's `e1` in hull axes: the mount's `forward` (hull x unless given) with
+    /// its part along the normal removed, normalised (`e2 = e3 × e1`).
+    pub e1: [ExprId; 3],
+    /// The modes: label, circular frequency `ω` (rad/s), damping ratio `ζ` (the file's, or
+    /// the model's `damping` override, which may be a parameter) and participation factors
+    /// along e1, e2, e3 (kg^½).
+    pub modes: Vec<StructureMode>,
+    /// The contact points: name and the e3 mode-shape component per mode (kg^-½).
+    pub points: Vec<(String, Vec<f64>)>,
+    /// The hot spots: name and the modal stress per mode (Pa per kg^½·m).
+    pub hotspots: Vec<(String, Vec<f64>)>,
+    /// Where it is written.
+    pub span: Span,
+}
+
+/// One mode of a modal structure.
+#[derive(Debug, Clone)]
+pub struct StructureMode {
+    /// The `mode` label of its row (`7`).
+    pub label: String,
+    /// Circular frequency `ω = 2π f`, rad/s.
+    pub omega: f64,
+    /// Damping ratio `ζ`.
+    pub damping: ExprId,
+    /// Participation factors `Γ` along e1, e2, e3, kg^½.
+    pub participation: [f64; 3],
 }
 
 /// A model instance on a mount.
@@ -169,6 +205,8 @@ pub struct Contact {
     pub restitution: ExprId,
     /// Below this rebound speed (m/s) an impact is plastic (docs/physics.md §3).
     pub rest_speed: ExprId,
+    /// On a modal structure, the index of the structure's contact point it stands on.
+    pub point: Option<usize>,
     /// Where it is declared.
     pub span: Span,
 }
@@ -210,6 +248,10 @@ pub enum Signal {
     ShelfForce { mount: usize },
     /// A flexible shelf's deflection, m.
     ShelfQ { mount: usize },
+    /// A modal structure's stress at hot spot `hotspot`, Pa.
+    StructureStress { mount: usize, hotspot: usize },
+    /// A modal structure's e3 displacement at contact point `point`, m.
+    StructureU { mount: usize, point: usize },
 }
 
 /// A named output with its dimension.

@@ -80,6 +80,12 @@ pub enum Ref {
     Mount(usize),
     /// A mount's flexible shelf.
     Shelf(usize),
+    /// A mount's modal structure.
+    Structure(usize),
+    /// A modal structure's stresses, one per hot spot (`box.structure.stress`).
+    StructureStresses(usize),
+    /// A modal structure's displacements, one per contact point (`box.structure.u`).
+    StructureDisplacements(usize),
     /// A vehicle.
     Vehicle(usize),
 }
@@ -117,6 +123,9 @@ impl Ref {
             Ref::Cargo(_) => "a cargo",
             Ref::Mount(_) => "a mount",
             Ref::Shelf(_) => "a shelf",
+            Ref::Structure(_) => "a modal structure",
+            Ref::StructureStresses(_) => "a modal structure's hot-spot stresses",
+            Ref::StructureDisplacements(_) => "a modal structure's point displacements",
             Ref::Vehicle(_) => "a vehicle",
         }
     }

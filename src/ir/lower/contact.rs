@@ -3,13 +3,17 @@
 //! touchdown (the momentum balance with restitution and the rest speed, then the bit set);
 //! in contact, a rising gap is a lift-off (the bit cleared). On a rigid shelf the shelf's
 //! effective mass rides with the particle while in contact; on a flexible one the impact is
-//! between two bodies. Its signals: its force and its gap.
+//! between two bodies; on a modal structure (§7) between the particle and the structure's
+//! modes at the contact's point. Its signals: its force and its gap.
 
 use super::cx::LowerCx;
+use super::modal::ModalStructureLowering;
 use super::shelf::FlexibleShelf;
 use crate::diag::Span;
 use crate::expr::{ExprId, ExprPool, Func1, Func2, Node};
-use crate::ir::system::{Arm, Crossing, EventKind, Guard, ImpactCause, ParticleStates, Reset, StartContact};
+use crate::ir::system::{
+    Arm, Crossing, EventKind, Guard, ImpactCause, ParticleStates, Reset, StartContact, Struck,
+};
 use crate::sema::scenario::{Contact, ContactLaw};
 
 /// A lowered contact's signals.
@@ -22,20 +26,31 @@ pub(super) struct ContactSignals {
 }
 
 /// The particle a contact acts on, with its mass and its index in the start block.
-pub(super) struct Struck {
+pub(super) struct Particle {
     pub(super) states: ParticleStates,
     pub(super) mass: ExprId,
     pub(super) start_index: usize,
 }
 
-/// Lowers contact `k` of cargo `cargo` (named `CARGO.CONTACT`) on its particle, onto a rigid
-/// shelf or the flexible `shelf`, in start block `block`.
+/// What a contact's particle stands on.
+#[derive(Clone, Copy)]
+pub(super) enum Surface<'a> {
+    /// The rigid shelf `q = 0`.
+    Rigid,
+    /// A flexible shelf.
+    Shelf(&'a FlexibleShelf),
+    /// A modal structure at one of its contact points.
+    Modal(&'a ModalStructureLowering<'a>, usize),
+}
+
+/// Lowers contact `k` of cargo `cargo` (named `CARGO.CONTACT`) on its particle, onto
+/// `surface`, in start block `block`.
 pub(super) fn lower(
     cx: &mut LowerCx,
     name: String,
     k: &Contact,
-    particle: &Struck,
-    shelf: Option<&FlexibleShelf>,
+    particle: &Particle,
+    surface: Surface,
     block: usize,
 ) -> ContactSignals {
     let span = k.span;
@@ -46,9 +61,13 @@ pub(super) fn lower(
     let qp = cx.state(q_index, span);
     let vp = cx.state(v_index, span);
     let pool = &mut cx.pool;
-    let (gap, rate) = match shelf {
-        None => (qp, vp),
-        Some(sh) => (pool.sub(qp, sh.q, span), pool.sub(vp, sh.v, span)),
+    let (gap, rate) = match surface {
+        Surface::Rigid => (qp, vp),
+        Surface::Shelf(sh) => (pool.sub(qp, sh.q, span), pool.sub(vp, sh.v, span)),
+        Surface::Modal(structure, point) => {
+            let (u, u_rate) = structure.point_motion(pool, point);
+            (pool.sub(qp, u, span), pool.sub(vp, u_rate, span))
+        }
     };
     let fc = law_force(pool, k.law, (k.stiffness, k.damping), (gap, rate), span);
     // A select, not a product with the bit: the free mode's force is exactly +0.
@@ -74,8 +93,8 @@ pub(super) fn lower(
         pool.select(too_slow, zero, k.restitution, span)
     };
     let mp = particle.mass;
-    let jumps = match shelf {
-        None => {
+    let jumps = match surface {
+        Surface::Rigid => {
             // The shelf's effective mass rides with the particle while in contact.
             let lumped = pool.mul(in_contact, k.shelf_mass, span);
             cx.add_mass(particle.states, lumped, span);
@@ -88,7 +107,32 @@ pub(super) fn lower(
             let v_new = pool.mul(ratio, vp, span);
             vec![(v_index, v_new)]
         }
-        Some(sh) => {
+        Surface::Modal(structure, point) => {
+            // docs/physics.md §7: with the relative normal velocity w = v_p − Σ φ_j η̇_j,
+            //   P = −(1 + e) w / (1/m_p + Σ φ_j²),  v_p += P / m_p,  η̇_j −= φ_j P.
+            let phi = structure.shapes(point);
+            let flexibility: f64 = phi.iter().map(|p| p * p).sum();
+            let one = pool.constant(1.0, span);
+            let inv_mp = pool.div(one, mp, span);
+            let s = pool.constant(flexibility, span);
+            let den = pool.add(inv_mp, s, span);
+            let one_e = pool.add(one, rebound, span);
+            let push = pool.mul(one_e, rate, span);
+            let per = pool.div(push, den, span);
+            let impulse = pool.neg(per, span);
+            let dv = pool.mul(impulse, inv_mp, span);
+            let mut jumps = vec![(v_index, pool.add(vp, dv, span))];
+            for ((&c, rate_state), eta_rate) in phi.iter().zip(structure.rate_states()).zip(structure.rates())
+            {
+                if c != 0.0 {
+                    let k = pool.constant(c, span);
+                    let d = pool.mul(k, impulse, span);
+                    jumps.push((rate_state, pool.sub(eta_rate, d, span)));
+                }
+            }
+            jumps
+        }
+        Surface::Shelf(sh) => {
             // Two-body impact with restitution e, written about the common velocity
             // v_c = (m_p v_p + m_sh v_sh) / (m_p + m_sh):
             //   v_p⁺ = v_c − e m_sh/(m_p+m_sh) (v_p − v_sh),
@@ -130,16 +174,31 @@ pub(super) fn lower(
         impact: Some(ImpactCause {
             restitution: k.restitution,
             rest_speed: k.rest_speed,
-            struck_mass: shelf.map_or(k.shelf_mass, |sh| sh.mass),
-            flexible_shelf: shelf.is_some(),
+            struck_mass: match surface {
+                Surface::Rigid => k.shelf_mass,
+                Surface::Shelf(sh) => sh.mass,
+                Surface::Modal(structure, point) => {
+                    let flexibility: f64 = structure.shapes(point).iter().map(|p| p * p).sum();
+                    cx.pool.constant(1.0 / flexibility, span)
+                }
+            },
+            struck: match surface {
+                Surface::Rigid => Struck::LumpedMass,
+                Surface::Shelf(_) => Struck::FlexibleShelf,
+                Surface::Modal(..) => Struck::ModalStructure,
+            },
         }),
         span,
     });
     cx.starts[block].contacts.push(StartContact {
         particle: particle.start_index,
         stiffness: k.stiffness,
-        shelf_mass: if shelf.is_some() { zero } else { k.shelf_mass },
+        shelf_mass: if matches!(surface, Surface::Rigid) { k.shelf_mass } else { zero },
         bit,
+        point: match surface {
+            Surface::Modal(structure, point) => Some(structure.shapes(point).to_vec()),
+            _ => None,
+        },
     });
     ContactSignals { force: gated, gap }
 }

@@ -46,8 +46,28 @@ impl LowerCx {
     /// `NAME.v` (m/s), in that order.
     pub(super) fn add_body(&mut self, name: &str, span: Span) -> ParticleStates {
         let q = self.states.len() as u32;
-        self.states.push(StateInfo { name: format!("{name}.q"), unit: "m", span });
-        self.states.push(StateInfo { name: format!("{name}.v"), unit: "m/s", span });
+        self.states.push(StateInfo { name: format!("{name}.q"), unit: "m", tolerance_scale: 1.0, span });
+        self.states.push(StateInfo { name: format!("{name}.v"), unit: "m/s", tolerance_scale: 1.0, span });
+        self.force.resize(self.states.len(), self.zero);
+        self.mass.resize(self.states.len(), self.zero);
+        ParticleStates { q, v: q + 1 }
+    }
+
+    /// Adds a generalised coordinate and its rate (a structure's mode): states `NAME.Q` and
+    /// `NAME.V` with their units, in that order, both with absolute tolerance `atol` times
+    /// `tolerance_scale`. It takes no part in the force and mass sums.
+    pub(super) fn add_coordinate(
+        &mut self,
+        name: &str,
+        (q_name, q_unit): (&str, &'static str),
+        (v_name, v_unit): (&str, &'static str),
+        tolerance_scale: f64,
+        span: Span,
+    ) -> ParticleStates {
+        let q = self.states.len() as u32;
+        let state = |n: &str, unit| StateInfo { name: format!("{name}.{n}"), unit, tolerance_scale, span };
+        self.states.push(state(q_name, q_unit));
+        self.states.push(state(v_name, v_unit));
         self.force.resize(self.states.len(), self.zero);
         self.mass.resize(self.states.len(), self.zero);
         ParticleStates { q, v: q + 1 }

@@ -9,10 +9,12 @@
 //! - `link.rs`: springs and dampers between particles;
 //! - `contact.rs` (§3, §4): contact forces by law, gated by the contact's mode bit; the
 //!   guard with its touchdown (momentum balance with restitution) and lift-off arms;
-//! - `shelf.rs` (§4): a flexible shelf as its own body on a spring and damper.
+//! - `shelf.rs` (§4): a flexible shelf as its own body on a spring and damper;
+//! - `modal.rs` (§7): a modal structure, its modal coordinates driven by the mount's specific
+//!   force and the contacts on its points, and its displacements and hot-spot stresses.
 //!
 //! This file strings them together in a fixed order (every particle's states, then each
-//! mount's shelf; then cargo by cargo its particles, links and contacts), replaces the
+//! mount's shelf or modes; then cargo by cargo its particles, links and contacts), replaces the
 //! checker's signal placeholders by their equations, and adds the outputs, their rates and
 //! their switching functions. Start conditions that need solving are described, not solved:
 //! that needs the parameter and input values of a run (see `ir::start`).
@@ -20,6 +22,7 @@
 mod contact;
 mod cx;
 mod link;
+mod modal;
 mod mount;
 mod particle;
 mod shelf;
@@ -31,9 +34,10 @@ use crate::expr::{ExprId, ExprPool, Node};
 use crate::sema::Scenario;
 use crate::sema::scenario::{FatigueBlock, Shelf, Signal, Start};
 use crate::units::{Dim, STANDARD_GRAVITY};
-use contact::{ContactSignals, Struck};
+use contact::{ContactSignals, Surface};
 use cx::LowerCx;
 use link::LinkKind;
+use modal::ModalStructureLowering;
 use shelf::FlexibleShelf;
 
 /// A lowered scenario: the system, and its fatigue blocks with the outputs of their stresses.
@@ -65,41 +69,50 @@ pub fn lower(scenario: Scenario) -> Lowered {
     let inputs = input_channels(&vehicles);
     let mut cx = LowerCx::new(pool, simulate.span);
 
-    // States: each cargo's particles (q, v), then each flexible shelf (q, v).
+    // States: each cargo's particles (q, v), then each flexible shelf (q, v) or modal
+    // structure (η, η̇ per mode).
     let particles: Vec<Vec<ParticleStates>> = cargos
         .iter()
         .map(|c| c.particles.iter().map(|p| particle::add(&mut cx, &c.name, p)).collect())
         .collect();
     let mut frames = Vec::with_capacity(mounts.len());
     let mut shelves = Vec::with_capacity(mounts.len());
+    let mut structures = Vec::with_capacity(mounts.len());
     for m in &mounts {
         frames.push(mount::frame(&mut cx, m));
         shelves.push(match m.shelf {
-            Shelf::Rigid => None,
             Shelf::Flexible { mass, stiffness, damping, span } => {
                 Some(FlexibleShelf::add(&mut cx, &m.name, (mass, stiffness, damping), span))
             }
+            _ => None,
+        });
+        structures.push(match &m.shelf {
+            Shelf::Modal(structure) => Some(ModalStructureLowering::add(&mut cx, &m.name, structure)),
+            _ => None,
         });
     }
-    cx.starts = mounts
-        .iter()
-        .zip(&frames)
-        .zip(&shelves)
-        .map(|((m, frame), shelf)| StartBlock {
+    let mut starts = Vec::with_capacity(mounts.len());
+    for ((m, frame), (shelf, structure)) in mounts.iter().zip(&frames).zip(shelves.iter().zip(&structures)) {
+        let modes = structure.as_ref().map_or_else(Vec::new, |s| s.start(&mut cx, frame, m.normal));
+        starts.push(StartBlock {
             mount: m.name.clone(),
             specific_force: frame.s,
             particles: Vec::new(),
             springs: Vec::new(),
             contacts: Vec::new(),
             shelf: shelf.as_ref().map(FlexibleShelf::start),
+            modes,
             span: m.span,
-        })
-        .collect();
+        });
+    }
+    cx.starts = starts;
 
     let mut rhs = vec![cx.zero; cx.states.len()];
-    // The contacts' signals, and the forces on each flexible shelf.
+    // The contacts' signals, and the forces on each flexible shelf and modal structure (with
+    // the point they act at).
     let mut contact_signals: HashMap<(usize, usize), ContactSignals> = HashMap::new();
     let mut shelf_forces: Vec<Vec<ExprId>> = vec![Vec::new(); mounts.len()];
+    let mut structure_forces: Vec<Vec<(usize, ExprId)>> = vec![Vec::new(); mounts.len()];
     for (ci, c) in cargos.iter().enumerate() {
         let block = c.mount;
         let offset = cx.starts[block].particles.len();
@@ -112,16 +125,24 @@ pub fn lower(scenario: Scenario) -> Lowered {
                 link::lower(&mut cx, kind, l, (states[l.a], states[l.b]), (block, offset));
             }
         }
-        let shelf = shelves[c.mount].as_ref();
         for (ki, k) in c.contacts.iter().enumerate() {
-            let struck = Struck {
+            let particle = contact::Particle {
                 states: states[k.particle],
                 mass: c.particles[k.particle].mass,
                 start_index: offset + k.particle,
             };
-            let signals = contact::lower(&mut cx, format!("{}.{}", c.name, k.name), k, &struck, shelf, block);
-            if shelf.is_some() {
-                shelf_forces[c.mount].push(signals.force);
+            // The checker gives every contact on a modal structure its point.
+            let surface = match (&shelves[c.mount], &structures[c.mount], k.point) {
+                (Some(sh), _, _) => Surface::Shelf(sh),
+                (_, Some(structure), Some(point)) => Surface::Modal(structure, point),
+                _ => Surface::Rigid,
+            };
+            let name = format!("{}.{}", c.name, k.name);
+            let signals = contact::lower(&mut cx, name, k, &particle, surface, block);
+            match surface {
+                Surface::Shelf(_) => shelf_forces[c.mount].push(signals.force),
+                Surface::Modal(_, point) => structure_forces[c.mount].push((point, signals.force)),
+                Surface::Rigid => {}
             }
             contact_signals.insert((ci, ki), signals);
         }
@@ -132,6 +153,9 @@ pub fn lower(scenario: Scenario) -> Lowered {
     for (mi, shelf) in shelves.iter().enumerate() {
         if let Some(sh) = shelf {
             sh.equations(&mut cx, &frames[mi], &shelf_forces[mi], &mut rhs, mounts[mi].span);
+        }
+        if let Some(structure) = &structures[mi] {
+            structure.equations(&mut cx, &frames[mi], mounts[mi].normal, &structure_forces[mi], &mut rhs);
         }
     }
 
@@ -156,6 +180,12 @@ pub fn lower(scenario: Scenario) -> Lowered {
                 None => zero,
             },
             Signal::ShelfQ { mount } => shelves[mount].as_ref().map_or(zero, |sh| sh.q),
+            Signal::StructureStress { mount, hotspot } => {
+                structures[mount].as_ref().map_or(zero, |s| s.stress(&mut cx.pool, hotspot))
+            }
+            Signal::StructureU { mount, point } => {
+                structures[mount].as_ref().map_or(zero, |s| s.point_motion(&mut cx.pool, point).0)
+            }
         };
         signal_defs.push(def);
     }
@@ -220,9 +250,17 @@ pub fn lower(scenario: Scenario) -> Lowered {
             vehicle: m.vehicle,
             at: m.at,
             normal: m.normal,
-            flexible_shelf: match m.shelf {
-                Shelf::Rigid => None,
-                Shelf::Flexible { mass, stiffness, damping, .. } => Some([mass, stiffness, damping]),
+            structure: match &m.shelf {
+                Shelf::Rigid => MountStructure::Rigid,
+                Shelf::Flexible { mass, stiffness, damping, .. } => {
+                    MountStructure::FlexibleShelf([*mass, *stiffness, *damping])
+                }
+                Shelf::Modal(s) => MountStructure::Modal {
+                    file: s.file.clone(),
+                    frequencies: s.modes.iter().map(|m| m.omega / std::f64::consts::TAU).collect(),
+                    points: s.points.iter().map(|(n, _)| n.clone()).collect(),
+                    hotspots: s.hotspots.iter().map(|(n, _)| n.clone()).collect(),
+                },
             },
         })
         .collect();

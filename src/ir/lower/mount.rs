@@ -14,6 +14,8 @@ pub(super) struct MountFrame {
     pub(super) s: ExprId,
     /// The centripetal factor `W²`, 1/s².
     pub(super) w2: ExprId,
+    /// The specific force at the mount point `f_P`, hull axes, m/s².
+    pub(super) f_p: [ExprId; 3],
 }
 
 /// Builds the mount's frame quantities from its vehicle's channels (nine per vehicle in `u`).
@@ -41,7 +43,7 @@ pub(super) fn frame(cx: &mut LowerCx, m: &Mount) -> MountFrame {
     let wc = dot(pool, w, c3, span);
     let wc2 = pool.mul(wc, wc, span);
     let w2 = pool.sub(ww, wc2, span);
-    MountFrame { s, w2 }
+    MountFrame { s, w2, f_p }
 }
 
 impl MountFrame {

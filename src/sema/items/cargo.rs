@@ -81,9 +81,12 @@ impl Checker<'_> {
         self.bind_top(scope, name, Value::Ref(Ref::Cargo(c)));
     }
 
-    /// `start = drop(h) | settled | { particle = height, ... }`, `velocity = { ... }`.
+    /// `start = drop(h) | settled | { particle = height, ... }`, `velocity = { ... }`; and
+    /// on a modal structure, the `point` its contacts stand on.
     fn start(&mut self, scope: &Scope, c: usize, body: &ast::Block) -> Start {
-        let mut props = self.props(scope, body, "cargo", &["start", "velocity"]);
+        let mut props = self.props(scope, body, "cargo", &["start", "velocity", "point"]);
+        let point = props.take("point");
+        self.contact_points(c, point, body.span);
         let velocity = props.take("velocity");
         let start = match props.take("start") {
             None => Start::Settled,
@@ -138,6 +141,100 @@ impl Checker<'_> {
                 );
                 start
             }
+        }
+    }
+
+    /// `point = "NAME"` (every contact of the cargo) or `point = { CONTACT = "NAME", ... }`:
+    /// the contact points of the mount's modal structure its contacts stand on. Needed on a
+    /// structure of several points (one point is taken by default), refused elsewhere.
+    fn contact_points(&mut self, c: usize, point: Option<(Value, Span)>, span: Span) {
+        let mount = self.cargos[c].mount;
+        if self.unread_structures.contains(&mount) {
+            return;
+        }
+        let names: Vec<String> = match self.mounts.get(mount).map(|m| &m.shelf) {
+            Some(Shelf::Modal(structure)) => structure.points.iter().map(|(n, _)| n.clone()).collect(),
+            _ => {
+                if let Some((_, s)) = point {
+                    let place = "a cargo whose mount has no modal `structure`";
+                    self.report(Problem::NotAllowedHere { what: "`point`".into(), place }, s);
+                }
+                return;
+            }
+        };
+        let mount_name = self.mounts[mount].name.clone();
+        let n_contacts = self.cargos[c].contacts.len();
+        let mut chosen: Vec<Option<usize>> = vec![None; n_contacts];
+        let find = |this: &mut Self, found: &str, s: Span| -> Option<usize> {
+            let index = names.iter().position(|n| n == found);
+            if index.is_none() {
+                let problem = Problem::UnknownPoint {
+                    mount: mount_name.clone(),
+                    what: "contact point",
+                    found: found.to_string(),
+                    choices: names.clone(),
+                };
+                this.report(problem, s);
+            }
+            index
+        };
+        match point {
+            None if names.len() == 1 => chosen = vec![Some(0); n_contacts],
+            None => {
+                if n_contacts > 0 {
+                    let cargo = self.cargos[c].name.clone();
+                    self.report(Problem::MissingPoint { cargo, mount: mount_name, choices: names }, span);
+                }
+                return;
+            }
+            Some((Value::Str(name), s)) => {
+                let index = find(self, &name, s);
+                chosen = vec![index; n_contacts];
+            }
+            Some((Value::Record(entries), s)) => {
+                for (contact, value, es) in entries {
+                    let Some(k) = self.cargos[c].contacts.iter().position(|k| k.name == contact) else {
+                        let contacts: Vec<String> =
+                            self.cargos[c].contacts.iter().map(|k| k.name.clone()).collect();
+                        let suggestion = suggest(&contact, contacts.iter().map(String::as_str));
+                        let base = format!("the contacts of `{}`", self.cargos[c].name);
+                        self.report(
+                            Problem::UnknownField { base, field: contact, choices: contacts, suggestion },
+                            es,
+                        );
+                        continue;
+                    };
+                    match value {
+                        Value::Str(name) => chosen[k] = find(self, &name, es),
+                        Value::Error => chosen[k] = Some(usize::MAX),
+                        other => self.type_mismatch("a contact point", "a point name in quotes", &other, es),
+                    }
+                }
+                let missing: Vec<String> = self.cargos[c]
+                    .contacts
+                    .iter()
+                    .zip(&chosen)
+                    .filter(|(_, p)| p.is_none())
+                    .map(|(k, _)| k.name.clone())
+                    .collect();
+                if !missing.is_empty() {
+                    let cargo = format!("{}.{}", self.cargos[c].name, missing.join("`, `"));
+                    self.report(Problem::MissingPoint { cargo, mount: mount_name, choices: names }, s);
+                }
+            }
+            Some((Value::Error, _)) => return,
+            Some((other, s)) => {
+                self.type_mismatch(
+                    "the contact point",
+                    "a point name in quotes, or a record of them per contact",
+                    &other,
+                    s,
+                );
+                return;
+            }
+        }
+        for (k, p) in self.cargos[c].contacts.iter_mut().zip(chosen) {
+            k.point = p.filter(|&p| p != usize::MAX);
         }
     }
 

@@ -3,10 +3,10 @@
 //! Miner sum and safety factor.
 
 use crate::diag::{Problem, Span, suggest};
+use crate::sema::Checker;
 use crate::sema::eval::Scope;
 use crate::sema::scenario::*;
-use crate::sema::value::{CallArg, Value};
-use crate::sema::{Checker, Purpose};
+use crate::sema::value::{CallArg, Ref, Value};
 use crate::syntax::ast;
 use crate::units::Dim;
 
@@ -95,21 +95,24 @@ impl Checker<'_> {
                 .expect_choice(&v, s, "Miner rule", &["elementary", "original"])
                 .map(|c| if c == "original" { Miner::Original } else { Miner::Elementary }),
         };
-        // Hot spots: one unit-stress record per location, bound as `unit` in the stress.
+        // Hot spots: one unit-stress record per location, bound as `unit` in the stress; or
+        // a modal structure's hot spots, whose stresses `box.structure.stress` gives.
         let hotspots = match props.take("hotspots") {
             None => Some(None),
             Some((v, s)) => self.hotspots(v, s).map(Some),
         };
-        let Some(stress_ast) = stress_ast else {
+        let every_case_has_stress = !body.cases.is_empty()
+            && body.cases.iter().all(|c| c.body.properties.iter().any(|p| p.name.name == "stress"));
+        if stress_ast.is_none() && !every_case_has_stress {
             self.missing_property(&props, "fatigue block", "stress");
             return None;
-        };
+        }
         let repeats = repeats?;
         // Without its locations the stress cannot be evaluated per location.
         let hotspots = hotspots?;
         let (locations, units): (Vec<String>, Vec<Option<Value>>) = match hotspots {
             None => (vec![String::new()], vec![None]),
-            Some(rows) => rows.into_iter().map(|(name, record)| (name, Some(record))).unzip(),
+            Some(rows) => rows.into_iter().unzip(),
         };
         let mut cases = Vec::new();
         let case_list: Vec<(String, Option<&ast::Block>, Span)> = if body.cases.is_empty() {
@@ -124,32 +127,61 @@ impl Checker<'_> {
             }
             let mut inner = scope.clone();
             inner.push();
+            // A case's own `stress` (evaluated per location like the block's) replaces the
+            // block's; its `load` is then optional.
+            let case_stress = case_body
+                .and_then(|b| b.properties.iter().find(|p| p.name.name == "stress"))
+                .map(|p| p.value.clone());
             if let Some(b) = case_body {
-                let mut cp = self.props(scope, b, "case", &["load"]);
+                let load_only = ast::Block {
+                    properties: b.properties.iter().filter(|p| p.name.name != "stress").cloned().collect(),
+                    cases: Vec::new(),
+                    span: b.span,
+                };
+                let mut cp = self.props(scope, &load_only, "case", &["load", "stress"]);
                 match cp.take("load") {
                     Some((v, _)) => {
                         inner.bind("load", v);
                     }
                     None => {
-                        self.missing_property(&cp, "case", "load");
+                        if case_stress.is_none() {
+                            self.missing_property(&cp, "case", "load");
+                        }
                         // Bound all the same, so the stress does not report `load` again.
                         inner.bind("load", Value::Error);
                     }
                 }
             }
+            let Some(stress_ast) = case_stress.as_ref().or(stress_ast.as_ref()) else { continue };
             self.current_scope_names.push("load".into());
             let mut stresses = Vec::with_capacity(units.len());
-            for unit in &units {
+            for (unit, location) in units.iter().zip(&locations) {
                 inner.push();
                 if let Some(record) = unit {
                     inner.bind("unit", record.clone());
                     self.current_scope_names.push("unit".into());
                 }
-                let stress = self.eval(&inner, &stress_ast);
+                let mut stress = self.eval(&inner, stress_ast);
                 if unit.is_some() {
                     self.current_scope_names.pop();
                 }
                 inner.pop();
+                // `box.structure.stress`: each location's own hot spot.
+                if let Value::Ref(Ref::StructureStresses(m)) = stress {
+                    stress = if location.is_empty() {
+                        self.report(
+                            Problem::TypeMismatch {
+                                context: "the stress of a fatigue block without hot spots".into(),
+                                expected: "one stress, such as `box.structure.stress.bolt_hole` (or `hotspots = box.structure` for every hot spot)",
+                                found: "every hot spot's stress",
+                            },
+                            stress_ast.span,
+                        );
+                        Value::Error
+                    } else {
+                        self.structure_stress(m, location, stress_ast.span, stress_ast.span)
+                    };
+                }
                 let checked = self.expect_num(
                     stress,
                     stress_ast.span,
@@ -187,8 +219,9 @@ impl Checker<'_> {
     /// `hotspots = table("unit_stress.csv")`: a CSV with a `location` column and one column
     /// per unit stress, headed `NAME [UNIT]` (`load [MPa/N]`, `gload [MPa]`). Each row becomes
     /// a record `unit` with a field per column, in SI, for the stress expression of that
-    /// location.
-    fn hotspots(&mut self, v: Value, span: Span) -> Option<Vec<(String, Value)>> {
+    /// location. `hotspots = box.structure`: the hot spots of a modal structure, with no
+    /// `unit` record (their stresses are `box.structure.stress`).
+    fn hotspots(&mut self, v: Value, span: Span) -> Option<Vec<(String, Option<Value>)>> {
         let written = match v {
             Value::Call { name, args } if name == "table" => match args.as_slice() {
                 [CallArg { name: None, value: Value::Str(path), .. }] => path.clone(),
@@ -204,27 +237,37 @@ impl Checker<'_> {
                     return None;
                 }
             },
+            Value::Ref(Ref::Structure(m)) => {
+                let names: Vec<String> =
+                    self.mount_structure(m).map(|s| s.hotspots.iter().map(|(n, _)| n.clone()).collect())?;
+                if names.is_empty() {
+                    let mount = self.mounts[m].name.clone();
+                    let file = self.mount_structure(m).map(|s| s.file.clone()).unwrap_or_default();
+                    self.report(
+                        Problem::DataFile {
+                            path: file,
+                            message: format!(
+                                "the modal structure of `{mount}` has no hot spots (`stress:NAME` columns)"
+                            ),
+                        },
+                        span,
+                    );
+                    return None;
+                }
+                return Some(names.into_iter().map(|n| (n, None)).collect());
+            }
             Value::Error => return None,
             other => {
-                self.type_mismatch("the hot spots", "`table(\"file.csv\")`", &other, span);
+                self.type_mismatch(
+                    "the hot spots",
+                    "`table(\"file.csv\")` or a modal structure (`box.structure`)",
+                    &other,
+                    span,
+                );
                 return None;
             }
         };
-        let base = self.base_dirs.last().cloned().unwrap_or_default();
-        let path = base.join(&written);
-        let bytes = match self.loader.data_file(&path) {
-            Ok(b) => b,
-            Err(e) => {
-                let reason = e.to_string();
-                // As for a motion table: `check` goes on without it (the block is left out).
-                let problem = match self.purpose {
-                    Purpose::Check => Problem::MissingDataFile { path: written, reason },
-                    Purpose::Run => Problem::DataFile { path: written, message: reason },
-                };
-                self.report(problem, span);
-                return None;
-            }
-        };
+        let bytes = self.data_file(&written, span)?;
         match crate::sema::hotspots::parse(&bytes, &written) {
             Ok(rows) => Some(
                 rows.into_iter()
@@ -237,7 +280,7 @@ impl Checker<'_> {
                                 (column, Value::Num { e, dim: Some(dim), unit: None }, span)
                             })
                             .collect();
-                        (row.location, Value::Record(fields))
+                        (row.location, Some(Value::Record(fields)))
                     })
                     .collect(),
             ),

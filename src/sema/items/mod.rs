@@ -20,7 +20,7 @@ use super::eval::{Scope, found_text};
 use super::model::Props;
 use super::scenario::*;
 use super::value::{CallArg, Ref, Value};
-use super::{Checker, Loaded};
+use super::{Checker, Loaded, Purpose};
 use crate::diag::{Diagnostic, Problem, Span, suggest};
 use crate::expr::{ExprId, Node};
 use crate::syntax::ast::{self, ItemKind};
@@ -221,6 +221,26 @@ impl Checker<'_> {
             && !self.vehicles.iter().any(|v| matches!(v.motion, MotionSpec::Table(_) | MotionSpec::Course(_)))
         {
             self.report(Problem::EndWithoutTable, s.span);
+        }
+    }
+
+    /// The bytes of a data file a model names (a hot-spot table, modal data), relative to the
+    /// file that names it. When it cannot be read, `check` warns and goes on without it (the
+    /// element is left out), `run` refuses, as for a motion table.
+    fn data_file(&mut self, written: &str, span: Span) -> Option<Vec<u8>> {
+        let base = self.base_dirs.last().cloned().unwrap_or_default();
+        let path = base.join(written);
+        match self.loader.data_file(&path) {
+            Ok(b) => Some(b),
+            Err(e) => {
+                let reason = e.to_string();
+                let problem = match self.purpose {
+                    Purpose::Check => Problem::MissingDataFile { path: written.to_string(), reason },
+                    Purpose::Run => Problem::DataFile { path: written.to_string(), message: reason },
+                };
+                self.report(problem, span);
+                None
+            }
         }
     }
 

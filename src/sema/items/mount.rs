@@ -1,5 +1,6 @@
-//! Mounts: where a shelf sits on its vehicle (position, normal, shelf axis) and the shelf
-//! itself, rigid or flexible.
+//! Mounts: where a shelf sits on its vehicle (position, normal, the frame's forward axis)
+//! and the structure under the cargo: a rigid shelf, a flexible one, or the box's modes from
+//! a modal data file (docs/physics.md §7).
 
 use crate::diag::{Problem, Span};
 use crate::expr::{ExprId, Func1, Func2};
@@ -19,7 +20,7 @@ impl Checker<'_> {
         body: &ast::Block,
         span: Span,
     ) -> Mount {
-        let mut props = self.props(scope, body, "mount", &["at", "normal", "shelf"]);
+        let mut props = self.props(scope, body, "mount", &["at", "normal", "forward", "shelf", "structure"]);
         let zero = self.pool.constant(0.0, body.span);
         let one = self.pool.constant(1.0, body.span);
         let at = match props.take("at") {
@@ -38,11 +39,176 @@ impl Checker<'_> {
             },
             None => [zero, zero, one],
         };
-        let shelf = match props.take("shelf") {
-            None => Shelf::Rigid,
-            Some((v, s)) => self.shelf(v, &name.name, s),
+        let forward_given = props.take("forward");
+        let forward_span = forward_given.as_ref().map(|(_, s)| *s);
+        let forward = match forward_given {
+            Some((v, s)) => self
+                .param_vector3(v, s, "the forward axis of a mount", Dim::NONE)
+                .unwrap_or([one, zero, zero]),
+            None => [one, zero, zero],
         };
+        let shelf = match (props.take("shelf"), props.take("structure")) {
+            (None, None) => Shelf::Rigid,
+            (Some((v, s)), None) => self.shelf(v, &name.name, s),
+            (None, Some((v, s))) => {
+                let e1 = self.frame_e1(&name.name, normal, forward, forward_span.unwrap_or(span));
+                match self.structure(v, &name.name, e1, s) {
+                    Some(structure) => Shelf::Modal(structure),
+                    None => {
+                        self.unread_structures.insert(self.mounts.len());
+                        Shelf::Rigid
+                    }
+                }
+            }
+            (Some(_), Some((_, s))) => {
+                self.report(
+                    Problem::NotAllowedHere {
+                        what: "`structure`".into(),
+                        place: "a mount that has a `shelf`",
+                    },
+                    s,
+                );
+                Shelf::Rigid
+            }
+        };
+        if let Some(forward_span) = forward_span
+            && !matches!(shelf, Shelf::Modal(_))
+        {
+            // `forward` only orients a modal structure's frame so far: refused, not ignored.
+            self.report(
+                Problem::NotAllowedHere { what: "`forward`".into(), place: "a mount without a `structure`" },
+                forward_span,
+            );
+        }
         Mount { name: name.name.clone(), vehicle, at, normal, shelf, span }
+    }
+
+    /// The mount frame's `e1` (docs/physics.md §7): `forward` less its part along the unit
+    /// `normal`, normalised. Parallel to the normal (relative to `forward`'s length, below
+    /// 1e-9) is refused now when both are known, and by a constraint for a study otherwise.
+    fn frame_e1(
+        &mut self,
+        mount: &str,
+        normal: [ExprId; 3],
+        forward: [ExprId; 3],
+        span: Span,
+    ) -> [ExprId; 3] {
+        let pool = &mut self.pool;
+        let mut along = pool.mul(forward[0], normal[0], span);
+        for i in 1..3 {
+            let p = pool.mul(forward[i], normal[i], span);
+            along = pool.add(along, p, span);
+        }
+        let across: Vec<ExprId> = (0..3)
+            .map(|i| {
+                let part = pool.mul(along, normal[i], span);
+                pool.sub(forward[i], part, span)
+            })
+            .collect();
+        let square = |pool: &mut crate::expr::ExprPool, v: &[ExprId]| {
+            let mut sum = pool.mul(v[0], v[0], span);
+            for &c in &v[1..] {
+                let p = pool.mul(c, c, span);
+                sum = pool.add(sum, p, span);
+            }
+            sum
+        };
+        let across_sq = square(pool, &across);
+        let forward_sq = square(pool, &forward);
+        let across_len = pool.unary(Func1::Sqrt, across_sq, span);
+        let forward_len = pool.unary(Func1::Sqrt, forward_sq, span);
+        // The part across, relative to forward's length, less 1e-9: positive when usable.
+        let ratio = pool.div(across_len, forward_len, span);
+        let tolerance = pool.constant(PARALLEL_TOLERANCE, span);
+        let margin = pool.sub(ratio, tolerance, span);
+        match self.eval_now(margin) {
+            Some(v) if v.is_nan() || v <= 0.0 => {
+                self.report(Problem::ParallelForward { mount: mount.to_string() }, span);
+                let one = self.pool.constant(1.0, span);
+                let zero = self.pool.constant(0.0, span);
+                return [one, zero, zero];
+            }
+            Some(_) => {}
+            None => self.constraints.push(Constraint {
+                value: margin,
+                rule: Rule::Positive,
+                what: format!(
+                    "the part of the `forward` of mount `{mount}` across its normal, less 1e-9 of its length"
+                ),
+                span,
+            }),
+        }
+        let pool = &mut self.pool;
+        [0, 1, 2].map(|i| pool.div(across[i], across_len, span))
+    }
+
+    /// `structure = modal("modes.csv")` or `modal("modes.csv", damping = 0.02)`: the box's
+    /// modes from its data file (`data::modal`), with an optional damping ratio for every mode.
+    fn structure(&mut self, v: Value, mount: &str, e1: [ExprId; 3], span: Span) -> Option<ModalStructure> {
+        let (name, args) = match v {
+            Value::Call { name, args } => (name, args),
+            Value::Error => return None,
+            other => {
+                self.type_mismatch("a structure", "`modal(\"modes.csv\")`", &other, span);
+                return None;
+            }
+        };
+        if name != "modal" {
+            let suggestion = crate::diag::suggest(&name, ["modal"]);
+            self.report(Problem::UnknownFunction { name, suggestion }, span);
+            return None;
+        }
+        let mut a = self.call_props("modal", &["file", "damping"], args, span);
+        let file = match a.take("file") {
+            Some((Value::Str(path), _)) => path,
+            Some((Value::Error, _)) => return None,
+            Some((other, s)) => {
+                self.type_mismatch("the modal data file", "a file name in quotes", &other, s);
+                return None;
+            }
+            None => {
+                self.report(Problem::MissingArgument { callee: "modal".into(), name: "file".into() }, span);
+                return None;
+            }
+        };
+        let damping = match a.take("damping") {
+            None => None,
+            Some((v, s)) => {
+                let d = self.expect_param_expr(v, s, "the damping ratio of a modal structure", Dim::NONE)?;
+                let what = format!("the damping ratio of the structure of mount `{mount}`");
+                self.constrain(d, Rule::Fraction, &what, s);
+                Some(d)
+            }
+        };
+        let bytes = self.data_file(&file, span)?;
+        let data = match crate::data::modal::read(&bytes, &file) {
+            Ok(data) => data,
+            Err(error) => {
+                let message = error.located().to_string();
+                self.report(Problem::DataFile { path: file, message }, span);
+                return None;
+            }
+        };
+        let modes = data
+            .modes
+            .into_iter()
+            .map(|m| StructureMode {
+                label: m.label,
+                omega: std::f64::consts::TAU * m.frequency,
+                damping: damping.unwrap_or_else(|| self.pool.constant(m.damping, span)),
+                participation: m.participation,
+            })
+            .collect();
+        let shapes =
+            |v: Vec<crate::data::modal::ModalShape>| v.into_iter().map(|s| (s.name, s.values)).collect();
+        Some(ModalStructure {
+            file,
+            e1,
+            modes,
+            points: shapes(data.points),
+            hotspots: shapes(data.hotspots),
+            span,
+        })
     }
 
     /// The normal divided by its length; reports a zero vector. The components are first
@@ -117,3 +283,6 @@ impl Checker<'_> {
         }
     }
 }
+
+/// `forward` below 1e-9 of its length across the normal is parallel to it.
+const PARALLEL_TOLERANCE: f64 = 1e-9;
