@@ -20,6 +20,9 @@
 //! - `cli`: the built `stow` binary: exit statuses, stderr, no colour when piped.
 //! - `run`: the run fixtures (`fixtures/run/{ok,err}`): bad motion tables, failed runs.
 //! - `scenarios`: what the shipped scenarios must show (the course, the damage, the IMU log).
+//! - `modal_data`: bad modal data files (`fixtures/data/modal/err`) and their located errors;
+//!   the Nastran converter (`tools/nastran/pch_to_modal.py`) on a hand-written punch, read
+//!   back as a modal data file against the closed form of its two-mass chain.
 //! - `motion`: the hull-motion readers, their errors, the BorealTC logs, the synthetic course.
 //! - `solve`: the integrator on hand-written systems, against closed forms.
 //! - `fatigue`: rainflow, materials, strain-life and damage against published values.
@@ -49,6 +52,7 @@ mod fit;
 mod hardening;
 mod ir;
 mod loads;
+mod modal_data;
 mod motion;
 mod plot;
 mod report;
