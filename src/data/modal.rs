@@ -260,10 +260,10 @@ fn with_another_separator(name: &str) -> Option<String> {
     for prefix in ["phi", "stress"] {
         let Some(head) = name.get(..prefix.len()) else { continue };
         let rest = &name[prefix.len()..];
-        if head.eq_ignore_ascii_case(prefix) {
-            if let Some(rest) = rest.strip_prefix(['_', '.', '-', ' ', '/']).filter(|r| !r.is_empty()) {
-                return Some(format!("{prefix}:{rest}"));
-            }
+        if head.eq_ignore_ascii_case(prefix)
+            && let Some(rest) = rest.strip_prefix(['_', '.', '-', ' ', '/']).filter(|r| !r.is_empty())
+        {
+            return Some(format!("{prefix}:{rest}"));
         }
     }
     let (prefix, rest) = name.split_once(':')?;
