@@ -19,6 +19,8 @@
 //! does not know the scenario: whether a point or hot spot a model names exists is the
 //! checker's question.
 
+use std::collections::HashMap;
+
 use crate::data::csv::{CsvError, CsvProblem, Header, Row, Table, half_unit_factor};
 use crate::units::{Dim, HalfDim};
 
@@ -112,13 +114,14 @@ pub fn read(bytes: &[u8], file: &str) -> Result<ModalData, CsvError> {
     let mut table = Table::open(bytes, file)?;
     let layout = Layout::of(&table)?;
     let mut modes: Vec<ModalMode> = Vec::new();
-    let mut mode_lines: Vec<u64> = Vec::new();
+    // Each label's line, for the message about a label seen twice (a map: files may be long).
+    let mut label_lines: HashMap<String, u64> = HashMap::new();
     let mut points: Vec<ModalShape> =
         layout.points.iter().map(|name| ModalShape { name: name.clone(), values: Vec::new() }).collect();
     let mut hotspots: Vec<ModalShape> =
         layout.hotspots.iter().map(|name| ModalShape { name: name.clone(), values: Vec::new() }).collect();
     while let Some(row) = table.next_row()? {
-        let label = mode_label(&row, &modes, &mode_lines)?;
+        let label = mode_label(&row, &mut label_lines)?;
         let mut mode =
             ModalMode { label, frequency: f64::NAN, damping: f64::NAN, participation: [f64::NAN; 3] };
         for column in &layout.columns {
@@ -132,7 +135,6 @@ pub fn read(bytes: &[u8], file: &str) -> Result<ModalData, CsvError> {
             }
         }
         modes.push(mode);
-        mode_lines.push(row.line);
     }
     if modes.is_empty() {
         let message = format!("the modal file `{file}` has no modes: one row per mode follows the header");
@@ -302,14 +304,27 @@ fn column_factor(
         return Err(unit_error(format!("the column `{}` needs a unit in `[...]`: {described}", header.name)));
     };
     let (factor, found) = half_unit_factor(unit).map_err(unit_error)?;
+    // The language counts angles as plain numbers, so `rad/s` would pass for `Hz`, wrong by
+    // 2π: no column of a modal file is per angle.
+    let angle = unit.split(|c: char| !c.is_ascii_alphanumeric()).any(|name| name == "rad" || name == "deg");
+    if angle {
+        let message = match quantity {
+            Quantity::Frequency => format!(
+                "`{unit}` is an angular rate, but `f` is in cycles per second: give `f [Hz]` (ω / 2π)"
+            ),
+            _ => format!("`{unit}` has an angle, but {described}"),
+        };
+        return Err(unit_error(message));
+    }
     if found != expected {
         return Err(unit_error(format!("`{unit}` is {}, but {described}", found.describe())));
     }
     Ok(factor)
 }
 
-/// The mode's label, checked: not empty, printable, not a label seen before.
-fn mode_label(row: &Row<'_>, modes: &[ModalMode], lines: &[u64]) -> Result<String, CsvError> {
+/// The mode's label, checked: not empty, printable, not a label seen before (`seen` holds
+/// each label's line, and takes this one).
+fn mode_label(row: &Row<'_>, seen: &mut HashMap<String, u64>) -> Result<String, CsvError> {
     let content = |message: String| row.error(0, CsvProblem::Content(message));
     let label = row.cell(0).trim();
     if label.is_empty() {
@@ -318,11 +333,8 @@ fn mode_label(row: &Row<'_>, modes: &[ModalMode], lines: &[u64]) -> Result<Strin
     if label.chars().any(char::is_control) {
         return Err(content("the mode's label has a control character".into()));
     }
-    if let Some(seen) = modes.iter().position(|m| m.label == label) {
-        return Err(content(format!(
-            "the mode `{label}` appears twice, on lines {} and {}",
-            lines[seen], row.line
-        )));
+    if let Some(first) = seen.insert(label.to_string(), row.line) {
+        return Err(content(format!("the mode `{label}` appears twice, on lines {first} and {}", row.line)));
     }
     Ok(label.to_string())
 }

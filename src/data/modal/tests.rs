@@ -244,6 +244,15 @@ fn units_are_the_contract_f_needs_one_and_zeta_takes_none() {
         "box_modes.csv: line 1, column 3 (`zeta [%]`): `%` is no unit for `zeta`: the damping ratio is a plain number; write `zeta` or `zeta [-]`"
     );
     assert!(read_text(&with_header("zeta", "zeta [-]")).is_ok());
+    // Angles are plain numbers to the language: rad/s must not pass for Hz.
+    assert_eq!(
+        error_of(&with_header("f [Hz]", "f [rad/s]")),
+        "box_modes.csv: line 1, column 2 (`f [rad/s]`): `rad/s` is an angular rate, but `f` is in cycles per second: give `f [Hz]` (ω / 2π)"
+    );
+    assert!(
+        error_of(&with_header("gamma_1 [kg^0.5]", "gamma_1 [kg^0.5*deg]"))
+            .contains("`kg^0.5*deg` has an angle")
+    );
     // 1/s is a frequency too.
     assert_eq!(read_text(&with_header("f [Hz]", "f [1/s]")).unwrap().modes[0].frequency, 41.5);
 }
