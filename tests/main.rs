@@ -23,6 +23,9 @@
 //! - `modal`: issue 17's modal structure against independent references: lumped structures
 //!   in physical coordinates solved exactly (matrix exponential, events by bisection), their
 //!   exact modes as a modal file; the reference checked against closed forms.
+//! - `modal_data`: bad modal data files (`fixtures/data/modal/err`) and their located errors;
+//!   the Nastran converter (`tools/nastran/pch_to_modal.py`) on a hand-written punch, read
+//!   back as a modal data file against the closed form of its two-mass chain.
 //! - `motion`: the hull-motion readers, their errors, the BorealTC logs, the synthetic course.
 //! - `solve`: the integrator on hand-written systems, against closed forms.
 //! - `fe_box`: the stowage box's finite-element model (plate floor, rigid shell, bolted
@@ -56,6 +59,7 @@ mod hardening;
 mod ir;
 mod loads;
 mod modal;
+mod modal_data;
 mod motion;
 mod plot;
 mod report;
