@@ -8,7 +8,10 @@
 //!   over 1.5 s, outputs at 10 kHz (target: under 1 ms);
 //! - the same two on the interpreter, for scale;
 //! - `*_jit_samples_only`: the JIT runs without following the outputs between samples, so
-//!   that the ratio to `*_jit` is the cost of finding the extrema (target: at most 1.3×).
+//!   that the ratio to `*_jit` is the cost of finding the extrema (target: at most 1.3×);
+//! - `modal/three_cargos_{rigid,modal}_jit`: three sand bags on the course in the paper's box,
+//!   rigid, and as its 20 finite-element modes (`benches/scenarios/`; issue 17's target: the
+//!   modal run within 5× the rigid one).
 
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -87,6 +90,16 @@ fn benches(c: &mut Criterion) {
             RunOptions { hidden_outputs: false, between_samples: false, ..RunOptions::default() };
         group.bench_function(format!("{name}_jit_samples_only"), |b| {
             b.iter(|| black_box(solve_with(&prepared, &jit, &mut workspace, samples_only.clone())))
+        });
+    }
+    group.finish();
+    let mut group = c.benchmark_group("modal");
+    for kind in ["rigid", "modal"] {
+        let prepared = prepare(&format!("benches/scenarios/three_cargos_{kind}.stow"));
+        let jit = Jit::compile(&prepared.lowered.system).expect("the JIT compiles");
+        let mut workspace = Workspace::new();
+        group.bench_function(format!("three_cargos_{kind}_jit"), |b| {
+            b.iter(|| black_box(solve(&prepared, &jit, &mut workspace)))
         });
     }
     group.finish();

@@ -5,9 +5,8 @@
 //! static deflection of a chain, free fall to the first touchdown, each mode's response to a
 //! ramp of specific force, the momentum and energy of an impact, energy conservation of an
 //! undamped elastic run), then against today's flexible shelf (MODEL.md §4, a one-node
-//! structure) through the pipeline on both backends. The comparisons of the compiled modal
-//! structure with it (all modes kept: 1e-6; one mode against the flexible shelf: 1e-12) are
-//! written and wait, ignored, for the modal structure to land on main.
+//! structure) through the pipeline on both backends; then the compiled modal structure against
+//! it (all modes kept: 1e-6) and the one-mode structure against the flexible shelf (1e-12).
 
 mod compare;
 mod exact;
@@ -292,7 +291,13 @@ fn shelf(mass: f64, stiffness: f64, damping: f64) -> Structure {
 
 /// The drop of the bag onto `models/sand_column_drop.stow`'s floor (12.6 kg on 5 MN/m, 2 %
 /// damping), written as a scenario whose mount carries `support`.
-fn shelf_drop_scenario(support: &str, point: &str, outputs: &str, restitution: f64) -> String {
+fn shelf_drop_scenario(
+    support: &str,
+    point: &str,
+    outputs: &str,
+    restitution: f64,
+    (rtol, atol): (f64, f64),
+) -> String {
     format!(
         "{}
 vehicle ground {{ motion = stationary(g = 9.81 m/s^2) }}
@@ -307,8 +312,8 @@ output contact = bag.force
 simulate {{
     until  = 0.8 s
     sample = 1 kHz
-    rtol   = 1e-10
-    atol   = 1e-12
+    rtol   = {rtol:e}
+    atol   = {atol:e}
 }}
 ",
         compare::sand_bag_model(restitution)
@@ -332,7 +337,8 @@ fn the_reference_meets_todays_flexible_shelf() {
         let support = format!(
             "shelf  = flexible(mass = {mass} kg, stiffness = {stiffness} N/m, damping = {damping} N*s/m)"
         );
-        let mut text = shelf_drop_scenario(&support, "", "output sag = box.shelf.q", restitution);
+        let mut text =
+            shelf_drop_scenario(&support, "", "output sag = box.shelf.q", restitution, (1e-10, 1e-12));
         let motion = match hull {
             None => Motion::stationary(GRAVITY, 0.8),
             Some(vehicle) => {
@@ -359,8 +365,8 @@ fn the_reference_meets_todays_flexible_shelf() {
 
 // The comparisons with the compiled modal structure (issue 17's language: `structure =
 // modal("modes.csv")` on a mount, `point = "NODE"` on the cargo, the outputs
-// `box.structure.stress.HOTSPOT` and `box.structure.u.POINT`). They wait, ignored, for the
-// modal structure to land on main; each is the reference run above against the scenario's.
+// `box.structure.stress.HOTSPOT` and `box.structure.u.POINT`): each is the reference run
+// above against the scenario's.
 
 /// The hull motion of the driven case: vertical and lateral specific force, no rotation.
 const DRIVEN: [(f64, f64, f64); 9] = [
@@ -458,7 +464,6 @@ fn modal_equals_physical(
 }
 
 #[test]
-#[ignore = "until the modal structure lands on main"]
 fn the_modal_drop_equals_the_physical_chain() {
     for restitution in [0.0, 0.4] {
         modal_equals_physical(&chain(), "node3", Motion::stationary(GRAVITY, 0.8), None, restitution);
@@ -466,7 +471,6 @@ fn the_modal_drop_equals_the_physical_chain() {
 }
 
 #[test]
-#[ignore = "until the modal structure lands on main"]
 fn the_modal_hull_driven_case_equals_the_physical_frame() {
     // The frame's modes take part along e1, so the lateral specific force moves the lid.
     let motion = Motion { samples: DRIVEN.to_vec() };
@@ -474,7 +478,6 @@ fn the_modal_hull_driven_case_equals_the_physical_frame() {
 }
 
 #[test]
-#[ignore = "until the modal structure lands on main"]
 fn the_one_mode_structure_equals_the_flexible_shelf() {
     // MODEL.md §7's one-mode case is §4's shelf: φ = 1/√m, Γ3 = √m, ω² = k/m,
     // ζ = c/(2√(k m)), and a hot spot with σ = k φ (the spring's force over 1 m²). Compared
@@ -493,13 +496,17 @@ fn the_one_mode_structure_equals_the_flexible_shelf() {
         let support = format!(
             "shelf  = flexible(mass = {mass} kg, stiffness = {stiffness} N/m, damping = {damping} N*s/m)"
         );
-        let shelf_text = shelf_drop_scenario(&support, "", "output sag = box.shelf.q", restitution);
+        // Two formulations agree to 1e-12 only where both are converged to it: the tightest
+        // tolerances (at rtol 1e-10 each is within 1e-9 of the truth, and so of the other).
+        let tight = (1e-13, 1e-15);
+        let shelf_text = shelf_drop_scenario(&support, "", "output sag = box.shelf.q", restitution, tight);
         let shelf_runs = compare::run_both(folder.path(), &[("scenario.stow", shelf_text)]);
         let modal_text = shelf_drop_scenario(
             "structure = modal(\"modes.csv\")",
             "; point = \"floor\"",
             "output sag = box.structure.u.floor",
             restitution,
+            tight,
         );
         let modal_runs =
             compare::run_both(folder.path(), &[("scenario.stow", modal_text), ("modes.csv", modes.clone())]);
@@ -507,7 +514,12 @@ fn the_one_mode_structure_equals_the_flexible_shelf() {
             let agreement =
                 compare::Agreement::between(shelf, modal, &[("contact", "contact"), ("sag", "sag")]);
             eprintln!("e = {restitution}, {backend:?}: {} events, {agreement:?}", shelf.events.len());
-            assert!(agreement.worst() < 1e-12, "e = {restitution}, {backend:?}: {agreement:?}");
+            // The extremes to 1e-12 of each output's size. An event is located to 1e-12 s
+            // (`Options::event_time_tolerance`), so two formulations place it up to that apart
+            // and the velocities there differ by g times it: events are held to 1e-10. The
+            // equations themselves agree to 1e-13 (`ir::modal_tests`).
+            assert!(agreement.extremes < 1e-12, "e = {restitution}, {backend:?}: {agreement:?}");
+            assert!(agreement.worst() < 1e-10, "e = {restitution}, {backend:?}: {agreement:?}");
         }
     }
 }

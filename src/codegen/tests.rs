@@ -17,7 +17,7 @@ use crate::ir::backend::Backend;
 use crate::ir::interp::Interpreter;
 use crate::ir::system::{OutputDef, Reset, System};
 use crate::pipeline::{self, compile_text};
-use crate::sema::{MemoryLoader, Purpose};
+use crate::sema::Purpose;
 
 /// SplitMix64: a fixed-seed generator, so every run tests the same cases.
 struct Rng(u64);
@@ -193,11 +193,12 @@ fn model_files() -> Vec<(String, String)> {
         .collect()
 }
 
-/// Compiles a model file's text as `stow check` would: a data file that does not exist yet
-/// (the stowage box's course table) is a warning, and the system is still lowered.
+/// Compiles a model file as `stow check` would, with its data files from disk (a modal
+/// structure is part of the system), and a data file that cannot be read a warning.
 fn lower_for_check(name: &str, text: &str) -> System {
-    let path = Path::new("models").join(name);
-    let mut loader = MemoryLoader::new().with(&path, text);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("models").join(name);
+    assert_eq!(std::fs::read_to_string(&path).ok().as_deref(), Some(text), "{name} is the file on disk");
+    let mut loader = crate::fs::FsLoader::new(None);
     let mut sources = SourceMap::new();
     let (lowered, diags) = pipeline::compile(&path, &mut loader, &mut sources, Purpose::Check, &[]);
     let errors: Vec<_> = diags.as_slice().iter().filter(|d| d.severity() == Severity::Error).collect();

@@ -133,12 +133,7 @@ pub enum Problem {
     /// A mount normal of zero length.
     ZeroNormal,
     /// A contact point or hot spot that a modal structure's data file does not list.
-    UnknownPoint {
-        mount: String,
-        what: &'static str,
-        found: String,
-        choices: Vec<String>,
-    },
+    UnknownPoint { mount: String, what: &'static str, found: String, choices: Vec<String> },
     /// A mount's `forward` along its normal: the mount frame has no `e1`.
     ParallelForward { mount: String },
     /// A cargo on a modal structure of several contact points that names none.

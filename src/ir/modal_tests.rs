@@ -222,3 +222,89 @@ fn a_settled_cargo_and_structure_are_at_rest_together() {
     // The ball rests on the top node, pressed in by its weight.
     assert!(close(y[0], x2 - 5.0 * g / 1e5, 1e-12), "{} vs {}", y[0], x2 - 5.0 * g / 1e5);
 }
+
+/// A ball on the flexible shelf of docs/physics.md §4, or on its one-mode structure.
+const ON_ONE_MODE: &str = r#"
+model ball() {
+    particle p { mass = 5 kg }
+    contact floor: p on shelf { stiffness = 1e5 N/m; damping = 40 N*s/m; restitution = 0.6 }
+    output force = floor.force
+}
+vehicle ground { motion = stationary }
+mount box on ground {
+    at = (0, 0, 0) m
+    SUPPORT
+}
+cargo b = ball() in box { start = START }
+simulate { until = 1 s }
+"#;
+
+#[test]
+fn one_mode_is_the_flexible_shelf_less_its_centripetal_term() {
+    // §7 with φ = 1/√m, Γ3 = √m, ω² = k/m, ζ = c/(2√(k m)) is §4 in η = √m q_sh: the same
+    // right-hand side (without hull rotation, which acts on §4's shelf and not on §7's
+    // structure), the same impact and the same starts, to rounding.
+    let (m, k, c): (f64, f64, f64) = (10.0, 1e6, 100.0);
+    let file = format!(
+        "mode,f [Hz],zeta,gamma_1 [kg^0.5],gamma_2 [kg^0.5],gamma_3 [kg^0.5],phi:floor [kg^-0.5]\n1,{:?},{:?},0,0,{:?},{:?}\n",
+        (k / m).sqrt() / std::f64::consts::TAU,
+        c / (2.0 * (k * m).sqrt()),
+        m.sqrt(),
+        1.0 / m.sqrt()
+    );
+    let compile = |support: &str, start: &str| {
+        let text = ON_ONE_MODE.replace("SUPPORT", support).replace("START", start);
+        let mut loader = MemoryLoader::new()
+            .with(Path::new("scenario.stow"), text.as_str())
+            .with(Path::new("modes.csv"), file.as_str());
+        let mut sources = SourceMap::new();
+        let (lowered, diags) = crate::pipeline::compile(
+            Path::new("scenario.stow"),
+            &mut loader,
+            &mut sources,
+            Purpose::Run,
+            &[],
+        );
+        assert!(diags.into_vec().is_empty());
+        lowered.expect("compiles").system
+    };
+    let shelf_support = "shelf = flexible(mass = 10 kg, stiffness = 1e6 N/m, damping = 100 N*s/m)";
+    let modal_support = "structure = modal(\"modes.csv\")";
+    let root_m = m.sqrt();
+    let to_modal = |y: [f64; 4]| [y[0], y[1], root_m * y[2], root_m * y[3]];
+    let u = [[0.4, -0.3, 9.7].as_slice(), &[0.0; 6]].concat();
+    for start in ["drop(20 mm)", "settled"] {
+        let (shelf, modal) = (compile(shelf_support, start), compile(modal_support, start));
+        let (ps, pm) = (shelf.default_params(), modal.default_params());
+        // Starts.
+        let (ys, ms) = initial_state(&shelf, &ps, &u).unwrap();
+        let (ym, mm) = initial_state(&modal, &pm, &u).unwrap();
+        assert_eq!(ms, mm, "{start}");
+        let want = to_modal([ys[0], ys[1], ys[2], ys[3]]);
+        for (got, want) in ym.iter().zip(want) {
+            assert!(close(*got, want, 1e-13) || (got - want).abs() < 1e-18, "{start}: {ym:?} vs {want:?}");
+        }
+    }
+    let (shelf, modal) = (compile(shelf_support, "drop(20 mm)"), compile(modal_support, "drop(20 mm)"));
+    let (mut on_shelf, mut on_modes) = (Interpreter::new(&shelf), Interpreter::new(&modal));
+    let (ps, pm) = (shelf.default_params(), modal.default_params());
+    for (y, bits) in [([-0.001, -0.4, -0.0003, 0.02], 1), ([0.004, -1.1, -0.0001, -0.3], 0)] {
+        // Right-hand sides, in contact and free.
+        let (mut ds, mut dm) = ([0.0; 4], [0.0; 4]);
+        on_shelf.rhs(0.0, &y, &u, &ps, &Mode::from_bits(bits), &mut ds);
+        on_modes.rhs(0.0, &to_modal(y), &u, &pm, &Mode::from_bits(bits), &mut dm);
+        for (got, want) in dm.iter().zip(to_modal(ds)) {
+            assert!(close(*got, want, 1e-13), "{bits}: {dm:?} vs {:?}", to_modal(ds));
+        }
+    }
+    // The impact: the touchdown arm of the contact's guard.
+    for y in [[0.0, -2.0, -0.0001, 0.5], [0.0, -0.3, -0.0002, -0.01]] {
+        let (mut ys, mut ym) = (y, to_modal(y));
+        let bit_s = on_shelf.reset(0, 0, 0.0, &mut ys, &u, &ps, &Mode::from_bits(0)).bit(0);
+        let bit_m = on_modes.reset(0, 0, 0.0, &mut ym, &u, &pm, &Mode::from_bits(0)).bit(0);
+        assert_eq!(bit_s, bit_m);
+        for (got, want) in ym.iter().zip(to_modal(ys)) {
+            assert!(close(*got, want, 1e-13), "{ym:?} vs {:?}", to_modal(ys));
+        }
+    }
+}

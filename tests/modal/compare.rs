@@ -111,18 +111,23 @@ impl Agreement {
 }
 
 impl Agreement {
-    /// Measures run `b` against run `a` of another scenario: the same events, and the extremes
-    /// of outputs `names` (`(name in a, name in b)`).
+    /// Measures run `b` against run `a` of another scenario: the same events (their
+    /// velocities relative to the largest impact speed, their impulses to the largest), and the extremes of outputs `names`
+    /// (`(name in a, name in b)`) relative to each output's size (an extreme that is 0 but for
+    /// rounding, such as a contact force's minimum, is compared on that scale).
     pub fn between(a: &RunRecord, b: &RunRecord, names: &[(&str, &str)]) -> Agreement {
         let mut agreement = Agreement::default();
         let kinds = |r: &RunRecord| r.events.iter().map(|e| e.kind.name()).collect::<Vec<_>>();
         assert_eq!(kinds(a), kinds(b), "the events differ: {:?}\nagainst {:?}", a.events, b.events);
+        let speed = a.events.iter().map(|e| e.velocity_before.abs()).fold(0.0, f64::max);
+        let impulse = a.events.iter().map(|e| e.impulse).fold(0.0, f64::max);
         for (x, y) in a.events.iter().zip(&b.events) {
             agreement.event_time = agreement.event_time.max(relative(x.time, y.time));
-            let velocity = relative(x.velocity_before, y.velocity_before)
-                .max(relative(x.velocity_after, y.velocity_after));
-            agreement.velocity = agreement.velocity.max(velocity);
-            agreement.impulse = agreement.impulse.max(relative(x.impulse, y.impulse));
+            let dv = (x.velocity_before - y.velocity_before)
+                .abs()
+                .max((x.velocity_after - y.velocity_after).abs());
+            agreement.velocity = agreement.velocity.max(dv / speed);
+            agreement.impulse = agreement.impulse.max((x.impulse - y.impulse).abs() / impulse);
         }
         for (name_a, name_b) in names {
             let summary = |r: &RunRecord, name: &str| {
@@ -131,7 +136,9 @@ impl Agreement {
                 r.summaries[column].finish()
             };
             let (x, y) = (summary(a, name_a), summary(b, name_b));
-            agreement.extremes = agreement.extremes.max(relative(x.max, y.max)).max(relative(x.min, y.min));
+            let scale = x.max.abs().max(x.min.abs()).max(y.max.abs()).max(y.min.abs());
+            agreement.extremes =
+                agreement.extremes.max((x.max - y.max).abs() / scale).max((x.min - y.min).abs() / scale);
         }
         agreement
     }

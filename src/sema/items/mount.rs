@@ -47,7 +47,9 @@ impl Checker<'_> {
                 .unwrap_or([one, zero, zero]),
             None => [one, zero, zero],
         };
-        let shelf = match (props.take("shelf"), props.take("structure")) {
+        let structure = props.take("structure");
+        let structure_given = structure.is_some();
+        let shelf = match (props.take("shelf"), structure) {
             (None, None) => Shelf::Rigid,
             (Some((v, s)), None) => self.shelf(v, &name.name, s),
             (None, Some((v, s))) => {
@@ -72,7 +74,7 @@ impl Checker<'_> {
             }
         };
         if let Some(forward_span) = forward_span
-            && !matches!(shelf, Shelf::Modal(_))
+            && !structure_given
         {
             // `forward` only orients a modal structure's frame so far: refused, not ignored.
             self.report(
