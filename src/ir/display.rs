@@ -108,6 +108,15 @@ pub fn listing(system: &System) -> String {
         if let Some(sh) = &b.shelf {
             let _ = writeln!(body, "    {}: static deflection", system.states[sh.states.q as usize].name);
         }
+        for m in &b.modes {
+            let name = &system.states[m.states.q as usize].name;
+            let load = p.expr(m.load);
+            let _ = writeln!(
+                body,
+                "    {name}: static deflection, {} * eta = {load} - (contact forces at its points)",
+                fmt_num(m.stiffness)
+            );
+        }
     }
     let s = &system.simulate;
     let until = match s.until {
