@@ -5,24 +5,23 @@
 //! The model (`fe_box/model.rs`): the 1.6 × 0.5 m floor of 2 mm steel as 16 × 6
 //! Bogner–Fox–Schmit plate elements (`fe_box/plate.rs`), its seams to the walls elastic
 //! against rotation, hung in the walls and lid as one rigid shell, which four bolts hold to
-//! the hull through the back plate (`fe_box/bolt.rs`: each an annular plate round its
-//! washer normal to the hull, a lap joint in its plane). 390 degrees of freedom: 6 of the
+//! the hull through the back plate, each through a 5 mm doubler (`fe_box/bolt.rs`: the two
+//! plates an annulus round the washer normal to the hull, a lap joint in its plane). 390 degrees of freedom: 6 of the
 //! shell, 384 of the floor. Its modes are those of `K φ = ω² M φ` by the Cholesky factor of
-//! `M` and a symmetric eigensolver (nalgebra); the file keeps the lowest `KEPT_MODES`, each
+//! `M` and a symmetric eigensolver (nalgebra); the file keeps the lowest `KEPT_MODES` that move
+//! a mass, a contact point or a hot spot (`SolvedBox::kept`), each
 //! with `ζ = 0.02`.
 //!
-//! The bolt hole's stress is calibrated once: the annulus gives a nominal bending stress
-//! per newton of bolt pull, and a factor `Kt` makes a static 1 N load at `floor_centre` give
-//! the shipped unit-stress model's 0.105 MPa (models/stowage_box.stow), so the three
-//! approaches of the stowage box example start from one stress per newton. `Kt` comes out
-//! at 0.385: below 1, a calibration rather than a stress concentration (the annulus round a
-//! rigid washer is severe; the unit-stress model was itself scaled to the paper's damage).
-//! The self-weight's stress then follows from the model (40.2 MPa per g at the bolt hole);
-//! it is reported, not fitted. `models/data/README.md` has the model's numbers.
+//! The bolt hole's stress is the annulus's nominal bending stress per newton of bolt pull
+//! times the stress concentration factor of a hole in a bent plate (Roark's Table 17.1,
+//! `K_t` = 2.00 here); nothing is fitted. A static 1 N load at `floor_centre` then gives
+//! 0.082 MPa there, against the unit-stress model's 0.105 MPa (models/stowage_box.stow), and
+//! the box's own weight 32.6 MPa per g (the unit-stress model's 42): both are reported, and
+//! `models/data/README.md` has the model's numbers.
 //!
 //! The checks: the plate element against Timoshenko's, Navier's and Lévy's closed forms and
 //! under refinement, the bolt annulus against the clamped plate under a point load, the
-//! rigid-body mass against point masses, the modes mass-normalised and complete (their effective masses sum to the box's mass), the
+//! rigid-body mass against point masses, the bolt's stress against the lever rule's pull, the modes mass-normalised and complete (their effective masses sum to the box's mass), the
 //! modal static response equal to the direct solve `K⁻¹ f`, and the file equal to the one
 //! shipped (to 1e-9 of each number, or 1e-10 of its column's largest, the eigensolution's
 //! rounding, which a last-bit change of the matrices shows; `STOW_BLESS=1` rewrites it).
@@ -44,8 +43,11 @@ const KEPT_MODES: usize = 20;
 /// The damping ratio of every mode (a welded and bolted sheet-steel box, no damping
 /// treatment: 2 % of critical).
 const ZETA: f64 = 0.02;
-/// The shipped unit-stress model's bolt-hole stress per newton of cargo load, Pa/N.
-const BOLT_HOLE_PER_NEWTON: f64 = 0.105e6;
+/// The shipped unit-stress model's bolt-hole stress per newton of cargo load, Pa/N (for
+/// comparison in the summary: the model is not fitted to it).
+const UNIT_STRESS_PER_NEWTON: f64 = 0.105e6;
+/// The shipped unit-stress model's bolt-hole stress per g of the box's own weight, Pa.
+const UNIT_STRESS_PER_G: f64 = 42e6;
 
 /// The level, relative to a column's largest number, below which a number of the file is
 /// rounding.
@@ -56,14 +58,18 @@ const HEADER: &str = "mode,f [Hz],zeta,gamma_1 [kg^0.5],gamma_2 [kg^0.5],gamma_3
 phi:floor_centre [kg^-0.5],phi:floor_front [kg^-0.5],phi:floor_rear [kg^-0.5],\
 stress:bolt_hole [MPa/(kg^0.5*m)],stress:weld [MPa/(kg^0.5*m)]";
 
-/// The solved box: the structure, its modes, and the calibrated hot-spot rows.
+/// The solved box: the structure, its modes, and the bolt hole's stress row.
 struct SolvedBox {
     structure: Structure,
     modes: Modes,
-    /// The bolt hole's calibration factor (`Kt`).
-    kt: f64,
-    /// The bolt hole's stress, Pa per unit coordinate, `Kt` included.
+    /// The bolt hole's stress, Pa per unit coordinate, `K_t` included.
     bolt_row: DVector<f64>,
+    /// The modes the file keeps, ascending: the lowest `KEPT_MODES` that are not null. A mode
+    /// antisymmetric about both of the floor's mid-lines moves no mass along any axis, no
+    /// contact point and no hot spot (every such number is rounding, below `NOISE` of its
+    /// column's largest over all modes); it would be a row of zeros, two states that do
+    /// nothing, so the next mode takes its place.
+    kept: Vec<usize>,
 }
 
 impl SolvedBox {
@@ -73,10 +79,15 @@ impl SolvedBox {
 
     fn from_structure(structure: Structure) -> SolvedBox {
         let modes = model::solve(&structure);
-        let nominal_row = &structure.bolt_pull_row * structure.bolt_stress_per_newton;
-        let nominal = nominal_row.dot(&direct_static(&structure, &-&structure.point_rows[0]));
-        let kt = BOLT_HOLE_PER_NEWTON / nominal;
-        SolvedBox { bolt_row: nominal_row * kt, structure, modes, kt }
+        let bolt_row = &structure.bolt_pull_row * (structure.bolt_stress_per_newton * structure.bolt_kt);
+        let mut solved = SolvedBox { bolt_row, structure, modes, kept: Vec::new() };
+        let all: Vec<Vec<f64>> = (0..solved.modes.omega_squared.len()).map(|j| solved.file_row(j)).collect();
+        let largest: Vec<f64> =
+            (0..all[0].len()).map(|c| all.iter().map(|r| r[c].abs()).fold(0.0, f64::max)).collect();
+        // Columns 0 and 1 are f and ζ, which every mode has.
+        let null = |row: &Vec<f64>| (2..row.len()).all(|c| row[c].abs() < NOISE * largest[c]);
+        solved.kept = (0..all.len()).filter(|&j| !null(&all[j])).take(KEPT_MODES).collect();
+        solved
     }
 
     /// The hot-spot rows, Pa per unit coordinate: bolt hole, weld.
@@ -135,7 +146,7 @@ fn direct_static(structure: &Structure, load: &DVector<f64>) -> DVector<f64> {
 /// rounding of these zeros is below 1e-12 of their column; every other number is above
 /// 1e-4 of it.
 fn file_rows(solved: &SolvedBox) -> Vec<Vec<f64>> {
-    let mut rows: Vec<Vec<f64>> = (0..KEPT_MODES).map(|j| solved.file_row(j)).collect();
+    let mut rows: Vec<Vec<f64>> = solved.kept.iter().map(|&j| solved.file_row(j)).collect();
     for column in 0..rows[0].len() {
         let largest = rows.iter().map(|r| r[column].abs()).fold(0.0, f64::max);
         for row in &mut rows {
@@ -213,27 +224,37 @@ fn summary(solved: &SolvedBox) -> String {
     let mut out = String::new();
     let n_modes = solved.modes.omega_squared.len();
     writeln!(out, "coordinates: {} (6 shell, {} floor)", s.n(), s.n() - 6).unwrap();
-    writeln!(out, "mass: floor {:.3} kg, shell {:.3} kg", s.floor_mass, s.shell_mass).unwrap();
+    writeln!(
+        out,
+        "mass: floor {:.3} kg, doublers {:.3} kg, shell {:.3} kg",
+        s.floor_mass, s.doubler_mass, s.shell_mass
+    )
+    .unwrap();
     writeln!(
         out,
         "seam k_theta {:.1} N m/rad/m; bolt k_n {:.4e} N/m, k_t {:.4e} N/m",
         s.seam_stiffness, s.bolt_stiffness.0, s.bolt_stiffness.1
     )
     .unwrap();
+    let patch = model::BOLT_PATCH;
     writeln!(
         out,
-        "bolt nominal {:.4} MPa per N of pull; Kt {:.4}",
+        "bolt nominal {:.5} MPa per N of pull (the doubler's layer; the back plate's {:.5}); Kt {:.4}; \
+         the back plate at the doubler's edge {:.5} MPa per N",
         s.bolt_stress_per_newton / 1e6,
-        solved.kt
+        patch.layer_stress(patch.radial_moment(patch.washer_radius).abs(), patch.sheet.thickness) / 1e6,
+        s.bolt_kt,
+        patch.layer_stress(patch.radial_moment(patch.clamp_radius).abs(), patch.sheet.thickness) / 1e6,
     )
     .unwrap();
-    for j in 0..KEPT_MODES {
+    for (i, &j) in solved.kept.iter().enumerate() {
         let row = solved.file_row(j);
         let numbers: Vec<String> = row[2..].iter().map(|v| format!("{v:+.4e}")).collect();
-        writeln!(out, "mode {:2}: {:8.3} Hz  {}", j + 1, row[0], numbers.join(" ")).unwrap();
+        writeln!(out, "mode {:2} (of all, {:3}): {:8.3} Hz  {}", i + 1, j + 1, row[0], numbers.join(" "))
+            .unwrap();
     }
     for d in 0..3 {
-        let kept: f64 = (0..KEPT_MODES).map(|j| solved.gamma(j, d).powi(2)).sum();
+        let kept: f64 = solved.kept.iter().map(|&j| solved.gamma(j, d).powi(2)).sum();
         let all: f64 = (0..n_modes).map(|j| solved.gamma(j, d).powi(2)).sum();
         writeln!(
             out,
@@ -253,23 +274,62 @@ fn summary(solved: &SolvedBox) -> String {
         .collect();
     for (name, load) in cases {
         let direct = direct_static(s, &load);
-        let kept = (0..KEPT_MODES).fold(DVector::zeros(s.n()), |u, j| {
+        let kept = solved.kept.iter().fold(DVector::zeros(s.n()), |u, &j| {
             let phi = solved.shape(j);
             u + &phi * (phi.dot(&load) / solved.modes.omega_squared[j])
         });
         let [bolt, weld] = solved.stress_rows();
+        let reference = if name.contains("self-weight") { UNIT_STRESS_PER_G } else { UNIT_STRESS_PER_NEWTON };
         writeln!(
             out,
-            "{name}: bolt {:.5} MPa (20 modes {:.5}), weld {:.5} MPa (20 modes {:.5}), u3 centre {:.4e} m",
+            "{name}: bolt {:.5} MPa (20 modes {:.5}; unit-stress model {:.3}), weld {:.5} MPa (20 modes {:.5}), \
+             u3 centre {:.4e} m, hot bolt pull {:.4} N",
             bolt.dot(&direct) / 1e6,
             bolt.dot(&kept) / 1e6,
+            reference / 1e6,
             weld.dot(&direct) / 1e6,
             weld.dot(&kept) / 1e6,
-            s.point_rows[0].dot(&direct)
+            s.point_rows[0].dot(&direct),
+            s.bolt_pull_row.dot(&direct)
         )
         .unwrap();
     }
+    let rigid = partition_frequencies(s, 0..6);
+    let floor = partition_frequencies(s, 6..s.n());
+    writeln!(out, "the box as a rigid body on its bolts: {:.1?} Hz", rigid).unwrap();
+    writeln!(out, "the floor on a fixed shell: first {:.1?} Hz", &floor[..3]).unwrap();
+    let centre = -&s.point_rows[0];
+    let lowest: f64 = (0..KEPT_MODES)
+        .map(|j| {
+            let phi = solved.shape(j);
+            solved.bolt_row.dot(&phi) * phi.dot(&centre) / solved.modes.omega_squared[j]
+        })
+        .sum();
+    writeln!(
+        out,
+        "1 N down at floor_centre, the {KEPT_MODES} lowest modes with the null ones: bolt {:.5} MPa",
+        lowest / 1e6
+    )
+    .unwrap();
     out
+}
+
+/// The natural frequencies, Hz, of the structure with only the coordinates `range` free
+/// (the others held at zero).
+fn partition_frequencies(s: &Structure, range: std::ops::Range<usize>) -> Vec<f64> {
+    let n = range.len();
+    let k = s.stiffness.view((range.start, range.start), (n, n)).into_owned();
+    let m = s.mass.view((range.start, range.start), (n, n)).into_owned();
+    let l = m.cholesky().expect("the mass is positive definite").l();
+    let l_inv_k = l.solve_lower_triangular(&k).expect("L is regular");
+    let a = l.solve_lower_triangular(&l_inv_k.transpose()).expect("L is regular");
+    let mut f: Vec<f64> = nalgebra::SymmetricEigen::new((&a + a.transpose()) / 2.0)
+        .eigenvalues
+        .iter()
+        .map(|w2| w2.sqrt() / (2.0 * std::f64::consts::PI))
+        .collect();
+    f.sort_by(f64::total_cmp);
+    f
 }
 
 /// The model's modes are mass-normalised and complete, and orthogonal in the stiffness.
@@ -305,8 +365,8 @@ fn box_modes_are_mass_normalised_and_complete() {
 
 /// The structure moved as a rigid body has the box's mass, centre and inertia: its 6×6
 /// rigid-body mass `Rᵀ M R` equals that of point masses at each panel's 2 × 2 Gauss points
-/// (exact for the second moments of a uniform rectangle), the floor at its areal density
-/// and the walls and lid at theirs.
+/// (exact for the second moments of a uniform rectangle), the floor at its areal density,
+/// the walls and lid at theirs and each doubler at its own.
 #[test]
 fn box_rigid_body_mass_is_the_boxs() {
     let s = model::build();
@@ -318,8 +378,10 @@ fn box_rigid_body_mass_is_the_boxs() {
     );
     let panels = model::shell_panels();
     let shell_area: f64 = panels.iter().map(|(_, u, v)| u.norm() * v.norm()).sum();
+    let doublers = model::doubler_panels();
     let weighted = std::iter::once((floor, s.floor_mass))
-        .chain(panels.iter().map(|&p| (p, s.shell_mass * p.1.norm() * p.2.norm() / shell_area)));
+        .chain(panels.iter().map(|&p| (p, s.shell_mass * p.1.norm() * p.2.norm() / shell_area)))
+        .chain(doublers.iter().map(|&p| (p, s.doubler_mass / doublers.len() as f64)));
     let mut points = nalgebra::DMatrix::zeros(6, 6);
     let offset = 0.5 / 3.0f64.sqrt();
     for ((centre, u, v), mass) in weighted {
@@ -337,7 +399,7 @@ fn box_rigid_body_mass_is_the_boxs() {
 }
 
 /// Superposing every mode gives the direct static solve, for a point load at each floor
-/// point and for the self-weight, at every hot spot and floor point; the calibration holds.
+/// point and for the self-weight, at every hot spot and floor point.
 #[test]
 fn box_modal_static_response_equals_direct_solve() {
     let solved = SolvedBox::new();
@@ -352,9 +414,45 @@ fn box_modal_static_response_equals_direct_solve() {
             assert!((a - b).abs() <= 1e-8 * a.abs(), "direct {a:e}, modal {b:e}");
         }
     }
-    let bolt_at_centre = solved.bolt_row.dot(&direct_static(s, &loads[0]));
-    assert!((bolt_at_centre - BOLT_HOLE_PER_NEWTON).abs() < 1e-9 * BOLT_HOLE_PER_NEWTON);
-    assert!(solved.kt > 0.0 && solved.kt.is_finite());
+}
+
+/// The hot bolt's pull and stress under the static loads equal the lever rule's. The four
+/// bolts' springs normal to the hull alone resist the moment about e1 through their
+/// centroid, `c` = (0, 0.25, 0.3) m (a vertical load makes no moment about e3, and the
+/// in-plane springs lie in the bolts' plane), each in proportion to its height above `c`:
+/// a downward load `F` at `y` pulls the upper bolts by `(0.25 − y) F · 0.1 / (4 · 0.1²)`,
+/// whatever the floor's flexibility. The self-weight acts at the box's centre of mass,
+/// whose `y` is taken here from the panels' masses and centres. The bolt hole's stress is
+/// that pull times the annulus's nominal stress and `K_t`.
+#[test]
+fn box_bolt_pull_obeys_the_lever_rule() {
+    let solved = SolvedBox::new();
+    let s = &solved.structure;
+    let (bolt_y, bolt_z) = (model::SIZE[1] / 2.0, (model::BOLT_Z[0] + model::BOLT_Z[1]) / 2.0);
+    let arm = model::BOLT_Z[1] - bolt_z;
+    let pull_per_newton = |y: f64| (bolt_y - y) * arm / (4.0 * arm * arm);
+    // The centre of mass across the box: the floor at y = 0, the doublers on the back
+    // plate, the walls and lid at the shell's areal density.
+    let panels = model::shell_panels();
+    let shell_area: f64 = panels.iter().map(|(_, u, v)| u.norm() * v.norm()).sum();
+    let shell_moment: f64 =
+        panels.iter().map(|(c, u, v)| s.shell_mass * u.norm() * v.norm() / shell_area * c.y).sum();
+    let doublers = model::doubler_panels();
+    let doubler_moment: f64 =
+        doublers.iter().map(|(c, _, _)| s.doubler_mass / doublers.len() as f64 * c.y).sum();
+    let centre_y = (shell_moment + doubler_moment) / model::TOTAL_MASS;
+    let stress_per_pull = s.bolt_stress_per_newton * s.bolt_kt;
+    let mut cases: Vec<(DVector<f64>, f64)> =
+        FLOOR_POINTS.iter().zip(&s.point_rows).map(|(p, row)| (-row, pull_per_newton(p.2))).collect();
+    cases.push((solved.self_weight(), pull_per_newton(centre_y) * model::TOTAL_MASS * G));
+    for (load, pull) in cases {
+        let direct = direct_static(s, &load);
+        let (model_pull, stress) = (s.bolt_pull_row.dot(&direct), solved.bolt_row.dot(&direct));
+        assert!((model_pull - pull).abs() < 1e-9 * pull, "pull {model_pull} N, the lever rule's {pull} N");
+        assert!((stress - pull * stress_per_pull).abs() < 1e-9 * stress, "stress {stress:e} Pa");
+    }
+    // A genuine stress concentration, in the classical range of a bolt hole.
+    assert!((1.0..3.0).contains(&s.bolt_kt), "K_t {}", s.bolt_kt);
 }
 
 /// The file is the model's kept modes (`STOW_BLESS=1` rewrites it).
@@ -396,4 +494,17 @@ fn box_modes_file_is_stable_under_last_bit_changes() {
     }
     let perturbed = SolvedBox::from_structure(structure);
     assert_rows_match(&file_rows(&perturbed), &base, "the perturbed model");
+}
+
+/// The design's requirement: the box on its bolts, as a rigid body, has no mode in the
+/// road's band. Its lowest (nodding about the bolts' line) is above 40 Hz with the doublers;
+/// the 2 mm back plate alone puts it in the band, below 20 Hz.
+#[test]
+fn box_mounting_modes_are_above_the_road() {
+    let reinforced = partition_frequencies(&model::build(), 0..6);
+    assert!(reinforced[0] > 40.0, "the box nods on its bolts at {:.1} Hz", reinforced[0]);
+    let bare = model::build_with(bolt::BoltPatch { doubler_thickness: 0.0, ..model::BOLT_PATCH });
+    let bare = partition_frequencies(&bare, 0..6);
+    assert!(bare[0] < 20.0, "without doublers the box nods at {:.1} Hz", bare[0]);
+    println!("the box nods on its bolts at {:.2} Hz, without doublers {:.2} Hz", reinforced[0], bare[0]);
 }

@@ -1,13 +1,14 @@
 //! The elements of the box model against closed forms: the plate mesh against Timoshenko's,
 //! Navier's and Lévy's series (and converging under refinement), the bolt annulus against
-//! the clamped circular plate under a point load. The closed forms are checked against each
+//! the clamped circular plate under a point load, the bolt hole's stress concentration
+//! against its two closed-form limits. The closed forms are checked against each
 //! other first where two exist.
 
 use std::f64::consts::PI;
 
 use nalgebra::{DMatrix, DVector};
 
-use super::bolt::BoltPatch;
+use super::bolt::{self, BoltPatch};
 use super::model::STEEL_2MM;
 use super::plate::{self, Edge, Mesh, PointField};
 
@@ -129,7 +130,7 @@ fn plate_mesh_meets_closed_forms() {
 fn bolt_annulus_tends_to_the_point_loaded_plate() {
     let patch =
         BoltPatch { washer_radius: 1e-6 * super::model::BOLT_PATCH.clamp_radius, ..super::model::BOLT_PATCH };
-    let d = patch.sheet.flexural_rigidity();
+    let d = patch.flexural_rigidity();
     let a = patch.clamp_radius;
     let exact = a * a / (16.0 * PI * d);
     assert!((patch.compliance() / exact - 1.0).abs() < 1e-8, "{:e} {exact:e}", patch.compliance());
@@ -145,7 +146,7 @@ fn bolt_annulus_tends_to_the_point_loaded_plate() {
 fn bolt_annulus_solves_its_boundary_value_problem() {
     let patch = super::model::BOLT_PATCH;
     let (r0, a) = (patch.washer_radius, patch.clamp_radius);
-    let d = patch.sheet.flexural_rigidity();
+    let d = patch.flexural_rigidity();
     let largest_slope =
         (1..100).map(|i| patch.slope(r0 + (a - r0) * i as f64 / 100.0).abs()).fold(0.0, f64::max);
     assert!(patch.slope(r0).abs() < 1e-12 * largest_slope && patch.slope(a).abs() < 1e-12 * largest_slope);
@@ -165,4 +166,51 @@ fn bolt_annulus_solves_its_boundary_value_problem() {
     }
     // The washer's edge is where the plate bends most: the hot spot.
     assert!(patch.radial_moment(r0).abs() > patch.radial_moment(a).abs());
+}
+
+/// Roark's fit for a hole in a bent plate meets the two closed forms it spans: Kirsch's
+/// `K_t = 3` of the plate's surface as the hole shrinks against the thickness, Goodier's
+/// thin-plate `(5 + 3ν)/(3 + ν)` as it grows (to the fit's two decimals); between them it
+/// falls monotonically. The model's hole is in that range.
+#[test]
+fn bolt_hole_kt_meets_its_limits() {
+    let nu = super::model::STEEL_2MM.poisson;
+    let goodier = (5.0 + 3.0 * nu) / (3.0 + nu);
+    assert!((bolt::hole_in_bending_kt(0.0) - 3.0).abs() < 0.02, "{}", bolt::hole_in_bending_kt(0.0));
+    assert!((bolt::hole_in_bending_kt(1e6) - goodier).abs() < 0.005, "{}", bolt::hole_in_bending_kt(1e6));
+    let samples: Vec<f64> = (0..200).map(|i| bolt::hole_in_bending_kt(0.05 * i as f64)).collect();
+    assert!(samples.windows(2).all(|w| w[1] < w[0]), "K_t is not monotonic in d/t");
+    let kt = super::model::BOLT_PATCH.stress_concentration();
+    assert!(kt > goodier && kt < 3.0, "{kt}");
+}
+
+/// The doubler and the back plate bend as two unbonded plates with one curvature: each
+/// layer's moment is the stack's in proportion to its rigidity, and its surface stress
+/// that moment over its own section modulus; without a doubler the stack is the plate.
+#[test]
+fn bolt_stack_shares_the_moment_by_rigidity() {
+    let patch = super::model::BOLT_PATCH;
+    let (plate, doubler) = (patch.sheet, patch.doubler());
+    let total = plate.flexural_rigidity() + doubler.flexural_rigidity();
+    assert!((patch.flexural_rigidity() - total).abs() < 1e-12 * total);
+    let moment = 1.0;
+    for sheet in [plate, doubler] {
+        let share = moment * sheet.flexural_rigidity() / total;
+        let stress = 6.0 * share / sheet.thickness.powi(2);
+        let from_stack = patch.layer_stress(moment, sheet.thickness);
+        assert!((from_stack - stress).abs() < 1e-12 * stress, "{from_stack:e} {stress:e}");
+    }
+    // The curvature is common: each layer's stress is E/(1 − ν²) · t/2 · κ with κ = M / D.
+    let curvature = moment / total;
+    let thin = -plate.surface_stress_factor() * curvature;
+    assert!((patch.layer_stress(moment, plate.thickness) - thin).abs() < 1e-12 * thin);
+    let bare = BoltPatch { doubler_thickness: 0.0, ..patch };
+    assert!((bare.flexural_rigidity() - plate.flexural_rigidity()).abs() < 1e-15);
+    assert!(
+        (bare.stress_per_newton() * plate.thickness.powi(2) / 6.0
+            - bare.radial_moment(patch.washer_radius).abs())
+        .abs()
+            < 1e-12
+    );
+    assert_eq!(patch.hot_layer_thickness(), doubler.thickness);
 }

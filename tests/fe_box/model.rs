@@ -6,7 +6,12 @@
 //! toward the hull side the box hangs on), z = e3 (up, the mount normal). The box is the
 //! seed paper's (§ "Stowage box"): 1.6 m along x, 0.5 m deep along y, 0.6 m tall, 39 kg,
 //! bolted through its back plate (`y = +0.25 m`) at four points 0.6 m apart side to side
-//! and 0.2 m vertically about the plate's centre.
+//! and 0.2 m vertically about the plate's centre, as the paper's is (its FE model holds the
+//! box at these four attachments). Each bolt goes through a 5 mm steel doubler, 200 mm
+//! square, welded round its edge to the inside of the back plate: without one, the 2 mm
+//! plate round the washer is so soft (10⁶ N/m per bolt) that the box nods on its bolts at
+//! 12.6 Hz, in the road's 1-20 Hz band, and the plate's bending there under the rated load
+//! is past the steel's strength. The doublers are part of the box's 39 kg.
 //!
 //! The generalised coordinates are the shell's rigid motion `(t1, t2, t3, θ1, θ2, θ3)` at
 //! the origin, then the floor's deflection relative to the shell, `w_rel`, on the mesh's
@@ -15,7 +20,8 @@
 //! floor's total deflection is `t3 + θ1 y − θ2 x + w_rel`; in its own plane it moves with
 //! the shell. What bends: the floor (plate elements), the seams (a rotational spring per
 //! unit length, each wall a 2 mm strip from the floor to the lid, pinned at the lid:
-//! `k_θ = 3 D / h`), and the back plate round each bolt (`bolt.rs`). What does not: the
+//! `k_θ = 3 D / h`), and the back plate and doubler round each bolt (`bolt.rs`). What does
+//! not: the
 //! walls and lid, whose own panel modes are left out (no contact point or hot spot is on
 //! them; they are a rigid body of their mass).
 //!
@@ -44,11 +50,14 @@ pub const MESH: Mesh = Mesh { lx: SIZE[0], ly: SIZE[1], nx: 16, ny: 6 };
 pub const BOLT_X: [f64; 2] = [-0.3, 0.3];
 /// See `BOLT_X`.
 pub const BOLT_Z: [f64; 2] = [0.2, 0.4];
-/// The bolted joints: M10 bolts through the 2 mm back plate, washers of 20 mm outside
-/// diameter, the plate taken as clamped 0.1 m from each bolt (half the bolts' vertical
-/// pitch), into a hull plate of 10 mm.
+/// The bolted joints: M10 bolts in 11 mm holes (ISO 273, medium) through the 2 mm back
+/// plate and a 5 mm doubler, washers of 20 mm outside diameter, the stack taken as clamped
+/// 0.1 m from each bolt (half the bolts' vertical pitch, the doubler's half-width), into a
+/// hull plate of 10 mm.
 pub const BOLT_PATCH: BoltPatch = BoltPatch {
     sheet: STEEL_2MM,
+    doubler_thickness: 5.0e-3,
+    hole_diameter: 0.011,
     washer_radius: 0.010,
     clamp_radius: 0.1,
     bolt_diameter: 0.010,
@@ -66,6 +75,9 @@ pub const FLOOR_POINTS: [(&str, f64, f64); 3] =
 pub const WELD_POINT: (f64, f64) = (0.0, 0.25);
 /// The bolt-hole hot spot: the upper rear bolt (it pulls when the floor is loaded down).
 pub const HOT_BOLT: (f64, f64) = (BOLT_X[0], BOLT_Z[1]);
+/// The doublers' side, m: square, centred on each bolt, the annulus's clamp circle
+/// inscribed.
+pub const DOUBLER_SIDE: f64 = 0.2;
 
 /// The assembled structure: mass and stiffness over the generalised coordinates, and the
 /// rows that read physical quantities out of them.
@@ -80,10 +92,14 @@ pub struct Structure {
     pub weld_row: DVector<f64>,
     /// The hot bolt's pull on the back plate (positive pulling the box off the hull), N.
     pub bolt_pull_row: DVector<f64>,
-    /// Bending stress at the bolt hole per newton of pull, Pa/N, before the calibration.
+    /// Nominal bending stress at the bolt hole per newton of pull, Pa/N (before `K_t`).
     pub bolt_stress_per_newton: f64,
+    /// The bolt hole's stress concentration factor.
+    pub bolt_kt: f64,
     /// The floor's mass, kg.
     pub floor_mass: f64,
+    /// The four doublers, kg.
+    pub doubler_mass: f64,
     /// The rest of the box (walls and lid), kg.
     pub shell_mass: f64,
     /// The seams' rotational stiffness, N·m/rad per m.
@@ -133,6 +149,18 @@ pub fn shell_panels() -> Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)> {
     ]
 }
 
+/// The doublers as panels, one per bolt, in the back plate's plane.
+pub fn doubler_panels() -> Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)> {
+    let (ex, ez) = (Vector3::x() * DOUBLER_SIDE, Vector3::z() * DOUBLER_SIDE);
+    let mut panels = Vec::new();
+    for &bx in &BOLT_X {
+        for &bz in &BOLT_Z {
+            panels.push((Vector3::new(bx, SIZE[1] / 2.0, bz), ex, ez));
+        }
+    }
+    panels
+}
+
 /// `B` with `B (t, θ) = t + θ × r`, the displacement of a point `r` of the shell.
 pub fn rigid_point_map(r: Vector3<f64>) -> nalgebra::Matrix3x6<f64> {
     let mut map = nalgebra::Matrix3x6::zeros();
@@ -143,6 +171,12 @@ pub fn rigid_point_map(r: Vector3<f64>) -> nalgebra::Matrix3x6<f64> {
 
 /// Builds the structure.
 pub fn build() -> Structure {
+    build_with(BOLT_PATCH)
+}
+
+/// Builds the structure with the bolted joints `patch` (the doublers' mass follows their
+/// thickness).
+pub fn build_with(patch: BoltPatch) -> Structure {
     let mesh = MESH;
     let sheet = STEEL_2MM;
     let fixed = mesh.simply_supported_dofs();
@@ -166,12 +200,15 @@ pub fn build() -> Structure {
     }
 
     let floor_mass = sheet.areal_density() * mesh.lx * mesh.ly;
-    let shell_mass = TOTAL_MASS - floor_mass;
+    let doubler_density = patch.doubler().areal_density();
+    let doubler_mass = doubler_density * DOUBLER_SIDE * DOUBLER_SIDE * doubler_panels().len() as f64;
+    let shell_mass = TOTAL_MASS - floor_mass - doubler_mass;
     let panels = shell_panels();
     let shell_area: f64 = panels.iter().map(|(_, u, v)| u.norm() * v.norm()).sum();
 
     let mut mass = total.transpose() * plate::mass(&mesh, &sheet) * &total;
-    let mut rigid_mass = rigid_panels_mass(&panels, shell_mass / shell_area);
+    let mut rigid_mass = rigid_panels_mass(&panels, shell_mass / shell_area)
+        + rigid_panels_mass(&doubler_panels(), doubler_density);
     // The floor in its own plane moves with the shell: u1 = t1 − θ3 y, u2 = t2 + θ3 x.
     rigid_mass[(0, 0)] += floor_mass;
     rigid_mass[(1, 1)] += floor_mass;
@@ -186,7 +223,7 @@ pub fn build() -> Structure {
         plate::bending_stiffness(&mesh, &sheet) + plate::edge_rotation_springs(&mesh, &seams);
     let mut stiffness = relative.transpose() * floor_stiffness * &relative;
 
-    let (k_normal, k_plane) = (BOLT_PATCH.normal_stiffness(), BOLT_PATCH.in_plane_stiffness());
+    let (k_normal, k_plane) = (patch.normal_stiffness(), patch.in_plane_stiffness());
     let bolt_springs = Matrix3::from_diagonal(&Vector3::new(k_plane, k_normal, k_plane));
     let mut bolt_pull_row = DVector::zeros(n);
     for &bx in &BOLT_X {
@@ -223,8 +260,10 @@ pub fn build() -> Structure {
         point_rows,
         weld_row,
         bolt_pull_row,
-        bolt_stress_per_newton: BOLT_PATCH.stress_per_newton(),
+        bolt_stress_per_newton: patch.stress_per_newton(),
+        bolt_kt: patch.stress_concentration(),
         floor_mass,
+        doubler_mass,
         shell_mass,
         seam_stiffness,
         bolt_stiffness: (k_normal, k_plane),
