@@ -6,25 +6,28 @@
 //! Bogner–Fox–Schmit plate elements (`fe_box/plate.rs`), its seams to the walls elastic
 //! against rotation, hung in the walls and lid as one rigid shell, which four bolts hold to
 //! the hull through the back plate, each through a 5 mm doubler (`fe_box/bolt.rs`: the two
-//! plates an annulus round the washer normal to the hull, a lap joint in its plane). 390 degrees of freedom: 6 of the
-//! shell, 384 of the floor. Its modes are those of `K φ = ω² M φ` by the Cholesky factor of
-//! `M` and a symmetric eigensolver (nalgebra); the file keeps the lowest `KEPT_MODES` that move
-//! a mass, a contact point or a hot spot (`SolvedBox::kept`), each
-//! with `ζ = 0.02`.
+//! plates an annulus round the washer normal to the hull, a lap joint in its plane). 390
+//! degrees of freedom: 6 of the shell, 384 of the floor. Its modes are those of
+//! `K φ = ω² M φ` by the Cholesky factor of `M` and a symmetric eigensolver (nalgebra); the
+//! file keeps the lowest `KEPT_MODES` that move a mass, a contact point or a hot spot
+//! (`SolvedBox::kept`), each with `ζ = 0.02`.
 //!
 //! The bolt hole's stress is the annulus's nominal bending stress per newton of bolt pull
 //! times the stress concentration factor of a hole in a bent plate (Roark's Table 17.1,
 //! `K_t` = 2.00 here); nothing is fitted. A static 1 N load at `floor_centre` then gives
 //! 0.082 MPa there, against the unit-stress model's 0.105 MPa (models/stowage_box.stow), and
-//! the box's own weight 32.6 MPa per g (the unit-stress model's 42): both are reported, and
+//! the box's own weight 26.3 MPa per g (the unit-stress model's 42): both are reported, and
 //! `models/data/README.md` has the model's numbers.
 //!
 //! The checks: the plate element against Timoshenko's, Navier's and Lévy's closed forms and
 //! under refinement, the bolt annulus against the clamped plate under a point load, the
-//! rigid-body mass against point masses, the bolt's stress against the lever rule's pull, the modes mass-normalised and complete (their effective masses sum to the box's mass), the
-//! modal static response equal to the direct solve `K⁻¹ f`, and the file equal to the one
-//! shipped (to 1e-9 of each number, or 1e-10 of its column's largest, the eigensolution's
-//! rounding, which a last-bit change of the matrices shows; `STOW_BLESS=1` rewrites it).
+//! hole's `K_t` against Kirsch's and Goodier's limits, the rigid-body mass against point
+//! masses, the bolt's pull against the lever rule, the mounting's rigid-body modes above
+//! the road's band, the modes mass-normalised and complete (their effective masses sum to
+//! the box's mass), the modal static response equal to the direct solve `K⁻¹ f`, and the
+//! file equal to the one shipped (to 1e-9 of each number, or 1e-10 of its column's largest,
+//! the eigensolution's rounding, which a last-bit change of the matrices shows;
+//! `STOW_BLESS=1` rewrites it).
 
 mod bolt;
 mod checks;

@@ -29,7 +29,8 @@
 //! - `motion`: the hull-motion readers, their errors, the BorealTC logs, the synthetic course.
 //! - `solve`: the integrator on hand-written systems, against closed forms.
 //! - `fe_box`: the stowage box's finite-element model (plate floor, rigid shell, bolted
-//!   joints), checked against closed forms, which makes `models/data/box_modes.csv`.
+//!   joints through doublers), checked against closed forms, which makes
+//!   `models/data/box_modes.csv`.
 //! - `fatigue`: rainflow, materials, strain-life and damage against published values.
 //! - `loads`: the loads fatigue counts, against closed forms: a stiff impact's peak between
 //!   samples, damage independent of `sample`, rebounds that end at the rest speed, impulses.
