@@ -140,15 +140,23 @@ fn describe_scenario(page: &mut Report, system: &System) {
                     fmt_num(eval(system, *stiffness)),
                     fmt_num(eval(system, *damping))
                 ),
-                MountStructure::Modal { file, frequencies, points, hotspots } => format!(
-                    "modal (`{file}`): {} mode{} from {} to {} Hz; points {}; hot spots {}",
-                    frequencies.len(),
-                    if frequencies.len() == 1 { "" } else { "s" },
-                    fmt_num(frequencies.iter().copied().fold(f64::INFINITY, f64::min)),
-                    fmt_num(frequencies.iter().copied().fold(0.0, f64::max)),
-                    points.join(", "),
-                    if hotspots.is_empty() { "none".to_string() } else { hotspots.join(", ") }
-                ),
+                MountStructure::Modal { file, e1, damping, frequencies, points, hotspots } => {
+                    let e1 = e1.map(|e| fmt_num(eval(system, e)));
+                    let damping = match damping {
+                        Some(d) => format!("ζ = {} for every mode", fmt_num(eval(system, *d))),
+                        None => "ζ from the file".to_string(),
+                    };
+                    format!(
+                        "modal (`{file}`): {} mode{} from {} to {} Hz, {damping}; frame e1 = ({}); points {}; hot spots {}",
+                        frequencies.len(),
+                        if frequencies.len() == 1 { "" } else { "s" },
+                        fmt_num(frequencies.iter().copied().fold(f64::INFINITY, f64::min)),
+                        fmt_num(frequencies.iter().copied().fold(0.0, f64::max)),
+                        e1.join(", "),
+                        points.join(", "),
+                        if hotspots.is_empty() { "none".to_string() } else { hotspots.join(", ") }
+                    )
+                }
             };
             let vehicle = system.vehicles.get(m.vehicle).map_or(String::new(), |v| v.name.clone());
             MountRow { name: m.name.clone(), vehicle, at, normal, shelf }

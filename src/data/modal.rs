@@ -349,13 +349,25 @@ fn value_in_si(row: &Row<'_>, column: &Column) -> Result<f64, CsvError> {
     Ok(value)
 }
 
-/// A natural frequency above zero; zero or below is a rigid-body mode or a wrong sign.
+/// The natural frequencies a structure's mode may have, Hz: below, the structure is not held
+/// (its static sag under 1 g is kilometres; the file is a rigid-body mode in disguise or in the
+/// wrong unit); above, no integrator can follow it.
+pub const FREQUENCY_RANGE: (f64, f64) = (1e-3, 1e9);
+
+/// A natural frequency above zero, within [`FREQUENCY_RANGE`]; zero or below is a rigid-body
+/// mode or a wrong sign.
 fn check_frequency(row: &Row<'_>, index: usize, hertz: f64) -> Result<f64, CsvError> {
-    if hertz > 0.0 {
+    let (lo, hi) = FREQUENCY_RANGE;
+    if (lo..=hi).contains(&hertz) {
         return Ok(hertz);
     }
     let cell = row.cell(index).trim();
-    let message = if hertz == 0.0 {
+    let message = if hertz > 0.0 {
+        format!(
+            "a frequency of `{cell}` ({} Hz) is outside the range of a structure's modes, 1 mHz to 1 GHz: below, the structure is not held at its mount; above, no integrator can follow the mode",
+            crate::diag::approx(hertz)
+        )
+    } else if hertz == 0.0 {
         format!(
             "a frequency of `{cell}` is a rigid-body mode: the structure must be bolted at its mount, where a normal-modes run has no zero frequency"
         )

@@ -136,8 +136,11 @@ pub enum Problem {
     UnknownPoint { mount: String, what: &'static str, found: String, choices: Vec<String> },
     /// A mount's `forward` along its normal: the mount frame has no `e1`.
     ParallelForward { mount: String },
-    /// A cargo on a modal structure of several contact points that names none.
-    MissingPoint { cargo: String, mount: String, choices: Vec<String> },
+    /// A fatigue case whose stress is the same at every location of its block.
+    SameStressEverywhere { case: String, locations: usize },
+    /// A cargo on a modal structure of several contact points that names none (for some of
+    /// its contacts, `contacts`; empty: for all).
+    MissingPoint { cargo: String, contacts: Vec<String>, mount: String, choices: Vec<String> },
     /// An output that is infinite or NaN at some samples of a run (warning).
     NonFiniteOutput { output: String, count: usize, total: usize, time: String, operation: String },
     /// `until = end` without a motion table to end with.
@@ -232,6 +235,7 @@ impl Problem {
             UnknownPoint { .. } => "E0415",
             ParallelForward { .. } => "E0416",
             MissingPoint { .. } => "E0417",
+            SameStressEverywhere { .. } => "E0418",
             EndWithoutTable => "E0410",
             MissingStartValue { .. } => "E0411",
             NotNegativeExponent { .. } => "E0412",
@@ -355,9 +359,17 @@ impl Problem {
             ParallelForward { mount } => {
                 format!("the `forward` of mount `{mount}` is parallel to its normal")
             }
-            MissingPoint { cargo, mount, .. } => {
+            SameStressEverywhere { case, locations } => {
+                format!("the stress of case `{case}` is the same at each of its {locations} locations")
+            }
+            MissingPoint { cargo, contacts, mount, .. } => {
+                let of = if contacts.is_empty() {
+                    String::new()
+                } else {
+                    format!(" for {}", list_choices(contacts))
+                };
                 format!(
-                    "the cargo `{cargo}` stands on the modal structure of `{mount}` but names no contact point"
+                    "the cargo `{cargo}` stands on the modal structure of `{mount}` but names no contact point{of}"
                 )
             }
             MissingItem { what } => format!("the scenario has no {what}"),
@@ -446,6 +458,7 @@ impl Problem {
             UnknownPoint { what, .. } => format!("unknown {what}"),
             ParallelForward { .. } => "parallel to the normal".into(),
             MissingPoint { .. } => "needs `point`".into(),
+            SameStressEverywhere { .. } => "does not depend on the location".into(),
             MissingItem { .. } => String::new(),
             MissingDataFile { .. } | DataFile { .. } | Motion { .. } | Spike { .. } => {
                 "referred to here".into()
@@ -536,6 +549,14 @@ impl Problem {
                  give a direction along the shelf"
                     .into(),
             ),
+            SameStressEverywhere { .. } => Some(
+                "each location would be reported with one stress under its own name: with a table, write the stress with the \
+                 location's `unit` record; with `hotspots = MOUNT.structure`, `stress = MOUNT.structure.stress` is each hot spot's own"
+                    .into(),
+            ),
+            MissingPoint { choices, .. } if choices.is_empty() => {
+                Some("its modal data file lists no contact point (`phi:NAME` columns) to stand on".into())
+            }
             MissingPoint { choices, .. } => Some(format!(
                 "say where it stands with `point = \"...\"` (or `point = {{ CONTACT = \"...\" }}` per contact); the points are {}",
                 list_choices(choices)

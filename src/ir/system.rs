@@ -139,6 +139,10 @@ pub enum MountStructure {
     Modal {
         /// Its modal data file, as written.
         file: String,
+        /// The mount frame's e1 in hull axes.
+        e1: [ExprId; 3],
+        /// The damping ratio the model sets for every mode, if it does.
+        damping: Option<ExprId>,
         /// The modes' frequencies, Hz.
         frequencies: Vec<f64>,
         /// Its contact points.
@@ -180,8 +184,9 @@ pub struct StateInfo {
     /// Its SI unit.
     pub unit: &'static str,
     /// Its absolute tolerance in units of the run's `atol`: 1 for heights and velocities
-    /// (metres, metres per second); for a structure's mode, the modal coordinate that moves
-    /// its contact points by 1 m (`1 / max_c |φ_j(c)|`), so that `atol` means metres there too.
+    /// (metres, metres per second); for a structure's modes, the modal coordinate that moves
+    /// the structure's most mobile contact point by 1 m (`1 / max_jc |φ_j(c)|`), so that
+    /// `atol` means metres there too.
     pub tolerance_scale: f64,
     /// Where the element it belongs to is declared.
     pub span: Span,

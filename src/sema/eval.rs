@@ -257,12 +257,24 @@ impl Checker<'_> {
                 let hi = self.eval(scope, hi);
                 Value::Range(Box::new(lo), Box::new(hi))
             }
-            ExprKind::Record(props) => Value::Record(
-                props
-                    .iter()
-                    .map(|p| (p.name.name.clone(), self.eval(scope, &p.value), p.name.span))
-                    .collect(),
-            ),
+            ExprKind::Record(props) => {
+                // A field given twice is reported, and the first one stays (as for properties).
+                let mut fields: Vec<(String, Value, Span)> = Vec::with_capacity(props.len());
+                for p in props {
+                    if let Some((_, _, first)) = fields.iter().find(|(n, _, _)| *n == p.name.name) {
+                        let d = crate::diag::Diagnostic::new(
+                            Problem::Duplicate { kind: "field", name: p.name.name.clone() },
+                            p.name.span,
+                        )
+                        .with_related(*first, "first set here");
+                        self.diags.push(d);
+                        continue;
+                    }
+                    let value = self.eval(scope, &p.value);
+                    fields.push((p.name.name.clone(), value, p.name.span));
+                }
+                Value::Record(fields)
+            }
         }
     }
 

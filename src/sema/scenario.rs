@@ -105,6 +105,8 @@ pub struct ModalStructure {
     /// the model's `damping` override, which may be a parameter) and participation factors
     /// along e1, e2, e3 (kg^½).
     pub modes: Vec<StructureMode>,
+    /// The damping ratio the model sets for every mode in place of the file's, if any.
+    pub damping: Option<ExprId>,
     /// The contact points: name and the e3 mode-shape component per mode (kg^-½).
     pub points: Vec<(String, Vec<f64>)>,
     /// The hot spots: name and the modal stress per mode (Pa per kg^½·m).

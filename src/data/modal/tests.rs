@@ -276,6 +276,14 @@ fn a_frequency_must_be_above_zero_and_a_damping_ratio_below_one() {
         error_of(&with_cell(1, "-12")),
         "box_modes.csv: line 2, column 2 (`f [Hz]`): a frequency of `-12` is negative: a natural frequency is above 0"
     );
+    for (cell, hertz) in [("1e160", "1e160"), ("1e-10", "1e-10"), ("2e9", "2e9")] {
+        assert_eq!(
+            error_of(&with_cell(1, cell)),
+            format!(
+                "box_modes.csv: line 2, column 2 (`f [Hz]`): a frequency of `{cell}` ({hertz} Hz) is outside the range of a structure's modes, 1 mHz to 1 GHz: below, the structure is not held at its mount; above, no integrator can follow the mode"
+            )
+        );
+    }
     assert_eq!(
         error_of(&with_cell(1, "inf")),
         "box_modes.csv: line 2, column 2 (`f [Hz]`): `inf` is not a finite number"

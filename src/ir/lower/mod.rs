@@ -257,6 +257,8 @@ pub fn lower(scenario: Scenario) -> Lowered {
                 }
                 Shelf::Modal(s) => MountStructure::Modal {
                     file: s.file.clone(),
+                    e1: s.e1,
+                    damping: s.damping,
                     frequencies: s.modes.iter().map(|m| m.omega / std::f64::consts::TAU).collect(),
                     points: s.points.iter().map(|(n, _)| n.clone()).collect(),
                     hotspots: s.hotspots.iter().map(|(n, _)| n.clone()).collect(),

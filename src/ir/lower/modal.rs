@@ -42,21 +42,18 @@ impl<'a> ModalStructureLowering<'a> {
     /// and `.rate`, mode by mode.
     pub(super) fn add(cx: &mut LowerCx, mount: &str, structure: &'a ModalStructure) -> Self {
         let span = structure.span;
-        // The coordinate that moves the mode's points by 1 m: its tolerance in units of
-        // `atol`. A mode that moves no point takes the finest of the others' (1 without any).
-        let reach = |j: usize| structure.points.iter().map(|(_, phi)| phi[j].abs()).fold(0.0, f64::max);
-        let scales: Vec<f64> = (0..structure.modes.len())
-            .map(|j| if reach(j) > 0.0 { 1.0 / reach(j) } else { f64::NAN })
-            .collect();
-        let finest = scales.iter().copied().filter(|s| s.is_finite()).fold(f64::INFINITY, f64::min);
-        let fallback = if finest.is_finite() { finest } else { 1.0 };
+        // One absolute tolerance for every mode of the structure, in units of `atol`: the
+        // modal coordinate that moves the structure's most mobile point by 1 m (1 without
+        // points). Not per mode: a mode that barely moves any point may still carry large
+        // stresses, and a tolerance of `atol / |φ_j|` let its error grow unchecked.
+        let reach =
+            structure.points.iter().flat_map(|(_, phi)| phi.iter()).fold(0.0f64, |m, p| m.max(p.abs()));
+        let scale = if reach > 0.0 { 1.0 / reach } else { 1.0 };
         let modes = structure
             .modes
             .iter()
-            .zip(scales)
-            .map(|(m, scale)| {
+            .map(|m| {
                 let name = format!("{mount}.structure.mode{}", m.label);
-                let scale = if scale.is_finite() { scale } else { fallback };
                 let states = cx.add_coordinate(&name, ("eta", ETA_UNIT), ("rate", RATE_UNIT), scale, span);
                 (states, cx.state(states.q, span), cx.state(states.v, span))
             })

@@ -164,7 +164,9 @@ impl Checker<'_> {
         };
         let mount_name = self.mounts[mount].name.clone();
         let n_contacts = self.cargos[c].contacts.len();
-        let mut chosen: Vec<Option<usize>> = vec![None; n_contacts];
+        // Per contact: not given (`None`), given but in error (reported, `Some(None)`), or the
+        // point's index.
+        let mut chosen: Vec<Option<Option<usize>>> = vec![None; n_contacts];
         let find = |this: &mut Self, found: &str, s: Span| -> Option<usize> {
             let index = names.iter().position(|n| n == found);
             if index.is_none() {
@@ -179,17 +181,23 @@ impl Checker<'_> {
             index
         };
         match point {
-            None if names.len() == 1 => chosen = vec![Some(0); n_contacts],
+            None if names.len() == 1 => chosen = vec![Some(Some(0)); n_contacts],
             None => {
                 if n_contacts > 0 {
                     let cargo = self.cargos[c].name.clone();
-                    self.report(Problem::MissingPoint { cargo, mount: mount_name, choices: names }, span);
+                    let problem = Problem::MissingPoint {
+                        cargo,
+                        contacts: Vec::new(),
+                        mount: mount_name,
+                        choices: names,
+                    };
+                    self.report(problem, span);
                 }
                 return;
             }
             Some((Value::Str(name), s)) => {
                 let index = find(self, &name, s);
-                chosen = vec![index; n_contacts];
+                chosen = vec![Some(index); n_contacts];
             }
             Some((Value::Record(entries), s)) => {
                 for (contact, value, es) in entries {
@@ -197,18 +205,21 @@ impl Checker<'_> {
                         let contacts: Vec<String> =
                             self.cargos[c].contacts.iter().map(|k| k.name.clone()).collect();
                         let suggestion = suggest(&contact, contacts.iter().map(String::as_str));
-                        let base = format!("the contacts of `{}`", self.cargos[c].name);
+                        let base = self.cargos[c].name.clone();
                         self.report(
                             Problem::UnknownField { base, field: contact, choices: contacts, suggestion },
                             es,
                         );
                         continue;
                     };
-                    match value {
-                        Value::Str(name) => chosen[k] = find(self, &name, es),
-                        Value::Error => chosen[k] = Some(usize::MAX),
-                        other => self.type_mismatch("a contact point", "a point name in quotes", &other, es),
-                    }
+                    chosen[k] = Some(match value {
+                        Value::Str(name) => find(self, &name, es),
+                        Value::Error => None,
+                        other => {
+                            self.type_mismatch("a contact point", "a point name in quotes", &other, es);
+                            None
+                        }
+                    });
                 }
                 let missing: Vec<String> = self.cargos[c]
                     .contacts
@@ -218,8 +229,10 @@ impl Checker<'_> {
                     .map(|(k, _)| k.name.clone())
                     .collect();
                 if !missing.is_empty() {
-                    let cargo = format!("{}.{}", self.cargos[c].name, missing.join("`, `"));
-                    self.report(Problem::MissingPoint { cargo, mount: mount_name, choices: names }, s);
+                    let cargo = self.cargos[c].name.clone();
+                    let problem =
+                        Problem::MissingPoint { cargo, contacts: missing, mount: mount_name, choices: names };
+                    self.report(problem, s);
                 }
             }
             Some((Value::Error, _)) => return,
@@ -234,7 +247,7 @@ impl Checker<'_> {
             }
         }
         for (k, p) in self.cargos[c].contacts.iter_mut().zip(chosen) {
-            k.point = p.filter(|&p| p != usize::MAX);
+            k.point = p.flatten();
         }
     }
 

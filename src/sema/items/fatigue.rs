@@ -197,6 +197,15 @@ impl Checker<'_> {
             if stresses.len() != units.len() {
                 continue;
             }
+            // Locations whose unit stresses (or hot spots) differ but whose stress is one and the
+            // same: the stress ignores its location, and each would be reported under a name that
+            // is not its own.
+            if stresses.len() > 1 && stresses.iter().all(|&e| e == stresses[0]) && locations_differ(&units) {
+                let problem =
+                    Problem::SameStressEverywhere { case: case_name.clone(), locations: stresses.len() };
+                self.report(problem, stress_ast.span);
+                continue;
+            }
             cases.push(FatigueCase { name: case_name, stress: stresses, span: case_span });
         }
         if cases.is_empty() {
@@ -362,5 +371,26 @@ impl Checker<'_> {
                 None
             }
         }
+    }
+}
+
+/// Whether the locations of a block differ: a modal structure's hot spots always do (no
+/// `unit` record), a table's rows when some unit stress differs between them.
+fn locations_differ(units: &[Option<Value>]) -> bool {
+    let key = |u: &Option<Value>| match u {
+        Some(Value::Record(fields)) => Some(
+            fields
+                .iter()
+                .map(|(name, v, _)| match v {
+                    Value::Num { e, .. } => (name.clone(), Some(*e)),
+                    _ => (name.clone(), None),
+                })
+                .collect::<Vec<_>>(),
+        ),
+        _ => None,
+    };
+    match units.first().map(key) {
+        Some(Some(first)) => units.iter().any(|u| key(u).as_ref() != Some(&first)),
+        _ => true,
     }
 }

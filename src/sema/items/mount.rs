@@ -96,6 +96,12 @@ impl Checker<'_> {
         span: Span,
     ) -> [ExprId; 3] {
         let pool = &mut self.pool;
+        // Divided by its largest component first, so that neither a tiny nor a huge `forward`
+        // under- or overflows its squares.
+        let sizes = forward.map(|c| pool.unary(Func1::Abs, c, span));
+        let largest = pool.binary(Func2::Max, sizes[0], sizes[1], span);
+        let largest = pool.binary(Func2::Max, largest, sizes[2], span);
+        let forward = forward.map(|c| pool.div(c, largest, span));
         let mut along = pool.mul(forward[0], normal[0], span);
         for i in 1..3 {
             let p = pool.mul(forward[i], normal[i], span);
@@ -207,6 +213,7 @@ impl Checker<'_> {
             file,
             e1,
             modes,
+            damping,
             points: shapes(data.points),
             hotspots: shapes(data.hotspots),
             span,
