@@ -342,23 +342,7 @@ impl Checker<'_> {
             },
             Value::Ref(Ref::StructureStresses(m)) => self.structure_stress(m, field, field_span, span),
             Value::Ref(Ref::StructureDisplacements(m)) => {
-                let points: Vec<String> = self
-                    .mount_structure(m)
-                    .map(|s| s.points.iter().map(|(n, _)| n.clone()).collect())
-                    .unwrap_or_default();
-                match points.iter().position(|n| n == field) {
-                    Some(point) => self.signal(Signal::StructureU { mount: m, point }, Dim::LENGTH, span),
-                    None => {
-                        let problem = Problem::UnknownPoint {
-                            mount: self.mounts[m].name.clone(),
-                            what: "contact point",
-                            found: field.to_string(),
-                            choices: points,
-                        };
-                        self.report(problem, field_span);
-                        Value::Error
-                    }
-                }
+                self.structure_signal(m, StructureMember::Point, field, field_span, span)
             }
             Value::Ref(Ref::Cargo(c)) => match self.cargo_field(c, field) {
                 Some(v) => v,
@@ -410,21 +394,43 @@ impl Checker<'_> {
 
     /// `box.structure.stress.HOT_SPOT`: the stress at a hot spot of a modal structure, Pa.
     pub(super) fn structure_stress(&mut self, m: usize, hotspot: &str, at: Span, span: Span) -> Value {
+        self.structure_signal(m, StructureMember::HotSpot, hotspot, at, span)
+    }
+
+    /// A modal structure's displacement at a contact point (m) or stress at a hot spot (Pa),
+    /// by name; an unknown name is reported with the choices.
+    fn structure_signal(
+        &mut self,
+        m: usize,
+        member: StructureMember,
+        name: &str,
+        at: Span,
+        span: Span,
+    ) -> Value {
         let names: Vec<String> = self
             .mount_structure(m)
-            .map(|s| s.hotspots.iter().map(|(n, _)| n.clone()).collect())
+            .map(|s| match member {
+                StructureMember::Point => &s.points,
+                StructureMember::HotSpot => &s.hotspots,
+            })
+            .map(|list| list.iter().map(|(n, _)| n.clone()).collect())
             .unwrap_or_default();
-        match names.iter().position(|n| n == hotspot) {
-            Some(h) => self.signal(Signal::StructureStress { mount: m, hotspot: h }, Dim::STRESS, span),
-            None => {
-                let problem = Problem::UnknownPoint {
-                    mount: self.mounts[m].name.clone(),
-                    what: "hot spot",
-                    found: hotspot.to_string(),
-                    choices: names,
-                };
-                self.report(problem, at);
-                Value::Error
+        let Some(index) = names.iter().position(|n| n == name) else {
+            let what = match member {
+                StructureMember::Point => "contact point",
+                StructureMember::HotSpot => "hot spot",
+            };
+            let mount = self.mounts[m].name.clone();
+            let problem = Problem::UnknownPoint { mount, what, found: name.to_string(), choices: names };
+            self.report(problem, at);
+            return Value::Error;
+        };
+        match member {
+            StructureMember::Point => {
+                self.signal(Signal::StructureU { mount: m, point: index }, Dim::LENGTH, span)
+            }
+            StructureMember::HotSpot => {
+                self.signal(Signal::StructureStress { mount: m, hotspot: index }, Dim::STRESS, span)
             }
         }
     }
@@ -800,4 +806,13 @@ fn value_description(v: &Value) -> String {
         Value::Num { .. } | Value::Vector { .. } => found_text(v),
         other => other.kind_name().to_string(),
     }
+}
+
+/// What of a modal structure a name refers to.
+#[derive(Clone, Copy)]
+enum StructureMember {
+    /// A contact point (`MOUNT.structure.u.POINT`).
+    Point,
+    /// A hot spot (`MOUNT.structure.stress.HOTSPOT`).
+    HotSpot,
 }
