@@ -365,7 +365,7 @@ fn check_frequency(row: &Row<'_>, index: usize, hertz: f64) -> Result<f64, CsvEr
     let message = if hertz > 0.0 {
         format!(
             "a frequency of `{cell}` ({} Hz) is outside the range of a structure's modes, 1 mHz to 1 GHz: below, the structure is not held at its mount; above, no integrator can follow the mode",
-            crate::diag::approx(hertz)
+            crate::diag::number(hertz)
         )
     } else if hertz == 0.0 {
         format!(

@@ -308,3 +308,47 @@ fn one_mode_is_the_flexible_shelf_less_its_centripetal_term() {
         }
     }
 }
+
+#[test]
+fn the_modes_share_one_tolerance_bounded_by_the_points_and_the_mass() {
+    // The mode coordinate that moves the most mobile point by 1 m, or the captured mass
+    // `max_d Σ Γ²` by 1 m, whichever is finer: a structure whose points barely move (a tiny φ)
+    // keeps the mass's bound, where `1/φ` alone left its modes, and their stresses, unchecked.
+    let lumped = Lumped::new();
+    let tolerance = |file: String| {
+        let text = BALL.replace("FORWARD", "(1, 0, 0)").replace("START", "drop(10 mm)");
+        let mut loader = MemoryLoader::new()
+            .with(Path::new("scenario.stow"), text.as_str())
+            .with(Path::new("modes.csv"), file);
+        let mut sources = SourceMap::new();
+        let (lowered, _) = crate::pipeline::compile(
+            Path::new("scenario.stow"),
+            &mut loader,
+            &mut sources,
+            Purpose::Run,
+            &[],
+        );
+        let states = lowered.expect("compiles").system.states;
+        assert_eq!(states[0].tolerance_scale, 1.0, "a particle's height is in metres");
+        let scales: Vec<f64> = states[2..].iter().map(|s| s.tolerance_scale).collect();
+        assert!(scales.iter().all(|&s| s == scales[0]), "one tolerance for every mode: {scales:?}");
+        scales[0]
+    };
+    // The exact lumped modes: the top node's largest shape decides (1/φ is below √(m1 + m2)).
+    let reach = lumped.phi[0][1].abs().max(lumped.phi[1][1].abs());
+    assert!(close(tolerance(lumped.file([0.0; 2])), 1.0 / reach, 1e-15));
+    assert!(1.0 / reach < (lumped.m[0] + lumped.m[1]).sqrt());
+    // The same modes with the point all but still: the captured mass decides.
+    let moving = lumped.file([0.0; 2]);
+    let still = moving.lines().enumerate().map(|(i, line)| {
+        if i == 0 {
+            return line.to_string();
+        }
+        let mut cells: Vec<String> = line.split(',').map(str::to_string).collect();
+        cells[6] = "1e-9".into();
+        cells.join(",")
+    });
+    let still: String = still.map(|l| l + "\n").collect();
+    let captured: f64 = (0..2).map(|j| lumped.gamma(j) * lumped.gamma(j)).sum();
+    assert!(close(tolerance(still), captured.sqrt(), 1e-12), "√(Σ Γ²) = {}", captured.sqrt());
+}

@@ -185,8 +185,8 @@ pub struct StateInfo {
     pub unit: &'static str,
     /// Its absolute tolerance in units of the run's `atol`: 1 for heights and velocities
     /// (metres, metres per second); for a structure's modes, the modal coordinate that moves
-    /// the structure's most mobile contact point by 1 m (`1 / max_jc |φ_j(c)|`), so that
-    /// `atol` means metres there too.
+    /// the structure's most mobile contact point, or the mass its modes capture, by 1 m
+    /// (whichever is finer; docs/physics.md §7), so that `atol` means metres there too.
     pub tolerance_scale: f64,
     /// Where the element it belongs to is declared.
     pub span: Span,

@@ -43,12 +43,20 @@ impl<'a> ModalStructureLowering<'a> {
     pub(super) fn add(cx: &mut LowerCx, mount: &str, structure: &'a ModalStructure) -> Self {
         let span = structure.span;
         // One absolute tolerance for every mode of the structure, in units of `atol`: the
-        // modal coordinate that moves the structure's most mobile point by 1 m (1 without
-        // points). Not per mode: a mode that barely moves any point may still carry large
-        // stresses, and a tolerance of `atol / |φ_j|` let its error grow unchecked.
+        // modal coordinate that moves the structure's most mobile point by 1 m, or moves the
+        // mass the modes capture (`max_d Σ_j Γ_jd²`) by 1 m (`η = √M u`), whichever is finer.
+        // Not per mode, and bounded by the mass: a mode that barely moves any point may still
+        // carry large stresses, and `atol / |φ|` with a tiny φ (one mode's, or every point's)
+        // let its error grow unchecked. With one mode, φ = 1/√m and Γ3 = √m: both are √m.
         let reach =
             structure.points.iter().flat_map(|(_, phi)| phi.iter()).fold(0.0f64, |m, p| m.max(p.abs()));
-        let scale = if reach > 0.0 { 1.0 / reach } else { 1.0 };
+        let captured = (0..3)
+            .map(|d| structure.modes.iter().map(|m| m.participation[d] * m.participation[d]).sum::<f64>())
+            .fold(0.0f64, f64::max);
+        let by_points = if reach > 0.0 { 1.0 / reach } else { f64::INFINITY };
+        let by_mass = if captured > 0.0 { captured.sqrt() } else { f64::INFINITY };
+        let finest = by_points.min(by_mass);
+        let scale = if finest.is_finite() { finest } else { 1.0 };
         let modes = structure
             .modes
             .iter()

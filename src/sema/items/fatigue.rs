@@ -197,10 +197,14 @@ impl Checker<'_> {
             if stresses.len() != units.len() {
                 continue;
             }
-            // Locations whose unit stresses (or hot spots) differ but whose stress is one and the
-            // same: the stress ignores its location, and each would be reported under a name that
-            // is not its own.
-            if stresses.len() > 1 && stresses.iter().all(|&e| e == stresses[0]) && locations_differ(&units) {
+            // One and the same stress at every location, not written with the location's
+            // `unit` record: the stress ignores its location (a structure's hot spots always
+            // differ), and each location would be reported under a name that is not its own. A
+            // stress that reads `unit` may come out equal where the fields it reads are.
+            if stresses.len() > 1
+                && stresses.iter().all(|&e| e == stresses[0])
+                && !mentions(stress_ast, "unit")
+            {
                 let problem =
                     Problem::SameStressEverywhere { case: case_name.clone(), locations: stresses.len() };
                 self.report(problem, stress_ast.span);
@@ -374,23 +378,24 @@ impl Checker<'_> {
     }
 }
 
-/// Whether the locations of a block differ: a modal structure's hot spots always do (no
-/// `unit` record), a table's rows when some unit stress differs between them.
-fn locations_differ(units: &[Option<Value>]) -> bool {
-    let key = |u: &Option<Value>| match u {
-        Some(Value::Record(fields)) => Some(
-            fields
-                .iter()
-                .map(|(name, v, _)| match v {
-                    Value::Num { e, .. } => (name.clone(), Some(*e)),
-                    _ => (name.clone(), None),
-                })
-                .collect::<Vec<_>>(),
-        ),
-        _ => None,
-    };
-    match units.first().map(key) {
-        Some(Some(first)) => units.iter().any(|u| key(u).as_ref() != Some(&first)),
-        _ => true,
+/// Whether expression `e` names `name` anywhere (iteratively: expressions may be deep).
+fn mentions(e: &ast::Expr, name: &str) -> bool {
+    use ast::ExprKind as K;
+    let mut stack = vec![e];
+    while let Some(e) = stack.pop() {
+        match &e.kind {
+            K::Name(n) if n == name => return true,
+            K::Number(_) | K::Str(_) | K::Name(_) | K::Error => {}
+            K::Quantity { value, .. } => stack.push(value),
+            K::Vector(items) => stack.extend(items),
+            K::Field { base, .. } | K::Neg(base) => stack.push(base),
+            K::Index { base, index } => stack.extend([&**base, &**index]),
+            K::Call { args, .. } => stack.extend(args.iter().map(|a| &a.value)),
+            K::Binary { left, right, .. } => stack.extend([&**left, &**right]),
+            K::If { cond, then, otherwise } => stack.extend([&**cond, &**then, &**otherwise]),
+            K::Range { lo, hi } => stack.extend([&**lo, &**hi]),
+            K::Record(properties) => stack.extend(properties.iter().map(|p| &p.value)),
+        }
     }
+    false
 }
