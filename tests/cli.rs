@@ -167,3 +167,36 @@ fn a_replacement_stdlib_folder_is_used() {
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("error[E0205]: cannot find the module `cargo.sand_bag`"), "{}", stderr(&o));
 }
+
+/// Runs `stow` with stdout and stderr sent to the given files (`/dev/full`: every write fails).
+fn stow_into(args: &[&str], stdout: &str, stderr: &str) -> Option<Output> {
+    let open = |p: &str| std::fs::OpenOptions::new().write(true).open(p).ok();
+    let (out, err) = (open(stdout)?, open(stderr)?);
+    let mut command = Command::new(env!("CARGO_BIN_EXE_stow"));
+    command.args(args).current_dir(crate_root()).stdout(out).stderr(err);
+    Some(command.output().expect("the stow binary runs"))
+}
+
+#[test]
+fn output_that_cannot_be_written_is_an_error_and_a_full_stderr_no_panic() {
+    // `/dev/full` refuses every write (Linux): the command must not exit 0 having lost its
+    // output, nor panic (exit 101) on a message it cannot print.
+    if !Path::new("/dev/full").exists() {
+        eprintln!("no /dev/full here: skipped");
+        return;
+    }
+    for args in [
+        &["run", "models/drop_test.stow", "--json"][..],
+        &["emit", "--ir", "models/drop_test.stow"],
+        &["fatigue", "models/stowage_box.stow", "--json"],
+        &["completions", "bash"],
+    ] {
+        let o = stow_into(args, "/dev/full", "/dev/null").expect("/dev/full and /dev/null open");
+        assert_eq!(o.status.code(), Some(2), "{args:?} with stdout full");
+    }
+    let bad = "tests/fixtures/check/err/adding_metres_and_seconds.stow";
+    let o = stow_into(&["check", bad], "/dev/null", "/dev/full").expect("files open");
+    assert_eq!(o.status.code(), Some(1), "a model error with stderr full still exits 1, no panic");
+    let o = stow_into(&["check", "models/drop_test.stow"], "/dev/null", "/dev/full").expect("files open");
+    assert_eq!(o.status.code(), Some(0));
+}

@@ -45,7 +45,7 @@ pub fn check(cx: &Context, files: &[PathBuf], json: bool) -> Result<(), Error> {
         match checked {
             Some(Checked::Scenario(s)) => {
                 let particles: usize = s.cargos.iter().map(|c| c.particles.len()).sum();
-                eprintln!(
+                note!(
                     "{}: ok: scenario `{}` ({} cargo{}, {} particle{}, {} output{}){}",
                     shown,
                     s.name,
@@ -58,15 +58,15 @@ pub fn check(cx: &Context, files: &[PathBuf], json: bool) -> Result<(), Error> {
                     warning_note(warnings)
                 );
             }
-            Some(Checked::Library) => eprintln!("{shown}: ok: library{}", warning_note(warnings)),
+            Some(Checked::Library) => note!("{shown}: ok: library{}", warning_note(warnings)),
             None => {
-                eprintln!("{shown}: {errors} error{}{}", plural(errors), warning_note(warnings));
+                note!("{shown}: {errors} error{}{}", plural(errors), warning_note(warnings));
             }
         }
     }
     if json {
         let doc = serde_json::json!({ "files": reports });
-        print_stdout(&(serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"));
+        print_stdout(&(serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"))?;
     }
     if unreadable {
         Err(Error::CommandLine)
@@ -137,7 +137,7 @@ pub fn emit(cx: &Context, file: &Path, ast: bool, ir: bool, clif: bool) -> Resul
         return Err(Error::Model);
     }
     let json = serde_json::to_string_pretty(&tree).map_err(|e| Error::Usage(e.to_string()))?;
-    print_stdout(&format!("{json}\n"));
+    print_stdout(&format!("{json}\n"))?;
     Ok(())
 }
 
@@ -176,11 +176,10 @@ fn emit_lowered(cx: &Context, file: &Path, clif: bool) -> Result<(), Error> {
     match lowered {
         Some(l) if clif => {
             let text = crate::codegen::clif_text(&l.system).map_err(|e| Error::Usage(e.to_string()))?;
-            print!("{text}");
-            Ok(())
+            print_stdout(&text)
         }
         Some(l) => {
-            print_stdout(&crate::ir::display::listing(&l.system));
+            print_stdout(&crate::ir::display::listing(&l.system))?;
             Ok(())
         }
         None => Err(Error::Model),

@@ -42,7 +42,7 @@ pub fn course(
     if quiet {
         return Ok(());
     }
-    eprintln!(
+    note!(
         "wrote {}: class {} at {speed:.4} m/s over {:.3} m, {} samples ({:.3} s)",
         out.display(),
         class.letter(),

@@ -135,7 +135,7 @@ impl Error {
             Error::Interrupted => "interrupted",
             _ => "error",
         };
-        eprintln!("{prefix}: {}", super::render::escape_control(&self.to_string()));
+        note!("{prefix}: {}", super::render::escape_control(&self.to_string()));
     }
 }
 

@@ -14,9 +14,9 @@ use crate::run::fatigue::BlockResult;
 pub fn fatigue(cx: &Context, args: &RunArgs, json_out: bool) -> Result<(), Error> {
     let (_, results) = run_fatigue(cx, args)?;
     if json_out {
-        print_stdout(&(serde_json::to_string_pretty(&fatigue_json(&results)).unwrap_or_default() + "\n"));
+        print_stdout(&(serde_json::to_string_pretty(&fatigue_json(&results)).unwrap_or_default() + "\n"))?;
     } else {
-        print_stdout(&fatigue_text(&results));
+        print_stdout(&fatigue_text(&results))?;
     }
     Ok(())
 }
@@ -247,7 +247,7 @@ pub fn rainflow(args: &RainflowArgs) -> Result<(), Error> {
         // values in between (the bytes are `json!`'s, which built one).
         let doc =
             RainflowJson { cycles: CycleRows(&cycles), total: Total { count, pseudo_damage_m5: pseudo } };
-        print_stdout_with(|out| serde_json::to_writer(&mut *out, &doc).map_err(std::io::Error::other));
+        print_stdout_with(|out| serde_json::to_writer(&mut *out, &doc).map_err(std::io::Error::other))?;
         return Ok(());
     }
     let mut out = String::new();
@@ -276,7 +276,7 @@ pub fn rainflow(args: &RainflowArgs) -> Result<(), Error> {
             Err(e) => return Err(Error::Usage(e.to_string())),
         }
     }
-    print_stdout(&out);
+    print_stdout(&out)?;
     Ok(())
 }
 
@@ -291,7 +291,10 @@ pub fn material(
     let mut loader = super::fs::FsLoader::new(cx.stdlib.clone());
     let m = crate::sema::material_constants(text, &mut loader).map_err(|rendered| {
         // The material's diagnostics, rendered by the checker.
-        eprint!("{rendered}");
+        {
+            use std::io::Write as _;
+            let _ = write!(std::io::stderr(), "{rendered}");
+        }
         Error::Model
     })?;
     let curve = StrainLife::new(&m)
@@ -322,7 +325,7 @@ pub fn material(
             "life_at_strain_amplitude": life_at_strain.map(finite_or_null),
             "life_at_swt": life_at_swt.map(finite_or_null),
         });
-        print_stdout(&(serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"));
+        print_stdout(&(serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"))?;
         return Ok(());
     }
     let mut out = format!("{text}\n\n");
@@ -367,7 +370,7 @@ pub fn material(
             beyond(n)
         );
     }
-    print_stdout(&out);
+    print_stdout(&out)?;
     Ok(())
 }
 

@@ -164,7 +164,7 @@ pub fn fit(cx: &Context, args: &FitArgs) -> Result<(), Error> {
     let set_line = set_line(args, &setup, &result);
     if args.json {
         let report = report_json(args, &setup, &reference, &result, &set_line, elapsed);
-        print_stdout(&(serde_json::to_string_pretty(&report).unwrap_or_default() + "\n"));
+        print_stdout(&(serde_json::to_string_pretty(&report).unwrap_or_default() + "\n"))?;
     } else {
         print_stdout(&report_text(
             args,
@@ -174,7 +174,7 @@ pub fn fit(cx: &Context, args: &FitArgs) -> Result<(), Error> {
             &result,
             &set_line,
             elapsed,
-        ));
+        ))?;
     }
     Ok(())
 }

@@ -22,7 +22,7 @@ pub fn install() {
     let _ = ctrlc::set_handler(|| {
         INTERRUPTED.store(true, Ordering::SeqCst);
         if WRITING.load(Ordering::SeqCst) == 0 {
-            eprintln!("\ninterrupted");
+            note!("\ninterrupted");
             std::process::exit(i32::from(EXIT_INTERRUPTED));
         }
     });

@@ -4,6 +4,15 @@
 //! Exit statuses: 0 success, 1 the model (or a data file) has errors, 2 usage or IO errors.
 //! A command returns an `Error` (`error.rs`), printed here once with its exit status.
 
+/// `eprintln!` that cannot panic: a message to a closed or full stderr (`2>/dev/full`,
+/// `2>&1 | true`) is dropped, and the exit status still says how the command went.
+macro_rules! note {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 mod atomic;
 mod check;
 mod course;
@@ -257,8 +266,7 @@ pub fn main() -> ExitCode {
         Command::Completions { shell } => {
             let mut out = Vec::new();
             clap_complete::generate(shell, &mut command(), "stow", &mut out);
-            render::print_stdout(&String::from_utf8_lossy(&out));
-            Ok(())
+            render::print_stdout(&String::from_utf8_lossy(&out))
         }
         Command::Course { class, speed, length, seed, sample, output } => {
             course::course(class, &speed, &length, seed, sample.as_deref(), &output, context.quiet)

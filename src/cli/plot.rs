@@ -146,7 +146,7 @@ fn write_figure<F: Figure>(cx: &Context, figure: &F, target: &FigureTarget) -> R
     let bytes = render(figure, target.format, target.size).map_err(|e| Error::Data(e.to_string()))?;
     write_file(&target.output, &bytes).map_err(Error::write_failed)?;
     if !cx.quiet {
-        eprintln!("wrote {}", target.output.given.display());
+        note!("wrote {}", target.output.given.display());
     }
     Ok(())
 }
@@ -265,7 +265,10 @@ fn material_figure(cx: &Context, text: &str, title: Option<String>) -> Result<Ma
     let mut loader = super::fs::FsLoader::new(cx.stdlib.clone());
     let material: Material = crate::sema::material_constants(text, &mut loader).map_err(|rendered| {
         // The material's diagnostics, rendered by the checker.
-        eprint!("{rendered}");
+        {
+            use std::io::Write as _;
+            let _ = write!(std::io::stderr(), "{rendered}");
+        }
         Error::Model
     })?;
     material

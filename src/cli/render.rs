@@ -50,12 +50,15 @@ pub fn print_diagnostics(cx: &Context, sources: &SourceMap, diagnostics: &[Diagn
         done = diag::emit_colored(sources, printed, &mut lock).is_ok();
     }
     if !done {
-        eprint!("{}", escape_control(&diag::render(sources, printed, style)));
+        {
+            use std::io::Write as _;
+            let _ = write!(std::io::stderr(), "{}", escape_control(&diag::render(sources, printed, style)));
+        }
     }
     if !rest.is_empty() {
         let errors = rest.iter().filter(|d| d.severity() == Severity::Error).count();
         let warnings = rest.len() - errors;
-        eprintln!(
+        note!(
             "... and {errors} more error{} and {warnings} more warning{} (the first {MAX_PRINTED_DIAGNOSTICS} are shown; `stow check --json` lists them all)",
             if errors == 1 { "" } else { "s" },
             if warnings == 1 { "" } else { "s" }
@@ -87,17 +90,29 @@ pub fn escape_control(text: &str) -> String {
 }
 
 /// Writes to stdout through `write` (buffered), then a newline. A closed pipe is not an
-/// error, as for [`print_stdout`].
-pub fn print_stdout_with(write: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>) {
+/// error, as for [`print_stdout`]; any other failure is.
+pub fn print_stdout_with(
+    write: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+) -> Result<(), super::Error> {
     use std::io::Write;
     let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
-    let _ = write(&mut out).and_then(|()| out.write_all(b"\n")).and_then(|()| out.flush());
+    stdout_result(write(&mut out).and_then(|()| out.write_all(b"\n")).and_then(|()| out.flush()))
 }
 
-/// Writes to stdout. A closed pipe (`stow run --json | head`) is not an error worth a panic:
-/// the output is simply cut short.
-pub fn print_stdout(text: &str) {
+/// Writes to stdout. A closed pipe (`stow run --json | head`) is not an error: the output is
+/// simply cut short. Any other failure (a full disk, `>/dev/full`) is, so that a command never
+/// exits 0 with its output lost.
+pub fn print_stdout(text: &str) -> Result<(), super::Error> {
     use std::io::Write;
     let mut out = std::io::stdout().lock();
-    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
+    stdout_result(out.write_all(text.as_bytes()).and_then(|()| out.flush()))
+}
+
+fn stdout_result(result: std::io::Result<()>) -> Result<(), super::Error> {
+    match result {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(super::Error::Write(format!("cannot write to the standard output: {e}")))
+        }
+        _ => Ok(()),
+    }
 }

@@ -64,7 +64,7 @@ pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> Result<(), Error> 
     let html = render_html(&page);
     write_file(&target, html.as_bytes()).map_err(Error::write_failed)?;
     if !cx.quiet {
-        eprintln!("wrote {}", output.display());
+        note!("wrote {}", output.display());
     }
     Ok(())
 }

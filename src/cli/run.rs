@@ -180,14 +180,14 @@ pub fn run(
         write_results(dir, targets, system, &record, &summary).map_err(Error::write_failed)?;
     }
     if json {
-        print_stdout(&(serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n"));
+        print_stdout(&(serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n"))?;
     } else if out.is_none() {
-        print_stdout(&summary_text(system, &record, prepared.inner.compile_s));
+        print_stdout(&summary_text(system, &record, prepared.inner.compile_s))?;
     } else if let Some(dir) = out
         && !cx.quiet
     {
         let extra = if reversals { ", reversals.csv" } else { "" };
-        eprintln!("wrote {}/timeseries.csv, events.csv{extra} and summary.json", dir.display());
+        note!("wrote {}/timeseries.csv, events.csv{extra} and summary.json", dir.display());
     }
     Ok(())
 }

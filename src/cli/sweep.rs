@@ -201,9 +201,9 @@ pub fn sweep(cx: &Context, args: &SweepArgs) -> Result<(), Error> {
         reliability: &reliability,
     };
     if args.json {
-        print_stdout(&(serde_json::to_string_pretty(&summary.json()).unwrap_or_default() + "\n"));
+        print_stdout(&(serde_json::to_string_pretty(&summary.json()).unwrap_or_default() + "\n"))?;
     } else {
-        print_stdout(&summary.text());
+        print_stdout(&summary.text())?;
     }
     // Every variant failed: each was reported as a warning above.
     if failed > 0 && failed == rows.len() { Err(Error::Model) } else { Ok(()) }
@@ -254,11 +254,11 @@ fn report_failures(rows: &[Row]) {
     let failed: Vec<&Row> = rows.iter().filter(|r| r.outcome.is_err()).collect();
     for r in failed.iter().take(3) {
         if let Err(m) = &r.outcome {
-            eprintln!("warning: variant {} failed: {m}", r.variant);
+            note!("warning: variant {} failed: {m}", r.variant);
         }
     }
     if failed.len() > 3 {
-        eprintln!("warning: {} more variants failed (see the `error` column)", failed.len() - 3);
+        note!("warning: {} more variants failed (see the `error` column)", failed.len() - 3);
     }
 }
 
@@ -399,11 +399,11 @@ pub fn merge(args: &MergeArgs) -> Result<(), Error> {
             "out": name,
             "reliability": reliability_json(&reliability),
         });
-        print_stdout(&(serde_json::to_string_pretty(&j).unwrap_or_default() + "\n"));
+        print_stdout(&(serde_json::to_string_pretty(&j).unwrap_or_default() + "\n"))?;
     } else {
         let mut out = format!("merged {} files: {rows} variants into {name}\n", args.files.len());
         out.push_str(&reliability_text(&reliability));
-        print_stdout(&out);
+        print_stdout(&out)?;
     }
     Ok(())
 }
