@@ -86,17 +86,22 @@ output sag  = box.structure.u.top
 simulate { until = 1 s }
 "#;
 
-fn compile(lumped: &Lumped, gamma_1: [f64; 2], forward: &str, start: &str) -> crate::ir::Lowered {
-    let text = BALL.replace("FORWARD", forward).replace("START", start);
-    let mut loader = MemoryLoader::new()
-        .with(Path::new("scenario.stow"), text.as_str())
-        .with(Path::new("modes.csv"), lumped.file(gamma_1));
+/// Compiles `scenario` beside its modal data file `modes.csv`, with no diagnostic.
+fn compile_with_modes(scenario: &str, modes: &str) -> crate::ir::System {
+    let mut loader =
+        MemoryLoader::new().with(Path::new("scenario.stow"), scenario).with(Path::new("modes.csv"), modes);
     let mut sources = SourceMap::new();
     let (lowered, diags) =
         crate::pipeline::compile(Path::new("scenario.stow"), &mut loader, &mut sources, Purpose::Run, &[]);
     let diags = diags.into_vec();
     assert!(diags.is_empty(), "{}", crate::diag::render(&sources, &diags, crate::diag::Style::Plain));
-    lowered.expect("compiles")
+    lowered.expect("compiles").system
+}
+
+/// The ball on the lumped structure's modes, with `gamma_1` participation along e1.
+fn compile(lumped: &Lumped, gamma_1: [f64; 2], forward: &str, start: &str) -> crate::ir::System {
+    let text = BALL.replace("FORWARD", forward).replace("START", start);
+    compile_with_modes(&text, &lumped.file(gamma_1))
 }
 
 #[test]
@@ -104,8 +109,7 @@ fn the_modal_equations_take_the_base_load_in_the_mount_frame_and_the_contact_for
     let lumped = Lumped::new();
     // forward = (1, 1, 0): e1 = (1, 1, 0)/√2, so f_B1 = (f_x + f_y)/√2.
     let gamma_1 = [0.7, -0.2];
-    let lowered = compile(&lumped, gamma_1, "(1, 1, 0)", "drop(10 mm)");
-    let sys = &lowered.system;
+    let sys = &compile(&lumped, gamma_1, "(1, 1, 0)", "drop(10 mm)");
     assert_eq!(sys.n_states(), 6, "the particle, then two modes (η, η̇)");
     let mut interp = Interpreter::new(sys);
     let p = sys.default_params();
@@ -143,8 +147,7 @@ fn the_modal_equations_take_the_base_load_in_the_mount_frame_and_the_contact_for
 #[test]
 fn an_impact_on_the_structure_keeps_momentum_and_reverses_the_relative_velocity() {
     let lumped = Lumped::new();
-    let lowered = compile(&lumped, [0.0; 2], "(1, 0, 0)", "drop(10 mm)");
-    let sys = &lowered.system;
+    let sys = &compile(&lumped, [0.0; 2], "(1, 0, 0)", "drop(10 mm)");
     let mut interp = Interpreter::new(sys);
     let p = sys.default_params();
     let u = [[0.0, 0.0, 9.80665].as_slice(), &[0.0; 6]].concat();
@@ -178,8 +181,7 @@ fn an_impact_on_the_structure_keeps_momentum_and_reverses_the_relative_velocity(
 fn a_drop_starts_the_structure_at_its_static_self_weight_deflection() {
     let lumped = Lumped::new();
     let gamma_1 = [0.7, -0.2];
-    let lowered = compile(&lumped, gamma_1, "(0, 1, 0)", "drop(10 mm)");
-    let sys = &lowered.system;
+    let sys = &compile(&lumped, gamma_1, "(0, 1, 0)", "drop(10 mm)");
     let p = sys.default_params();
     // e1 = hull y: f_B1 = f_y.
     let f = [0.3, 1.2, 9.80665];
@@ -197,8 +199,7 @@ fn a_drop_starts_the_structure_at_its_static_self_weight_deflection() {
 #[test]
 fn a_settled_cargo_and_structure_are_at_rest_together() {
     let lumped = Lumped::new();
-    let lowered = compile(&lumped, [0.0; 2], "(1, 0, 0)", "settled");
-    let sys = &lowered.system;
+    let sys = &compile(&lumped, [0.0; 2], "(1, 0, 0)", "settled");
     let p = sys.default_params();
     let g = 9.80665;
     let u0 = [[0.0, 0.0, g].as_slice(), &[0.0; 6]].concat();
@@ -253,20 +254,7 @@ fn one_mode_is_the_flexible_shelf_less_its_centripetal_term() {
         1.0 / m.sqrt()
     );
     let compile = |support: &str, start: &str| {
-        let text = ON_ONE_MODE.replace("SUPPORT", support).replace("START", start);
-        let mut loader = MemoryLoader::new()
-            .with(Path::new("scenario.stow"), text.as_str())
-            .with(Path::new("modes.csv"), file.as_str());
-        let mut sources = SourceMap::new();
-        let (lowered, diags) = crate::pipeline::compile(
-            Path::new("scenario.stow"),
-            &mut loader,
-            &mut sources,
-            Purpose::Run,
-            &[],
-        );
-        assert!(diags.into_vec().is_empty());
-        lowered.expect("compiles").system
+        compile_with_modes(&ON_ONE_MODE.replace("SUPPORT", support).replace("START", start), &file)
     };
     let shelf_support = "shelf = flexible(mass = 10 kg, stiffness = 1e6 N/m, damping = 100 N*s/m)";
     let modal_support = "structure = modal(\"modes.csv\")";
@@ -317,18 +305,7 @@ fn the_modes_share_one_tolerance_bounded_by_the_points_and_the_mass() {
     let lumped = Lumped::new();
     let tolerance = |file: String| {
         let text = BALL.replace("FORWARD", "(1, 0, 0)").replace("START", "drop(10 mm)");
-        let mut loader = MemoryLoader::new()
-            .with(Path::new("scenario.stow"), text.as_str())
-            .with(Path::new("modes.csv"), file);
-        let mut sources = SourceMap::new();
-        let (lowered, _) = crate::pipeline::compile(
-            Path::new("scenario.stow"),
-            &mut loader,
-            &mut sources,
-            Purpose::Run,
-            &[],
-        );
-        let states = lowered.expect("compiles").system.states;
+        let states = compile_with_modes(&text, &file).states;
         assert_eq!(states[0].tolerance_scale, 1.0, "a particle's height is in metres");
         let scales: Vec<f64> = states[2..].iter().map(|s| s.tolerance_scale).collect();
         assert!(scales.iter().all(|&s| s == scales[0]), "one tolerance for every mode: {scales:?}");
