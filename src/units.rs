@@ -134,18 +134,7 @@ impl Dim {
         if !named.is_empty() {
             return named.to_string();
         }
-        let mut num = Vec::new();
-        let mut den = Vec::new();
-        for (name, e) in [("kg", self.mass), ("m", self.length), ("s", self.time)] {
-            let text = |e: i8| if e == 1 { name.to_string() } else { format!("{name}^{e}") };
-            match e.cmp(&0) {
-                std::cmp::Ordering::Greater => num.push(text(e)),
-                std::cmp::Ordering::Less => den.push(text(-e)),
-                std::cmp::Ordering::Equal => {}
-            }
-        }
-        let num = if num.is_empty() { "1".to_string() } else { num.join("*") };
-        if den.is_empty() { num } else { format!("{num}/{}", den.join("/")) }
+        base_units(self, |e| if e == 1 { String::new() } else { format!("^{e}") })
     }
 
     /// "a stiffness (N/m)", or "a quantity in kg*m^2/s" for unnamed dimensions.
@@ -201,23 +190,12 @@ impl HalfDim {
         if let Some(whole) = self.whole() {
             return whole.si_unit();
         }
-        let squared = self.squared;
-        let mut num = Vec::new();
-        let mut den = Vec::new();
-        for (name, twice) in [("kg", squared.mass), ("m", squared.length), ("s", squared.time)] {
-            let power = |twice: i8| match (twice % 2 == 0, twice / 2) {
-                (true, 1) => name.to_string(),
-                (true, half) => format!("{name}^{half}"),
-                (false, _) => format!("{name}^{}", f64::from(twice) / 2.0),
-            };
-            match twice.cmp(&0) {
-                std::cmp::Ordering::Greater => num.push(power(twice)),
-                std::cmp::Ordering::Less => den.push(power(-twice)),
-                std::cmp::Ordering::Equal => {}
-            }
-        }
-        let num = if num.is_empty() { "1".to_string() } else { num.join("*") };
-        if den.is_empty() { num } else { format!("{num}/{}", den.join("/")) }
+        // The exponents are twice the powers.
+        base_units(self.squared, |twice| match (twice % 2 == 0, twice / 2) {
+            (true, 1) => String::new(),
+            (true, half) => format!("^{half}"),
+            (false, _) => format!("^{}", f64::from(twice) / 2.0),
+        })
     }
 
     /// As [`Dim::describe`] for a whole dimension, else "a quantity in kg^0.5".
@@ -304,6 +282,23 @@ pub fn resolve(factors: &[(String, i32)]) -> Result<(f64, Dim), String> {
         d = def.dim.pow(*power).and_then(|p| d.times(p)).ok_or_else(|| name.clone())?;
     }
     Ok((factor, d))
+}
+
+/// `kg^a*m^b/s^c` from the exponents of `dim`, each positive one written `NAME` + `power(e)`
+/// (`power` of the exponent's size): the one notation of [`Dim::si_unit`] and
+/// [`HalfDim::si_unit`].
+fn base_units(dim: Dim, power: impl Fn(i8) -> String) -> String {
+    let mut num = Vec::new();
+    let mut den = Vec::new();
+    for (name, e) in [("kg", dim.mass), ("m", dim.length), ("s", dim.time)] {
+        match e.cmp(&0) {
+            std::cmp::Ordering::Greater => num.push(format!("{name}{}", power(e))),
+            std::cmp::Ordering::Less => den.push(format!("{name}{}", power(-e))),
+            std::cmp::Ordering::Equal => {}
+        }
+    }
+    let num = if num.is_empty() { "1".to_string() } else { num.join("*") };
+    if den.is_empty() { num } else { format!("{num}/{}", den.join("/")) }
 }
 
 #[cfg(test)]
