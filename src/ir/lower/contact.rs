@@ -111,10 +111,9 @@ pub(super) fn lower(
             // docs/physics.md §7: with the relative normal velocity w = v_p − Σ φ_j η̇_j,
             //   P = −(1 + e) w / (1/m_p + Σ φ_j²),  v_p += P / m_p,  η̇_j −= φ_j P.
             let phi = structure.shapes(point);
-            let flexibility: f64 = phi.iter().map(|p| p * p).sum();
             let one = pool.constant(1.0, span);
             let inv_mp = pool.div(one, mp, span);
-            let s = pool.constant(flexibility, span);
+            let s = pool.constant(structure.flexibility(point), span);
             let den = pool.add(inv_mp, s, span);
             let one_e = pool.add(one, rebound, span);
             let push = pool.mul(one_e, rate, span);
@@ -178,8 +177,7 @@ pub(super) fn lower(
                 Surface::Rigid => k.shelf_mass,
                 Surface::Shelf(sh) => sh.mass,
                 Surface::Modal(structure, point) => {
-                    let flexibility: f64 = structure.shapes(point).iter().map(|p| p * p).sum();
-                    cx.pool.constant(1.0 / flexibility, span)
+                    cx.pool.constant(1.0 / structure.flexibility(point), span)
                 }
             },
             struck: match surface {

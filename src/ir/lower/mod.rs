@@ -79,7 +79,7 @@ pub fn lower(scenario: Scenario) -> Lowered {
     let mut shelves = Vec::with_capacity(mounts.len());
     let mut structures = Vec::with_capacity(mounts.len());
     for m in &mounts {
-        frames.push(mount::frame(&mut cx, m));
+        let frame = mount::frame(&mut cx, m);
         shelves.push(match m.shelf {
             Shelf::Flexible { mass, stiffness, damping, span } => {
                 Some(FlexibleShelf::add(&mut cx, &m.name, (mass, stiffness, damping), span))
@@ -87,13 +87,16 @@ pub fn lower(scenario: Scenario) -> Lowered {
             _ => None,
         });
         structures.push(match &m.shelf {
-            Shelf::Modal(structure) => Some(ModalStructureLowering::add(&mut cx, &m.name, structure)),
+            Shelf::Modal(structure) => {
+                Some(ModalStructureLowering::add(&mut cx, &m.name, structure, &frame, m.normal))
+            }
             _ => None,
         });
+        frames.push(frame);
     }
     let mut starts = Vec::with_capacity(mounts.len());
     for ((m, frame), (shelf, structure)) in mounts.iter().zip(&frames).zip(shelves.iter().zip(&structures)) {
-        let modes = structure.as_ref().map_or_else(Vec::new, |s| s.start(&mut cx, frame, m.normal));
+        let modes = structure.as_ref().map_or_else(Vec::new, |s| s.start(&mut cx));
         starts.push(StartBlock {
             mount: m.name.clone(),
             specific_force: frame.s,
@@ -155,7 +158,7 @@ pub fn lower(scenario: Scenario) -> Lowered {
             sh.equations(&mut cx, &frames[mi], &shelf_forces[mi], &mut rhs, mounts[mi].span);
         }
         if let Some(structure) = &structures[mi] {
-            structure.equations(&mut cx, &frames[mi], mounts[mi].normal, &structure_forces[mi], &mut rhs);
+            structure.equations(&mut cx, &structure_forces[mi], &mut rhs);
         }
     }
 

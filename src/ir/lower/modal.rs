@@ -22,6 +22,8 @@ pub(super) struct ModalStructureLowering<'a> {
     structure: &'a ModalStructure,
     /// Per mode: its states, and its coordinate and rate as expressions.
     modes: Vec<(ParticleStates, ExprId, ExprId)>,
+    /// Per mode, its base load `Γ_j · f_B` (over the inputs).
+    loads: Vec<ExprId>,
 }
 
 /// The mount frame's e1 and e2 axes in hull axes (e3 is the mount normal).
@@ -39,8 +41,14 @@ fn frame_axes(pool: &mut ExprPool, e1: [ExprId; 3], e3: [ExprId; 3], span: Span)
 
 impl<'a> ModalStructureLowering<'a> {
     /// Adds the modal coordinates of mount `mount`'s structure: `MOUNT.structure.mode<LABEL>.eta`
-    /// and `.rate`, mode by mode.
-    pub(super) fn add(cx: &mut LowerCx, mount: &str, structure: &'a ModalStructure) -> Self {
+    /// and `.rate`, mode by mode; and their base loads from the mount's `frame` and `normal`.
+    pub(super) fn add(
+        cx: &mut LowerCx,
+        mount: &str,
+        structure: &'a ModalStructure,
+        frame: &MountFrame,
+        normal: [ExprId; 3],
+    ) -> Self {
         let span = structure.span;
         // One absolute tolerance for every mode of the structure, in units of `atol`: the
         // modal coordinate that moves the structure's most mobile point by 1 m, or moves the
@@ -66,7 +74,8 @@ impl<'a> ModalStructureLowering<'a> {
                 (states, cx.state(states.q, span), cx.state(states.v, span))
             })
             .collect();
-        ModalStructureLowering { structure, modes }
+        let loads = base_loads(&mut cx.pool, structure, frame, normal);
+        ModalStructureLowering { structure, modes, loads }
     }
 
     /// `Σ_j c_j x_j` over the modes with `c_j ≠ 0` (`x` the coordinates or their rates).
@@ -81,6 +90,12 @@ impl<'a> ModalStructureLowering<'a> {
             }
         }
         sum
+    }
+
+    /// `Σ_j φ_j(c)²` at contact point `point`: the inverse of the structure's effective mass
+    /// there (kg⁻¹).
+    pub(super) fn flexibility(&self, point: usize) -> f64 {
+        self.shapes(point).iter().map(|p| p * p).sum()
     }
 
     /// The mode shapes at contact point `point`, one per mode.
@@ -109,56 +124,13 @@ impl<'a> ModalStructureLowering<'a> {
         self.modes.iter().map(|&(_, _, rate)| rate).collect()
     }
 
-    /// `Γ_j · f_B` per mode, with `f_B` the mount's specific force in the mount frame.
-    fn base_loads(&self, pool: &mut ExprPool, frame: &MountFrame, normal: [ExprId; 3]) -> Vec<ExprId> {
-        let span = self.structure.span;
-        let [e1, e2] = frame_axes(pool, self.structure.e1, normal, span);
-        let lateral = |pool: &mut ExprPool, axis: [ExprId; 3]| {
-            let mut sum = pool.mul(axis[0], frame.f_p[0], span);
-            for (&a, &f) in axis.iter().zip(&frame.f_p).skip(1) {
-                let p = pool.mul(a, f, span);
-                sum = pool.add(sum, p, span);
-            }
-            sum
-        };
-        let uses = |d: usize| self.structure.modes.iter().any(|m| m.participation[d] != 0.0);
-        let f_b1 = uses(0).then(|| lateral(pool, e1));
-        let f_b2 = uses(1).then(|| lateral(pool, e2));
-        let f_b = [f_b1, f_b2, Some(frame.s)];
-        self.structure
-            .modes
-            .iter()
-            .map(|m| {
-                let mut load = pool.constant(0.0, span);
-                for (d, f) in f_b.iter().enumerate() {
-                    if let (Some(f), gamma) = (*f, m.participation[d])
-                        && gamma != 0.0
-                    {
-                        let g = pool.constant(gamma, span);
-                        let term = pool.mul(g, f, span);
-                        load = pool.add(load, term, span);
-                    }
-                }
-                load
-            })
-            .collect()
-    }
-
     /// The modal equations, with `forces` the contacts standing on the structure: each its
     /// point and its force on the particle (the structure takes it with the opposite sign).
-    pub(super) fn equations(
-        &self,
-        cx: &mut LowerCx,
-        frame: &MountFrame,
-        normal: [ExprId; 3],
-        forces: &[(usize, ExprId)],
-        rhs: &mut [ExprId],
-    ) {
+    pub(super) fn equations(&self, cx: &mut LowerCx, forces: &[(usize, ExprId)], rhs: &mut [ExprId]) {
         let span = self.structure.span;
         let pool = &mut cx.pool;
-        let loads = self.base_loads(pool, frame, normal);
-        for (j, ((m, &(states, eta, rate)), load)) in
-            self.structure.modes.iter().zip(&self.modes).zip(loads).enumerate()
+        for (j, ((m, &(states, eta, rate)), &load)) in
+            self.structure.modes.iter().zip(&self.modes).zip(&self.loads).enumerate()
         {
             // η̈ = −2 ζ ω η̇ − ω² η − Γ · f_B − Σ_c φ_j(c) F_c
             let two_omega = pool.constant(2.0 * m.omega, span);
@@ -182,19 +154,58 @@ impl<'a> ModalStructureLowering<'a> {
     }
 
     /// What the start solver needs: per mode, `ω²` and the static load `−Γ · f_B(0)`.
-    pub(super) fn start(&self, cx: &mut LowerCx, frame: &MountFrame, normal: [ExprId; 3]) -> Vec<StartMode> {
+    pub(super) fn start(&self, cx: &mut LowerCx) -> Vec<StartMode> {
         let span = self.structure.span;
-        let loads = self.base_loads(&mut cx.pool, frame, normal);
         self.structure
             .modes
             .iter()
             .zip(&self.modes)
-            .zip(loads)
-            .map(|((m, &(states, _, _)), load)| StartMode {
+            .zip(&self.loads)
+            .map(|((m, &(states, _, _)), &load)| StartMode {
                 states,
                 stiffness: m.omega * m.omega,
                 load: cx.pool.neg(load, span),
             })
             .collect()
     }
+}
+
+/// `Γ_j · f_B` per mode, with `f_B` the mount's specific force in the mount frame.
+fn base_loads(
+    pool: &mut ExprPool,
+    structure: &ModalStructure,
+    frame: &MountFrame,
+    normal: [ExprId; 3],
+) -> Vec<ExprId> {
+    let span = structure.span;
+    let [e1, e2] = frame_axes(pool, structure.e1, normal, span);
+    let lateral = |pool: &mut ExprPool, axis: [ExprId; 3]| {
+        let mut sum = pool.mul(axis[0], frame.f_p[0], span);
+        for (&a, &f) in axis.iter().zip(&frame.f_p).skip(1) {
+            let p = pool.mul(a, f, span);
+            sum = pool.add(sum, p, span);
+        }
+        sum
+    };
+    let uses = |d: usize| structure.modes.iter().any(|m| m.participation[d] != 0.0);
+    let f_b1 = uses(0).then(|| lateral(pool, e1));
+    let f_b2 = uses(1).then(|| lateral(pool, e2));
+    let f_b = [f_b1, f_b2, Some(frame.s)];
+    structure
+        .modes
+        .iter()
+        .map(|m| {
+            let mut load = pool.constant(0.0, span);
+            for (d, f) in f_b.iter().enumerate() {
+                if let (Some(f), gamma) = (*f, m.participation[d])
+                    && gamma != 0.0
+                {
+                    let g = pool.constant(gamma, span);
+                    let term = pool.mul(g, f, span);
+                    load = pool.add(load, term, span);
+                }
+            }
+            load
+        })
+        .collect()
 }
