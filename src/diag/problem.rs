@@ -141,6 +141,13 @@ pub enum Problem {
     /// A cargo on a modal structure of several contact points that names none (for some of
     /// its contacts, `contacts`; empty: for all).
     MissingPoint { cargo: String, contacts: Vec<String>, mount: String, choices: Vec<String> },
+    /// A 3-D element (a contact on walls or a lid, friction, a particle's lateral position) in
+    /// a cargo that moves along the normal only.
+    NeedsThreeD { what: String, cargo: String },
+    /// A 3-D cargo with a contact on walls or a lid but no `walls` or `lid` to bound it.
+    MissingBoxPlane { cargo: String, contact: String, property: &'static str },
+    /// A settled 3-D cargo whose friction holds it at more than one floor particle.
+    SettledFrictionParticles { cargo: String, count: usize },
     /// An output that is infinite or NaN at some samples of a run (warning).
     NonFiniteOutput { output: String, count: usize, total: usize, time: String, operation: String },
     /// `until = end` without a motion table to end with.
@@ -236,6 +243,9 @@ impl Problem {
             ParallelForward { .. } => "E0416",
             MissingPoint { .. } => "E0417",
             SameStressEverywhere { .. } => "E0418",
+            NeedsThreeD { .. } => "E0419",
+            MissingBoxPlane { .. } => "E0420",
+            SettledFrictionParticles { .. } => "E0421",
             EndWithoutTable => "E0410",
             MissingStartValue { .. } => "E0411",
             NotNegativeExponent { .. } => "E0412",
@@ -372,6 +382,15 @@ impl Problem {
                     "the cargo `{cargo}` stands on the modal structure of `{mount}` but names no contact point{of}"
                 )
             }
+            NeedsThreeD { what, cargo } => {
+                format!("{what} needs a 3-D cargo, and `{cargo}` moves along its mount's normal only")
+            }
+            MissingBoxPlane { cargo, contact, property } => format!(
+                "the contact `{contact}` of `{cargo}` needs the cargo's `{property}`, and its cargo block gives none"
+            ),
+            SettledFrictionParticles { cargo, count } => format!(
+                "the settled start of `{cargo}` cannot share its lateral load between {count} particles held by floor friction"
+            ),
             MissingItem { what } => format!("the scenario has no {what}"),
             MissingDataFile { path, reason } => format!("cannot read the data file `{path}`: {reason}"),
             DataFile { path, message } => format!("in the data file `{path}`: {message}"),
@@ -459,6 +478,9 @@ impl Problem {
             ParallelForward { .. } => "parallel to the normal".into(),
             MissingPoint { .. } => "needs `point`".into(),
             SameStressEverywhere { .. } => "does not depend on the location".into(),
+            NeedsThreeD { .. } => "needs `space = 3d`".into(),
+            MissingBoxPlane { property, .. } => format!("needs `{property}`"),
+            SettledFrictionParticles { .. } => "starts `settled`".into(),
             MissingItem { .. } => String::new(),
             MissingDataFile { .. } | DataFile { .. } | Motion { .. } | Spike { .. } => {
                 "referred to here".into()
@@ -552,6 +574,19 @@ impl Problem {
             SameStressEverywhere { .. } => Some(
                 "each location would be reported with one stress under its own name: with a table, write the stress with the \
                  location's `unit` record; with `hotspots = MOUNT.structure`, `stress = MOUNT.structure.stress` is each hot spot's own"
+                    .into(),
+            ),
+            NeedsThreeD { .. } => Some(
+                "write `space = 3d` in the cargo block: its particles then move in the mount frame, inside its `walls` and under its `lid`"
+                    .into(),
+            ),
+            MissingBoxPlane { property: "walls", .. } => Some(
+                "give the travel of the particles' points: `walls = { x = -0.3 m .. 0.3 m, y = -0.2 m .. 0.2 m }`".into(),
+            ),
+            MissingBoxPlane { .. } => Some("give the lid's height above the floor: `lid = 0.25 m`".into()),
+            SettledFrictionParticles { .. } => Some(
+                "how friction shares a static lateral load between several floor particles is not determined by the model: \
+                 start with `drop(h)` or give one particle the floor contact"
                     .into(),
             ),
             MissingPoint { choices, .. } if choices.is_empty() => {

@@ -11,6 +11,8 @@
 //! a contact; it is solved by banded Gaussian elimination, so a column of particles costs
 //! `O(n)`, not `O(n³)`.
 
+mod lateral;
+
 use std::collections::HashMap;
 use std::fmt;
 
@@ -33,6 +35,24 @@ pub enum StartError {
         /// Why.
         reason: &'static str,
     },
+    /// A settled 3-D cargo's friction cannot hold it on its slope (docs/physics.md §8).
+    Slides {
+        /// The cargo.
+        cargo: String,
+        /// The friction coefficient.
+        mu: f64,
+        /// The slope at the start, degrees: the angle of the specific force to the normal.
+        slope: f64,
+        /// The steepest slope the friction holds, degrees.
+        holds: f64,
+    },
+    /// A 3-D cargo's particle starts outside a wall or above the lid of its box.
+    OutsideBox {
+        /// The plane's contact: `crate.sides.x_hi`.
+        plane: String,
+        /// How far outside, m.
+        by: f64,
+    },
     /// Nothing presses the cargo onto its shelf at the start: the normal specific force is
     /// zero or negative (the shelf is in free fall, upside down, or the hull is weightless).
     NoWeight {
@@ -52,6 +72,18 @@ impl fmt::Display for StartError {
             StartError::NoEquilibrium { mount, reason } => {
                 write!(f, "the cargo on `{mount}` has no static equilibrium to settle in: {reason}")
             }
+            StartError::Slides { cargo, mu, slope, holds } => write!(
+                f,
+                "the cargo `{cargo}` cannot start settled: its slope at t = 0 is {}°, and its floor friction μ = {} holds it up to {}° only; it would slide (start it with `drop(h)`, or raise `mu`)",
+                crate::diag::approx(*slope),
+                crate::diag::approx(*mu),
+                crate::diag::approx(*holds)
+            ),
+            StartError::OutsideBox { plane, by } => write!(
+                f,
+                "the contact `{plane}` starts {} m outside its plane: a 3-D cargo must start inside its walls and under its lid",
+                crate::diag::approx(*by)
+            ),
             StartError::NoWeight { mount, specific_force } => write!(
                 f,
                 "the cargo on `{mount}` cannot settle: its g-load at t = 0 is {} (a normal specific force of {} m/s²), so nothing presses it onto the shelf; `settled` needs a g-load above 0 at the start",
@@ -223,11 +255,18 @@ fn solve_block(
         y[m.states.q as usize] = solution[j];
         y[m.states.v as usize] = 0.0;
     }
-    for (ci, (c, &(p, _, _))) in block.contacts.iter().zip(&contacts).enumerate() {
+    // Each contact's force at the start, for the friction that holds a 3-D cargo.
+    let mut forces = vec![0.0; block.contacts.len()];
+    for (ci, (c, &(p, k_c, _))) in block.contacts.iter().zip(&contacts).enumerate() {
         let q = height[p].unwrap_or_else(|| solution[index_of[&p]]);
-        if q - structure.surface(ci, &solution) < 0.0 {
+        let gap = q - structure.surface(ci, &solution);
+        if gap < 0.0 {
             mode.set(c.bit, true);
+            forces[ci] = -k_c * gap;
         }
+    }
+    for b in &block.boxes {
+        lateral::start(b, block, &forces, eval, y)?;
     }
     Ok(())
 }

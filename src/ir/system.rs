@@ -163,6 +163,8 @@ pub struct CargoInfo {
     pub mount: usize,
     /// How it starts.
     pub start: CargoStart,
+    /// For a 3-D cargo, its box: where it is placed, its walls and lid (docs/physics.md §8).
+    pub interior: Option<crate::sema::scenario::BoxInterior>,
 }
 
 /// How a cargo starts, as a report says it.
@@ -394,8 +396,48 @@ pub struct StartBlock {
     pub shelf: Option<StartShelf>,
     /// The modes of a modal structure, if the mount has one (docs/physics.md §7).
     pub modes: Vec<StartMode>,
+    /// The 3-D cargos on the mount: what their start adds across the normal (§8).
+    pub boxes: Vec<StartBox>,
     /// Where the mount is declared.
     pub span: Span,
+}
+
+/// A 3-D cargo's start across the normal (docs/physics.md §8), after its heights are known:
+/// its particles at `at` (a settled one's free particles at their static offset through the
+/// lateral springs), at rest, its bristles at 0 or, settled, at the deflection that holds the
+/// cargo; and every particle inside its walls and under its lid.
+#[derive(Debug, Clone)]
+pub struct StartBox {
+    /// The cargo's name.
+    pub cargo: String,
+    /// Whether it starts `settled`.
+    pub settled: bool,
+    /// Its particles: index into the block's particles, and their states along e1 and e2.
+    pub particles: Vec<(usize, [ParticleStates; 2])>,
+    /// Where it is placed, `(x0, y0)`, m.
+    pub at: [ExprId; 2],
+    /// The specific force along e1 and e2 (over inputs), m/s².
+    pub lateral_force: [ExprId; 2],
+    /// Lateral springs: (a, b, stiffness), indices into the block's particles.
+    pub springs: Vec<(usize, usize, ExprId)>,
+    /// The floor contacts with friction: what holds a settled cargo.
+    pub holds: Vec<StartHold>,
+    /// The planes that bound it: (state, bound, whether the bound is above the state), and the
+    /// plane's name (`sides.x_hi`).
+    pub planes: Vec<(u32, ExprId, bool, String)>,
+}
+
+/// A floor contact's friction as a settled start needs it.
+#[derive(Debug, Clone)]
+pub struct StartHold {
+    /// Index into the block's contacts.
+    pub contact: usize,
+    /// Its bristle states along e1 and e2.
+    pub bristle: [u32; 2],
+    /// The friction coefficient.
+    pub mu: ExprId,
+    /// The presliding displacement, m.
+    pub presliding: ExprId,
 }
 
 /// A particle's start.

@@ -12,7 +12,7 @@ use super::Checker;
 use super::value::{CallArg, Ref, Value};
 use crate::diag::{Problem, Span, suggest};
 use crate::expr::{ExprId, Func1, Func2};
-use crate::sema::scenario::Signal;
+use crate::sema::scenario::{Signal, Surface, WALL_PLANES};
 use crate::syntax::ast::{BinOp, Expr, ExprKind};
 use crate::units::{self, Dim};
 
@@ -289,22 +289,83 @@ impl Checker<'_> {
             Value::Error
         };
         match base {
-            Value::Ref(Ref::Particle { cargo, index }) => match field {
-                "q" => self.signal(Signal::ParticleQ { cargo, particle: index }, Dim::LENGTH, span),
-                "v" => self.signal(Signal::ParticleV { cargo, particle: index }, Dim::VELOCITY, span),
-                _ => {
-                    let name = self.particle_name(cargo, index);
-                    unknown(self, name, vec!["q".into(), "v".into()])
+            Value::Ref(Ref::Particle { cargo, index }) => {
+                let particle = index;
+                let lateral = ["x", "y", "vx", "vy"].iter().position(|f| *f == field);
+                match (field, lateral) {
+                    ("q", _) => self.signal(Signal::ParticleQ { cargo, particle }, Dim::LENGTH, span),
+                    ("v", _) => self.signal(Signal::ParticleV { cargo, particle }, Dim::VELOCITY, span),
+                    (_, Some(_)) if !self.may_be_3d(cargo) => {
+                        let what = format!("the lateral `{field}` of a particle");
+                        let cargo = self.cargos[cargo].name.clone();
+                        self.report(Problem::NeedsThreeD { what, cargo }, field_span);
+                        Value::Error
+                    }
+                    (_, Some(k)) if k < 2 => {
+                        self.signal(Signal::ParticleLateral { cargo, particle, axis: k }, Dim::LENGTH, span)
+                    }
+                    (_, Some(k)) => {
+                        let signal = Signal::ParticleLateralV { cargo, particle, axis: k - 2 };
+                        self.signal(signal, Dim::VELOCITY, span)
+                    }
+                    _ => {
+                        let name = self.particle_name(cargo, index);
+                        let mut choices = vec!["q".to_string(), "v".to_string()];
+                        if self.may_be_3d(cargo) {
+                            choices.extend(["x", "y", "vx", "vy"].map(String::from));
+                        }
+                        unknown(self, name, choices)
+                    }
                 }
-            },
-            Value::Ref(Ref::Contact { cargo, index }) => match field {
-                "force" => self.signal(Signal::ContactForce { cargo, contact: index }, Dim::FORCE, span),
-                "gap" => self.signal(Signal::ContactGap { cargo, contact: index }, Dim::LENGTH, span),
-                _ => {
-                    let name = self.cargos[cargo].contacts[index].name.clone();
-                    unknown(self, name, vec!["force".into(), "gap".into()])
+            }
+            Value::Ref(Ref::Contact { cargo, index }) => {
+                let contact = index;
+                let k = &self.cargos[cargo].contacts[index];
+                let (walls, friction) = (k.surface == Surface::Walls, k.friction.is_some());
+                let plane = WALL_PLANES.iter().position(|p| *p == field);
+                match field {
+                    "force" => self.signal(Signal::ContactForce { cargo, contact }, Dim::FORCE, span),
+                    "gap" if !walls => self.signal(Signal::ContactGap { cargo, contact }, Dim::LENGTH, span),
+                    "friction" if friction => {
+                        self.signal(Signal::ContactFriction { cargo, contact }, Dim::FORCE, span)
+                    }
+                    _ if walls && plane.is_some() => {
+                        Value::Ref(Ref::ContactPlane { cargo, index, plane: plane.unwrap_or(0) })
+                    }
+                    _ => {
+                        let name = k.name.clone();
+                        let mut choices = vec!["force".to_string()];
+                        if walls {
+                            choices.extend(WALL_PLANES.map(String::from));
+                        } else {
+                            choices.push("gap".into());
+                        }
+                        if friction {
+                            choices.push("friction".into());
+                        }
+                        unknown(self, name, choices)
+                    }
                 }
-            },
+            }
+            Value::Ref(Ref::ContactPlane { cargo, index, plane }) => {
+                let contact = index;
+                let friction = self.cargos[cargo].contacts[index].friction.is_some();
+                match field {
+                    "force" => self.signal(Signal::PlaneForce { cargo, contact, plane }, Dim::FORCE, span),
+                    "gap" => self.signal(Signal::PlaneGap { cargo, contact, plane }, Dim::LENGTH, span),
+                    "friction" if friction => {
+                        self.signal(Signal::PlaneFriction { cargo, contact, plane }, Dim::FORCE, span)
+                    }
+                    _ => {
+                        let name = format!("{}.{}", self.cargos[cargo].contacts[index].name, WALL_PLANES[plane]);
+                        let mut choices = vec!["force".to_string(), "gap".to_string()];
+                        if friction {
+                            choices.push("friction".into());
+                        }
+                        unknown(self, name, choices)
+                    }
+                }
+            }
             Value::Ref(Ref::Mount(m)) => match field {
                 "gload" => self.signal(Signal::Gload { mount: m }, Dim::NONE, span),
                 "specific_force" => self.signal(Signal::SpecificForce { mount: m }, Dim::ACCELERATION, span),

@@ -181,6 +181,8 @@ pub(crate) struct Checker<'a> {
     /// Mounts whose `structure` is in error (reported) or could not be read by `check`: their
     /// cargos' `point`s are not checked against it.
     unread_structures: HashSet<usize>,
+    /// Per mount, its `forward` axis, for the frame of a 3-D cargo on it.
+    mount_forwards: Vec<items::mount::MountForward>,
 }
 
 /// One loaded, parsed file.
@@ -218,6 +220,7 @@ impl<'a> Checker<'a> {
             current_scope_names: Vec::new(),
             base_dirs: Vec::new(),
             unread_structures: HashSet::new(),
+            mount_forwards: Vec::new(),
         }
     }
 

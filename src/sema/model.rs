@@ -8,7 +8,9 @@
 use super::Checker;
 use super::eval::{Scope, describe, dims_agree, found_text};
 use super::registry::{self, Property, PropertyKind};
-use super::scenario::{Cargo, Constraint, Contact, ContactLaw, Link, Output, Particle, Rule, Start};
+use super::scenario::{
+    Cargo, Constraint, Contact, ContactLaw, Friction, Link, Output, Particle, Rule, Space, Start, Surface,
+};
 use super::value::{CallArg, Ref, Value};
 use crate::diag::{Diagnostic, Problem, Span, suggest};
 use crate::expr::{ExprId, Node};
@@ -137,10 +139,28 @@ impl Checker<'_> {
         props: &mut Props,
         kind: &registry::ElementKind,
     ) -> Vec<(&'static Property, Option<ExprId>)> {
-        let mut values = Vec::new();
+        let mut values: Vec<(&'static Property, Option<ExprId>)> = Vec::new();
         for p in kind.properties {
-            if let PropertyKind::Number { dim, default, .. } = p.kind {
-                values.push((p, self.num_prop(props, p.name, kind.keyword, dim, default)));
+            match p.kind {
+                PropertyKind::Number { dim, default, .. } => {
+                    values.push((p, self.num_prop(props, p.name, kind.keyword, dim, default)));
+                }
+                PropertyKind::Lateral { of } => {
+                    let (Some(&(_, value)), Some(PropertyKind::Number { dim, .. })) =
+                        (values.iter().find(|(q, _)| q.name == of), kind.property(of).map(|q| q.kind))
+                    else {
+                        continue;
+                    };
+                    let lateral = match props.take(p.name) {
+                        None => value,
+                        Some((v, span)) => {
+                            let context = format!("the lateral {of} of a {}", kind.keyword);
+                            self.expect_param_expr(v, span, &context, dim)
+                        }
+                    };
+                    values.push((p, lateral));
+                }
+                PropertyKind::Friction | PropertyKind::Choice { .. } => {}
             }
         }
         values
@@ -154,8 +174,21 @@ impl Checker<'_> {
         span: Span,
     ) {
         for &(p, value) in values {
-            if let (PropertyKind::Number { rule, words, .. }, Some(e)) = (p.kind, value) {
-                self.constrain(e, rule, &format!("the {words} of {element}"), span);
+            match (p.kind, value) {
+                (PropertyKind::Number { rule, words, .. }, Some(e)) => {
+                    self.constrain(e, rule, &format!("the {words} of {element}"), span);
+                }
+                (PropertyKind::Lateral { of }, Some(e)) => {
+                    // Constrained only when given: by default it is `of`'s value, constrained.
+                    let axial = values.iter().find(|(q, _)| q.name == of);
+                    if let Some(&(q, axial)) = axial
+                        && axial != Some(e)
+                        && let PropertyKind::Number { rule, words, .. } = q.kind
+                    {
+                        self.constrain(e, rule, &format!("the lateral {words} of {element}"), span);
+                    }
+                }
+                _ => {}
             }
         }
     }
@@ -508,7 +541,11 @@ impl Checker<'_> {
                     let pb = self.endpoint(c, scope, b);
                     let mut props = self.props(scope, body, kind.keyword, &kind.property_names());
                     let values = self.numbers(&mut props, kind);
-                    let (Some(pa), Some(pb), Some(coefficient)) = (pa, pb, values[0].1) else { continue };
+                    let (Some(pa), Some(pb), Some(coefficient), Some(lateral)) =
+                        (pa, pb, values[0].1, values[1].1)
+                    else {
+                        continue;
+                    };
                     if pa == pb {
                         let particle = self.particle_name(c, pa);
                         self.report(
@@ -525,15 +562,15 @@ impl Checker<'_> {
                         self.owner(c)
                     );
                     self.constrain_numbers(&values, &words, body.span);
-                    let link = Link { a: pa, b: pb, coefficient, span: element.span };
+                    let link = Link { a: pa, b: pb, coefficient, lateral, span: element.span };
                     if is_spring {
                         self.cargos[c].springs.push(link);
                     } else {
                         self.cargos[c].dampers.push(link);
                     }
                 }
-                ElementKind::Contact { name, particle, body } => {
-                    self.contact(c, scope, name, particle, body, element.span);
+                ElementKind::Contact { name, particle, surface, body } => {
+                    self.contact(c, scope, name, particle, surface, body, element.span);
                 }
                 ElementKind::Output { name, value } => {
                     if in_loop {
@@ -762,15 +799,26 @@ impl Checker<'_> {
         Some(index)
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn contact(
         &mut self,
         c: usize,
         scope: &mut Scope,
         name: &ast::Ident,
         particle: &ast::Endpoint,
+        surface: &ast::Ident,
         body: &ast::Block,
         span: Span,
     ) {
+        let surface_kind = match surface.name.as_str() {
+            "walls" => Surface::Walls,
+            "lid" => Surface::Lid,
+            _ => Surface::Floor,
+        };
+        if surface_kind != Surface::Floor && !self.may_be_3d(c) {
+            let what = format!("a contact on `{}`", surface.name);
+            self.report(Problem::NeedsThreeD { what, cargo: self.cargos[c].name.clone() }, surface.span);
+        }
         let p = self.endpoint(c, scope, particle);
         let kind = &registry::CONTACT;
         let mut props = self.props(scope, body, kind.keyword, &kind.property_names());
@@ -794,6 +842,16 @@ impl Checker<'_> {
         };
         let element = format!("contact `{}` of {}", name.name, self.owner(c));
         self.constrain_numbers(&values, &element, body.span);
+        let friction = match props.take("friction") {
+            None => None,
+            Some((v, s)) => {
+                if !self.may_be_3d(c) {
+                    let what = "friction".to_string();
+                    self.report(Problem::NeedsThreeD { what, cargo: self.cargos[c].name.clone() }, s);
+                }
+                self.friction(v, s, &element)
+            }
+        };
         if self.cargos[c].contacts.iter().any(|k| k.name == name.name) {
             self.report(Problem::Duplicate { kind: "contact", name: name.name.clone() }, name.span);
             return;
@@ -811,6 +869,8 @@ impl Checker<'_> {
         self.cargos[c].contacts.push(Contact {
             name: name.name.clone(),
             particle,
+            surface: surface_kind,
+            friction,
             stiffness: stiffness.unwrap_or(placeholder),
             damping: damping.unwrap_or(placeholder),
             law: law.unwrap_or(ContactLaw::CompressionOnly),
@@ -825,6 +885,46 @@ impl Checker<'_> {
         } else {
             self.report(Problem::Duplicate { kind: "name", name: name.name.clone() }, name.span);
         }
+    }
+
+    /// Whether cargo `c` may move in three dimensions: it does, or it is a model checked on
+    /// its own (whose cargo is not known).
+    pub(super) fn may_be_3d(&self, c: usize) -> bool {
+        let cargo = &self.cargos[c];
+        cargo.mount == usize::MAX || cargo.space.is_3d()
+    }
+
+    /// `coulomb(mu = μ, presliding = z_max, breakaway = z_ba, damping = τ)`: a contact's
+    /// bristle friction (docs/physics.md §8), its values constrained (`0 ≤ z_ba < z_max`).
+    fn friction(&mut self, v: Value, span: Span, element: &str) -> Option<Friction> {
+        let args = match v {
+            Value::Call { name, args } if name == "coulomb" => args,
+            Value::Error => return None,
+            other => {
+                self.type_mismatch("a friction law", "`coulomb(mu = ...)`", &other, span);
+                return None;
+            }
+        };
+        let mut props = self.call_props("coulomb", &["mu", "presliding", "breakaway", "damping"], args, span);
+        let mu = self.num_prop(&mut props, "mu", "friction law", Dim::NONE, None);
+        let presliding = self.num_prop(&mut props, "presliding", "friction law", Dim::LENGTH, Some(1e-3));
+        let breakaway = match props.take("breakaway") {
+            Some((b, bs)) => self.expect_param_expr(b, bs, "the breakaway of a friction law", Dim::LENGTH),
+            None => presliding.map(|z| {
+                let share = self.pool.constant(0.9, span);
+                self.pool.mul(share, z, span)
+            }),
+        };
+        let damping = self.num_prop(&mut props, "damping", "friction law", Dim::TIME, Some(0.0));
+        let (mu, presliding, breakaway, damping) = (mu?, presliding?, breakaway?, damping?);
+        self.constrain(mu, Rule::NonNegative, &format!("the friction coefficient of {element}"), span);
+        self.constrain(presliding, Rule::Positive, &format!("the presliding displacement of {element}"), span);
+        self.constrain(breakaway, Rule::NonNegative, &format!("the breakaway displacement of {element}"), span);
+        let margin = self.pool.sub(presliding, breakaway, span);
+        let what = format!("the presliding less the breakaway displacement of {element}");
+        self.constrain(margin, Rule::Positive, &what, span);
+        self.constrain(damping, Rule::NonNegative, &format!("the bristle damping time of {element}"), span);
+        Some(Friction { mu, presliding, breakaway, damping })
     }
 
     /// Whose element a message names: the cargo (`` `bag` ``), or the model when it is
@@ -892,6 +992,7 @@ impl Checker<'_> {
             contacts: Vec::new(),
             outputs: Vec::new(),
             start: Start::Settled,
+            space: Space::Normal,
             span,
         });
         self.cargos.len() - 1

@@ -33,6 +33,15 @@ pub enum PropertyKind {
         /// The words a message names it by.
         words: &'static str,
     },
+    /// A number across the normal of a 3-D cargo, of the dimension and range of the number
+    /// `of`, whose value it takes by default (a spring's `lateral` stiffness).
+    Lateral {
+        /// The property it defaults to.
+        of: &'static str,
+    },
+    /// A friction law: `coulomb(mu = ..., presliding = ..., breakaway = ..., damping = ...)`
+    /// (docs/physics.md §8); none by default.
+    Friction,
     /// One of a few words, the first the default.
     Choice {
         /// What a message calls it: `contact law`.
@@ -83,16 +92,22 @@ pub const PARTICLE: ElementKind = ElementKind {
 /// stage holds the spring at zero, and a fit must be able to return what a run accepts.
 pub const SPRING: ElementKind = ElementKind {
     keyword: "spring",
-    properties: &[number("stiffness", Dim::STIFFNESS, None, Rule::NonNegative, "stiffness")],
+    properties: &[
+        number("stiffness", Dim::STIFFNESS, None, Rule::NonNegative, "stiffness"),
+        Property { name: "lateral", kind: PropertyKind::Lateral { of: "stiffness" } },
+    ],
 };
 
 /// `damper A -- B { damping = ... }`, zero allowed as for a spring.
 pub const DAMPER: ElementKind = ElementKind {
     keyword: "damper",
-    properties: &[number("damping", Dim::DAMPING, None, Rule::NonNegative, "damping")],
+    properties: &[
+        number("damping", Dim::DAMPING, None, Rule::NonNegative, "damping"),
+        Property { name: "lateral", kind: PropertyKind::Lateral { of: "damping" } },
+    ],
 };
 
-/// `contact NAME: PARTICLE on shelf { ... }` (docs/physics.md §3).
+/// `contact NAME: PARTICLE on shelf|walls|lid { ... }` (docs/physics.md §3, §8).
 pub const CONTACT: ElementKind = ElementKind {
     keyword: "contact",
     properties: &[
@@ -108,6 +123,7 @@ pub const CONTACT: ElementKind = ElementKind {
         number("shelf_mass", Dim::MASS, Some(0.0), Rule::NonNegative, "shelf mass"),
         number("restitution", Dim::NONE, Some(0.0), Rule::UnitInterval, "restitution"),
         number("rest_speed", Dim::VELOCITY, Some(DEFAULT_REST_SPEED), Rule::NonNegative, "rest speed"),
+        Property { name: "friction", kind: PropertyKind::Friction },
     ],
 };
 

@@ -68,6 +68,9 @@ pub struct Mount {
     pub normal: [ExprId; 3],
     /// The shelf's own degrees of freedom, if any.
     pub shelf: Shelf,
+    /// The mount frame's `e1` in hull axes (its `forward` less the part along the normal,
+    /// normalised; `e2 = e3 × e1`), when a modal structure or a 3-D cargo needs the frame.
+    pub e1: Option<[ExprId; 3]>,
     /// Where it is declared.
     pub span: Span,
 }
@@ -149,8 +152,38 @@ pub struct Cargo {
     pub outputs: Vec<Output>,
     /// How it starts.
     pub start: Start,
+    /// Where its particles move: along the normal, or in three dimensions in a box.
+    pub space: Space,
     /// Where it is declared.
     pub span: Span,
+}
+
+/// Where a cargo's particles move (docs/physics.md §2, §8).
+#[derive(Debug, Clone)]
+pub enum Space {
+    /// Along the mount normal only (the paper's cargo, the default).
+    Normal,
+    /// In three dimensions, in the mount frame, inside a box.
+    ThreeD(BoxInterior),
+}
+
+/// The box a 3-D cargo moves in: where it is placed, and the planes that bound its
+/// particles' travel (docs/physics.md §8).
+#[derive(Debug, Clone)]
+pub struct BoxInterior {
+    /// `(x0, y0)`, m: where its particles start.
+    pub at: [ExprId; 2],
+    /// The walls `x_lo, x_hi, y_lo, y_hi`, m, when given.
+    pub walls: Option<[ExprId; 4]>,
+    /// The lid's height, m, when given.
+    pub lid: Option<ExprId>,
+}
+
+impl Space {
+    /// Whether the cargo moves in three dimensions.
+    pub fn is_3d(&self) -> bool {
+        matches!(self, Space::ThreeD(_))
+    }
 }
 
 /// One particle.
@@ -173,6 +206,8 @@ pub struct Link {
     pub b: usize,
     /// Stiffness (N/m) or damping (N·s/m).
     pub coefficient: ExprId,
+    /// The same across the normal, in a 3-D cargo (docs/physics.md §8).
+    pub lateral: ExprId,
     /// Where it is declared.
     pub span: Span,
 }
@@ -188,13 +223,55 @@ pub enum ContactLaw {
     Linear,
 }
 
-/// A contact between a particle and its mount's shelf.
+/// What a contact is on (docs/physics.md §3, §8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Surface {
+    /// The shelf: the floor `z = 0` (or the flexible shelf, or the modal structure).
+    Floor,
+    /// The four walls of a 3-D cargo, `x = x_lo, x_hi`, `y = y_lo, y_hi`.
+    Walls,
+    /// The lid of a 3-D cargo, `z = z_lid`.
+    Lid,
+}
+
+impl Surface {
+    /// The planes it is made of: their names (empty for a single plane).
+    pub fn planes(self) -> &'static [&'static str] {
+        match self {
+            Surface::Walls => &WALL_PLANES,
+            Surface::Floor | Surface::Lid => &[""],
+        }
+    }
+}
+
+/// The planes of `on walls`, in the order their contacts are made (and, at one instant, their
+/// events applied).
+pub const WALL_PLANES: [&str; 4] = ["x_lo", "x_hi", "y_lo", "y_hi"];
+
+/// The elasto-plastic bristle friction of a contact (docs/physics.md §8, Dupont et al. 2002).
+#[derive(Debug, Clone, Copy)]
+pub struct Friction {
+    /// The friction coefficient `μ`.
+    pub mu: ExprId,
+    /// The presliding displacement `z_max`, m.
+    pub presliding: ExprId,
+    /// The breakaway displacement `z_ba`, m (`0 ≤ z_ba < z_max`).
+    pub breakaway: ExprId,
+    /// The bristle damping time `τ`, s.
+    pub damping: ExprId,
+}
+
+/// A contact between a particle and its mount's shelf, or a 3-D cargo's walls or lid.
 #[derive(Debug, Clone)]
 pub struct Contact {
     /// Its name.
     pub name: String,
     /// The index of the particle.
     pub particle: usize,
+    /// What it is on.
+    pub surface: Surface,
+    /// Its friction, if any.
+    pub friction: Option<Friction>,
     /// Contact stiffness, N/m.
     pub stiffness: ExprId,
     /// Contact damping, N·s/m.
@@ -238,6 +315,18 @@ pub enum Signal {
     ParticleQ { cargo: usize, particle: usize },
     /// A particle's velocity along the normal, m/s.
     ParticleV { cargo: usize, particle: usize },
+    /// A 3-D particle's position along e1 (`axis` 0) or e2 (1), m.
+    ParticleLateral { cargo: usize, particle: usize, axis: usize },
+    /// A 3-D particle's velocity along e1 (`axis` 0) or e2 (1), m/s.
+    ParticleLateralV { cargo: usize, particle: usize, axis: usize },
+    /// A contact's friction force `|F_t|`, N (summed over the planes of its walls).
+    ContactFriction { cargo: usize, contact: usize },
+    /// One plane of a contact on walls: its normal force, N.
+    PlaneForce { cargo: usize, contact: usize, plane: usize },
+    /// One plane of a contact on walls: its gap, m.
+    PlaneGap { cargo: usize, contact: usize, plane: usize },
+    /// One plane of a contact on walls: its friction force `|F_t|`, N.
+    PlaneFriction { cargo: usize, contact: usize, plane: usize },
     /// A contact's force on the shelf, N (0 when free).
     ContactForce { cargo: usize, contact: usize },
     /// A contact's gap (particle height above the shelf surface), m.

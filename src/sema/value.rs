@@ -74,6 +74,8 @@ pub enum Ref {
     ParticleArray { cargo: usize, start: usize, len: usize },
     /// Contact `index` of cargo `cargo`.
     Contact { cargo: usize, index: usize },
+    /// One plane (`x_lo`, ...) of a contact on walls.
+    ContactPlane { cargo: usize, index: usize, plane: usize },
     /// A cargo.
     Cargo(usize),
     /// A mount.
@@ -120,6 +122,7 @@ impl Ref {
             Ref::Particle { .. } => "a particle",
             Ref::ParticleArray { .. } => "a particle array",
             Ref::Contact { .. } => "a contact",
+            Ref::ContactPlane { .. } => "a wall of a contact",
             Ref::Cargo(_) => "a cargo",
             Ref::Mount(_) => "a mount",
             Ref::Shelf(_) => "a shelf",

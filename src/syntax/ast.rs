@@ -67,6 +67,13 @@ pub struct Ident {
     pub span: Span,
 }
 
+impl Ident {
+    /// Whether it is the word `shelf` (a contact's default surface, not shown in the tree).
+    fn is_shelf(&self) -> bool {
+        self.name == "shelf"
+    }
+}
+
 /// A declared parameter of a model or material.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct ParamDecl {
@@ -122,8 +129,14 @@ pub enum ElementKind {
     Spring { a: Endpoint, b: Endpoint, body: Block },
     /// `damper a -- b { ... }`
     Damper { a: Endpoint, b: Endpoint, body: Block },
-    /// `contact NAME: particle on shelf { ... }`
-    Contact { name: Ident, particle: Endpoint, body: Block },
+    /// `contact NAME: particle on shelf|walls|lid { ... }` (`surface` not shown when `shelf`)
+    Contact {
+        name: Ident,
+        particle: Endpoint,
+        #[serde(skip_serializing_if = "Ident::is_shelf")]
+        surface: Ident,
+        body: Block,
+    },
     /// `output NAME = expr`
     Output { name: Ident, value: Expr },
     /// `let NAME = expr`

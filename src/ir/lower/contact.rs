@@ -16,13 +16,19 @@ use crate::ir::system::{
 };
 use crate::sema::scenario::{Contact, ContactLaw};
 
-/// A lowered contact's signals.
+/// A lowered contact's signals, and what its friction builds on.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct ContactSignals {
-    /// The force on the particle, N (exactly +0 when free).
+    /// The normal force between the particle and the surface, N (exactly +0 when free).
     pub(super) force: ExprId,
     /// The gap, m.
     pub(super) gap: ExprId,
+    /// The friction force `|F_t|`, N (0 without friction).
+    pub(super) friction: ExprId,
+    /// Its mode bit (set: in contact).
+    pub(super) bit: u32,
+    /// Its guard, whose first arm is the touchdown.
+    pub(super) guard: usize,
 }
 
 /// The particle a contact acts on, with its mass and its index in the start block.
@@ -41,6 +47,10 @@ pub(super) enum Surface<'a> {
     Shelf(&'a FlexibleShelf),
     /// A modal structure at one of its contact points.
     Modal(&'a ModalStructureLowering<'a>, usize),
+    /// A rigid plane of a 3-D cargo's box across the particle's coordinate at `at`: a wall
+    /// or the lid (docs/physics.md §8). `above`: the plane bounds the coordinate from above
+    /// (`x_hi`, `y_hi`, the lid), so the gap is `at − q`; else from below, `q − at`.
+    Bound { at: ExprId, above: bool },
 }
 
 /// Lowers contact `k` of cargo `cargo` (named `CARGO.CONTACT`) on its particle, onto
@@ -63,6 +73,8 @@ pub(super) fn lower(
     let pool = &mut cx.pool;
     let (gap, rate) = match surface {
         Surface::Rigid => (qp, vp),
+        Surface::Bound { at, above: false } => (pool.sub(qp, at, span), vp),
+        Surface::Bound { at, above: true } => (pool.sub(at, qp, span), pool.neg(vp, span)),
         Surface::Shelf(sh) => (pool.sub(qp, sh.q, span), pool.sub(vp, sh.v, span)),
         Surface::Modal(structure, point) => {
             let (u, u_rate) = structure.point_motion(pool, point);
@@ -72,7 +84,11 @@ pub(super) fn lower(
     let fc = law_force(pool, k.law, (k.stiffness, k.damping), (gap, rate), span);
     // A select, not a product with the bit: the free mode's force is exactly +0.
     let gated = pool.select(in_contact, fc, zero, span);
-    cx.add_force(particle.states, gated, span);
+    let on_particle = match surface {
+        Surface::Bound { above: true, .. } => pool.neg(gated, span),
+        _ => gated,
+    };
+    cx.add_force(particle.states, on_particle, span);
     // docs/physics.md §3: after every touchdown, mode := in contact, whatever the velocity
     // the impact leaves. A rebound (restitution with a heavy shelf) then leaves contact at
     // the lift-off that follows, as soon as the gap opens. Staying free instead, as a
@@ -94,12 +110,13 @@ pub(super) fn lower(
     };
     let mp = particle.mass;
     let jumps = match surface {
-        Surface::Rigid => {
-            // The shelf's effective mass rides with the particle while in contact.
+        Surface::Rigid | Surface::Bound { .. } => {
+            // The shelf's effective mass rides with the particle while in contact (along the
+            // plane's normal only: this body is the particle's coordinate across the plane).
             let lumped = pool.mul(in_contact, k.shelf_mass, span);
             cx.add_mass(particle.states, lumped, span);
             let pool = &mut cx.pool;
-            // v⁺ = (m_p − e m_s) / (m_p + m_s) · v⁻
+            // v⁺ = (m_p − e m_s) / (m_p + m_s) · v⁻ (of either sign of the normal)
             let e_ms = pool.mul(rebound, k.shelf_mass, span);
             let num = pool.sub(mp, e_ms, span);
             let den = pool.add(mp, k.shelf_mass, span);
@@ -165,6 +182,7 @@ pub(super) fn lower(
         kind: EventKind::LiftOff,
         reset: Reset { jumps: Vec::new(), modes: vec![(bit, zero)] },
     };
+    let guard = cx.guards.len();
     cx.guards.push(Guard {
         name,
         function: gap,
@@ -174,31 +192,35 @@ pub(super) fn lower(
             restitution: k.restitution,
             rest_speed: k.rest_speed,
             struck_mass: match surface {
-                Surface::Rigid => k.shelf_mass,
+                Surface::Rigid | Surface::Bound { .. } => k.shelf_mass,
                 Surface::Shelf(sh) => sh.mass,
                 Surface::Modal(structure, point) => {
                     cx.pool.constant(1.0 / structure.flexibility(point), span)
                 }
             },
             struck: match surface {
-                Surface::Rigid => Struck::LumpedMass,
+                Surface::Rigid | Surface::Bound { .. } => Struck::LumpedMass,
                 Surface::Shelf(_) => Struck::FlexibleShelf,
                 Surface::Modal(..) => Struck::ModalStructure,
             },
         }),
         span,
     });
-    cx.starts[block].contacts.push(StartContact {
-        particle: particle.start_index,
-        stiffness: k.stiffness,
-        shelf_mass: if matches!(surface, Surface::Rigid) { k.shelf_mass } else { zero },
-        bit,
-        point: match surface {
-            Surface::Modal(structure, point) => Some(structure.shapes(point).to_vec()),
-            _ => None,
-        },
-    });
-    ContactSignals { force: gated, gap }
+    // The walls and the lid take no part in the static solve along the normal: a settled
+    // cargo starts free of them (the start checks that it is inside).
+    if !matches!(surface, Surface::Bound { .. }) {
+        cx.starts[block].contacts.push(StartContact {
+            particle: particle.start_index,
+            stiffness: k.stiffness,
+            shelf_mass: if matches!(surface, Surface::Rigid) { k.shelf_mass } else { zero },
+            bit,
+            point: match surface {
+                Surface::Modal(structure, point) => Some(structure.shapes(point).to_vec()),
+                _ => None,
+            },
+        });
+    }
+    ContactSignals { force: gated, gap, friction: zero, bit, guard }
 }
 
 /// The contact force while in contact, by law (docs/physics.md §3).

@@ -22,6 +22,9 @@ pub(super) struct LowerCx {
     pub(super) guards: Vec<Guard>,
     /// How the bodies of each mount start.
     pub(super) starts: Vec<StartBlock>,
+    /// The rates of states added while the forces are lowered (a friction's bristle), set in
+    /// the right-hand side once every state is known.
+    pub(super) late_rates: Vec<(u32, ExprId)>,
     /// The constant 0.
     pub(super) zero: ExprId,
 }
@@ -38,6 +41,7 @@ impl LowerCx {
             modes: Vec::new(),
             guards: Vec::new(),
             starts: Vec::new(),
+            late_rates: Vec::new(),
             zero,
         }
     }

@@ -21,18 +21,21 @@
 
 mod contact;
 mod cx;
+mod friction;
 mod link;
 mod modal;
 mod mount;
 mod particle;
 mod shelf;
+mod space;
 
 use std::collections::HashMap;
 
 use super::system::*;
+use crate::diag::Span;
 use crate::expr::{ExprId, ExprPool, Node};
 use crate::sema::Scenario;
-use crate::sema::scenario::{FatigueBlock, Shelf, Signal, Start};
+use crate::sema::scenario::{FatigueBlock, Shelf, Signal, Space, Start};
 use crate::units::{Dim, STANDARD_GRAVITY};
 use contact::{ContactSignals, Surface};
 use cx::LowerCx;
@@ -69,12 +72,20 @@ pub fn lower(scenario: Scenario) -> Lowered {
     let inputs = input_channels(&vehicles);
     let mut cx = LowerCx::new(pool, simulate.span);
 
-    // States: each cargo's particles (q, v), then each flexible shelf (q, v) or modal
-    // structure (η, η̇ per mode).
-    let particles: Vec<Vec<ParticleStates>> = cargos
-        .iter()
-        .map(|c| c.particles.iter().map(|p| particle::add(&mut cx, &c.name, p)).collect())
-        .collect();
+    // States: each cargo's particles (q, v; a 3-D cargo's then x, vx, y, vy), then each
+    // flexible shelf (q, v) or modal structure (η, η̇ per mode); bristles as their contacts
+    // are lowered.
+    let mut particles: Vec<Vec<ParticleStates>> = Vec::with_capacity(cargos.len());
+    let mut lateral: Vec<Vec<Option<[ParticleStates; 2]>>> = Vec::with_capacity(cargos.len());
+    for c in &cargos {
+        let (mut normal, mut across) = (Vec::new(), Vec::new());
+        for p in &c.particles {
+            normal.push(particle::add(&mut cx, &c.name, p));
+            across.push(c.space.is_3d().then(|| space::add_lateral(&mut cx, &c.name, p)));
+        }
+        particles.push(normal);
+        lateral.push(across);
+    }
     let mut frames = Vec::with_capacity(mounts.len());
     let mut shelves = Vec::with_capacity(mounts.len());
     let mut structures = Vec::with_capacity(mounts.len());
@@ -94,6 +105,17 @@ pub fn lower(scenario: Scenario) -> Lowered {
         });
         frames.push(frame);
     }
+    // The hull motion in the mount frame, for the mounts with a 3-D cargo.
+    let motions: Vec<Option<space::BoxMotion>> = mounts
+        .iter()
+        .enumerate()
+        .map(|(mi, m)| {
+            let boxed = cargos.iter().any(|c| c.mount == mi && c.space.is_3d());
+            // The checker builds the frame of every mount with a 3-D cargo.
+            let e1 = m.e1.filter(|_| boxed)?;
+            Some(space::motion(&mut cx.pool, &frames[mi], e1, m.normal, m.span))
+        })
+        .collect();
     let mut starts = Vec::with_capacity(mounts.len());
     for ((m, frame), (shelf, structure)) in mounts.iter().zip(&frames).zip(shelves.iter().zip(&structures)) {
         let modes = structure.as_ref().map_or_else(Vec::new, |s| s.start(&mut cx));
@@ -105,6 +127,7 @@ pub fn lower(scenario: Scenario) -> Lowered {
             contacts: Vec::new(),
             shelf: shelf.as_ref().map(FlexibleShelf::start),
             modes,
+            boxes: Vec::new(),
             span: m.span,
         });
     }
@@ -113,45 +136,102 @@ pub fn lower(scenario: Scenario) -> Lowered {
     let mut rhs = vec![cx.zero; cx.states.len()];
     // The contacts' signals, and the forces on each flexible shelf and modal structure (with
     // the point they act at).
-    let mut contact_signals: HashMap<(usize, usize), ContactSignals> = HashMap::new();
+    let mut contact_signals: HashMap<(usize, usize), Vec<ContactSignals>> = HashMap::new();
     let mut shelf_forces: Vec<Vec<ExprId>> = vec![Vec::new(); mounts.len()];
     let mut structure_forces: Vec<Vec<(usize, ExprId)>> = vec![Vec::new(); mounts.len()];
     for (ci, c) in cargos.iter().enumerate() {
         let block = c.mount;
         let offset = cx.starts[block].particles.len();
         let states = &particles[ci];
+        let across = &lateral[ci];
         for (pi, p) in c.particles.iter().enumerate() {
             particle::start(&mut cx, block, states[pi], p, &c.start, pi);
+            if let Some(l) = across[pi] {
+                space::set_lateral_mass(&mut cx, l, p.mass);
+            }
         }
         for (kind, links) in [(LinkKind::Spring, &c.springs), (LinkKind::Damper, &c.dampers)] {
             for l in links {
                 link::lower(&mut cx, kind, l, (states[l.a], states[l.b]), (block, offset));
+                if let (Some(a), Some(b)) = (across[l.a], across[l.b]) {
+                    space::lateral_link(&mut cx, l, (a, b), kind == LinkKind::Damper);
+                }
             }
         }
+        let mut start_box = match &c.space {
+            Space::ThreeD(interior) => {
+                Some(space::start_box(c, interior, offset, across, motions[block].as_ref(), cx.zero))
+            }
+            Space::Normal => None,
+        };
         for (ki, k) in c.contacts.iter().enumerate() {
             let particle = contact::Particle {
                 states: states[k.particle],
                 mass: c.particles[k.particle].mass,
                 start_index: offset + k.particle,
             };
-            // The checker gives every contact on a modal structure its point.
-            let surface = match (&shelves[c.mount], &structures[c.mount], k.point) {
-                (Some(sh), _, _) => Surface::Shelf(sh),
-                (_, Some(structure), Some(point)) => Surface::Modal(structure, point),
-                _ => Surface::Rigid,
-            };
             let name = format!("{}.{}", c.name, k.name);
-            let signals = contact::lower(&mut cx, name, k, &particle, surface, block);
-            match surface {
-                Surface::Shelf(_) => shelf_forces[c.mount].push(signals.force),
-                Surface::Modal(_, point) => structure_forces[c.mount].push((point, signals.force)),
-                Surface::Rigid => {}
+            let planes = space::planes(k.surface, &c.space);
+            let mut signals = Vec::with_capacity(planes.len());
+            for plane in planes {
+                let name = match plane.name {
+                    "" => name.clone(),
+                    wall => format!("{name}.{wall}"),
+                };
+                let bodies = across[k.particle].map(|l| space::axes(states[k.particle], l));
+                let (body, surface) = match plane.bound {
+                    // The checker gives every contact on a modal structure its point.
+                    None => (
+                        particle.states,
+                        match (&shelves[c.mount], &structures[c.mount], k.point) {
+                            (Some(sh), _, _) => Surface::Shelf(sh),
+                            (_, Some(structure), Some(point)) => Surface::Modal(structure, point),
+                            _ => Surface::Rigid,
+                        },
+                    ),
+                    Some((at, above)) => match bodies {
+                        Some(b) => (b[plane.axis], Surface::Bound { at, above }),
+                        None => continue,
+                    },
+                };
+                let on = contact::Particle { states: body, ..particle };
+                let mut sig = contact::lower(&mut cx, name.clone(), k, &on, surface, block);
+                match surface {
+                    Surface::Shelf(_) => shelf_forces[c.mount].push(sig.force),
+                    Surface::Modal(_, point) => structure_forces[c.mount].push((point, sig.force)),
+                    Surface::Rigid | Surface::Bound { .. } => {}
+                }
+                if let (Some(fr), Some(b)) = (&k.friction, bodies) {
+                    let tangents = plane.tangents.map(|a| friction::Tangent { body: b[a], axis: space::AXES[a] });
+                    let bristle = friction::lower(&mut cx, &name, &sig, k.law, fr, tangents, k.span);
+                    sig.friction = bristle.magnitude;
+                    if let (None, Some(sb)) = (plane.bound, start_box.as_mut()) {
+                        let contact = cx.starts[block].contacts.len() - 1;
+                        sb.holds.push(StartHold { contact, bristle: bristle.states, mu: fr.mu, presliding: fr.presliding });
+                    }
+                }
+                if let (Some((at, above)), Some(sb)) = (plane.bound, start_box.as_mut()) {
+                    sb.planes.push((body.q, at, above, name.clone()));
+                }
+                signals.push(sig);
             }
             contact_signals.insert((ci, ki), signals);
         }
         for (pi, p) in c.particles.iter().enumerate() {
-            particle::equations(&mut cx, &frames[c.mount], states[pi], p, &mut rhs);
+            match (across[pi], motions[c.mount].as_ref()) {
+                (Some(l), Some(motion)) => {
+                    space::equations(&mut cx, motion, space::axes(states[pi], l), p.span, &mut rhs)
+                }
+                _ => particle::equations(&mut cx, &frames[c.mount], states[pi], p, &mut rhs),
+            }
         }
+        if let Some(sb) = start_box {
+            cx.starts[block].boxes.push(sb);
+        }
+    }
+    rhs.resize(cx.states.len(), cx.zero);
+    for (state, rate) in std::mem::take(&mut cx.late_rates) {
+        rhs[state as usize] = rate;
     }
     for (mi, shelf) in shelves.iter().enumerate() {
         if let Some(sh) = shelf {
@@ -174,8 +254,28 @@ pub fn lower(scenario: Scenario) -> Lowered {
             Signal::ParticleV { cargo, particle } => {
                 cx.state(particles[cargo][particle].v, cargos[cargo].span)
             }
-            Signal::ContactForce { cargo, contact } => contact_signals[&(cargo, contact)].force,
-            Signal::ContactGap { cargo, contact } => contact_signals[&(cargo, contact)].gap,
+            Signal::ContactForce { cargo, contact } => {
+                let terms = contact_signals[&(cargo, contact)].iter().map(|k| k.force);
+                sum(&mut cx.pool, terms, zero, cargos[cargo].span)
+            }
+            Signal::ContactGap { cargo, contact } => contact_signals[&(cargo, contact)][0].gap,
+            Signal::ContactFriction { cargo, contact } => {
+                let terms = contact_signals[&(cargo, contact)].iter().map(|k| k.friction);
+                sum(&mut cx.pool, terms, zero, cargos[cargo].span)
+            }
+            Signal::PlaneForce { cargo, contact, plane } => contact_signals[&(cargo, contact)][plane].force,
+            Signal::PlaneGap { cargo, contact, plane } => contact_signals[&(cargo, contact)][plane].gap,
+            Signal::PlaneFriction { cargo, contact, plane } => {
+                contact_signals[&(cargo, contact)][plane].friction
+            }
+            Signal::ParticleLateral { cargo, particle, axis } => match lateral[cargo][particle] {
+                Some(l) => cx.state(l[axis].q, cargos[cargo].span),
+                None => zero,
+            },
+            Signal::ParticleLateralV { cargo, particle, axis } => match lateral[cargo][particle] {
+                Some(l) => cx.state(l[axis].v, cargos[cargo].span),
+                None => zero,
+            },
             Signal::SpecificForce { mount } => frames[mount].s,
             Signal::Gload { mount } => cx.pool.div(frames[mount].s, gn, mounts[mount].span),
             Signal::ShelfForce { mount } => match &shelves[mount] {
@@ -280,6 +380,10 @@ pub fn lower(scenario: Scenario) -> Lowered {
                 Start::Settled => CargoStart::Settled,
                 Start::Explicit { .. } => CargoStart::Explicit,
             },
+            interior: match &c.space {
+                Space::ThreeD(interior) => Some(interior.clone()),
+                Space::Normal => None,
+            },
         })
         .collect();
     let vehicles =
@@ -307,6 +411,12 @@ pub fn lower(scenario: Scenario) -> Lowered {
         constraints,
     };
     Lowered { system, fatigue, fatigue_outputs }
+}
+
+/// The sum of `terms` (`empty` when there are none): one term is itself, unchanged.
+fn sum(pool: &mut ExprPool, mut terms: impl Iterator<Item = ExprId>, empty: ExprId, span: Span) -> ExprId {
+    let Some(first) = terms.next() else { return empty };
+    terms.fold(first, |total, t| pool.add(total, t, span))
 }
 
 /// The input channels: nine per vehicle (specific force, angular velocity, angular

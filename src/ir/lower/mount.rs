@@ -16,6 +16,12 @@ pub(super) struct MountFrame {
     pub(super) w2: ExprId,
     /// The specific force at the mount point `f_P`, hull axes, m/s².
     pub(super) f_p: [ExprId; 3],
+    /// The hull's angular velocity `ω` and acceleration `α`, hull axes.
+    pub(super) w: [ExprId; 3],
+    pub(super) alpha: [ExprId; 3],
+    /// `ω · c3` and `|ω|²`.
+    pub(super) w_normal: ExprId,
+    pub(super) w_squared: ExprId,
 }
 
 /// Builds the mount's frame quantities from its vehicle's channels (nine per vehicle in `u`).
@@ -43,7 +49,7 @@ pub(super) fn frame(cx: &mut LowerCx, m: &Mount) -> MountFrame {
     let wc = dot(pool, w, c3, span);
     let wc2 = pool.mul(wc, wc, span);
     let w2 = pool.sub(ww, wc2, span);
-    MountFrame { s, w2, f_p }
+    MountFrame { s, w2, f_p, w, alpha: a, w_normal: wc, w_squared: ww }
 }
 
 impl MountFrame {
@@ -65,7 +71,7 @@ impl MountFrame {
     }
 }
 
-fn cross(pool: &mut ExprPool, a: [ExprId; 3], b: [ExprId; 3], span: Span) -> [ExprId; 3] {
+pub(super) fn cross(pool: &mut ExprPool, a: [ExprId; 3], b: [ExprId; 3], span: Span) -> [ExprId; 3] {
     let mut out = [a[0]; 3];
     for (i, o) in out.iter_mut().enumerate() {
         let (j, k) = ((i + 1) % 3, (i + 2) % 3);
@@ -76,7 +82,7 @@ fn cross(pool: &mut ExprPool, a: [ExprId; 3], b: [ExprId; 3], span: Span) -> [Ex
     out
 }
 
-fn dot(pool: &mut ExprPool, a: [ExprId; 3], b: [ExprId; 3], span: Span) -> ExprId {
+pub(super) fn dot(pool: &mut ExprPool, a: [ExprId; 3], b: [ExprId; 3], span: Span) -> ExprId {
     let mut sum = pool.mul(a[0], b[0], span);
     for i in 1..3 {
         let p = pool.mul(a[i], b[i], span);

@@ -6,6 +6,7 @@ use crate::diag::{Problem, Span, suggest};
 use crate::expr::ExprId;
 use crate::sema::Checker;
 use crate::sema::eval::Scope;
+use crate::sema::model::Props;
 use crate::sema::scenario::*;
 use crate::sema::value::{CallArg, Ref, Value};
 use crate::syntax::ast;
@@ -71,22 +72,179 @@ impl Checker<'_> {
             });
         }
         let c = self.new_cargo(&name.name, &model.name, mount_index, span);
+        let known = ["start", "velocity", "point", "space", "at", "walls", "lid"];
+        let mut props = self.props(scope, body, "cargo", &known);
+        // Its space is known before the model is instantiated, so that the model's 3-D
+        // elements are checked against it.
+        self.cargos[c].space = self.space(c, &mut props);
         // The model's own names are offered while it is instantiated; then the scenario's again.
         let scenario_names = std::mem::take(&mut self.current_scope_names);
         self.instantiate_model(c, &def, evaluated, model.span, false);
         self.current_scope_names = scenario_names;
-        let start = self.start(scope, c, body);
+        let start = self.start(c, props, body.span);
         self.cargos[c].start = start;
+        self.check_box(c, body.span);
         self.check_supported(c);
         self.bind_top(scope, name, Value::Ref(Ref::Cargo(c)));
     }
 
+    /// `space = 1d | 3d`, and for a 3-D cargo where it is placed (`at`) and the planes that
+    /// bound it (`walls`, `lid`); these are refused in a 1-D cargo.
+    fn space(&mut self, c: usize, props: &mut Props) -> Space {
+        let three_d = match props.take("space") {
+            None => false,
+            Some((Value::Symbol(w), _)) if w == "1d" => false,
+            Some((Value::Symbol(w), _)) if w == "3d" => true,
+            Some((Value::Error, _)) => false,
+            Some((other, s)) => {
+                self.type_mismatch("the space of a cargo", "`1d` or `3d`", &other, s);
+                false
+            }
+        };
+        let (at, walls, lid) = (props.take("at"), props.take("walls"), props.take("lid"));
+        if !three_d {
+            for (what, given) in [("`at`", &at), ("`walls`", &walls), ("`lid`", &lid)] {
+                if let Some((_, s)) = given {
+                    let cargo = self.cargos[c].name.clone();
+                    self.report(Problem::NeedsThreeD { what: what.into(), cargo }, *s);
+                }
+            }
+            return Space::Normal;
+        }
+        let cargo = self.cargos[c].name.clone();
+        let zero = self.pool.constant(0.0, props.span);
+        let at = match at {
+            None => [zero; 2],
+            Some((Value::Vector { e, dim }, s)) if e.len() == 2 => {
+                [e[0], e[1]].map(|x| {
+                    let v = Value::Num { e: x, dim, unit: None };
+                    self.expect_param_expr(v, s, "the position of a cargo in its box", Dim::LENGTH).unwrap_or(zero)
+                })
+            }
+            Some((Value::Error, _)) => [zero; 2],
+            Some((other, s)) => {
+                self.type_mismatch("the position of a cargo in its box", "a position `(x, y) m`", &other, s);
+                [zero; 2]
+            }
+        };
+        let walls = walls.and_then(|(v, s)| self.walls(&cargo, v, s));
+        if let Some(w) = walls {
+            for (axis, (lo, hi)) in ["x", "y"].into_iter().zip([(w[0], w[1]), (w[2], w[3])]) {
+                let width = self.pool.sub(hi, lo, props.span);
+                self.constrain(width, Rule::Positive, &format!("the travel along {axis} inside the walls of `{cargo}`"), props.span);
+                let from_lo = self.pool.sub(at[axis_index(axis)], lo, props.span);
+                let to_hi = self.pool.sub(hi, at[axis_index(axis)], props.span);
+                let what = format!("the start position of `{cargo}` along {axis} inside its walls");
+                self.constrain(from_lo, Rule::NonNegative, &format!("{what} (from the low wall)"), props.span);
+                self.constrain(to_hi, Rule::NonNegative, &format!("{what} (to the high wall)"), props.span);
+            }
+        }
+        let lid = lid.and_then(|(v, s)| {
+            let h = self.expect_param_expr(v, s, "the height of a lid", Dim::LENGTH)?;
+            self.constrain(h, Rule::Positive, &format!("the lid height of `{cargo}`"), s);
+            Some(h)
+        });
+        // The mount frame orients the box.
+        self.mount_e1(self.cargos[c].mount);
+        Space::ThreeD(BoxInterior { at, walls, lid })
+    }
+
+    /// `walls = { x = lo .. hi, y = lo .. hi }`: `[x_lo, x_hi, y_lo, y_hi]`.
+    fn walls(&mut self, cargo: &str, v: Value, span: Span) -> Option<[ExprId; 4]> {
+        let entries = match v {
+            Value::Record(entries) => entries,
+            Value::Error => return None,
+            other => {
+                let expected = "a record of ranges `{ x = lo .. hi, y = lo .. hi }`";
+                self.type_mismatch("the walls of a cargo", expected, &other, span);
+                return None;
+            }
+        };
+        let mut ends: [Option<(ExprId, ExprId)>; 2] = [None, None];
+        let mut in_error = false;
+        for (field, value, s) in entries {
+            let Some(axis) = ["x", "y"].iter().position(|a| *a == field) else {
+                let choices = vec!["x".to_string(), "y".to_string()];
+                let suggestion = suggest(&field, choices.iter().map(String::as_str));
+                self.report(Problem::UnknownField { base: "walls".into(), field, choices, suggestion }, s);
+                in_error = true;
+                continue;
+            };
+            match value {
+                Value::Range(lo, hi) => {
+                    let what = format!("a wall of `{cargo}`");
+                    let lo = self.expect_param_expr(*lo, s, &what, Dim::LENGTH);
+                    let hi = self.expect_param_expr(*hi, s, &what, Dim::LENGTH);
+                    match (lo, hi) {
+                        (Some(lo), Some(hi)) => ends[axis] = Some((lo, hi)),
+                        _ => in_error = true,
+                    }
+                }
+                Value::Error => in_error = true,
+                other => {
+                    self.type_mismatch("the walls along an axis", "a range `lo .. hi`", &other, s);
+                    in_error = true;
+                }
+            }
+        }
+        match ends {
+            [Some((x_lo, x_hi)), Some((y_lo, y_hi))] => Some([x_lo, x_hi, y_lo, y_hi]),
+            _ if in_error => None,
+            [x, _] => {
+                let missing = if x.is_none() { "x" } else { "y" };
+                self.report(Problem::MissingArgument { callee: "walls".into(), name: missing.into() }, span);
+                None
+            }
+        }
+    }
+
+    /// A 3-D cargo's contacts on walls or a lid need its `walls` or `lid`; a settled one
+    /// with floor friction holds its lateral load at one particle (docs/physics.md §8).
+    fn check_box(&mut self, c: usize, span: Span) {
+        let cargo = &self.cargos[c];
+        let Space::ThreeD(interior) = &cargo.space else { return };
+        let mut problems = Vec::new();
+        for k in &cargo.contacts {
+            let property = match k.surface {
+                Surface::Walls if interior.walls.is_none() => "walls",
+                Surface::Lid if interior.lid.is_none() => "lid",
+                _ => continue,
+            };
+            problems.push(Problem::MissingBoxPlane { cargo: cargo.name.clone(), contact: k.name.clone(), property });
+        }
+        let drop_under_lid = match (&cargo.start, interior.lid) {
+            (Start::Drop(h), Some(lid)) => Some((*h, lid)),
+            _ => None,
+        };
+        if matches!(cargo.start, Start::Settled) {
+            let mut held: Vec<usize> = cargo
+                .contacts
+                .iter()
+                .filter(|k| k.surface == Surface::Floor && k.friction.is_some())
+                .map(|k| k.particle)
+                .collect();
+            held.sort_unstable();
+            held.dedup();
+            if held.len() > 1 {
+                problems.push(Problem::SettledFrictionParticles { cargo: cargo.name.clone(), count: held.len() });
+            }
+        }
+        for problem in problems {
+            self.report(problem, span);
+        }
+        if let Some((h, lid)) = drop_under_lid {
+            let room = self.pool.sub(lid, h, span);
+            let what = format!("the room under the lid of `{}` above its drop height", self.cargos[c].name);
+            self.constrain(room, Rule::NonNegative, &what, span);
+        }
+    }
+
     /// `start = drop(h) | settled | { particle = height, ... }`, `velocity = { ... }`; and
     /// on a modal structure, the `point` its contacts stand on.
-    fn start(&mut self, scope: &Scope, c: usize, body: &ast::Block) -> Start {
-        let mut props = self.props(scope, body, "cargo", &["start", "velocity", "point"]);
+    fn start(&mut self, c: usize, mut props: Props, span: Span) -> Start {
+        let body_span = span;
         let point = props.take("point");
-        self.contact_points(c, point, body.span);
+        self.contact_points(c, point, body_span);
         let velocity = props.take("velocity");
         let start = match props.take("start") {
             None => Start::Settled,
@@ -371,4 +529,9 @@ impl Checker<'_> {
             self.report(Problem::Unsupported { particle }, span);
         }
     }
+}
+
+/// The index of an axis of the box's floor: `x` 0, `y` 1.
+fn axis_index(axis: &str) -> usize {
+    usize::from(axis == "y")
 }

@@ -11,7 +11,7 @@ mod cargo;
 mod fatigue;
 mod material;
 mod motion;
-mod mount;
+pub(super) mod mount;
 mod simulate;
 
 use std::collections::{HashMap, HashSet};
@@ -128,6 +128,7 @@ impl Checker<'_> {
                 self.cargo(&mut scope, name, model, args, mount, body, item.span);
             }
         }
+        self.unused_forwards();
         let mut outputs: Vec<Output> = Vec::new();
         let mut output_index: HashMap<&str, usize> = HashMap::new();
         for item in items {
@@ -245,7 +246,7 @@ impl Checker<'_> {
     }
 
     /// A call's arguments as properties (positional ones take the parameters in order).
-    fn call_props(&mut self, callee: &str, params: &[&str], args: Vec<CallArg>, span: Span) -> Props {
+    pub(in crate::sema) fn call_props(&mut self, callee: &str, params: &[&str], args: Vec<CallArg>, span: Span) -> Props {
         let slots = self.match_args(callee, params, args, span);
         let mut props = Props::empty(span);
         for (name, arg) in params.iter().zip(slots) {

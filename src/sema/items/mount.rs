@@ -11,6 +11,17 @@ use crate::sema::value::Value;
 use crate::syntax::ast;
 use crate::units::Dim;
 
+/// A mount's `forward` axis (hull x unless given), kept until a 3-D cargo builds the frame.
+#[derive(Debug, Clone, Copy)]
+pub(in crate::sema) struct MountForward {
+    /// The axis, hull axes (not normalised).
+    forward: [ExprId; 3],
+    /// Where it is written (the mount, when not).
+    span: Span,
+    /// Whether the model gives it.
+    given: bool,
+}
+
 impl Checker<'_> {
     pub(super) fn mount(
         &mut self,
@@ -48,13 +59,14 @@ impl Checker<'_> {
             None => [one, zero, zero],
         };
         let structure = props.take("structure");
-        let structure_given = structure.is_some();
+        let mut e1 = None;
         let shelf = match (props.take("shelf"), structure) {
             (None, None) => Shelf::Rigid,
             (Some((v, s)), None) => self.shelf(v, &name.name, s),
             (None, Some((v, s))) => {
-                let e1 = self.frame_e1(&name.name, normal, forward, forward_span.unwrap_or(span));
-                match self.structure(v, &name.name, e1, s) {
+                let frame = self.frame_e1(&name.name, normal, forward, forward_span.unwrap_or(span));
+                e1 = Some(frame);
+                match self.structure(v, &name.name, frame, s) {
                     Some(structure) => Shelf::Modal(structure),
                     None => {
                         self.unread_structures.insert(self.mounts.len());
@@ -73,16 +85,44 @@ impl Checker<'_> {
                 Shelf::Rigid
             }
         };
-        if let Some(forward_span) = forward_span
-            && !structure_given
-        {
-            // `forward` only orients a modal structure's frame so far: refused, not ignored.
+        // A 3-D cargo builds the frame from these when it is placed on the mount; a `forward`
+        // that nothing uses is refused once every cargo is placed (`unused_forwards`).
+        let given = forward_span.is_some();
+        self.mount_forwards.push(MountForward { forward, span: forward_span.unwrap_or(span), given });
+        Mount { name: name.name.clone(), vehicle, at, normal, shelf, e1, span }
+    }
+
+    /// The mount frame's `e1` of mount `m` for a 3-D cargo on it: built once, on first use.
+    pub(in crate::sema) fn mount_e1(&mut self, m: usize) -> [ExprId; 3] {
+        if let Some(e1) = self.mounts[m].e1 {
+            return e1;
+        }
+        let MountForward { forward, span, .. } = self.mount_forwards[m];
+        let (name, normal) = (self.mounts[m].name.clone(), self.mounts[m].normal);
+        let e1 = self.frame_e1(&name, normal, forward, span);
+        self.mounts[m].e1 = Some(e1);
+        e1
+    }
+
+    /// Refuses a `forward` on a mount whose frame nothing uses (no modal structure, no 3-D
+    /// cargo): it would be silently ignored.
+    pub(in crate::sema) fn unused_forwards(&mut self) {
+        let unused: Vec<Span> = self
+            .mounts
+            .iter()
+            .zip(&self.mount_forwards)
+            .filter(|(m, f)| f.given && m.e1.is_none())
+            .map(|(_, f)| f.span)
+            .collect();
+        for span in unused {
             self.report(
-                Problem::NotAllowedHere { what: "`forward`".into(), place: "a mount without a `structure`" },
-                forward_span,
+                Problem::NotAllowedHere {
+                    what: "`forward`".into(),
+                    place: "a mount without a `structure` or a 3-D cargo",
+                },
+                span,
             );
         }
-        Mount { name: name.name.clone(), vehicle, at, normal, shelf, span }
     }
 
     /// The mount frame's `e1` (docs/physics.md §7): `forward` less its part along the unit

@@ -217,7 +217,7 @@ impl Cx<'_, '_> {
                 let depth = args.iter().map(|a| expr_depth(&a.value)).max().unwrap_or(0) + 1;
                 (Expr { kind: ExprKind::Call { callee, args }, span }, depth)
             }
-            Rule::name => leaf(ExprKind::Name(pair.as_str().to_string())),
+            Rule::name | Rule::space_word => leaf(ExprKind::Name(pair.as_str().to_string())),
             _ => (Expr::error(span), 1),
         }
     }

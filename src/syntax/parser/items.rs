@@ -139,8 +139,9 @@ impl Cx<'_, '_> {
             Rule::contact_el => {
                 let name = self.ident(inner.next()?);
                 let particle = self.endpoint(inner.next()?)?;
+                let surface = self.ident(inner.next()?);
                 let body = inner.find(|p| p.as_rule() == Rule::block).map_or(empty_block, |p| self.block(p));
-                ElementKind::Contact { name, particle, body }
+                ElementKind::Contact { name, particle, surface, body }
             }
             Rule::output_el => {
                 let name = self.ident(inner.next()?);
