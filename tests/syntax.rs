@@ -181,8 +181,8 @@ fn elements(out: &mut String, body: &[Element], depth: usize) {
                 let _ = writeln!(out, "{pad}{kind} {} -- {}", endpoint(a), endpoint(b));
                 block(out, body, depth + 1);
             }
-            ElementKind::Contact { name, particle, body } => {
-                let _ = writeln!(out, "{pad}contact {}: {} on shelf", name.name, endpoint(particle));
+            ElementKind::Contact { name, particle, surface, body } => {
+                let _ = writeln!(out, "{pad}contact {}: {} on {}", name.name, endpoint(particle), surface.name);
                 block(out, body, depth + 1);
             }
             ElementKind::Output { name, value } => {

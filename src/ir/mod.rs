@@ -20,4 +20,6 @@ pub use system::System;
 #[cfg(test)]
 mod modal_tests;
 #[cfg(test)]
+mod space_tests;
+#[cfg(test)]
 mod tests;

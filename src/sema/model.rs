@@ -916,14 +916,21 @@ impl Checker<'_> {
             }),
         };
         let damping = self.num_prop(&mut props, "damping", "friction law", Dim::TIME, Some(0.0));
+        let checks = [
+            (mu, Rule::NonNegative, "the friction coefficient"),
+            (presliding, Rule::Positive, "the presliding displacement"),
+            (breakaway, Rule::NonNegative, "the breakaway displacement"),
+            (damping, Rule::NonNegative, "the bristle damping time"),
+        ];
+        for (value, rule, words) in checks {
+            if let Some(e) = value {
+                self.constrain(e, rule, &format!("{words} of {element}"), span);
+            }
+        }
         let (mu, presliding, breakaway, damping) = (mu?, presliding?, breakaway?, damping?);
-        self.constrain(mu, Rule::NonNegative, &format!("the friction coefficient of {element}"), span);
-        self.constrain(presliding, Rule::Positive, &format!("the presliding displacement of {element}"), span);
-        self.constrain(breakaway, Rule::NonNegative, &format!("the breakaway displacement of {element}"), span);
         let margin = self.pool.sub(presliding, breakaway, span);
         let what = format!("the presliding less the breakaway displacement of {element}");
         self.constrain(margin, Rule::Positive, &what, span);
-        self.constrain(damping, Rule::NonNegative, &format!("the bristle damping time of {element}"), span);
         Some(Friction { mu, presliding, breakaway, damping })
     }
 

@@ -127,18 +127,21 @@ impl Checker<'_> {
                 [zero; 2]
             }
         };
-        let walls = walls.and_then(|(v, s)| self.walls(&cargo, v, s));
-        if let Some(w) = walls {
-            for (axis, (lo, hi)) in ["x", "y"].into_iter().zip([(w[0], w[1]), (w[2], w[3])]) {
-                let width = self.pool.sub(hi, lo, props.span);
-                self.constrain(width, Rule::Positive, &format!("the travel along {axis} inside the walls of `{cargo}`"), props.span);
-                let from_lo = self.pool.sub(at[axis_index(axis)], lo, props.span);
-                let to_hi = self.pool.sub(hi, at[axis_index(axis)], props.span);
-                let what = format!("the start position of `{cargo}` along {axis} inside its walls");
-                self.constrain(from_lo, Rule::NonNegative, &format!("{what} (from the low wall)"), props.span);
-                self.constrain(to_hi, Rule::NonNegative, &format!("{what} (to the high wall)"), props.span);
+        let walls = walls.and_then(|(v, s)| Some((self.walls(&cargo, v, s)?, s)));
+        if let Some((w, s)) = walls {
+            for (axis, (lo, hi)) in [(w[0], w[1]), (w[2], w[3])].into_iter().enumerate() {
+                let name = ["x", "y"][axis];
+                let width = self.pool.sub(hi, lo, s);
+                let what = format!("the travel along {name} inside the walls of `{cargo}`");
+                self.constrain(width, Rule::Positive, &what, s);
+                let from_lo = self.pool.sub(at[axis], lo, s);
+                let to_hi = self.pool.sub(hi, at[axis], s);
+                let what = format!("the start position of `{cargo}` along {name} inside its walls");
+                self.constrain(from_lo, Rule::NonNegative, &format!("{what} (from the low wall)"), s);
+                self.constrain(to_hi, Rule::NonNegative, &format!("{what} (to the high wall)"), s);
             }
         }
+        let walls = walls.map(|(w, _)| w);
         let lid = lid.and_then(|(v, s)| {
             let h = self.expect_param_expr(v, s, "the height of a lid", Dim::LENGTH)?;
             self.constrain(h, Rule::Positive, &format!("the lid height of `{cargo}`"), s);
@@ -529,9 +532,4 @@ impl Checker<'_> {
             self.report(Problem::Unsupported { particle }, span);
         }
     }
-}
-
-/// The index of an axis of the box's floor: `x` 0, `y` 1.
-fn axis_index(axis: &str) -> usize {
-    usize::from(axis == "y")
 }

@@ -202,6 +202,7 @@ fn describe_expected(positives: &[Rule]) -> String {
             | Rule::record
             | Rule::if_expr
             | Rule::call
+            | Rule::space_word
             | Rule::neg => "a value",
             Rule::add
             | Rule::sub
@@ -246,7 +247,6 @@ fn describe_expected(positives: &[Rule]) -> String {
             Rule::endpoint => "a particle name",
             Rule::array_len => "`[`",
             Rule::surface_kw => "`shelf`, `walls` or `lid`",
-            Rule::space_word => "`1d` or `3d`",
             Rule::keyword => "a keyword",
             Rule::if_kw => "`if`",
             Rule::else_kw => "`else`",
@@ -269,7 +269,7 @@ fn describe_expected(positives: &[Rule]) -> String {
 /// grouped into the author's terms: "`,`, `)` or an operator".
 fn describe_expected_tokens(tokens: &[String]) -> String {
     const OPERATORS: [&str; 11] = ["+", "-", "*", "/", "^", "<", "<=", ">", ">=", "==", "!="];
-    const VALUE_STARTS: [&str; 5] = ["(", "\"", "{", "-", "if"];
+    const VALUE_STARTS: [&str; 7] = ["(", "\"", "{", "-", "if", "1d", "3d"];
     let is_range = |t: &str| {
         let c: Vec<char> = t.chars().collect();
         c.len() == 4 && c[1] == '.' && c[2] == '.'
