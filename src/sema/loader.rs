@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 pub const STDLIB: &[(&str, &str)] = &[
     ("cargo/sand_bag.stow", include_str!("../../stdlib/cargo/sand_bag.stow")),
     ("cargo/particle_column.stow", include_str!("../../stdlib/cargo/particle_column.stow")),
+    ("cargo/sand_bag_3d.stow", include_str!("../../stdlib/cargo/sand_bag_3d.stow")),
     ("materials/steel_uml.stow", include_str!("../../stdlib/materials/steel_uml.stow")),
     ("materials/aluminium_uml.stow", include_str!("../../stdlib/materials/aluminium_uml.stow")),
 ];

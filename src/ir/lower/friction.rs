@@ -92,13 +92,20 @@ pub(super) fn lower(
         pool.add(a, b, span)
     };
     let loading = pool.binary(Func2::Max, zero, along, span);
-    let beyond = pool.binary(Func2::Lt, z_ba, size, span);
+    // Divided by |z_b|, which exceeds z_ba wherever α > 0: bounded below by z_ba (or, with
+    // z_ba = 0, by 1e-9 z_max, where α is 0 to within 1e-17), so that neither branch of the
+    // run's switch handling ever meets 0/0.
+    let floor = {
+        let tiny = pool.constant(1e-9, span);
+        let least = pool.mul(tiny, z_max, span);
+        pool.binary(Func2::Max, z_ba, least, span)
+    };
+    let divisor = pool.binary(Func2::Max, size, floor, span);
     let rate = [0, 1].map(|k| {
         let flow = pool.mul(alpha, loading, span);
         let scaled = pool.mul(flow, z[k], span);
-        let per = pool.mul(size, z_max, span);
+        let per = pool.mul(divisor, z_max, span);
         let plastic = pool.div(scaled, per, span);
-        let plastic = pool.select(beyond, plastic, zero, span);
         pool.sub(v[k], plastic, span)
     });
     // F_t = −μ F_n sat((z_b + τ (1 − α) ż_b) / z_max).
