@@ -26,6 +26,8 @@
 //! - `modal_data`: bad modal data files (`fixtures/data/modal/err`) and their located errors;
 //!   the Nastran converter (`tools/nastran/pch_to_modal.py`) on a hand-written punch, read
 //!   back as a modal data file against the closed form of its two-mass chain.
+//! - `mount_angles`: a mount oriented by `roll` and `pitch` runs as the mount oriented by
+//!   the normal they turn hull z to, on both backends, the angles settable parameters.
 //! - `motion`: the hull-motion readers, their errors, the BorealTC logs, the synthetic course.
 //! - `solve`: the integrator on hand-written systems, against closed forms.
 //! - `fe_box`: the stowage box's finite-element model (plate floor, rigid shell, bolted
@@ -62,6 +64,7 @@ mod loads;
 mod modal;
 mod modal_data;
 mod motion;
+mod mount_angles;
 mod plot;
 mod report;
 mod robustness;

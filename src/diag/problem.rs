@@ -77,6 +77,8 @@ pub enum Problem {
     NotAllowedHere { what: String, place: &'static str },
     /// A second `simulate` block.
     SecondSimulate,
+    /// A mount given both a `normal` and an angle (`roll` or `pitch`) that orients it.
+    NormalAndAngles { angles: Vec<String> },
 
     // ---- types, units, constants: E03xx ----
     /// A value of the wrong physical dimension.
@@ -206,6 +208,7 @@ impl Problem {
             WrongKind { .. } => "E0217",
             NotAllowedHere { .. } => "E0218",
             SecondSimulate => "E0219",
+            NormalAndAngles { .. } => "E0221",
             UnitShadowsValue { .. } => "W0220",
             DimensionMismatch { .. } => "E0301",
             IncompatibleOperands { .. } => "E0302",
@@ -303,6 +306,11 @@ impl Problem {
             WrongKind { name, expected, found } => format!("`{name}` is {found}, not {expected}"),
             NotAllowedHere { what, place } => format!("{what} is not allowed in {place}"),
             SecondSimulate => "a scenario has only one `simulate` block".into(),
+            NormalAndAngles { angles } => format!(
+                "this mount is oriented twice: by `normal` and by the angle{} {}",
+                plural(angles.len()),
+                list_choices(angles)
+            ),
             DimensionMismatch { context, expected, found } => {
                 format!("{context} must be {expected}, but this is {found}")
             }
@@ -426,6 +434,7 @@ impl Problem {
             WrongKind { found, .. } => format!("this is {found}"),
             NotAllowedHere { .. } => "not allowed here".into(),
             SecondSimulate => "second `simulate`".into(),
+            NormalAndAngles { .. } => "an angle as well as a `normal`".into(),
             DimensionMismatch { found, .. } => format!("this is {found}"),
             IncompatibleOperands { op, .. } if needs_same_dimension(op) => "incompatible units".into(),
             IncompatibleOperands { .. } => "cannot be combined".into(),
@@ -565,6 +574,11 @@ impl Problem {
                 "masses, stiffnesses and start values may use parameters, not outputs such as forces".into(),
             ),
             EndWithoutTable => Some("give a time, e.g. `until = 1.5 s`".into()),
+            NormalAndAngles { .. } => Some(
+                "give either the normal as a vector, `normal = (x, y, z)`, or hull z turned by angles, \
+                 `roll = 15 deg` (about hull x) and `pitch = ...` (then about hull y)"
+                    .into(),
+            ),
             MissingStartValue { .. } => {
                 Some("give every particle a height, or use `drop(h)` or `settled`".into())
             }

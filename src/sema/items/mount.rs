@@ -2,10 +2,11 @@
 //! and the structure under the cargo: a rigid shelf, a flexible one, or the box's modes from
 //! a modal data file (docs/physics.md §7).
 
-use crate::diag::{Problem, Span};
+use crate::diag::{Diagnostic, Problem, Span};
 use crate::expr::{ExprId, Func1, Func2};
 use crate::sema::Checker;
 use crate::sema::eval::Scope;
+use crate::sema::model::Props;
 use crate::sema::scenario::*;
 use crate::sema::value::Value;
 use crate::syntax::ast;
@@ -20,7 +21,12 @@ impl Checker<'_> {
         body: &ast::Block,
         span: Span,
     ) -> Mount {
-        let mut props = self.props(scope, body, "mount", &["at", "normal", "forward", "shelf", "structure"]);
+        let mut props = self.props(
+            scope,
+            body,
+            "mount",
+            &["at", "normal", "roll", "pitch", "forward", "shelf", "structure"],
+        );
         let zero = self.pool.constant(0.0, body.span);
         let one = self.pool.constant(1.0, body.span);
         let at = match props.take("at") {
@@ -32,13 +38,7 @@ impl Checker<'_> {
                 [zero; 3]
             }
         };
-        let normal = match props.take("normal") {
-            Some((v, s)) => match self.param_vector3(v, s, "the normal of a mount", Dim::NONE) {
-                Some(n) => self.normalised(n, &name.name, s),
-                None => [zero, zero, one],
-            },
-            None => [zero, zero, one],
-        };
+        let normal = self.mount_normal(&mut props, &name.name);
         let forward_given = props.take("forward");
         let forward_span = forward_given.as_ref().map(|(_, s)| *s);
         let forward = match forward_given {
@@ -83,6 +83,60 @@ impl Checker<'_> {
             );
         }
         Mount { name: name.name.clone(), vehicle, at, normal, shelf, span }
+    }
+
+    /// The shelf normal: `normal = (x, y, z)` normalised, or hull z turned by the angles
+    /// `roll` (about hull x) and then `pitch` (about hull y), both right-handed (docs/physics.md
+    /// §1): `(sin pitch cos roll, −sin roll, cos pitch cos roll)`. Hull z when neither is
+    /// given; both together are refused (E0221), and the normal is then the one given.
+    fn mount_normal(&mut self, props: &mut Props, mount: &str) -> [ExprId; 3] {
+        let normal = props.take("normal");
+        let roll = props.take("roll");
+        let pitch = props.take("pitch");
+        let zero = self.pool.constant(0.0, props.span);
+        let one = self.pool.constant(1.0, props.span);
+        // One mistake, one message: at the first angle given, naming every angle given.
+        let angles: Vec<(&str, Span)> = [("roll", &roll), ("pitch", &pitch)]
+            .into_iter()
+            .filter_map(|(angle, given)| given.as_ref().map(|(_, s)| (angle, *s)))
+            .collect();
+        if let (Some((_, normal_span)), Some(&(_, first))) = (&normal, angles.first()) {
+            let angles = angles.iter().map(|(a, _)| (*a).to_string()).collect();
+            let diagnostic = Diagnostic::new(Problem::NormalAndAngles { angles }, first)
+                .with_related(*normal_span, "the normal is given here");
+            self.diags.push(diagnostic);
+        }
+        if let Some((v, s)) = normal {
+            return match self.param_vector3(v, s, "the normal of a mount", Dim::NONE) {
+                Some(n) => self.normalised(n, mount, s),
+                None => [zero, zero, one],
+            };
+        }
+        let mut angle = |given: Option<(Value, Span)>, context: &str| match given {
+            Some((v, s)) => Some((self.expect_param_expr(v, s, context, Dim::NONE), s)),
+            None => None,
+        };
+        let roll = angle(roll, "the roll of a mount");
+        let pitch = angle(pitch, "the pitch of a mount");
+        if roll.is_none() && pitch.is_none() {
+            return [zero, zero, one];
+        }
+        // An angle in error (reported) stands as 0, so that the other one is still checked.
+        let roll_span = roll.map_or(props.span, |(_, s)| s);
+        let pitch_span = pitch.map_or(props.span, |(_, s)| s);
+        let roll = roll.and_then(|(e, _)| e).unwrap_or(zero);
+        let pitch = pitch.and_then(|(e, _)| e).unwrap_or(zero);
+        let pool = &mut self.pool;
+        let (sin_roll, cos_roll) =
+            (pool.unary(Func1::Sin, roll, roll_span), pool.unary(Func1::Cos, roll, roll_span));
+        let sin_pitch = pool.unary(Func1::Sin, pitch, pitch_span);
+        let cos_pitch = pool.unary(Func1::Cos, pitch, pitch_span);
+        let span = roll_span.to(pitch_span);
+        [
+            pool.mul(sin_pitch, cos_roll, span),
+            pool.neg(sin_roll, roll_span),
+            pool.mul(cos_pitch, cos_roll, span),
+        ]
     }
 
     /// The mount frame's `e1` (docs/physics.md §7): `forward` less its part along the unit
