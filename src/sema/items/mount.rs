@@ -112,9 +112,8 @@ impl Checker<'_> {
                 None => [zero, zero, one],
             };
         }
-        let mut angle = |given: Option<(Value, Span)>, context: &str| match given {
-            Some((v, s)) => Some((self.expect_param_expr(v, s, context, Dim::NONE), s)),
-            None => None,
+        let mut angle = |given: Option<(Value, Span)>, context: &str| {
+            given.map(|(v, s)| (self.expect_param_expr(v, s, context, Dim::NONE), s))
         };
         let roll = angle(roll, "the roll of a mount");
         let pitch = angle(pitch, "the pitch of a mount");
