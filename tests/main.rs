@@ -6,6 +6,8 @@
 //!   more than one file on disk (import depth, `--set`, a run's stricter data-file check).
 //! - `codes`: every diagnostic code is documented and exercised, or listed as not reachable.
 //! - `docs`: `docs/language.md` agrees with the implementation (units, examples, messages).
+//! - `contact_arrays`: a loop of contacts (`contact floor[i]: ...`) runs as the same contacts
+//!   written out by hand, to the bit on both backends; its elements are outputs and events.
 //! - `drop_test`: the compiled `models/drop_test.stow` meets the independent reference of
 //!   `solve/reference_sand_bag.py` (events, velocities, impulses, contact force), on both
 //!   backends.
@@ -50,6 +52,7 @@
 mod check;
 mod cli;
 mod codes;
+mod contact_arrays;
 mod conventions;
 mod docs;
 mod drop_test;

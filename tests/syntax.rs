@@ -181,8 +181,9 @@ fn elements(out: &mut String, body: &[Element], depth: usize) {
                 let _ = writeln!(out, "{pad}{kind} {} -- {}", endpoint(a), endpoint(b));
                 block(out, body, depth + 1);
             }
-            ElementKind::Contact { name, particle, body } => {
-                let _ = writeln!(out, "{pad}contact {}: {} on shelf", name.name, endpoint(particle));
+            ElementKind::Contact { name, index, particle, body } => {
+                let index = index.as_ref().map_or(String::new(), |i| format!("[{}]", expr(i)));
+                let _ = writeln!(out, "{pad}contact {}{index}: {} on shelf", name.name, endpoint(particle));
                 block(out, body, depth + 1);
             }
             ElementKind::Output { name, value } => {

@@ -79,6 +79,8 @@ pub enum Problem {
     SecondSimulate,
     /// A mount given both a `normal` and an angle (`roll` or `pitch`) that orients it.
     NormalAndAngles { angles: Vec<String> },
+    /// A contact with a plain name in a `for` loop: it needs an index (`floor[i]`).
+    ContactInLoop { name: String },
 
     // ---- types, units, constants: E03xx ----
     /// A value of the wrong physical dimension.
@@ -209,6 +211,7 @@ impl Problem {
             NotAllowedHere { .. } => "E0218",
             SecondSimulate => "E0219",
             NormalAndAngles { .. } => "E0221",
+            ContactInLoop { .. } => "E0222",
             UnitShadowsValue { .. } => "W0220",
             DimensionMismatch { .. } => "E0301",
             IncompatibleOperands { .. } => "E0302",
@@ -306,6 +309,7 @@ impl Problem {
             WrongKind { name, expected, found } => format!("`{name}` is {found}, not {expected}"),
             NotAllowedHere { what, place } => format!("{what} is not allowed in {place}"),
             SecondSimulate => "a scenario has only one `simulate` block".into(),
+            ContactInLoop { name } => format!("the contact `{name}` in a `for` loop needs an index"),
             NormalAndAngles { angles } => format!(
                 "this mount is oriented twice: by `normal` and by the angle{} {}",
                 plural(angles.len()),
@@ -435,6 +439,7 @@ impl Problem {
             NotAllowedHere { .. } => "not allowed here".into(),
             SecondSimulate => "second `simulate`".into(),
             NormalAndAngles { .. } => "an angle as well as a `normal`".into(),
+            ContactInLoop { .. } => "declared by every iteration".into(),
             DimensionMismatch { found, .. } => format!("this is {found}"),
             IncompatibleOperands { op, .. } if needs_same_dimension(op) => "incompatible units".into(),
             IncompatibleOperands { .. } => "cannot be combined".into(),
@@ -574,6 +579,10 @@ impl Problem {
                 "masses, stiffnesses and start values may use parameters, not outputs such as forces".into(),
             ),
             EndWithoutTable => Some("give a time, e.g. `until = 1.5 s`".into()),
+            ContactInLoop { name } => Some(format!(
+                "name one contact per iteration, `contact {name}[i]: ...`: they are `{name}[0]`, `{name}[1]`, ..., \
+                 and `{name}[2].force` reads one"
+            )),
             NormalAndAngles { .. } => Some(
                 "give either the normal as a vector, `normal = (x, y, z)`, or hull z turned by angles, \
                  `roll = 15 deg` (about hull x) and `pitch = ...` (then about hull y)"

@@ -53,6 +53,18 @@ impl Scope {
         }
     }
 
+    /// Binds a name in the outermost frame (a model's own scope), for what outlives the loop
+    /// that declares it (a contact array). Returns false, keeping the first, as [`Scope::bind`].
+    pub fn bind_outermost(&mut self, name: &str, value: Value) -> bool {
+        match self.frames.first_mut() {
+            Some(frame) if !frame.contains_key(name) => {
+                frame.insert(name.to_string(), value);
+                true
+            }
+            _ => false,
+        }
+    }
+
     /// Looks a name up, innermost first.
     pub fn get(&self, name: &str) -> Option<&Value> {
         self.frames.iter().rev().find_map(|f| f.get(name))
@@ -305,6 +317,7 @@ impl Checker<'_> {
                     unknown(self, name, vec!["force".into(), "gap".into()])
                 }
             },
+            Value::Ref(Ref::ContactArray { array, .. }) => self.contact_array_unindexed(array, *base_span),
             Value::Ref(Ref::Mount(m)) => match field {
                 "gload" => self.signal(Signal::Gload { mount: m }, Dim::NONE, span),
                 "specific_force" => self.signal(Signal::SpecificForce { mount: m }, Dim::ACCELERATION, span),
@@ -441,6 +454,12 @@ impl Checker<'_> {
             return Value::Error;
         };
         match base {
+            Value::Ref(Ref::ContactArray { cargo, array }) => {
+                match self.contact_array_element(cargo, array, i, index_span) {
+                    Some(contact) => Value::Ref(contact),
+                    None => Value::Error,
+                }
+            }
             Value::Ref(Ref::ParticleArray { cargo, start, len }) => {
                 if i < 0 || i as usize >= len {
                     let name = match &base_expr.kind {
@@ -468,7 +487,12 @@ impl Checker<'_> {
                 Value::Error
             }
             other => {
-                self.type_mismatch("an indexed value", "a particle array or a vector", &other, span);
+                self.type_mismatch(
+                    "an indexed value",
+                    "a particle or contact array, or a vector",
+                    &other,
+                    span,
+                );
                 Value::Error
             }
         }

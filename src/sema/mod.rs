@@ -9,6 +9,7 @@
 //! What it deliberately leaves to the IR lowering: equations of motion, start conditions
 //! that need solving (`settled`), and the meaning of signals such as a contact force.
 
+mod contact_names;
 mod eval;
 pub(crate) mod hotspots;
 mod impulses;
@@ -181,6 +182,8 @@ pub(crate) struct Checker<'a> {
     /// Mounts whose `structure` is in error (reported) or could not be read by `check`: their
     /// cargos' `point`s are not checked against it.
     unread_structures: HashSet<usize>,
+    /// The contacts' names and the contact arrays.
+    contact_names: contact_names::ContactNames,
 }
 
 /// One loaded, parsed file.
@@ -218,6 +221,7 @@ impl<'a> Checker<'a> {
             current_scope_names: Vec::new(),
             base_dirs: Vec::new(),
             unread_structures: HashSet::new(),
+            contact_names: contact_names::ContactNames::default(),
         }
     }
 
@@ -556,6 +560,9 @@ impl<'a> Checker<'a> {
         if let Some(i) = cargo.contacts.iter().position(|k| k.name == field) {
             return Some(Value::Ref(Ref::Contact { cargo: c, index: i }));
         }
+        if let Some(array) = self.contact_names.array(c, field) {
+            return Some(Value::Ref(array));
+        }
         let param = format!("{}.{field}", cargo.name);
         let index = self.params.iter().position(|p| p.name == param)?;
         let dim = self.params[index].dim;
@@ -572,7 +579,15 @@ impl<'a> Checker<'a> {
                 names.push(base);
             }
         }
-        names.extend(cargo.contacts.iter().map(|k| k.name.clone()));
+        // A contact array by its name, once, as a particle array.
+        let mut arrays = HashSet::new();
+        for k in &cargo.contacts {
+            match k.name.split_once('[') {
+                Some((base, _)) if arrays.insert(base) => names.push(base.to_string()),
+                Some(_) => {}
+                None => names.push(k.name.clone()),
+            }
+        }
         names
     }
 

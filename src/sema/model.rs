@@ -6,6 +6,7 @@
 //! elaborated in order: a name must be declared before it is used.
 
 use super::Checker;
+use super::contact_names::ContactName;
 use super::eval::{Scope, describe, dims_agree, found_text};
 use super::registry::{self, Property, PropertyKind};
 use super::scenario::{Cargo, Constraint, Contact, ContactLaw, Link, Output, Particle, Rule, Start};
@@ -532,8 +533,9 @@ impl Checker<'_> {
                         self.cargos[c].dampers.push(link);
                     }
                 }
-                ElementKind::Contact { name, particle, body } => {
-                    self.contact(c, scope, name, particle, body, element.span);
+                ElementKind::Contact { name, index, particle, body } => {
+                    let declared = self.contact_name(c, scope, name, index.as_ref(), in_loop);
+                    self.contact(c, scope, name, declared, particle, body, element.span);
                 }
                 ElementKind::Output { name, value } => {
                     if in_loop {
@@ -762,11 +764,13 @@ impl Checker<'_> {
         Some(index)
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn contact(
         &mut self,
         c: usize,
         scope: &mut Scope,
         name: &ast::Ident,
+        declared: Option<ContactName>,
         particle: &ast::Endpoint,
         body: &ast::Block,
         span: Span,
@@ -792,15 +796,18 @@ impl Checker<'_> {
                 })
             }
         };
-        let element = format!("contact `{}` of {}", name.name, self.owner(c));
+        let full_name = declared.as_ref().map_or(&name.name, |d| &d.full);
+        let element = format!("contact `{full_name}` of {}", self.owner(c));
         self.constrain_numbers(&values, &element, body.span);
-        if self.cargos[c].contacts.iter().any(|k| k.name == name.name) {
-            self.report(Problem::Duplicate { kind: "contact", name: name.name.clone() }, name.span);
-            return;
-        }
+        // A name in error has been reported.
+        let Some(declared) = declared else { return };
         let Some(particle) = p else {
             // Bound all the same, so its uses do not report it as unknown again.
-            scope.bind(&name.name, Value::Error);
+            if declared.is_plain() {
+                scope.bind(&name.name, Value::Error);
+            } else {
+                scope.bind_outermost(&name.name, Value::Error);
+            }
             return;
         };
         // A property in error has been reported (so the scenario will not be used): a
@@ -809,7 +816,7 @@ impl Checker<'_> {
         let placeholder = self.pool.constant(f64::NAN, body.span);
         let index = self.cargos[c].contacts.len();
         self.cargos[c].contacts.push(Contact {
-            name: name.name.clone(),
+            name: declared.full.clone(),
             particle,
             stiffness: stiffness.unwrap_or(placeholder),
             damping: damping.unwrap_or(placeholder),
@@ -820,11 +827,7 @@ impl Checker<'_> {
             point: None,
             span,
         });
-        if scope.bind(&name.name, Value::Ref(Ref::Contact { cargo: c, index })) {
-            self.current_scope_names.push(name.name.clone());
-        } else {
-            self.report(Problem::Duplicate { kind: "name", name: name.name.clone() }, name.span);
-        }
+        self.bind_contact(c, scope, name, declared, index);
     }
 
     /// Whose element a message names: the cargo (`` `bag` ``), or the model when it is

@@ -140,7 +140,10 @@ impl Names {
                     self.endpoint(b);
                     self.block(body);
                 }
-                ElementKind::Contact { particle, body, .. } => {
+                ElementKind::Contact { index, particle, body, .. } => {
+                    if let Some(index) = index {
+                        self.expr(index);
+                    }
                     self.endpoint(particle);
                     self.block(body);
                 }

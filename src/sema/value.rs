@@ -74,6 +74,9 @@ pub enum Ref {
     ParticleArray { cargo: usize, start: usize, len: usize },
     /// Contact `index` of cargo `cargo`.
     Contact { cargo: usize, index: usize },
+    /// A contact array of cargo `cargo` (`floor` of `contact floor[i]: ...`): `array` is its
+    /// index in the checker's contact names.
+    ContactArray { cargo: usize, array: usize },
     /// A cargo.
     Cargo(usize),
     /// A mount.
@@ -120,6 +123,7 @@ impl Ref {
             Ref::Particle { .. } => "a particle",
             Ref::ParticleArray { .. } => "a particle array",
             Ref::Contact { .. } => "a contact",
+            Ref::ContactArray { .. } => "a contact array",
             Ref::Cargo(_) => "a cargo",
             Ref::Mount(_) => "a mount",
             Ref::Shelf(_) => "a shelf",

@@ -122,8 +122,9 @@ pub enum ElementKind {
     Spring { a: Endpoint, b: Endpoint, body: Block },
     /// `damper a -- b { ... }`
     Damper { a: Endpoint, b: Endpoint, body: Block },
-    /// `contact NAME: particle on shelf { ... }`
-    Contact { name: Ident, particle: Endpoint, body: Block },
+    /// `contact NAME: particle on shelf { ... }`, or `contact NAME[index]: ...` (an element
+    /// of a contact array).
+    Contact { name: Ident, index: Option<Expr>, particle: Endpoint, body: Block },
     /// `output NAME = expr`
     Output { name: Ident, value: Expr },
     /// `let NAME = expr`

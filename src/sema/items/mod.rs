@@ -40,6 +40,7 @@ impl Checker<'_> {
                     self.instantiate_model(c, m, Vec::new(), m.name.span, true);
                     self.check_supported(c);
                     self.cargos.truncate(c);
+                    self.contact_names.forget_cargos_from(c);
                 }
                 ItemKind::Material(m) => {
                     let _ = self.instantiate_material(m, Vec::new(), m.name.span, true, &m.name.name);

@@ -138,9 +138,15 @@ impl Cx<'_, '_> {
             }
             Rule::contact_el => {
                 let name = self.ident(inner.next()?);
-                let particle = self.endpoint(inner.next()?)?;
+                let mut next = inner.next()?;
+                let mut index = None;
+                if next.as_rule() == Rule::expr {
+                    index = Some(self.expr(next));
+                    next = inner.next()?;
+                }
+                let particle = self.endpoint(next)?;
                 let body = inner.find(|p| p.as_rule() == Rule::block).map_or(empty_block, |p| self.block(p));
-                ElementKind::Contact { name, particle, body }
+                ElementKind::Contact { name, index, particle, body }
             }
             Rule::output_el => {
                 let name = self.ident(inner.next()?);
