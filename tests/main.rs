@@ -6,6 +6,8 @@
 //!   more than one file on disk (import depth, `--set`, a run's stricter data-file check).
 //! - `codes`: every diagnostic code is documented and exercised, or listed as not reachable.
 //! - `docs`: `docs/language.md` agrees with the implementation (units, examples, messages).
+//! - `contact_arrays`: a loop of contacts (`contact floor[i]: ...`) runs as the same contacts
+//!   written out by hand, to the bit on both backends; its elements are outputs and events.
 //! - `drop_test`: the compiled `models/drop_test.stow` meets the independent reference of
 //!   `solve/reference_sand_bag.py` (events, velocities, impulses, contact force), on both
 //!   backends.
@@ -26,6 +28,8 @@
 //! - `modal_data`: bad modal data files (`fixtures/data/modal/err`) and their located errors;
 //!   the Nastran converter (`tools/nastran/pch_to_modal.py`) on a hand-written punch, read
 //!   back as a modal data file against the closed form of its two-mass chain.
+//! - `mount_angles`: a mount oriented by `roll` and `pitch` runs as the mount oriented by
+//!   the normal they turn hull z to, on both backends, the angles settable parameters.
 //! - `motion`: the hull-motion readers, their errors, the BorealTC logs, the synthetic course.
 //! - `solve`: the integrator on hand-written systems, against closed forms.
 //! - `fe_box`: the stowage box's finite-element model (plate floor, rigid shell, bolted
@@ -48,6 +52,7 @@
 mod check;
 mod cli;
 mod codes;
+mod contact_arrays;
 mod conventions;
 mod docs;
 mod drop_test;
@@ -62,6 +67,7 @@ mod loads;
 mod modal;
 mod modal_data;
 mod motion;
+mod mount_angles;
 mod plot;
 mod report;
 mod robustness;

@@ -181,8 +181,10 @@ fn elements(out: &mut String, body: &[Element], depth: usize) {
                 let _ = writeln!(out, "{pad}{kind} {} -- {}", endpoint(a), endpoint(b));
                 block(out, body, depth + 1);
             }
-            ElementKind::Contact { name, particle, surface, body } => {
-                let _ = writeln!(out, "{pad}contact {}: {} on {}", name.name, endpoint(particle), surface.name);
+            ElementKind::Contact { name, index, particle, surface, body } => {
+                let index = index.as_ref().map_or(String::new(), |i| format!("[{}]", expr(i)));
+                let particle = endpoint(particle);
+                let _ = writeln!(out, "{pad}contact {}{index}: {particle} on {}", name.name, surface.name);
                 block(out, body, depth + 1);
             }
             ElementKind::Output { name, value } => {

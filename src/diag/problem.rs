@@ -77,6 +77,10 @@ pub enum Problem {
     NotAllowedHere { what: String, place: &'static str },
     /// A second `simulate` block.
     SecondSimulate,
+    /// A mount given both a `normal` and an angle (`roll` or `pitch`) that orients it.
+    NormalAndAngles { angles: Vec<String> },
+    /// A contact with a plain name in a `for` loop: it needs an index (`floor[i]`).
+    ContactInLoop { name: String },
 
     // ---- types, units, constants: E03xx ----
     /// A value of the wrong physical dimension.
@@ -213,6 +217,8 @@ impl Problem {
             WrongKind { .. } => "E0217",
             NotAllowedHere { .. } => "E0218",
             SecondSimulate => "E0219",
+            NormalAndAngles { .. } => "E0221",
+            ContactInLoop { .. } => "E0222",
             UnitShadowsValue { .. } => "W0220",
             DimensionMismatch { .. } => "E0301",
             IncompatibleOperands { .. } => "E0302",
@@ -313,6 +319,12 @@ impl Problem {
             WrongKind { name, expected, found } => format!("`{name}` is {found}, not {expected}"),
             NotAllowedHere { what, place } => format!("{what} is not allowed in {place}"),
             SecondSimulate => "a scenario has only one `simulate` block".into(),
+            ContactInLoop { name } => format!("the contact `{name}` in a `for` loop needs an index"),
+            NormalAndAngles { angles } => format!(
+                "this mount is oriented twice: by `normal` and by the angle{} {}",
+                plural(angles.len()),
+                list_choices(angles)
+            ),
             DimensionMismatch { context, expected, found } => {
                 format!("{context} must be {expected}, but this is {found}")
             }
@@ -445,6 +457,8 @@ impl Problem {
             WrongKind { found, .. } => format!("this is {found}"),
             NotAllowedHere { .. } => "not allowed here".into(),
             SecondSimulate => "second `simulate`".into(),
+            NormalAndAngles { .. } => "an angle as well as a `normal`".into(),
+            ContactInLoop { .. } => "declared by every iteration".into(),
             DimensionMismatch { found, .. } => format!("this is {found}"),
             IncompatibleOperands { op, .. } if needs_same_dimension(op) => "incompatible units".into(),
             IncompatibleOperands { .. } => "cannot be combined".into(),
@@ -600,6 +614,15 @@ impl Problem {
                 "masses, stiffnesses and start values may use parameters, not outputs such as forces".into(),
             ),
             EndWithoutTable => Some("give a time, e.g. `until = 1.5 s`".into()),
+            ContactInLoop { name } => Some(format!(
+                "name one contact per iteration, `contact {name}[i]: ...`: they are `{name}[0]`, `{name}[1]`, ..., \
+                 and `{name}[2].force` reads one"
+            )),
+            NormalAndAngles { .. } => Some(
+                "give either the normal as a vector, `normal = (x, y, z)`, or hull z turned by angles, \
+                 `roll = 15 deg` (about hull x) and `pitch = ...` (then about hull y)"
+                    .into(),
+            ),
             MissingStartValue { .. } => {
                 Some("give every particle a height, or use `drop(h)` or `settled`".into())
             }

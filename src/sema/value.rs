@@ -76,6 +76,9 @@ pub enum Ref {
     Contact { cargo: usize, index: usize },
     /// One plane (`x_lo`, ...) of a contact on walls.
     ContactPlane { cargo: usize, index: usize, plane: usize },
+    /// A contact array of cargo `cargo` (`floor` of `contact floor[i]: ...`): `array` is its
+    /// index in the checker's contact names.
+    ContactArray { cargo: usize, array: usize },
     /// A cargo.
     Cargo(usize),
     /// A mount.
@@ -123,6 +126,7 @@ impl Ref {
             Ref::ParticleArray { .. } => "a particle array",
             Ref::Contact { .. } => "a contact",
             Ref::ContactPlane { .. } => "a wall of a contact",
+            Ref::ContactArray { .. } => "a contact array",
             Ref::Cargo(_) => "a cargo",
             Ref::Mount(_) => "a mount",
             Ref::Shelf(_) => "a shelf",

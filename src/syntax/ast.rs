@@ -129,9 +129,11 @@ pub enum ElementKind {
     Spring { a: Endpoint, b: Endpoint, body: Block },
     /// `damper a -- b { ... }`
     Damper { a: Endpoint, b: Endpoint, body: Block },
-    /// `contact NAME: particle on shelf|walls|lid { ... }` (`surface` not shown when `shelf`)
+    /// `contact NAME: particle on shelf|walls|lid { ... }` (`surface` not shown when `shelf`),
+    /// or `contact NAME[index]: ...` (an element of a contact array).
     Contact {
         name: Ident,
+        index: Option<Expr>,
         particle: Endpoint,
         #[serde(skip_serializing_if = "Ident::is_shelf")]
         surface: Ident,
