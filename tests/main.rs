@@ -23,6 +23,10 @@
 //! - `modal`: issue 17's modal structure against independent references: lumped structures
 //!   in physical coordinates solved exactly (matrix exponential, events by bisection), their
 //!   exact modes as a modal file; the reference checked against closed forms.
+//! - `cargo3d`: issue 18's 3-D cargo (MODEL.md §8) against an independent reference (RK4 at
+//!   1 µs, plane crossings bisected), the reference checked against closed forms (an incline's
+//!   sliding and sticking, a yawing box, rebounds, energy); then the compiled crate on a slope,
+//!   the yawing box and a 3-D sand bag with walls, friction and a lid, on both backends.
 //! - `modal_data`: bad modal data files (`fixtures/data/modal/err`) and their located errors;
 //!   the Nastran converter (`tools/nastran/pch_to_modal.py`) on a hand-written punch, read
 //!   back as a modal data file against the closed form of its two-mass chain.
@@ -45,6 +49,7 @@
 //!   run right or refused, through the binary (constraints, overflow, ignored options,
 //!   bounds, files, messages, warnings).
 
+mod cargo3d;
 mod check;
 mod cli;
 mod codes;
