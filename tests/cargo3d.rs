@@ -6,16 +6,16 @@
 //! the rotating frame), free fall to the first touchdown, rebounds that end at the rest speed,
 //! energy conserved without damping and friction and lost with them. Then `stow`'s compiled
 //! 3-D cargo against the reference through the pipeline on both backends
-//! (`cargo3d/compare.rs`): the crate sliding into a wall, the crate held by friction, the
-//! frictionless particle in the yawing box, and a 3-D sand bag under a driven hull with walls,
-//! friction and a lid.
+//! (`cargo3d/against_stow.rs`, with the scenario texts and measures in `cargo3d/compare.rs`):
+//! the crate sliding into a wall, the crate held by friction, the frictionless particle in the
+//! yawing box, and a 3-D sand bag under a driven hull with walls, friction and a lid.
 
+mod against_stow;
 mod compare;
 mod reference;
 
-use compare::{Agreement, Measure};
 use reference::{
-    Cargo, Contact, Friction, Kind, Link, Motion, Mount, Output, Plane, Reference, Start, State,
+    Cargo, Contact, Friction, Kind, Law, Link, Motion, Mount, Output, Plane, Reference, Start, State,
 };
 
 /// The gravity of every case here, m/s².
@@ -50,7 +50,7 @@ fn resting(cargo: &Cargo, normal: f64, bristle: [f64; 2]) -> Start {
 }
 
 fn reference(cargo: Cargo, motion: Motion, start: Start, outputs: Vec<Output>, until: f64) -> Reference {
-    Reference { cargo, motion, start, outputs, until, step: 1e-6, sample_times: Vec::new() }
+    Reference { cargo, motion, start, outputs, until, step: 1e-6, sample_times: Vec::new(), rotating: true }
 }
 
 /// Sample times every `dt` over `[0, until]`.
@@ -285,21 +285,34 @@ fn bristle_energy(run: &Reference, state: &State) -> f64 {
 
 #[test]
 fn energy_is_conserved_without_damping_and_friction_through_walls_lid_and_floor() {
-    let run = pair_in_a_box(0.0, None);
-    let solution = run.solve();
-    let touched: std::collections::BTreeSet<&str> = solution
-        .events
-        .iter()
-        .map(|e| run.cargo.contacts[e.contact].name.split('.').nth(1).unwrap_or(""))
-        .collect();
-    assert!(solution.events.len() > 20 && touched.len() == 3, "{touched:?}: {:?}", solution.events.len());
-    let start = run.energy(&run.initial());
-    let scale = 5.0 * GRAVITY * 0.01;
-    for (t, state) in &solution.samples {
-        let now = run.energy(state);
-        assert!((now - start).abs() < 1e-10 * scale, "at {t} s: {now} J against {start} J");
+    // Undamped, the three force laws are one: −k g in contact. Each must conserve the energy,
+    // and all three must run the same.
+    let mut ends = Vec::new();
+    for law in [Law::CompressionOnly, Law::Clipped, Law::Linear] {
+        let mut run = pair_in_a_box(0.0, None);
+        run.cargo.contacts.iter_mut().for_each(|c| c.law = law);
+        let solution = run.solve();
+        let touched: std::collections::BTreeSet<&str> = solution
+            .events
+            .iter()
+            .map(|e| run.cargo.contacts[e.contact].name.split('.').nth(1).unwrap_or(""))
+            .collect();
+        assert!(solution.events.len() > 20 && touched.len() == 3, "{touched:?}: {:?}", solution.events.len());
+        let start = run.energy(&run.initial());
+        let scale = 5.0 * GRAVITY * 0.01;
+        let mut drift: f64 = 0.0;
+        for (t, state) in &solution.samples {
+            drift = drift.max((run.energy(state) - start).abs() / scale);
+            assert!(drift < 1e-10, "{law:?} at {t} s: {} J against {start} J", run.energy(state));
+        }
+        eprintln!(
+            "conservative pair, {law:?}: {} events, {} steps, drift {drift:e}",
+            solution.events.len(),
+            solution.steps
+        );
+        ends.push(solution.end.y);
     }
-    eprintln!("conservative pair: {} events, {} steps", solution.events.len(), solution.steps);
+    assert!(ends.iter().all(|y| y == &ends[0]), "the laws differ undamped");
 }
 
 #[test]
@@ -341,203 +354,4 @@ fn a_block_sliding_on_a_level_floor_stops_after_its_coulomb_distance() {
     let end = &solution.end.y;
     assert!((end[0] - (reached - 1e-3)).abs() < 1e-5, "{end:?}");
     assert!(end[3].abs() < 1e-6 && end[6].abs() < 1e-6, "at rest, the bristle relaxed: {end:?}");
-}
-
-// The comparisons with `stow`: each scenario is written as text (`compare.rs`), run through
-// the pipeline on both backends at rtol 1e-10, atol 1e-12, and the same case run by the
-// reference, sampled on the run's 1 kHz grid.
-
-/// The crate of the scenarios: floor with friction `mu` and bristle damping `tau`, the four
-/// walls (x ±0.3 m, y ±0.2 m) and the lid at 0.25 m.
-fn crate_in_box(mu: f64, tau: f64) -> Cargo {
-    let mut cargo = crate_on_floor(Some(Friction { tau, ..Friction::coulomb(mu, 1e-3) }));
-    cargo.contacts.extend(Contact::walls("sides", 0, (-0.3, 0.3), (-0.2, 0.2), 5e6, 800.0));
-    cargo.contacts.push(Contact::new("top", 0, Plane::Lid(0.25), 5e6, 0.0));
-    cargo
-}
-
-/// The outputs every crate scenario has, by stow's name, with what the reference computes.
-fn crate_outputs(run: &Reference) -> Vec<(&'static str, Output, Measure)> {
-    let sides: Vec<usize> =
-        ["x_lo", "x_hi", "y_lo", "y_hi"].iter().map(|s| run.contact(&format!("sides.{s}"))).collect();
-    vec![
-        ("x", Output::Position(0, 0), Measure::Samples),
-        ("y", Output::Position(0, 1), Measure::Samples),
-        ("z", Output::Position(0, 2), Measure::Samples),
-        ("floor", Output::Force(vec![0]), Measure::Peak),
-        ("friction", Output::Friction(0), Measure::Peak),
-        ("wall", Output::Force(sides), Measure::Peak),
-        ("wall_y", Output::Force(vec![run.contact("sides.y_hi")]), Measure::Peak),
-    ]
-}
-
-/// Runs `text` (with `files` beside it) on both backends and holds each to the reference.
-fn compare(
-    what: &str,
-    text: String,
-    files: Vec<(&str, String)>,
-    run: &Reference,
-    outputs: &[(&str, Output, Measure)],
-) {
-    let started = std::time::Instant::now();
-    let solution = run.solve();
-    let kinds: Vec<String> = solution
-        .events
-        .iter()
-        .map(|e| format!("{:.6} {}.{:?}", e.time, run.cargo.contacts[e.contact].name, e.kind))
-        .collect();
-    eprintln!(
-        "{what}: the reference has {} events in {} steps ({:.1} s): {kinds:?}",
-        solution.events.len(),
-        solution.steps,
-        started.elapsed().as_secs_f64()
-    );
-    let folder = tempfile::tempdir().expect("a temporary folder");
-    let mut all = vec![("scenario.stow", text)];
-    all.extend(files);
-    for stow_run in compare::run_both(folder.path(), &all) {
-        let agreement = Agreement::of(&stow_run, "c", run, &solution, outputs);
-        eprintln!("{what}, {:?}: {agreement:?}, {} steps", stow_run.backend, stow_run.record.stats.steps);
-        agreement.assert_close(&format!("{what}, {:?}", stow_run.backend));
-    }
-}
-
-#[test]
-fn stow_slides_the_crate_down_a_side_slope_into_the_wall_as_the_reference() {
-    let (theta, mu, until) = (15f64.to_radians(), 0.2, 1.5);
-    let cargo = crate_in_box(mu, 5e-3);
-    let start = Start::drop(&cargo, (0.0, 0.0), 5e-3);
-    let mut run = reference(cargo, Motion::stationary(GRAVITY, slope(theta)), start, vec![], until);
-    run.sample_times = grid(1e-3, until);
-    let outputs = crate_outputs(&run);
-    run.outputs = outputs.iter().map(|o| o.1.clone()).collect();
-    let text = compare::crate_scenario(theta, mu, 5.0, "drop(5 mm)", until);
-    compare("sliding crate", text, vec![], &run, &outputs);
-}
-
-#[test]
-fn stow_holds_the_crate_on_the_slope_by_friction_from_the_settled_start() {
-    // Settled (MODEL.md §8): on the floor at its static compression, the bristle at the
-    // deflection that holds m g sin θ. Nothing moves, and the friction is m g sin θ.
-    let (theta, mu, until) = (15f64.to_radians(), 0.4, 0.5);
-    let cargo = crate_in_box(mu, 5e-3);
-    let start = resting(&cargo, GRAVITY * theta.cos(), [0.0, 1e-3 * theta.tan() / mu]);
-    let mut run = reference(cargo, Motion::stationary(GRAVITY, slope(theta)), start, vec![], until);
-    run.sample_times = grid(1e-3, until);
-    let mut outputs = crate_outputs(&run);
-    outputs.retain(|o| !matches!(o.0, "wall" | "wall_y"));
-    run.outputs = outputs.iter().map(|o| o.1.clone()).collect();
-    let text = compare::crate_scenario(theta, mu, 5.0, "settled", until);
-    compare("held crate", text.clone(), vec![], &run, &outputs);
-    let folder = tempfile::tempdir().expect("a temporary folder");
-    for stow_run in compare::run_both(folder.path(), &[("scenario.stow", text)]) {
-        let column = stow_run.record.names.iter().position(|n| n == "friction").expect("friction");
-        let summary = stow_run.record.summaries[column].finish();
-        let held = 25.0 * GRAVITY * theta.sin();
-        assert!(
-            relative(summary.max, held) < 1e-9 && relative(summary.min, held) < 1e-9,
-            "{summary:?} against {held} N"
-        );
-    }
-}
-
-#[test]
-fn stow_moves_a_frictionless_puck_in_a_yawing_box_as_the_reference() {
-    // Yawing at 2 rad/s about the mount's normal, the puck placed at rest (relative to the
-    // box) off centre is thrown outwards along a Coriolis-curved path into the walls.
-    let (omega, until, at) = (2.0, 2.0, (0.05, 0.02));
-    let mut floor = Contact::new("floor", 0, Plane::Floor, 1e6, 200.0);
-    floor.friction = None;
-    let mut contacts = vec![floor];
-    contacts.extend(Contact::walls("sides", 0, (-0.15, 0.15), (-0.1, 0.1), 1e6, 100.0));
-    let cargo = Cargo { masses: vec![2.0], contacts, ..Cargo::default() };
-    let mut start = resting(&cargo, GRAVITY, [0.0; 2]);
-    (start.positions[0][0], start.positions[0][1]) = at;
-    let rows = vec![
-        (0.0, [0.0, 0.0, GRAVITY, 0.0, 0.0, omega, 0.0, 0.0, 0.0]),
-        (until, [0.0, 0.0, GRAVITY, 0.0, 0.0, omega, 0.0, 0.0, 0.0]),
-    ];
-    let motion = Motion {
-        mount: Mount::new([0.0; 3], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]),
-        times: rows.iter().map(|r| r.0).collect(),
-        rows: rows.iter().map(|r| r.1).collect(),
-    };
-    let mut run = reference(cargo, motion, start, vec![], until);
-    run.sample_times = grid(1e-3, until);
-    let sides: Vec<usize> = (1..5).collect();
-    let outputs = vec![
-        ("x", Output::Position(0, 0), Measure::Samples),
-        ("y", Output::Position(0, 1), Measure::Samples),
-        ("z", Output::Position(0, 2), Measure::Samples),
-        ("wall", Output::Force(sides), Measure::Peak),
-    ];
-    run.outputs = outputs.iter().map(|o| o.1.clone()).collect();
-    let files = vec![("motion.csv", compare::motion_table(&rows))];
-    compare("yawing puck", compare::puck_scenario(at, until), files, &run, &outputs);
-}
-
-/// The driven hull of the sand bag case: `n` samples over `until`, lateral and vertical
-/// specific force (the vertical one below zero for a while: the bag is thrown up into the
-/// lid), roll, pitch and yaw rates with their accelerations.
-fn driven_hull(n: usize, until: f64) -> Vec<(f64, [f64; 9])> {
-    let tau = std::f64::consts::TAU;
-    let wave = |amplitude: f64, hz: f64, phase: f64, t: f64| {
-        let (s, c) = (tau * hz * t + phase).sin_cos();
-        (amplitude * s, amplitude * tau * hz * c)
-    };
-    (0..n)
-        .map(|k| {
-            let t = until * k as f64 / (n - 1) as f64;
-            let (fx, _) = wave(2.0, 1.1, 1.0, t);
-            let (fy, _) = wave(6.0, 1.5, 0.0, t);
-            let (fz, _) = wave(14.0, 2.0, 0.5, t);
-            let (wx, ax) = wave(0.3, 1.0, 0.0, t);
-            let (wy, ay) = wave(0.15, 1.3, 0.7, t);
-            let (wz, az) = wave(0.4, 0.8, 0.3, t);
-            (t, [fx, fy, GRAVITY + fz, wx, wy, wz, ax, ay, az])
-        })
-        .collect()
-}
-
-#[test]
-fn stow_moves_a_3d_sand_bag_in_a_driven_box_as_the_reference() {
-    let (until, mu, lid) = (1.0, 0.3, 0.01);
-    let walls = ((-0.08, 0.08), (-0.06, 0.06));
-    let rows = driven_hull(401, until);
-    let mut floor = Contact::new("floor", 1, Plane::Floor, 531e3, 2000.0);
-    floor.shelf_mass = 1.4;
-    floor.friction = Some(Friction { tau: 2e-3, ..Friction::coulomb(mu, 1e-3) });
-    let mut contacts = vec![floor];
-    contacts.extend(Contact::walls("sides", 1, walls.0, walls.1, 1e6, 500.0));
-    contacts.push(Contact::new("top", 0, Plane::Lid(lid), 1e6, 500.0));
-    let cargo = Cargo {
-        masses: vec![54.6, 36.4],
-        springs: vec![Link { a: 0, b: 1, axial: 75e3, lateral: 75e3 }],
-        dampers: vec![Link { a: 0, b: 1, axial: 350.0, lateral: 350.0 }],
-        contacts,
-    };
-    let start = Start::drop(&cargo, (0.0, 0.0), 5e-3);
-    let mount = Mount::new([-2.0, -1.25, 1.25], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
-    let motion =
-        Motion { mount, times: rows.iter().map(|r| r.0).collect(), rows: rows.iter().map(|r| r.1).collect() };
-    let mut run = reference(cargo, motion, start, vec![], until);
-    run.sample_times = grid(1e-3, until);
-    let sides: Vec<usize> = (1..5).collect();
-    let mut outputs = Vec::new();
-    for (p, particle) in [(1, "lower"), (0, "upper")] {
-        for (axis, name) in ["x", "y", "z"].iter().enumerate() {
-            let name: &'static str = Box::leak(format!("{name}_{particle}").into_boxed_str());
-            outputs.push((name, Output::Position(p, axis), Measure::Samples));
-        }
-    }
-    outputs.extend([
-        ("floor", Output::Force(vec![0]), Measure::Peak),
-        ("friction", Output::Friction(0), Measure::Peak),
-        ("wall", Output::Force(sides), Measure::Peak),
-        ("wall_y", Output::Force(vec![run.contact("sides.y_hi")]), Measure::Peak),
-        ("lid", Output::Force(vec![run.contact("top")]), Measure::Peak),
-    ]);
-    run.outputs = outputs.iter().map(|o| o.1.clone()).collect();
-    let files = vec![("motion.csv", compare::motion_table(&rows))];
-    compare("3-D sand bag", compare::sand_bag_scenario(mu, walls, lid, until), files, &run, &outputs);
 }

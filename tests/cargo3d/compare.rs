@@ -53,7 +53,7 @@ pub fn run_both(folder: &Path, files: &[(&str, String)]) -> Vec<Run> {
 /// What an output of the scenario is compared as.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Measure {
-    /// Every sample, in absolute terms (positions, m).
+    /// Every sample, in absolute terms (positions, m; velocities, m/s).
     Samples,
     /// The largest value, relative to it (a force's peak).
     Peak,
@@ -66,7 +66,7 @@ pub struct Agreement {
     pub event_time: f64,
     /// The particle's normal velocity component before and after an event, in size, m/s.
     pub velocity: f64,
-    /// Samples of the `Samples` outputs.
+    /// Samples of the `Samples` outputs, in their units.
     pub samples: f64,
     /// Peaks of the `Peak` outputs, relative.
     pub peaks: f64,
@@ -135,8 +135,8 @@ impl Agreement {
     }
 
     /// Asserts issue 18's bounds for this suite, far tighter than the acceptance's: event
-    /// times within 1e-8 s, event velocities within 1e-6 m/s, positions within 1e-6 m, force
-    /// peaks within 1e-5 of themselves.
+    /// times within 1e-8 s, event velocities within 1e-6 m/s, positions within 1e-6 m (and
+    /// velocities within 1e-6 m/s), force peaks within 1e-5 of themselves.
     pub fn assert_close(&self, what: &str) {
         assert!(
             self.event_time < 1e-8 && self.velocity < 1e-6 && self.samples < 1e-6 && self.peaks < 1e-5,
@@ -184,6 +184,7 @@ cargo c = crate(mu = {mu}) in box {{
 output x        = c.body.x
 output y        = c.body.y
 output z        = c.body.q
+output vy       = c.body.vy
 output floor    = c.floor.force
 output friction = c.floor.friction
 output wall     = c.sides.force
@@ -265,7 +266,10 @@ output z_upper  = c.upper.q
 output floor    = c.floor.force
 output friction = c.floor.friction
 output wall     = c.sides.force
-output wall_y   = c.sides.y_hi.force
+output wall_x_lo = c.sides.x_lo.force
+output wall_x_hi = c.sides.x_hi.force
+output wall_y_lo = c.sides.y_lo.force
+output wall_y_hi = c.sides.y_hi.force
 output lid      = c.top.force
 {}",
         simulate(until)

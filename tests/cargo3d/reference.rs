@@ -435,6 +435,10 @@ pub struct Reference {
     pub step: f64,
     /// Sample times, increasing, in `[0, until]`.
     pub sample_times: Vec<f64>,
+    /// Whether the frame's rotation acts on the particles (the Euler, centripetal and
+    /// Coriolis terms); off only to show that a case depends on them. The specific force at P
+    /// keeps its transport terms either way.
+    pub rotating: bool,
 }
 
 impl Reference {
@@ -500,7 +504,10 @@ impl Reference {
     /// The right-hand side `ẏ` at `t` in the mode `in_contact`.
     pub fn derivative(&self, t: f64, y: &[f64], in_contact: &[bool], dy: &mut [f64]) {
         let n = self.n();
-        let frame = self.motion.at(t);
+        let mut frame = self.motion.at(t);
+        if !self.rotating {
+            (frame.omega, frame.alpha) = ([0.0; 3], [0.0; 3]);
+        }
         let mut force = vec![[0.0; 3]; n];
         let mut lumped = vec![[0.0; 3]; n];
         let stiffness = |l: &Link, axis: usize| if axis == 2 { l.axial } else { l.lateral };
