@@ -315,20 +315,37 @@ fn energy_is_conserved_without_damping_and_friction_through_walls_lid_and_floor(
     assert!(ends.iter().all(|y| y == &ends[0]), "the laws differ undamped");
 }
 
+/// The crate sliding off at 0.5 m/s along x on a level floor with μ = 0.3 and bristle damping
+/// `tau`, from rest on the floor at its static compression (so `F_n` stays `m g`), for 1.5 s.
+fn level_slide(tau: f64) -> Reference {
+    let cargo = crate_on_floor(Some(Friction { tau, ..Friction::coulomb(0.3, 1e-3) }));
+    let mut start = resting(&cargo, GRAVITY, [0.0; 2]);
+    start.velocities[0][0] = 0.5;
+    let mut run =
+        reference(cargo, Motion::stationary(GRAVITY, slope(0.0)), start, vec![Output::Position(0, 0)], 1.5);
+    run.sample_times = grid(1e-3, 1.5);
+    run
+}
+
 #[test]
 fn energy_only_decreases_with_damping_and_with_friction() {
-    for (damping, friction) in
-        [(300.0, None), (0.0, Some(Friction { tau: 2e-3, ..Friction::coulomb(0.3, 1e-3) }))]
-    {
-        let run = pair_in_a_box(damping, friction);
+    // Damping: the pair in the box with every contact and the pair's damper damped. Friction:
+    // the level slide, whose normal force is constant, so the bristle's `½ (μ F_n / z_max)
+    // |z_b|²` is a potential and the total can only fall (undamped bristle: it rings after the
+    // stop, flowing plastically past z_ba; damped: it settles).
+    let cases = [
+        (pair_in_a_box(300.0, None), 5.0 * GRAVITY * 0.01),
+        (level_slide(0.0), 3.0),
+        (level_slide(0.02), 3.0),
+    ];
+    for (run, scale) in cases {
         let solution = run.solve();
         let energy = |s: &State| run.energy(s) + bristle_energy(&run, s);
-        let scale = 5.0 * GRAVITY * 0.01;
         let mut previous = energy(&run.initial());
         let first = previous;
         for (t, state) in &solution.samples {
             let now = energy(state);
-            assert!(now <= previous + 1e-10 * scale, "at {t} s: {now} J after {previous} J");
+            assert!(now <= previous + 1e-12 * scale, "at {t} s: {now} J after {previous} J");
             previous = now;
         }
         assert!(previous < first - 0.1 * scale, "{previous} J from {first} J");
@@ -341,12 +358,7 @@ fn a_block_sliding_on_a_level_floor_stops_after_its_coulomb_distance() {
     // is at z_max (less before, over its first z_max), so it turns between v0² / (2 μ g) and
     // that plus z_max; the loaded bristle then springs it back (τ = 20 ms: ζ ≈ 0.5, no
     // plastic flow the other way) to rest where the bristle is relaxed, z_max further back.
-    let friction = Friction { tau: 0.02, ..Friction::coulomb(0.3, 1e-3) };
-    let cargo = crate_on_floor(Some(friction));
-    let mut start = resting(&cargo, GRAVITY, [0.0; 2]);
-    start.velocities[0][0] = 0.5;
-    let outputs = vec![Output::Position(0, 0)];
-    let run = reference(cargo, Motion::stationary(GRAVITY, slope(0.0)), start, outputs, 1.5);
+    let run = level_slide(0.02);
     let solution = run.solve();
     let coulomb = 0.25 / (2.0 * 0.3 * GRAVITY);
     let reached = solution.extremes[0].max.1;

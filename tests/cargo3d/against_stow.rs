@@ -7,7 +7,7 @@
 //! reference's own convergence and the sand bag case's dependence on every term are checked
 //! here too, so an agreement cannot come from a term neither side has.
 
-use super::compare::{self, Agreement, Measure};
+use super::compare::{self, Agreement, Compared, HullRows, Measure};
 use super::reference::{Cargo, Contact, Friction, Link, Motion, Mount, Output, Plane, Reference, Start};
 use super::{GRAVITY, crate_on_floor, grid, reference, relative, resting, slope};
 
@@ -21,7 +21,7 @@ fn crate_in_box(mu: f64, tau: f64) -> Cargo {
 }
 
 /// The outputs every crate scenario has, by stow's name, with what the reference computes.
-fn crate_outputs(run: &Reference) -> Vec<(&'static str, Output, Measure)> {
+fn crate_outputs(run: &Reference) -> Compared {
     let sides: Vec<usize> =
         ["x_lo", "x_hi", "y_lo", "y_hi"].iter().map(|s| run.contact(&format!("sides.{s}"))).collect();
     vec![
@@ -36,14 +36,15 @@ fn crate_outputs(run: &Reference) -> Vec<(&'static str, Output, Measure)> {
     ]
 }
 
-/// Runs `text` (with `files` beside it) on both backends and holds each to the reference.
+/// Runs `text` (with `files` beside it) on both backends and holds each to the reference;
+/// returns the runs.
 fn compare(
     what: &str,
     text: String,
     files: Vec<(&str, String)>,
     run: &Reference,
     outputs: &[(&str, Output, Measure)],
-) {
+) -> Vec<compare::Run> {
     let started = std::time::Instant::now();
     let solution = run.solve();
     let kinds: Vec<String> = solution
@@ -63,11 +64,13 @@ fn compare(
     let folder = tempfile::tempdir().expect("a temporary folder");
     let mut all = vec![("scenario.stow", text)];
     all.extend(files);
-    for stow_run in compare::run_both(folder.path(), &all) {
-        let agreement = Agreement::of(&stow_run, "c", run, &solution, outputs);
+    let runs = compare::run_both(folder.path(), &all);
+    for stow_run in &runs {
+        let agreement = Agreement::of(stow_run, "c", run, &solution, outputs);
         eprintln!("{what}, {:?}: {agreement:?}, {} steps", stow_run.backend, stow_run.record.stats.steps);
         agreement.assert_close(&format!("{what}, {:?}", stow_run.backend));
     }
+    runs
 }
 
 #[test]
@@ -96,9 +99,7 @@ fn stow_holds_the_crate_on_the_slope_by_friction_from_the_settled_start() {
     outputs.retain(|o| !matches!(o.0, "wall" | "wall_y"));
     run.outputs = outputs.iter().map(|o| o.1.clone()).collect();
     let text = compare::crate_scenario(theta, mu, 5.0, "settled", until);
-    compare("held crate", text.clone(), vec![], &run, &outputs);
-    let folder = tempfile::tempdir().expect("a temporary folder");
-    for stow_run in compare::run_both(folder.path(), &[("scenario.stow", text)]) {
+    for stow_run in compare("held crate", text, vec![], &run, &outputs) {
         let column = stow_run.record.names.iter().position(|n| n == "friction").expect("friction");
         let summary = stow_run.record.summaries[column].finish();
         let held = 25.0 * GRAVITY * theta.sin();
@@ -145,7 +146,7 @@ fn stow_moves_a_frictionless_puck_in_a_yawing_box_as_the_reference() {
 /// The driven hull of the sand bag case: `n` samples over `until`, lateral and vertical
 /// specific force (the vertical one below zero for a while: the bag is thrown up into the
 /// lid), roll, pitch and yaw rates with their accelerations.
-fn driven_hull(n: usize, until: f64) -> Vec<(f64, [f64; 9])> {
+fn driven_hull(n: usize, until: f64) -> HullRows {
     let tau = std::f64::consts::TAU;
     let wave = |amplitude: f64, hz: f64, phase: f64, t: f64| {
         let (s, c) = (tau * hz * t + phase).sin_cos();
@@ -170,7 +171,7 @@ fn driven_hull(n: usize, until: f64) -> Vec<(f64, [f64; 9])> {
 /// 1.4 kg) with floor friction μ = 0.3 on the lower particle, walls round it (x ±3 cm, y ±6 cm)
 /// and a lid 1 cm up over the upper one, dropped from 5 mm under `driven_hull` for 1 s; with
 /// the table it is driven by, and the outputs compared (stow's names).
-fn sand_bag() -> (Reference, Vec<(f64, [f64; 9])>, Vec<(&'static str, Output, Measure)>) {
+fn sand_bag() -> (Reference, HullRows, Compared) {
     let until = 1.0;
     let rows = driven_hull(401, until);
     let mut floor = Contact::new("floor", 1, Plane::Floor, 531e3, 2000.0);

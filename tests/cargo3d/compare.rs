@@ -59,6 +59,12 @@ pub enum Measure {
     Peak,
 }
 
+/// The outputs a case compares: stow's name, the reference's output, how.
+pub type Compared = Vec<(&'static str, Output, Measure)>;
+
+/// A motion table's rows: `(t, [f, ω, α])` in hull axes.
+pub type HullRows = Vec<(f64, [f64; 9])>;
+
 /// The worst differences of a run from the reference.
 #[derive(Debug, Default, Clone, Copy)]
 pub struct Agreement {

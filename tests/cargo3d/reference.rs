@@ -259,7 +259,7 @@ impl Mount {
         Mount { at, axes: [e1, cross(e3, e1), e3] }
     }
 
-    fn to_frame(&self, v: Vec3) -> Vec3 {
+    fn in_frame(&self, v: Vec3) -> Vec3 {
         [dot(self.axes[0], v), dot(self.axes[1], v), dot(self.axes[2], v)]
     }
 }
@@ -318,9 +318,9 @@ impl Motion {
         let r = self.mount.at;
         let at_point = sum(sum(f, cross(alpha, r)), cross(omega, cross(omega, r)));
         Frame {
-            f: self.mount.to_frame(at_point),
-            omega: self.mount.to_frame(omega),
-            alpha: self.mount.to_frame(alpha),
+            f: self.mount.in_frame(at_point),
+            omega: self.mount.in_frame(omega),
+            alpha: self.mount.in_frame(alpha),
         }
     }
 }
@@ -651,11 +651,11 @@ impl Reference {
             // Crossings already made at this instant (the one located, a corner, a start
             // across a plane). A contact reset here is not looked at again at this instant:
             // a rebound leaves its gap still closed by a rounding, and opening.
-            for c in 0..self.cargo.contacts.len() {
-                if !fresh[c] && self.crossed(&state.y, &state.in_contact, c) {
+            for (c, done) in fresh.iter_mut().enumerate() {
+                if !*done && self.crossed(&state.y, &state.in_contact, c) {
                     self.reset(t, &mut state, c, &mut events);
                     self.add_extremes(&mut extremes, t, &state);
-                    fresh[c] = true;
+                    *done = true;
                 }
             }
             fresh.fill(false);
