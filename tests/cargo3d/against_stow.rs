@@ -28,7 +28,7 @@ fn crate_outputs(run: &Reference) -> Compared {
         ("x", Output::Position(0, 0), Measure::Samples),
         ("y", Output::Position(0, 1), Measure::Samples),
         ("z", Output::Position(0, 2), Measure::Samples),
-        ("vy", Output::Velocity(0, 1), Measure::Samples),
+        ("vy", Output::Velocity(0, 1), Measure::Velocity),
         ("floor", Output::Force(vec![0]), Measure::Peak),
         ("friction", Output::Friction(0), Measure::Peak),
         ("wall", Output::Force(sides), Measure::Peak),
@@ -75,6 +75,10 @@ fn compare(
 
 #[test]
 fn stow_slides_the_crate_down_a_side_slope_into_the_wall_as_the_reference() {
+    // Measured against the lead's first cut (main 9f95236): 57 events exact (16 floor bounces,
+    // then repeated strikes of y_hi), times within 8.7e-9 s, positions 3.5e-9 m, peaks 2.6e-8.
+    // The time is stow's: its wall strikes come 7e-9 s late, its y 3.5e-9 m behind after
+    // 0.7 s of sliding, where the reference moves by 3e-11 s when its step is halved.
     let (theta, mu, until) = (15f64.to_radians(), 0.2, 1.5);
     let cargo = crate_in_box(mu, 5e-3);
     let start = Start::drop(&cargo, (0.0, 0.0), 5e-3);
@@ -89,7 +93,8 @@ fn stow_slides_the_crate_down_a_side_slope_into_the_wall_as_the_reference() {
 #[test]
 fn stow_holds_the_crate_on_the_slope_by_friction_from_the_settled_start() {
     // Settled (MODEL.md §8): on the floor at its static compression, the bristle at the
-    // deflection that holds m g sin θ. Nothing moves, and the friction is m g sin θ.
+    // deflection that holds m g sin θ. Nothing moves, and the friction is m g sin θ (measured
+    // on main 9f95236: positions within 1e-20 m, the friction within 1.2e-16, in 7 steps).
     let (theta, mu, until) = (15f64.to_radians(), 0.4, 0.5);
     let cargo = crate_in_box(mu, 5e-3);
     let start = resting(&cargo, GRAVITY * theta.cos(), [0.0, 1e-3 * theta.tan() / mu]);
@@ -113,7 +118,8 @@ fn stow_holds_the_crate_on_the_slope_by_friction_from_the_settled_start() {
 #[test]
 fn stow_moves_a_frictionless_puck_in_a_yawing_box_as_the_reference() {
     // Yawing at 2 rad/s about the mount's normal, the puck placed at rest (relative to the
-    // box) off centre is thrown outwards along a Coriolis-curved path into the walls.
+    // box) off centre is thrown outwards along a Coriolis-curved path into the walls (measured
+    // on main 9f95236: 4 events exact, times within 2.5e-11 s, positions 5e-11 m, peak 1.7e-8).
     let (omega, until, at) = (2.0, 2.0, (0.05, 0.02));
     let mut contacts = vec![Contact::new("floor", 0, Plane::Floor, 1e6, 200.0)];
     contacts.extend(Contact::walls("sides", 0, (-0.15, 0.15), (-0.1, 0.1), 1e6, 100.0));
@@ -266,6 +272,8 @@ fn the_sand_bag_case_needs_every_term_and_the_reference_has_converged_on_it() {
 
 #[test]
 fn stow_moves_a_3d_sand_bag_in_a_driven_box_as_the_reference() {
+    // Measured on main 9f95236: 38 events exact, times within 3.2e-9 s, positions 6.6e-10 m,
+    // peaks 3.4e-9, in 3921 steps; the same on both backends.
     let (run, rows, outputs) = sand_bag();
     let files = vec![("motion.csv", compare::motion_table(&rows))];
     let text = compare::sand_bag_scenario(0.3, SAND_BAG_WALLS, SAND_BAG_LID, run.until);
