@@ -49,12 +49,18 @@ fn prepare(file: &Path) -> Prepared {
         let module = file.strip_prefix("stdlib").expect("in stdlib").with_extension("");
         let module = module.to_string_lossy().replace('/', ".");
         let model = file.file_stem().expect("a name").to_string_lossy().into_owned();
+        let text = std::fs::read_to_string(crate_root().join(file)).expect("a shipped file");
+        // A 3-D model (one with contacts on walls or a lid) in a box with walls and a lid.
+        let space = if text.contains(" on walls") || text.contains(" on lid") {
+            "; space = 3d; walls = { x = -0.2 m .. 0.2 m, y = -0.15 m .. 0.15 m }; lid = 0.3 m"
+        } else {
+            ""
+        };
         let mut scenario = format!(
             "use {module}\nvehicle ground {{ motion = stationary }}\nmount box on ground {{ at = (0, 0, 0) m }}\n\
-             cargo it = {model}() in box {{ start = settled }}\nsimulate {{ until = 1 s }}\n"
+             cargo it = {model}() in box {{ start = settled{space} }}\nsimulate {{ until = 1 s }}\n"
         );
         // The model's own outputs, recorded.
-        let text = std::fs::read_to_string(crate_root().join(file)).expect("a shipped file");
         for line in text.lines() {
             if let Some(name) = line.trim_start().strip_prefix("output ").and_then(|r| r.split('=').next()) {
                 let name = name.trim();

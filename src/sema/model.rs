@@ -51,6 +51,11 @@ impl Props {
         self.entries.push((name.to_string(), value, span, span));
     }
 
+    /// Whether the block writes `name` (and it is not taken yet).
+    pub fn has(&self, name: &str) -> bool {
+        self.entries.iter().any(|(n, ..)| n == name)
+    }
+
     /// Takes a property: its value, the span of its value and the span of its name.
     pub fn take(&mut self, name: &str) -> Option<(Value, Span)> {
         let i = self.entries.iter().position(|(n, ..)| n == name)?;

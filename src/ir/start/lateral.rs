@@ -20,7 +20,7 @@ pub(super) fn start(
     y: &mut [f64],
 ) -> Result<(), StartError> {
     let non_finite = || StartError::NonFinite { mount: block.mount.clone() };
-    let at = b.at.map(|e| eval(e));
+    let at = b.at.map(&mut *eval);
     for &(_, axes) in &b.particles {
         for (axis, states) in axes.iter().enumerate() {
             y[states.q as usize] = at[axis];
@@ -28,7 +28,7 @@ pub(super) fn start(
         }
     }
     if b.settled {
-        let force = b.lateral_force.map(|e| eval(e));
+        let force = b.lateral_force.map(&mut *eval);
         if !force.iter().chain(&at).all(|v| v.is_finite()) {
             return Err(non_finite());
         }
@@ -116,7 +116,8 @@ fn hold(
     }
     let deflection = force.map(|f| -total * f * z_max / (mu * normal));
     let size = deflection[0].hypot(deflection[1]);
-    if !(size <= z_max) {
+    // A NaN (no normal force to hold with) cannot hold either.
+    if size.is_nan() || size > z_max {
         let s = eval(block.specific_force);
         let degrees = |tangent: f64| tangent.atan().to_degrees();
         return Err(StartError::Slides {

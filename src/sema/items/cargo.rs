@@ -76,6 +76,7 @@ impl Checker<'_> {
         let mut props = self.props(scope, body, "cargo", &known);
         // Its space is known before the model is instantiated, so that the model's 3-D
         // elements are checked against it.
+        let given = [props.has("walls"), props.has("lid")];
         self.cargos[c].space = self.space(c, &mut props);
         // The model's own names are offered while it is instantiated; then the scenario's again.
         let scenario_names = std::mem::take(&mut self.current_scope_names);
@@ -83,7 +84,7 @@ impl Checker<'_> {
         self.current_scope_names = scenario_names;
         let start = self.start(c, props, body.span);
         self.cargos[c].start = start;
-        self.check_box(c, body.span);
+        self.check_box(c, given, body.span);
         self.check_supported(c);
         self.bind_top(scope, name, Value::Ref(Ref::Cargo(c)));
     }
@@ -115,12 +116,11 @@ impl Checker<'_> {
         let zero = self.pool.constant(0.0, props.span);
         let at = match at {
             None => [zero; 2],
-            Some((Value::Vector { e, dim }, s)) if e.len() == 2 => {
-                [e[0], e[1]].map(|x| {
-                    let v = Value::Num { e: x, dim, unit: None };
-                    self.expect_param_expr(v, s, "the position of a cargo in its box", Dim::LENGTH).unwrap_or(zero)
-                })
-            }
+            Some((Value::Vector { e, dim }, s)) if e.len() == 2 => [e[0], e[1]].map(|x| {
+                let v = Value::Num { e: x, dim, unit: None };
+                self.expect_param_expr(v, s, "the position of a cargo in its box", Dim::LENGTH)
+                    .unwrap_or(zero)
+            }),
             Some((Value::Error, _)) => [zero; 2],
             Some((other, s)) => {
                 self.type_mismatch("the position of a cargo in its box", "a position `(x, y) m`", &other, s);
@@ -203,17 +203,23 @@ impl Checker<'_> {
 
     /// A 3-D cargo's contacts on walls or a lid need its `walls` or `lid`; a settled one
     /// with floor friction holds its lateral load at one particle (docs/physics.md §8).
-    fn check_box(&mut self, c: usize, span: Span) {
+    /// (`given`: whether the block writes `walls` and `lid`, so that one in error is not also
+    /// reported missing.)
+    fn check_box(&mut self, c: usize, given: [bool; 2], span: Span) {
         let cargo = &self.cargos[c];
         let Space::ThreeD(interior) = &cargo.space else { return };
         let mut problems = Vec::new();
         for k in &cargo.contacts {
             let property = match k.surface {
-                Surface::Walls if interior.walls.is_none() => "walls",
-                Surface::Lid if interior.lid.is_none() => "lid",
+                Surface::Walls if interior.walls.is_none() && !given[0] => "walls",
+                Surface::Lid if interior.lid.is_none() && !given[1] => "lid",
                 _ => continue,
             };
-            problems.push(Problem::MissingBoxPlane { cargo: cargo.name.clone(), contact: k.name.clone(), property });
+            problems.push(Problem::MissingBoxPlane {
+                cargo: cargo.name.clone(),
+                contact: k.name.clone(),
+                property,
+            });
         }
         let drop_under_lid = match (&cargo.start, interior.lid) {
             (Start::Drop(h), Some(lid)) => Some((*h, lid)),
@@ -229,7 +235,8 @@ impl Checker<'_> {
             held.sort_unstable();
             held.dedup();
             if held.len() > 1 {
-                problems.push(Problem::SettledFrictionParticles { cargo: cargo.name.clone(), count: held.len() });
+                problems
+                    .push(Problem::SettledFrictionParticles { cargo: cargo.name.clone(), count: held.len() });
             }
         }
         for problem in problems {
