@@ -30,6 +30,7 @@ mod render;
 mod report;
 mod run;
 mod sweep;
+mod top_view;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

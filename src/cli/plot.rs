@@ -2,7 +2,8 @@
 //! the output file's extension, written atomically.
 //!
 //! This file turns runs, materials, CSV columns and fatigue results into the figure values
-//! of `crate::plot` (which draws them without IO), and writes the bytes. The report reuses
+//! of `crate::plot` (which draws them without IO), and writes the bytes; `top_view.rs`
+//! builds the top view of 3-D cargo that `plot run` draws beside the time histories. The report reuses
 //! the builders here, so a figure in a report is the figure `stow plot` writes.
 
 use std::path::PathBuf;
@@ -10,11 +11,12 @@ use std::path::PathBuf;
 use super::atomic::{OutputPath, write_file};
 use super::fatigue::{MethodChoice, ResidueChoice, rainflow_options, run_fatigue};
 use super::run::{RunArgs, execute, prepare};
+use super::top_view::{record_paths, top_view};
 use super::{Context, Error};
 use crate::fatigue::{self, Material};
 use crate::ir::System;
 use crate::plot::{
-    DamageBlock, DamageCase, DamageFigure, EventMark, EventMarkKind, Figure, Format, MaterialFigure,
+    Beside, DamageBlock, DamageCase, DamageFigure, EventMark, EventMarkKind, Figure, Format, MaterialFigure,
     RainflowFigure, Series, TimeHistoryFigure, render,
 };
 use crate::run::fatigue::BlockResult;
@@ -23,7 +25,8 @@ use crate::run::{EventKind, RunRecord};
 /// The figures `stow plot` draws.
 #[derive(Debug, clap::Subcommand)]
 pub enum PlotCommand {
-    /// Output time histories of a scenario, overlaid per unit, events marked.
+    /// Output time histories of a scenario, overlaid per unit, events marked; with 3-D cargo,
+    /// beside them the top view of each box: the particles' paths inside the walls.
     ///
     /// Example: stow plot run models/drop_test.stow --to 0.6s -o contact.svg
     Run {
@@ -245,18 +248,25 @@ fn plot_run(
             return Err(to);
         }
     };
-    let prepared = prepare(cx, args)?;
+    let mut prepared = prepare(cx, args)?;
     let target = target(figure_args, &prepared.inputs)?;
+    let (names, hidden) = chosen_outputs(&prepared.inner.lowered.system, outputs)?;
+    // After the outputs are chosen, so that `--outputs` names what it always named.
+    let paths = record_paths(&mut prepared.inner.lowered.system);
     let system = &prepared.inner.lowered.system;
-    let (names, hidden) = chosen_outputs(system, outputs)?;
     let params = system.default_params();
-    let record = execute(cx, &prepared, args, &params, hidden, true)?;
+    let record = execute(cx, &prepared, args, &params, hidden || !paths.is_empty(), true)?;
     let window = match (from, to) {
         (None, None) => None,
         (f, t) => Some((f.unwrap_or(0.0), t.unwrap_or(record.t_end))),
     };
     let title = figure_args.title.clone().unwrap_or_else(|| format!("{}: {}", system.name, names.join(", ")));
-    write_figure(cx, &time_history(&record, &names, title, window), &target)
+    let history = time_history(&record, &names, title, window);
+    match top_view(system, &record, &paths, &params, window) {
+        // A scenario with 3-D cargo: the histories and the top view side by side.
+        Some(top) => write_figure(cx, &Beside { left: history, right: top }, &target),
+        None => write_figure(cx, &history, &target),
+    }
 }
 
 /// The material figure of a material written as in a fatigue block (its diagnostics are

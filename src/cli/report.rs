@@ -3,7 +3,8 @@
 //!
 //! This file gathers the values: the scenario as lowered (mounts, cargos, parameters), the
 //! g-load at each mount from the loaded motions, the run's outputs and events, the fatigue
-//! results, the figures (rendered by the same builders as `stow plot`). `crate::report`
+//! results, the figures (rendered by the same builders as `stow plot`; with 3-D cargo, the
+//! top view of its box, for which the run records the particles' paths as hidden outputs). `crate::report`
 //! turns them into HTML.
 
 use std::path::Path;
@@ -12,9 +13,11 @@ use super::atomic::{OutputPath, write_file};
 use super::fatigue::evaluate_fatigue;
 use super::plot::{damage_figure, time_history};
 use super::run::{BackendChoice, RunArgs, execute, prepare};
+use super::top_view::{record_paths, top_view};
 use super::{Context, Error};
 use crate::diag::number as fmt_num;
 use crate::ir::System;
+use crate::ir::paths::CargoPaths;
 use crate::ir::system::{CargoStart, MountStructure};
 use crate::motion::{Motion, mount};
 use crate::plot::{MaterialFigure, render_svg};
@@ -32,8 +35,9 @@ pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> Result<(), Error> 
     if !output.to_string_lossy().to_ascii_lowercase().ends_with(".html") {
         return Err(Error::ReportExtension(output.to_path_buf()));
     }
-    let prepared = prepare(cx, args)?;
+    let mut prepared = prepare(cx, args)?;
     let target = OutputPath::check(output, &prepared.inputs).map_err(Error::Usage)?;
+    let paths = record_paths(&mut prepared.inner.lowered.system);
     let lowered = &prepared.inner.lowered;
     let system = &lowered.system;
     let params = system.default_params();
@@ -60,7 +64,7 @@ pub fn report(cx: &Context, args: &RunArgs, output: &Path) -> Result<(), Error> 
     page.first_touchdown = record.first_touchdown();
     page.solver = solver_rows(args, system, &record, prepared.inner.compile_s);
     page.fatigue = fatigue_rows(&results);
-    add_figures(&mut page, lowered, &record, &results, &params).map_err(Error::Data)?;
+    add_figures(&mut page, lowered, (&record, &paths), &results, &params).map_err(Error::Data)?;
     let html = render_html(&page);
     write_file(&target, html.as_bytes()).map_err(Error::write_failed)?;
     if !cx.quiet {
@@ -285,7 +289,7 @@ fn svg_figure<F: crate::plot::Figure>(id: &str, caption: String, figure: &F) -> 
 fn add_figures(
     page: &mut Report,
     lowered: &crate::ir::Lowered,
-    record: &RunRecord,
+    (record, paths): (&RunRecord, &[CargoPaths]),
     results: &[BlockResult],
     params: &[f64],
 ) -> Result<(), String> {
@@ -318,6 +322,14 @@ fn add_figures(
             );
             page.load_figures.push(svg_figure("figure-outputs-peak", caption, &figure)?);
         }
+    }
+    if let Some(figure) = top_view(system, record, paths, params, None) {
+        let names: Vec<&str> = figure.cargos.iter().map(|c| c.caption.as_str()).collect();
+        let caption = format!(
+            "The top view ({}): the particles' paths across the floor, the mount frame's e1 (forward) to the right and e2 up on one scale, inside the walls; starts marked, wall strikes crossed.",
+            names.join("; ")
+        );
+        page.load_figures.push(svg_figure("figure-top-view", caption, &figure)?);
     }
     for (b, (block, outputs)) in lowered.fatigue.iter().zip(&lowered.fatigue_outputs).enumerate() {
         let critical =

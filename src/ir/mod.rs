@@ -8,6 +8,7 @@ pub mod derivative;
 pub mod display;
 pub mod interp;
 pub mod lower;
+pub mod paths;
 pub mod start;
 pub mod switches;
 pub mod system;

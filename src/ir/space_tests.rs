@@ -126,7 +126,8 @@ fn the_3d_equations_have_the_euler_centripetal_and_coriolis_terms_in_the_mount_f
     let vel = |s: &[f64; 6]| [s[3], s[5], s[1]];
     // Element forces on top (on low, the opposite): K = diag(k_t, k_t, k), likewise dampers.
     let (k, kt, c, ct) = (30e3, 12e3, 50.0, 20.0);
-    let (dp, dv) = ([0, 1, 2].map(|i| pos(&low)[i] - pos(&top)[i]), [0, 1, 2].map(|i| vel(&low)[i] - vel(&top)[i]));
+    let (dp, dv) =
+        ([0, 1, 2].map(|i| pos(&low)[i] - pos(&top)[i]), [0, 1, 2].map(|i| vel(&low)[i] - vel(&top)[i]));
     let link = [kt * dp[0] + ct * dv[0], kt * dp[1] + ct * dv[1], k * dp[2] + c * dv[2]];
     // The floor: compression_only on z with its rate; friction from the bristle (elastic).
     let fc = -1e6 * low[0] + f64::max(0.0, -300.0 * low[1]);
@@ -214,9 +215,8 @@ fn the_bristle_is_elastic_below_breakaway_and_flows_plastically_towards_the_pres
             0.5 + 0.5 * (std::f64::consts::PI * (size - (z_max + z_ba) / 2.0) / (z_max - z_ba)).sin()
         };
         let along = v[0] * zb[0] + v[1] * zb[1];
-        let want = [0, 1].map(|i| {
-            if size > 0.0 { v[i] - alpha * along.max(0.0) * zb[i] / (size * z_max) } else { v[i] }
-        });
+        let want = [0, 1]
+            .map(|i| if size > 0.0 { v[i] - alpha * along.max(0.0) * zb[i] / (size * z_max) } else { v[i] });
         for i in 0..2 {
             assert!(close(dy[6 + i], want[i], 1e-13), "{zb:?} {v:?}: ż {i} {} vs {}", dy[6 + i], want[i]);
         }
@@ -297,7 +297,10 @@ fn settled_pair(mu: f64) -> crate::ir::System {
     compile(
         &PAIR
             .replace("START", "settled")
-            .replace("normal  = (0.1, -0.2, 1)", &format!("normal = (0, {:?}, {:?})", theta.sin(), theta.cos()))
+            .replace(
+                "normal  = (0.1, -0.2, 1)",
+                &format!("normal = (0, {:?}, {:?})", theta.sin(), theta.cos()),
+            )
             .replace("forward = (1, 0.3, 0)", "forward = (1, 0, 0)")
             .replace("at      = (0.4, -0.3, 0.8) m", "at = (0, 0, 0) m")
             .replace("mu = 0.3", &format!("mu = {mu}")),
@@ -368,7 +371,9 @@ model bag() {
 vehicle hull { motion = stationary }
 mount box on hull { at = (-2, -1.25, 1.25) m; normal = (0.1, 0, 1) }
 "#;
-    let one = compile(&format!("{model}cargo b = bag() in box {{ start = drop(5 cm) }}\nsimulate {{ until = 1 s }}"));
+    let one = compile(&format!(
+        "{model}cargo b = bag() in box {{ start = drop(5 cm) }}\nsimulate {{ until = 1 s }}"
+    ));
     let three = compile(&format!(
         "{model}cargo b = bag() in box {{ space = 3d; start = drop(5 cm) }}\nsimulate {{ until = 1 s }}"
     ));

@@ -10,6 +10,10 @@
 //! - `rainflow.rs`: range histogram and range–mean matrix of counted cycles
 //!   ([`RainflowFigure`]).
 //! - `damage.rs`: damage and life per fatigue case and location ([`DamageFigure`]; figure 23).
+//! - `top_view.rs`: 3-D cargos' boxes from above, the particles' paths inside the walls, their
+//!   starts and wall strikes marked, on one scale across and up ([`TopViewFigure`]).
+//! - `beside.rs`: two figures side by side in one image ([`Beside`]: time histories and the
+//!   top view).
 //!
 //! Shared pieces: `canvas.rs` renders a figure to SVG text or PNG bytes ([`render`]),
 //! `style.rs` holds the series styles (colour, line width, dash and marker, so series stay
@@ -28,6 +32,7 @@
 //!   sizes are [`PlotError`]s.
 
 mod axis;
+mod beside;
 mod canvas;
 mod damage;
 mod decimate;
@@ -38,7 +43,9 @@ mod material;
 mod rainflow;
 mod style;
 mod time_history;
+mod top_view;
 
+pub use beside::Beside;
 pub use canvas::{DEFAULT_SIZE, Figure, Format, MAX_SIDE, MIN_SIDE, render, render_svg};
 pub use damage::{DamageBlock, DamageCase, DamageFigure};
 pub use decimate::min_max_decimate;
@@ -47,3 +54,4 @@ pub use material::MaterialFigure;
 pub use rainflow::RainflowFigure;
 pub use style::{Dash, Marker, SeriesStyle, series_style};
 pub use time_history::{EventMark, EventMarkKind, Series, TimeHistoryFigure};
+pub use top_view::{CargoView, ParticlePath, TopViewFigure, WALL, equal_scale, thin_path, view_extent};

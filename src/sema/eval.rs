@@ -357,7 +357,8 @@ impl Checker<'_> {
                         self.signal(Signal::PlaneFriction { cargo, contact, plane }, Dim::FORCE, span)
                     }
                     _ => {
-                        let name = format!("{}.{}", self.cargos[cargo].contacts[index].name, WALL_PLANES[plane]);
+                        let name =
+                            format!("{}.{}", self.cargos[cargo].contacts[index].name, WALL_PLANES[plane]);
                         let mut choices = vec!["force".to_string(), "gap".to_string()];
                         if friction {
                             choices.push("friction".into());

@@ -202,12 +202,18 @@ pub fn lower(scenario: Scenario) -> Lowered {
                     Surface::Rigid | Surface::Bound { .. } => {}
                 }
                 if let (Some(fr), Some(b)) = (&k.friction, bodies) {
-                    let tangents = plane.tangents.map(|a| friction::Tangent { body: b[a], axis: space::AXES[a] });
+                    let tangents =
+                        plane.tangents.map(|a| friction::Tangent { body: b[a], axis: space::AXES[a] });
                     let bristle = friction::lower(&mut cx, &name, &sig, k.law, fr, tangents, k.span);
                     sig.friction = bristle.magnitude;
                     if let (None, Some(sb)) = (plane.bound, start_box.as_mut()) {
                         let contact = cx.starts[block].contacts.len() - 1;
-                        sb.holds.push(StartHold { contact, bristle: bristle.states, mu: fr.mu, presliding: fr.presliding });
+                        sb.holds.push(StartHold {
+                            contact,
+                            bristle: bristle.states,
+                            mu: fr.mu,
+                            presliding: fr.presliding,
+                        });
                     }
                 }
                 if let (Some((at, above)), Some(sb)) = (plane.bound, start_box.as_mut()) {

@@ -93,7 +93,13 @@ pub(super) struct BoxMotion {
 }
 
 /// The mount frame's axes `e1, e2, e3` in hull axes, and the hull motion in them.
-pub(super) fn motion(pool: &mut ExprPool, frame: &MountFrame, e1: [ExprId; 3], e3: [ExprId; 3], span: Span) -> BoxMotion {
+pub(super) fn motion(
+    pool: &mut ExprPool,
+    frame: &MountFrame,
+    e1: [ExprId; 3],
+    e3: [ExprId; 3],
+    span: Span,
+) -> BoxMotion {
     let e2 = cross(pool, e3, e1, span);
     let along = |pool: &mut ExprPool, v: [ExprId; 3]| [dot(pool, e1, v, span), dot(pool, e2, v, span)];
     let [f1, f2] = along(pool, frame.f_p);
@@ -151,7 +157,13 @@ pub(super) fn lateral_link(
 /// `ρ̈ = −[f_B + α_B × ρ + ω_B × (ω_B × ρ) + 2 ω_B × ρ̇] + F / M`, per component, each with
 /// its own mass `M` (a plane's lumped mass rides along its normal only). Along e3 it is
 /// written as the 1-D form `−s + W² z + F / M` less the terms that vanish on the normal.
-pub(super) fn equations(cx: &mut LowerCx, motion: &BoxMotion, bodies: [ParticleStates; 3], span: Span, rhs: &mut [ExprId]) {
+pub(super) fn equations(
+    cx: &mut LowerCx,
+    motion: &BoxMotion,
+    bodies: [ParticleStates; 3],
+    span: Span,
+    rhs: &mut [ExprId],
+) {
     let rho = bodies.map(|b| cx.state(b.q, span));
     let rate = bodies.map(|b| cx.state(b.v, span));
     let pool = &mut cx.pool;

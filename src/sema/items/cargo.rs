@@ -115,12 +115,11 @@ impl Checker<'_> {
         let zero = self.pool.constant(0.0, props.span);
         let at = match at {
             None => [zero; 2],
-            Some((Value::Vector { e, dim }, s)) if e.len() == 2 => {
-                [e[0], e[1]].map(|x| {
-                    let v = Value::Num { e: x, dim, unit: None };
-                    self.expect_param_expr(v, s, "the position of a cargo in its box", Dim::LENGTH).unwrap_or(zero)
-                })
-            }
+            Some((Value::Vector { e, dim }, s)) if e.len() == 2 => [e[0], e[1]].map(|x| {
+                let v = Value::Num { e: x, dim, unit: None };
+                self.expect_param_expr(v, s, "the position of a cargo in its box", Dim::LENGTH)
+                    .unwrap_or(zero)
+            }),
             Some((Value::Error, _)) => [zero; 2],
             Some((other, s)) => {
                 self.type_mismatch("the position of a cargo in its box", "a position `(x, y) m`", &other, s);
@@ -213,7 +212,11 @@ impl Checker<'_> {
                 Surface::Lid if interior.lid.is_none() => "lid",
                 _ => continue,
             };
-            problems.push(Problem::MissingBoxPlane { cargo: cargo.name.clone(), contact: k.name.clone(), property });
+            problems.push(Problem::MissingBoxPlane {
+                cargo: cargo.name.clone(),
+                contact: k.name.clone(),
+                property,
+            });
         }
         let drop_under_lid = match (&cargo.start, interior.lid) {
             (Start::Drop(h), Some(lid)) => Some((*h, lid)),
@@ -229,7 +232,8 @@ impl Checker<'_> {
             held.sort_unstable();
             held.dedup();
             if held.len() > 1 {
-                problems.push(Problem::SettledFrictionParticles { cargo: cargo.name.clone(), count: held.len() });
+                problems
+                    .push(Problem::SettledFrictionParticles { cargo: cargo.name.clone(), count: held.len() });
             }
         }
         for problem in problems {

@@ -246,7 +246,13 @@ impl Checker<'_> {
     }
 
     /// A call's arguments as properties (positional ones take the parameters in order).
-    pub(in crate::sema) fn call_props(&mut self, callee: &str, params: &[&str], args: Vec<CallArg>, span: Span) -> Props {
+    pub(in crate::sema) fn call_props(
+        &mut self,
+        callee: &str,
+        params: &[&str],
+        args: Vec<CallArg>,
+        span: Span,
+    ) -> Props {
         let slots = self.match_args(callee, params, args, span);
         let mut props = Props::empty(span);
         for (name, arg) in params.iter().zip(slots) {
