@@ -36,6 +36,8 @@
 //!   samples, damage independent of `sample`, rebounds that end at the rest speed, impulses.
 //! - `plot`: `stow plot` writes every figure kind as SVG and PNG; both are read back.
 //! - `report`: `stow report` writes one self-contained page; headless Chromium renders it.
+//! - `top_view`: the top view of a 3-D cargo beside its time histories (`stow plot run`) and
+//!   in its report: the walls on one scale, the path read back in metres against the run.
 //! - `conventions`: `--json`, `--quiet`, completions and the exit statuses in `--help`.
 //! - `fit`: `stow fit`: the bag recovers its own parameters, and meets the paper's figures
 //!   against the particle column on a flexible shelf.
@@ -72,4 +74,5 @@ mod solve;
 mod support;
 mod sweep;
 mod syntax;
+mod top_view;
 mod trust;

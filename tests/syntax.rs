@@ -182,7 +182,8 @@ fn elements(out: &mut String, body: &[Element], depth: usize) {
                 block(out, body, depth + 1);
             }
             ElementKind::Contact { name, particle, surface, body } => {
-                let _ = writeln!(out, "{pad}contact {}: {} on {}", name.name, endpoint(particle), surface.name);
+                let _ =
+                    writeln!(out, "{pad}contact {}: {} on {}", name.name, endpoint(particle), surface.name);
                 block(out, body, depth + 1);
             }
             ElementKind::Output { name, value } => {
