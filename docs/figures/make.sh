@@ -23,6 +23,9 @@ stow plot fatigue models/stowage_box.stow -o $out/stowage_box_damage.png
 # Rainflow cycles of the particle load.
 stow run models/stowage_box.stow --out target/docs-run
 stow plot rainflow target/docs-run/timeseries.csv --column "contact [N]" -o $out/stowage_box_rainflow.png
+# A 3-D cargo (issue 18): a crate slides down a 15° side slope into the wall; its time
+# histories beside the top view of its box.
+stow plot run tests/data/top_view/crate_on_slope.stow -o $out/crate_on_slope_top_view.png
 # The seed's three approaches, the box as its modes (tutorial §7).
 stow plot run models/stowage_box_modal.stow --outputs quasi_static,particle,modal --from 29s --to 32s \
     --title "stowage_box_modal: the bolt-hole stress by the seed's three approaches" -o $out/stowage_box_modal_stress.png
