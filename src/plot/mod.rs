@@ -54,4 +54,6 @@ pub use material::MaterialFigure;
 pub use rainflow::RainflowFigure;
 pub use style::{Dash, Marker, SeriesStyle, series_style};
 pub use time_history::{EventMark, EventMarkKind, Series, TimeHistoryFigure};
-pub use top_view::{CargoView, ParticlePath, TopViewFigure, WALL, equal_scale, thin_path, view_extent};
+pub use top_view::{
+    CargoView, ParticlePath, Ranges, TopViewFigure, WALL, equal_scale, thin_path, view_extent,
+};

@@ -29,6 +29,9 @@ const START_MARKER: i32 = 17;
 /// Half the arm of a wall-strike cross, px.
 const STRIKE_ARM: i32 = 7;
 
+/// A range along x and one along y, m: `((x_lo, x_hi), (y_lo, y_hi))`.
+pub type Ranges = ((f64, f64), (f64, f64));
+
 /// One particle's path across the floor.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParticlePath {
@@ -84,7 +87,7 @@ impl Figure for TopViewFigure {
 
 /// The rectangle of the walls, or else of the paths, m: `(x_lo, x_hi), (y_lo, y_hi)`, with
 /// the paths' points always inside (a particle presses a little into a wall).
-pub fn view_extent(cargo: &CargoView) -> Result<((f64, f64), (f64, f64)), PlotError> {
+pub fn view_extent(cargo: &CargoView) -> Result<Ranges, PlotError> {
     let points = || cargo.paths.iter().flat_map(|p| p.points.iter().chain(&p.strikes));
     let xs = extent(points().map(|p| p.0));
     let ys = extent(points().map(|p| p.1));
@@ -111,7 +114,7 @@ pub fn equal_scale(
     y: (f64, f64),
     pixels: (u32, u32),
     fraction: f64,
-) -> Result<((f64, f64), (f64, f64)), PlotError> {
+) -> Result<Ranges, PlotError> {
     let span = (x.1 - x.0).max(y.1 - y.0);
     let x = padded(x.0, x.1, 0.0, "the x axis")?;
     let y = padded(y.0, y.1, 0.0, "the y axis")?;
