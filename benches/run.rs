@@ -11,7 +11,10 @@
 //!   that the ratio to `*_jit` is the cost of finding the extrema (target: at most 1.3×);
 //! - `modal/three_cargos_{rigid,modal}_jit`: three sand bags on the course in the paper's box,
 //!   rigid, and as its 20 finite-element modes (`benches/scenarios/`; issue 17's target: the
-//!   modal run within 5× the rigid one).
+//!   modal run within 5× the rigid one);
+//! - `cargo3d/{stowage_box,bag_3d,toolbox_3d}_jit`: the seed's bag in 1-D, the same bag as a
+//!   3-D cargo with friction, walls and lid (`benches/scenarios/bag_3d.stow`), and the 3-D
+//!   toolbox of `models/toolbox_3d.stow`, all on the course (issue 18: their ratio).
 
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -99,6 +102,20 @@ fn benches(c: &mut Criterion) {
         let jit = Jit::compile(&prepared.lowered.system).expect("the JIT compiles");
         let mut workspace = Workspace::new();
         group.bench_function(format!("three_cargos_{kind}_jit"), |b| {
+            b.iter(|| black_box(solve(&prepared, &jit, &mut workspace)))
+        });
+    }
+    group.finish();
+    let mut group = c.benchmark_group("cargo3d");
+    for (name, file) in [
+        ("stowage_box", "models/stowage_box.stow"),
+        ("bag_3d", "benches/scenarios/bag_3d.stow"),
+        ("toolbox_3d", "models/toolbox_3d.stow"),
+    ] {
+        let prepared = prepare(file);
+        let jit = Jit::compile(&prepared.lowered.system).expect("the JIT compiles");
+        let mut workspace = Workspace::new();
+        group.bench_function(format!("{name}_jit"), |b| {
             b.iter(|| black_box(solve(&prepared, &jit, &mut workspace)))
         });
     }

@@ -29,3 +29,5 @@ stow plot run tests/data/top_view/crate_on_slope.stow -o $out/crate_on_slope_top
 # The seed's three approaches, the box as its modes (tutorial §7).
 stow plot run models/stowage_box_modal.stow --outputs quasi_static,particle,modal --from 29s --to 32s \
     --title "stowage_box_modal: the bolt-hole stress by the seed's three approaches" -o $out/stowage_box_modal_stress.png
+stow plot run models/toolbox_3d.stow --outputs floor,low_wall,lid --from 27s --to 32s \
+    --title "toolbox_3d: the floor, low wall and lid loads" -o $out/toolbox_3d_top_view.png
