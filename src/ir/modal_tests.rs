@@ -88,8 +88,15 @@ simulate { until = 1 s }
 
 /// Compiles `scenario` beside its modal data file `modes.csv`, with no diagnostic.
 fn compile_with_modes(scenario: &str, modes: &str) -> crate::ir::System {
-    let mut loader =
-        MemoryLoader::new().with(Path::new("scenario.stow"), scenario).with(Path::new("modes.csv"), modes);
+    compile_files(&[("scenario.stow", scenario), ("modes.csv", modes)])
+}
+
+/// Compiles `scenario.stow`, the first of `files` (name, text), with no diagnostic.
+pub(super) fn compile_files(files: &[(&str, &str)]) -> crate::ir::System {
+    let mut loader = MemoryLoader::new();
+    for (name, text) in files {
+        loader = loader.with(Path::new(name), *text);
+    }
     let mut sources = SourceMap::new();
     let (lowered, diags) =
         crate::pipeline::compile(Path::new("scenario.stow"), &mut loader, &mut sources, Purpose::Run, &[]);

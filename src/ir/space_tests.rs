@@ -7,23 +7,14 @@
 use super::backend::Backend;
 use super::interp::Interpreter;
 use super::start::{StartError, initial_state};
-use crate::diag::SourceMap;
-use crate::sema::{MemoryLoader, Purpose};
 use crate::solve::Mode;
-use std::path::Path;
 
 fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * a.abs().max(b.abs()).max(1e-300)
 }
 
 fn compile(scenario: &str) -> crate::ir::System {
-    let mut loader = MemoryLoader::new().with(Path::new("scenario.stow"), scenario);
-    let mut sources = SourceMap::new();
-    let (lowered, diags) =
-        crate::pipeline::compile(Path::new("scenario.stow"), &mut loader, &mut sources, Purpose::Run, &[]);
-    let diags = diags.into_vec();
-    assert!(diags.is_empty(), "{}", crate::diag::render(&sources, &diags, crate::diag::Style::Plain));
-    lowered.expect("compiles").system
+    super::modal_tests::compile_files(&[("scenario.stow", scenario)])
 }
 
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {

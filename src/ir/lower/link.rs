@@ -22,17 +22,30 @@ pub(super) fn lower(
     (a, b): (ParticleStates, ParticleStates),
     (block, offset): (usize, usize),
 ) {
+    couple(cx, kind, l.coefficient, (a, b), l.span);
+    if kind == LinkKind::Spring {
+        cx.starts[block].springs.push((offset + l.a, offset + l.b, l.coefficient));
+    }
+}
+
+/// `coefficient` times the relative position (a spring) or velocity (a damper) of `b` to
+/// `a`, on `a`, and its opposite on `b`: one component of a link (along the normal, or across
+/// it in a 3-D cargo).
+pub(super) fn couple(
+    cx: &mut LowerCx,
+    kind: LinkKind,
+    coefficient: crate::expr::ExprId,
+    (a, b): (ParticleStates, ParticleStates),
+    span: crate::diag::Span,
+) {
     let (ia, ib) = match kind {
         LinkKind::Spring => (a.q, b.q),
         LinkKind::Damper => (a.v, b.v),
     };
-    let (xa, xb) = (cx.state(ia, l.span), cx.state(ib, l.span));
-    let relative = cx.pool.sub(xb, xa, l.span);
-    let f = cx.pool.mul(l.coefficient, relative, l.span);
-    cx.add_force(a, f, l.span);
-    let nf = cx.pool.neg(f, l.span);
-    cx.add_force(b, nf, l.span);
-    if kind == LinkKind::Spring {
-        cx.starts[block].springs.push((offset + l.a, offset + l.b, l.coefficient));
-    }
+    let (xa, xb) = (cx.state(ia, span), cx.state(ib, span));
+    let relative = cx.pool.sub(xb, xa, span);
+    let f = cx.pool.mul(coefficient, relative, span);
+    cx.add_force(a, f, span);
+    let nf = cx.pool.neg(f, span);
+    cx.add_force(b, nf, span);
 }

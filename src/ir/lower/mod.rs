@@ -154,7 +154,7 @@ pub fn lower(scenario: Scenario) -> Lowered {
             for l in links {
                 link::lower(&mut cx, kind, l, (states[l.a], states[l.b]), (block, offset));
                 if let (Some(a), Some(b)) = (across[l.a], across[l.b]) {
-                    space::lateral_link(&mut cx, l, (a, b), kind == LinkKind::Damper);
+                    space::lateral_link(&mut cx, kind, l, (a, b));
                 }
             }
         }

@@ -7,6 +7,7 @@
 //! terms that vanish at `x = y = 0`, `ẋ = ẏ = 0` added; across it, `x`, `vx`, `y`, `vy`.
 
 use super::cx::LowerCx;
+use super::link::{self, LinkKind};
 use super::mount::{MountFrame, cross, dot};
 use crate::diag::Span;
 use crate::expr::{ExprId, ExprPool};
@@ -135,21 +136,15 @@ pub(super) fn set_lateral_mass(cx: &mut LowerCx, lateral: [ParticleStates; 2], m
 }
 
 /// A spring's or damper's lateral force on its two particles: `k_t (x_b − x_a)` on `a`
-/// along e1 and e2, the opposite on `b` (`rates`: a damper, on the velocities).
+/// along e1 and e2, the opposite on `b`.
 pub(super) fn lateral_link(
     cx: &mut LowerCx,
+    kind: LinkKind,
     l: &Link,
     (a, b): ([ParticleStates; 2], [ParticleStates; 2]),
-    rates: bool,
 ) {
     for (ba, bb) in a.into_iter().zip(b) {
-        let (ia, ib) = if rates { (ba.v, bb.v) } else { (ba.q, bb.q) };
-        let (xa, xb) = (cx.state(ia, l.span), cx.state(ib, l.span));
-        let relative = cx.pool.sub(xb, xa, l.span);
-        let f = cx.pool.mul(l.lateral, relative, l.span);
-        cx.add_force(ba, f, l.span);
-        let nf = cx.pool.neg(f, l.span);
-        cx.add_force(bb, nf, l.span);
+        link::couple(cx, kind, l.lateral, (ba, bb), l.span);
     }
 }
 
