@@ -279,3 +279,50 @@ fn stow_moves_a_3d_sand_bag_in_a_driven_box_as_the_reference() {
     let text = compare::sand_bag_scenario(0.3, SAND_BAG_WALLS, SAND_BAG_LID, run.until);
     compare("3-D sand bag", text, files, &run, &outputs);
 }
+
+/// A corner hit: a frictionless block pushed at 45° into the corner of two walls by a constant
+/// lateral specific force meets both at one instant. Each plane is its own guard: two
+/// touchdowns at the same time, in the guards' order (`x_hi` before `y_hi`), each jumping only
+/// its own normal velocity by the lumped-mass law `v⁺ = (m − e m_s)/(m + m_s) v⁻`; then two
+/// lift-offs together. The time is the free slide's, `√(2 d / a)`.
+#[test]
+fn a_corner_hit_is_two_touchdowns_at_one_instant_each_on_its_own_normal() {
+    let folder = tempfile::tempdir().expect("a temporary folder");
+    let table = compare::motion_table(&[
+        (0.0, [-2.0, -2.0, GRAVITY, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+        (1.0, [-2.0, -2.0, GRAVITY, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+    ]);
+    let scenario = format!(
+        r#"vehicle hull {{ motion = table("corner.csv") }}
+mount box on hull {{ at = (0, 0, 0) m }}
+model block() {{
+    particle body {{ mass = 10 kg }}
+    contact floor: body on shelf {{ stiffness = 2 MN/m; damping = 2000 N*s/m }}
+    contact sides: body on walls {{ stiffness = 5 MN/m; damping = 500 N*s/m; shelf_mass = 3 kg; restitution = 0.5 }}
+}}
+cargo c = block() in box {{ space = 3d; start = settled; walls = {{ x = -0.1 m .. 0.1 m, y = -0.1 m .. 0.1 m }} }}
+output x = c.body.x
+output y = c.body.y
+{}"#,
+        compare::simulate(0.5)
+    );
+    for run in compare::run_both(folder.path(), &[("scenario.stow", scenario), ("corner.csv", table)]) {
+        let events = &run.record.events;
+        let name = |i: usize| run.guards[events[i].guard].as_str();
+        assert!(events.len() >= 4, "{:?}", run.backend);
+        assert_eq!((name(0), name(1)), ("c.sides.x_hi", "c.sides.y_hi"), "{:?}", run.backend);
+        assert_eq!(events[0].time, events[1].time, "one instant");
+        assert!(relative(events[0].time, (2.0f64 * 0.1 / 2.0).sqrt()) < 1e-9, "{}", events[0].time);
+        for e in &events[..2] {
+            assert!(e.kind.is_impact());
+            let want = (10.0 - 0.5 * 3.0) / 13.0 * e.velocity_before;
+            assert!(relative(e.velocity_after, want) < 1e-12, "{} vs {want}", e.velocity_after);
+        }
+        assert_eq!(events[0].velocity_before, events[1].velocity_before, "the same normal speed on both");
+        assert_eq!((name(2), name(3)), ("c.sides.x_hi", "c.sides.y_hi"));
+        assert!(events[2..4].iter().all(|e| !e.kind.is_impact()));
+        // x and y stay equal: neither impact touched the other's velocity.
+        let (x, y) = (&run.record.series[0], &run.record.series[1]);
+        assert_eq!(x, y, "{:?}", run.backend);
+    }
+}
