@@ -351,7 +351,7 @@ impl Checker<'_> {
         match point {
             None if names.len() == 1 => chosen = vec![Some(Some(0)); n_contacts],
             None => {
-                if n_contacts > 0 {
+                if self.cargos[c].contacts.iter().any(|k| k.surface == Surface::Floor) {
                     let cargo = self.cargos[c].name.clone();
                     let problem = Problem::MissingPoint {
                         cargo,
@@ -393,7 +393,7 @@ impl Checker<'_> {
                     .contacts
                     .iter()
                     .zip(&chosen)
-                    .filter(|(_, p)| p.is_none())
+                    .filter(|(k, p)| p.is_none() && k.surface == Surface::Floor)
                     .map(|(k, _)| k.name.clone())
                     .collect();
                 if !missing.is_empty() {
@@ -414,8 +414,9 @@ impl Checker<'_> {
                 return;
             }
         }
+        // Only the floor stands on the structure: a 3-D cargo's walls and lid are rigid.
         for (k, p) in self.cargos[c].contacts.iter_mut().zip(chosen) {
-            k.point = p.flatten();
+            k.point = if k.surface == Surface::Floor { p.flatten() } else { None };
         }
     }
 
