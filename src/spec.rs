@@ -164,6 +164,20 @@ pub enum Until {
     End,
 }
 
+/// `simulate { method = ... }`: the integration method, or `auto` to let the run choose it by
+/// the model's stiffness.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MethodChoice {
+    /// The explicit method unless the model's fastest motion would hold its step well below
+    /// the step the hull motion's samples allow (docs/physics.md §10).
+    #[default]
+    Auto,
+    /// Dormand–Prince 5(4).
+    Explicit,
+    /// Rodas4.
+    Implicit,
+}
+
 /// The integrator settings of `simulate { }`.
 #[derive(Debug, Clone)]
 pub struct Simulate {
@@ -177,6 +191,8 @@ pub struct Simulate {
     pub atol: f64,
     /// Largest step, s (infinite when not set).
     pub max_step: f64,
+    /// Which integration method, or how to choose it.
+    pub method: MethodChoice,
     /// Where it is declared (the file start when there is no block).
     pub span: Span,
 }

@@ -12,7 +12,7 @@ use crate::support::{FolderLoader, crate_root};
 
 /// Prepares a model given as text (in a folder of its own, beside a link to the shipped
 /// data), or panics with its diagnostics.
-fn prepare_text(text: &str) -> Prepared {
+pub fn prepare_text(text: &str) -> Prepared {
     let folder = tempfile::tempdir().expect("a folder");
     std::fs::write(folder.path().join("m.stow"), text).expect("written");
     std::os::unix::fs::symlink(crate_root().join("models/data"), folder.path().join("data")).expect("linked");

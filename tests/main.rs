@@ -15,6 +15,8 @@
 //! - `shipped`: every shipped file in rounded numbers (its system's size, its run's events,
 //!   extremes and damage), the same on both backends; both backends agree to the bit on
 //!   every model's run.
+//! - `implicit`: the implicit method (Rodas4) against the explicit one and closed forms: the
+//!   same events and peaks on a stiff impact and a stiff column, in fewer steps; `auto`.
 //! - `ir`: the `emit --ir` listing of one small fixture.
 //! - `robustness`: generated hostile inputs: huge, deep, random; none may panic or hang.
 //! - `hardening`: no fixture crashes the binary; result files are bit-identical run after run
@@ -69,6 +71,7 @@ mod fe_box;
 mod figures;
 mod fit;
 mod hardening;
+mod implicit;
 mod ir;
 mod loads;
 mod modal;

@@ -234,6 +234,16 @@ fn mount_gloads(system: &System, motions: &[Motion], times: &[f64]) -> Vec<Signa
         .collect()
 }
 
+/// The report's name of an integration method.
+fn integrator_name(method: crate::solve::Method) -> &'static str {
+    match method {
+        crate::solve::Method::Explicit => "Dormand–Prince 5(4), events located on the dense output",
+        crate::solve::Method::Implicit => {
+            "Rodas4 (L-stable Rosenbrock 4(3)), events located on the dense output"
+        }
+    }
+}
+
 fn solver_rows(
     args: &RunArgs,
     system: &crate::ir::System,
@@ -247,7 +257,8 @@ fn solver_rows(
         BackendChoice::Interp => "interpreter",
     };
     vec![
-        ("integrator".into(), "Dormand–Prince 5(4), events located on the dense output".into()),
+        ("integrator".into(), integrator_name(record.method).into()),
+        ("method chosen by".into(), record.method_reason.clone()),
         ("backend".into(), backend.into()),
         ("simulated time".into(), format!("{} s", fmt_num(record.t_end))),
         ("output interval".into(), format!("{} s", fmt_num(s.sample_dt))),
@@ -255,6 +266,7 @@ fn solver_rows(
         ("absolute tolerance".into(), fmt_num(s.atol)),
         ("steps".into(), format!("{} ({} rejected)", st.steps, st.rejected_steps)),
         ("right-hand sides".into(), st.rhs_evaluations.to_string()),
+        ("Jacobians and factorisations".into(), st.jacobians.to_string()),
         ("guard evaluations".into(), st.guard_evaluations.to_string()),
         ("events".into(), st.events.to_string()),
         ("samples".into(), st.samples.to_string()),

@@ -236,9 +236,12 @@ pub fn summary_json(system: &System, record: &RunRecord, compile_s: f64) -> Json
         "outputs": outputs,
         "events": {"count": counts, "first_touchdown": record.first_touchdown(), "impulse": impulses},
         "stats": {
+            "method": record.method.name(),
+            "method_reason": record.method_reason,
             "steps": record.stats.steps,
             "rejected": record.stats.rejected_steps,
             "rhs_evals": record.stats.rhs_evaluations,
+            "jacobians": record.stats.jacobians,
             "events": record.stats.events,
             "samples": record.stats.samples,
             "compile_s": compile_s,
@@ -253,11 +256,12 @@ pub fn summary_text(system: &System, record: &RunRecord, compile_s: f64) -> Stri
     let st = &record.stats;
     let _ = writeln!(
         out,
-        "{}: {} s simulated in {} (compiled in {}); {} steps ({} rejected), {} right-hand sides, {} events",
+        "{}: {} s simulated in {} (compiled in {}), {} method; {} steps ({} rejected), {} right-hand sides, {} events",
         system.name,
         fmt_num(record.t_end),
         human_time(record.solve_s),
         human_time(compile_s),
+        record.method.name(),
         st.steps,
         st.rejected_steps,
         st.rhs_evaluations,

@@ -131,6 +131,10 @@ pub fn listing(system: &System) -> String {
         fmt_num(s.atol),
         fmt_num(s.max_step)
     );
+    if s.method != crate::spec::MethodChoice::Auto {
+        let method = if s.method == crate::spec::MethodChoice::Explicit { "explicit" } else { "implicit" };
+        let _ = writeln!(body, "  method {method}");
+    }
 
     if !p.lets.is_empty() {
         let _ = writeln!(out, "\nshared subexpressions ({}):", p.lets.len());

@@ -33,8 +33,10 @@ use crate::diag::Span;
 use crate::ir::system::{Crossing, Guard, ImpactCause, Struck};
 use crate::ir::{Backend, System, start};
 use crate::motion::Motion;
-use crate::solve::{self, Direction, Grid, HybridSystem, Mode, Options, Problem, SolveError, Workspace};
-use crate::spec::Until;
+use crate::solve::{
+    self, Direction, Grid, HybridSystem, Method, Mode, Options, Problem, SolveError, Workspace,
+};
+use crate::spec::{MethodChoice, Until};
 use recorder::{Recorder, leaf_value};
 
 /// A run's progress is reported every this many output samples (never per step or per
@@ -196,18 +198,21 @@ pub const MAX_START_ACCELERATION: f64 = 1e9;
 /// about this (DOPRI5's stability region reaches about 3.3 along the negative real axis).
 const EXPLICIT_STABILITY: f64 = 3.3;
 
-/// Refuses, before the run, a model whose fastest motion (the spectral radius of its
-/// Jacobian at the start, estimated in the start's mode and with every contact closed) keeps
-/// the explicit integrator's step so small that the run would need more steps than the
-/// limit: an absurd damping or stiffness (`c = 1e300`), or days of simulated time on a
-/// stiff contact. Without this the run would only stop at the step limit, minutes later.
-fn check_stiffness<B: Backend>(
+/// The method of a run and why: `simulate { method }`, or for `auto` the explicit method
+/// unless the model's fastest motion (the spectral radius `ρ` of its Jacobian at the start,
+/// estimated in the start's mode and with every contact closed) holds the explicit step,
+/// about `3.3/ρ`, to less than a [`STIFF_RATIO`]th of the mean interval between the hull
+/// motion's samples, which bounds every step anyway. Refuses, before the run, a model that
+/// the explicit method would need more steps than the limit for: an absurd damping or
+/// stiffness (`c = 1e300`), or days of simulated time on a stiff contact. Without this the
+/// run would only stop at the step limit, minutes later.
+fn choose_method<B: Backend>(
     system: &System,
     driven: &mut Driven<'_, B>,
-    y0: &[f64],
-    mode0: &Mode,
+    (y0, mode0): (&[f64], &Mode),
     t_end: f64,
-) -> Result<(), RunError> {
+    breakpoints: &[f64],
+) -> Result<(Method, String), RunError> {
     // An acceleration no vehicle has (a mount a light-year from a rotating hull's centre, a
     // table in the wrong units) would drive the run into the step limit too.
     let mut rates = vec![0.0; y0.len()];
@@ -238,16 +243,50 @@ fn check_stiffness<B: Backend>(
         .into_iter()
         .map(|mode| solve::stiffness::spectral_radius(driven, 0.0, y0, mode))
         .fold(0.0, f64::max);
+    let stable_step = EXPLICIT_STABILITY / rho;
+    let samples = breakpoints.iter().filter(|&&b| b > 0.0 && b < t_end).count();
+    let sample_step = t_end / (samples + 1) as f64;
+    let fastest = format!(
+        "the fastest motion, about {} rad/s, holds the explicit step below {} s, against {} s between the motion's samples",
+        crate::diag::approx(rho),
+        crate::diag::approx(stable_step),
+        crate::diag::approx(sample_step)
+    );
+    let n_states = y0.len();
+    let dense_fits = n_states <= MAX_IMPLICIT_STATES;
+    let (method, reason) = match system.simulate.method {
+        MethodChoice::Explicit => (Method::Explicit, "`method = explicit`".to_string()),
+        MethodChoice::Implicit if !dense_fits => {
+            return Err(RunError {
+                message: format!(
+                    "the implicit method factorises the model's whole Jacobian, {n_states} × {n_states} here, which is more than it takes ({MAX_IMPLICIT_STATES} states); use `method = explicit` or `auto`"
+                ),
+                span: Some(system.simulate.span),
+                limit: None,
+            });
+        }
+        MethodChoice::Implicit => (Method::Implicit, "`method = implicit`".to_string()),
+        MethodChoice::Auto if rho.is_finite() && stable_step * STIFF_RATIO < sample_step && dense_fits => {
+            (Method::Implicit, format!("auto: stiff, {fastest}"))
+        }
+        MethodChoice::Auto if dense_fits => (Method::Explicit, format!("auto: not stiff, {fastest}")),
+        MethodChoice::Auto => (
+            Method::Explicit,
+            format!(
+                "auto: {fastest}, but {n_states} states are more than the implicit method takes ({MAX_IMPLICIT_STATES})"
+            ),
+        ),
+    };
     let limit = Options::default().max_steps as f64;
     let steps = t_end * rho / EXPLICIT_STABILITY;
     // A right-hand side that is not finite at the start is the integrator's to report: it
     // names the state and the time.
-    if steps > limit && rho.is_finite() {
+    if method == Method::Explicit && steps > limit && rho.is_finite() {
         return Err(RunError {
             message: format!(
-                "the fastest motion of this model (about {} rad/s at the start, from its stiffest or most damped element on its lightest mass) keeps the explicit integrator's step below {} s: {} s would take about {} steps, more than the limit of {}; check the stiffnesses, dampings and masses, or shorten the run",
+                "the fastest motion of this model (about {} rad/s at the start, from its stiffest or most damped element on its lightest mass) keeps the explicit integrator's step below {} s: {} s would take about {} steps, more than the limit of {}; check the stiffnesses, dampings and masses, shorten the run, or integrate with `simulate {{ method = implicit }}`",
                 crate::diag::approx(rho),
-                crate::diag::approx(EXPLICIT_STABILITY / rho),
+                crate::diag::approx(stable_step),
                 crate::diag::number(t_end),
                 crate::diag::approx(steps),
                 crate::diag::number(limit),
@@ -256,8 +295,16 @@ fn check_stiffness<B: Backend>(
             limit: None,
         });
     }
-    Ok(())
+    Ok((method, reason))
 }
+
+/// The most states the implicit method takes: it factorises the dense Jacobian (n² values,
+/// n³/3 operations a step), 18 MB at this size.
+pub const MAX_IMPLICIT_STATES: usize = 1500;
+
+/// `auto` takes the implicit method when the explicit one's stable step is less than this
+/// fraction of the interval between the hull motion's samples.
+pub const STIFF_RATIO: f64 = 8.0;
 
 /// What made a recorded output infinite or NaN: the problem (the output, how often, when
 /// first) at the operation that gave the non-finite value, or at the output.
@@ -425,7 +472,7 @@ pub fn simulate_with_progress<B: Backend>(
         guards: &system.guards,
         rates_without_inputs,
     };
-    check_stiffness(system, &mut driven, &y0, &mode0, t_end)?;
+    let (method, method_reason) = choose_method(system, &mut driven, (&y0, &mode0), t_end, &breakpoints)?;
     let kept = if options.keep_series { count } else { 0 };
     let record = RunRecord::new(system, &columns, kept).ok_or_else(|| RunError {
         message: format!(
@@ -453,6 +500,7 @@ pub fn simulate_with_progress<B: Backend>(
         solver_options.absolute_tolerance = solve::Tolerance::PerState(per_state);
     }
     solver_options.max_step = s.max_step;
+    solver_options.method = method;
     // The inputs are continuous at their sample times (only their slopes jump), so the
     // derivative at a breakpoint equals the last stage's: no need to evaluate it again.
     solver_options.reevaluate_at_breakpoints = false;
@@ -472,6 +520,8 @@ pub fn simulate_with_progress<B: Backend>(
     record.initial_mode = mode0;
     record.t_end = t_end;
     record.solve_s = solve_s;
+    record.method = method;
+    record.method_reason = method_reason;
     match result {
         Ok(stats) => {
             record.stats = stats;

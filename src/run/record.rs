@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use crate::ir::System;
 pub use crate::ir::system::EventKind;
-use crate::solve::{Mode, Stats};
+use crate::solve::{Method, Mode, Stats};
 
 /// One event of a run.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,6 +44,10 @@ pub struct RunRecord {
     pub events: Vec<EventRecord>,
     /// The integrator's counters.
     pub stats: Stats,
+    /// The integration method of the run.
+    pub method: Method,
+    /// Why: `method = ...` as written, or what `auto` found.
+    pub method_reason: String,
     /// The state the run started from.
     pub initial_state: Vec<f64>,
     /// The mode it started in.
@@ -108,6 +112,8 @@ impl RunRecord {
             series,
             events: Vec::new(),
             stats: Stats::default(),
+            method: Method::Explicit,
+            method_reason: String::new(),
             initial_state: Vec::new(),
             initial_mode: Mode::empty(system.modes.len()),
             t_end: 0.0,

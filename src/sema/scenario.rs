@@ -10,8 +10,8 @@
 use crate::diag::Span;
 use crate::expr::{ExprId, ExprPool};
 pub use crate::spec::{
-    Constraint, CourseSpec, FatigueBlock, FatigueCase, MaterialDef, MeanStress, Method, Miner, MotionSpec,
-    ParamDef, ResidueRule, Rule, Simulate, TableFormat, TableSpec, Until,
+    Constraint, CourseSpec, FatigueBlock, FatigueCase, MaterialDef, MeanStress, Method, MethodChoice, Miner,
+    MotionSpec, ParamDef, ResidueRule, Rule, Simulate, TableFormat, TableSpec, Until,
 };
 use crate::units::Dim;
 

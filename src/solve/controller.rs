@@ -60,7 +60,7 @@ impl StepController {
     /// A controller with the constants of `options`, in its restarted state.
     pub(super) fn new(options: &Options) -> Self {
         StepController {
-            exponent: 0.2 - 0.75 * options.beta,
+            exponent: 1.0 / options.method.error_order() - 0.75 * options.beta,
             beta: options.beta,
             safety: options.safety,
             factor_min: options.step_factor_min,

@@ -11,6 +11,8 @@
 //! This file deliberately knows nothing of events, breakpoints or step-size control:
 //! it takes a step of a given size and reports the error norm.
 
+use super::options::Method;
+use super::rosenbrock::{self, Rosenbrock, Shared};
 use super::system::{HybridSystem, Mode};
 
 const C2: f64 = 1.0 / 5.0;
@@ -101,9 +103,24 @@ pub(super) struct RungeKutta {
     pub(super) absolute_tolerance: Vec<f64>,
     /// Relative tolerance per state.
     pub(super) relative_tolerance: Vec<f64>,
+    /// The method that takes the steps: this DOPRI5, or Rodas4 with these buffers and its
+    /// own (`k[1]` its stage derivative, `k[6]` the derivative at the step's end, `dense[0..2]`
+    /// its dense output).
+    pub(super) method: Method,
+    implicit: Rosenbrock,
+    /// Right-hand-side evaluations of the last attempted step.
+    pub(super) last_rhs_evaluations: u64,
+    /// Whether the last attempted step's Jacobian came from the system (Rodas4 only).
+    pub(super) last_jacobian_from_system: bool,
 }
 
 impl RungeKutta {
+    /// Empty buffers for `method`; [`resize`](Self::resize) sizes them.
+    #[cfg(test)]
+    pub(super) fn with_method(method: Method) -> Self {
+        RungeKutta { method, ..RungeKutta::default() }
+    }
+
     /// Size every buffer for `n_states` (allocates only when growing).
     pub(super) fn resize(&mut self, n_states: usize) {
         for buffer in [
@@ -117,6 +134,9 @@ impl RungeKutta {
         }
         for buffer in self.k.iter_mut().chain(self.dense.iter_mut()) {
             buffer.resize(n_states, 0.0);
+        }
+        if self.method == Method::Implicit {
+            self.implicit.resize(n_states);
         }
     }
 
@@ -144,6 +164,10 @@ impl RungeKutta {
         t_new: f64,
         mode: &Mode,
     ) -> f64 {
+        if self.method == Method::Implicit {
+            return self.attempt_implicit_step(system, t, h, t_new, mode);
+        }
+        self.last_rhs_evaluations = 6;
         let n = self.y.len();
         let y = &self.y[..n];
         let stage = &mut self.stage[..n];
@@ -184,9 +208,43 @@ impl RungeKutta {
         sum / n as f64
     }
 
+    /// [`attempt_step`](Self::attempt_step) by Rodas4.
+    #[cold]
+    #[inline(never)]
+    fn attempt_implicit_step<S: HybridSystem>(
+        &mut self,
+        system: &mut S,
+        t: f64,
+        h: f64,
+        t_new: f64,
+        mode: &Mode,
+    ) -> f64 {
+        let [k1, k2, .., k7] = &mut self.k;
+        let [w1, w2, ..] = &mut self.dense;
+        let shared = Shared {
+            y: &self.y,
+            y_new: &mut self.y_new,
+            f0: k1,
+            f_end: k7,
+            stage: &mut self.stage,
+            stage_rate: k2,
+            dense: [w1, w2],
+            absolute_tolerance: &self.absolute_tolerance,
+            relative_tolerance: &self.relative_tolerance,
+        };
+        let (error_squared, cost) = self.implicit.attempt_step(system, t, h, t_new, mode, shared);
+        self.last_rhs_evaluations = cost.rhs_evaluations;
+        self.last_jacobian_from_system = cost.jacobian_from_system;
+        error_squared
+    }
+
     /// Compute the continuous-extension coefficients of the last attempted step of
-    /// size `h` (call before [`dense_state`](Self::dense_state)).
+    /// size `h` (call before [`dense_state`](Self::dense_state)); Rodas4 computed its own
+    /// in the step.
     pub(super) fn prepare_dense(&mut self, h: f64) {
+        if self.method == Method::Implicit {
+            return;
+        }
         let [k1, _, k3, k4, k5, k6, k7] = &self.k;
         let [r2, r3, r4, r5] = &mut self.dense;
         dense_coefficients(&self.y, &self.y_new, h, [k1, k3, k4, k5, k6, k7], [r2, r3, r4, r5]);
@@ -196,6 +254,11 @@ impl RungeKutta {
     /// coefficients were prepared, into `out`. Exactly `y` at `theta = 0`.
     #[inline]
     pub(super) fn dense_state(&self, theta: f64, out: &mut [f64]) {
+        if self.method == Method::Implicit {
+            let [w1, w2, ..] = &self.dense;
+            rosenbrock::dense_evaluate(out, &self.y, &self.y_new, [w1, w2], theta);
+            return;
+        }
         let [r2, r3, r4, r5] = &self.dense;
         dense_evaluate(out, &self.y, [r2, r3, r4, r5], theta);
     }
@@ -211,6 +274,14 @@ impl RungeKutta {
     /// Cold path after a step-size underflow: the state with the largest weighted
     /// error in the last attempted step of size `h` (the one forcing the step down).
     pub(super) fn largest_error_index(&self, h: f64) -> usize {
+        if self.method == Method::Implicit {
+            return self.implicit.largest_error_index(
+                &self.y,
+                &self.y_new,
+                &self.absolute_tolerance,
+                &self.relative_tolerance,
+            );
+        }
         let [k1, _, k3, k4, k5, k6, k7] = &self.k;
         let mut largest = (0, f64::NEG_INFINITY);
         for i in 0..self.y.len() {
@@ -229,6 +300,25 @@ impl RungeKutta {
     /// is non-finite (rebuilding its argument from the stored stages), or else the
     /// non-finite entry of `y_new`.
     pub(super) fn find_non_finite_stage(&self, t: f64, h: f64, t_new: f64) -> Option<NonFiniteStage> {
+        if self.method == Method::Implicit {
+            // Rodas4 keeps no stage states: a non-finite stage shows in `y_new`, and the
+            // derivative at the step's end is the last evaluated.
+            return first_non_finite(&self.y_new)
+                .map(|state_index| NonFiniteStage {
+                    time: t_new,
+                    state: self.y_new.clone(),
+                    state_index,
+                    derivative: false,
+                })
+                .or_else(|| {
+                    first_non_finite(&self.k[6]).map(|state_index| NonFiniteStage {
+                        time: t_new,
+                        state: self.y_new.clone(),
+                        state_index,
+                        derivative: true,
+                    })
+                });
+        }
         let n = self.y.len();
         for (stage_number, derivative) in self.k.iter().enumerate() {
             if let Some(state_index) = first_non_finite(derivative) {

@@ -15,7 +15,7 @@ use super::events::{
 };
 use super::grid::Grid;
 use super::observer::{EventRecord, Observer, StepView};
-use super::options::Options;
+use super::options::{Method, Options};
 use super::system::{Direction, HybridSystem, Mode};
 use super::workspace::{Stats, Workspace};
 
@@ -53,6 +53,7 @@ pub fn integrate<S: HybridSystem, O: Observer>(
     let n_states = system.n_states();
     let n_guards = system.n_guards();
     validate(problem, options, n_states)?;
+    workspace.rk.method = options.method;
     workspace.prepare(n_states, n_guards, options.max_events_in_window);
     workspace.rk.y.copy_from_slice(problem.y_start);
     options.relative_tolerance.expand_into(&mut workspace.rk.relative_tolerance);
@@ -267,7 +268,10 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
                 });
             }
             let mut error_squared = self.ws.rk.attempt_step(self.system, self.t, h_step, t_new, &self.mode);
-            self.stats.rhs_evaluations += 6;
+            self.stats.rhs_evaluations += self.ws.rk.last_rhs_evaluations;
+            if self.options.method == Method::Implicit {
+                self.stats.jacobians += 1;
+            }
             if !error_squared.is_finite() {
                 self.diagnose_non_finite(h_step, t_new)?;
                 // Everything is finite: the norm itself overflowed, so the step was

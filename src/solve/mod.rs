@@ -176,6 +176,7 @@ mod grid;
 mod integrator;
 mod observer;
 mod options;
+mod rosenbrock;
 pub mod stiffness;
 mod system;
 mod workspace;
@@ -185,6 +186,8 @@ pub use events::{sign_change_between, zero_between};
 pub use grid::Grid;
 pub use integrator::{Problem, integrate};
 pub use observer::{EventRecord, IgnoreOutput, Observer, StepView};
-pub use options::{MAX_EVENT_INTERIOR_POINTS, MAX_EVENTS_IN_WINDOW_LIMIT, Options, SolverOption, Tolerance};
+pub use options::{
+    MAX_EVENT_INTERIOR_POINTS, MAX_EVENTS_IN_WINDOW_LIMIT, Method, Options, SolverOption, Tolerance,
+};
 pub use system::{Direction, HybridSystem, Mode};
 pub use workspace::{Stats, Workspace};

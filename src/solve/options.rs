@@ -60,6 +60,37 @@ impl Tolerance {
     }
 }
 
+/// The method that takes the steps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Dormand–Prince 5(4): six right-hand sides a step, no linear algebra; its step is
+    /// bounded by the system's fastest motion (about `3.3 / ρ` for a spectral radius `ρ`).
+    #[default]
+    Explicit,
+    /// Rodas4, an L-stable Rosenbrock method of order 4(3): a Jacobian, one LU factorisation
+    /// and six solves a step; its step is bounded by the accuracy asked, not by stiffness.
+    Implicit,
+}
+
+impl Method {
+    /// The name written in a model's `simulate { method = ... }`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Explicit => "explicit",
+            Method::Implicit => "implicit",
+        }
+    }
+
+    /// The order of the method's embedded error estimate plus one: the exponent of the step
+    /// controller is its inverse.
+    pub(super) fn error_order(self) -> f64 {
+        match self {
+            Method::Explicit => 5.0,
+            Method::Implicit => 4.0,
+        }
+    }
+}
+
 /// Names of the options, for error messages.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum SolverOption {
@@ -169,6 +200,8 @@ pub struct Options {
     /// Lund stabilisation exponent `β` of the PI controller (0 gives the classical
     /// I controller). Default 0.04 (Hairer's DOPRI5).
     pub beta: f64,
+    /// The method. Default [`Method::Explicit`].
+    pub method: Method,
 }
 
 impl Default for Options {
@@ -189,6 +222,7 @@ impl Default for Options {
             step_factor_min: 0.2,
             step_factor_max: 10.0,
             beta: 0.04,
+            method: Method::Explicit,
         }
     }
 }

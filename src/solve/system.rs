@@ -212,6 +212,15 @@ pub trait HybridSystem {
         false
     }
 
+    /// The Jacobian `∂f/∂y` of the right-hand side at time `t`, state `y`, in `mode`, into
+    /// `out`, column-major (`out[j n + i] = ∂f_i/∂y_j`); `false` (the default) when the system
+    /// does not provide it, and the implicit method then takes it from differences of
+    /// [`rhs`](Self::rhs).
+    fn jacobian(&mut self, t: f64, y: &[f64], mode: &Mode, out: &mut [f64]) -> bool {
+        let _ = (t, y, mode, out);
+        false
+    }
+
     /// Apply guard `guard_index`'s reset at time `t`: update `y` in place and return
     /// the new mode (`mode.clone()` for a reset that only jumps the state).
     fn reset(&mut self, guard_index: usize, t: f64, y: &mut [f64], mode: &Mode) -> Mode;

@@ -17,7 +17,8 @@ pub struct Stats {
     pub steps: u64,
     /// Rejected step attempts.
     pub rejected_steps: u64,
-    /// Right-hand-side evaluations (6 per attempted step, plus the initial one, one
+    /// Right-hand-side evaluations (6 per attempted explicit step, 8 per implicit one and one
+    /// per state for a Jacobian by differences, plus the initial one, one
     /// per initial-step estimate, one per breakpoint re-evaluation and one per
     /// restart after an event).
     pub rhs_evaluations: u64,
@@ -29,6 +30,9 @@ pub struct Stats {
     pub breakpoints: u64,
     /// Samples delivered to the observer.
     pub samples: u64,
+    /// Jacobians evaluated and matrices factorised by the implicit method (one of each per
+    /// attempted step; 0 for the explicit method).
+    pub jacobians: u64,
 }
 
 /// Reusable buffers of the integrator. Create once with [`Workspace::new`] and pass

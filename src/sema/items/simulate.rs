@@ -1,5 +1,5 @@
 //! The `simulate` block: `until` (a time, or the end of the motion table), the sample
-//! interval, and the integrator's tolerances and largest step, with the ranges the
+//! interval, and the integrator's method, tolerances and largest step, with the ranges the
 //! integrator can honour (refused outside, warned about where results stop being
 //! trustworthy). There must be exactly one.
 
@@ -24,8 +24,12 @@ impl Checker<'_> {
         for (_, extra) in blocks {
             self.report(Problem::SecondSimulate, extra);
         }
-        let mut props =
-            self.props(scope, body, "simulate block", &["until", "sample", "rtol", "atol", "max_step"]);
+        let mut props = self.props(
+            scope,
+            body,
+            "simulate block",
+            &["until", "sample", "rtol", "atol", "max_step", "method"],
+        );
         // Every property is checked, so one bad value does not hide the next.
         let until = match props.take("until") {
             Some((Value::Symbol(w), _)) if w == "end" => Some(Until::End),
@@ -51,6 +55,22 @@ impl Checker<'_> {
         let rtol = positive("rtol", 1e-6, "`rtol`", Dim::NONE);
         let atol = positive("atol", 1e-9, "`atol`", Dim::NONE);
         let max_step = positive("max_step", f64::INFINITY, "`max_step`", Dim::TIME);
+        let method = match props.take("method") {
+            None => Some(MethodChoice::Auto),
+            Some((Value::Symbol(w), _)) if w == "auto" => Some(MethodChoice::Auto),
+            Some((Value::Symbol(w), _)) if w == "explicit" => Some(MethodChoice::Explicit),
+            Some((Value::Symbol(w), _)) if w == "implicit" => Some(MethodChoice::Implicit),
+            Some((Value::Error, _)) => None,
+            Some((other, s)) => {
+                self.type_mismatch(
+                    "the method of the simulate block",
+                    "`auto`, `explicit` or `implicit`",
+                    &other,
+                    s,
+                );
+                None
+            }
+        };
         let rtol_span =
             body.properties.iter().find(|p| p.name.name == "rtol").map_or(body.span, |p| p.value.span);
         let atol_span =
@@ -63,6 +83,7 @@ impl Checker<'_> {
             rtol: rtol?,
             atol: atol?,
             max_step: max_step?,
+            method: method?,
             span: body.span,
         })
     }
