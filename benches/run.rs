@@ -14,7 +14,9 @@
 //!   modal run within 5× the rigid one);
 //! - `cargo3d/{stowage_box,bag_3d,toolbox_3d}_jit`: the seed's bag in 1-D, the same bag as a
 //!   3-D cargo with friction, walls and lid (`benches/scenarios/bag_3d.stow`), and the 3-D
-//!   toolbox of `models/toolbox_3d.stow`, all on the course (issue 18: their ratio).
+//!   toolbox of `models/toolbox_3d.stow`, all on the course (issue 18: their ratio);
+//! - `column/n{N}_{explicit,implicit}`: `particle_column(n = N)` settled on the paper's mount
+//!   over the course, by each method (issue 19: the cost per particle).
 
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -28,14 +30,18 @@ use stow::run::{self, RunOptions};
 use stow::sema::{LoadError, Loader};
 use stow::solve::Workspace;
 
-/// Reads the crate's own files (the benchmark runs from the crate root).
-struct Files;
+/// Reads the crate's own files (the benchmark runs from the crate root); a model file
+/// `generated:NAME` is the text given for it.
+struct Files(Vec<(String, String)>);
 
 impl Loader for Files {
     fn stdlib(&mut self, relative: &str) -> Option<Vec<u8>> {
         stow::sema::loader::embedded_stdlib(relative).map(|t| t.as_bytes().to_vec())
     }
     fn model_file(&mut self, path: &Path) -> Result<Vec<u8>, LoadError> {
+        if let Some((_, text)) = self.0.iter().find(|(name, _)| Path::new(name) == path) {
+            return Ok(text.clone().into_bytes());
+        }
         std::fs::read(root().join(path)).map_err(|e| LoadError::Unreadable(e.to_string()))
     }
     fn data_file(&mut self, path: &Path) -> Result<Vec<u8>, LoadError> {
@@ -51,8 +57,12 @@ fn root() -> PathBuf {
 }
 
 fn prepare(file: &str) -> Prepared {
+    prepare_in(file, &mut Files(Vec::new()))
+}
+
+fn prepare_in(file: &str, files: &mut Files) -> Prepared {
     let mut sources = SourceMap::new();
-    match pipeline::prepare(Path::new(file), &mut Files, &mut sources, &[]) {
+    match pipeline::prepare(Path::new(file), files, &mut sources, &[]) {
         (Preparation::Ready(p), _) => *p,
         (_, diags) => panic!("{file}: {diags:?}"),
     }
@@ -120,6 +130,37 @@ fn benches(c: &mut Criterion) {
         });
     }
     group.finish();
+    let mut group = c.benchmark_group("column");
+    group.sample_size(10);
+    for (n, methods) in [
+        (2, &["explicit", "implicit"][..]),
+        (10, &["explicit", "implicit"]),
+        (50, &["explicit", "implicit"]),
+        (200, &["implicit"]),
+    ] {
+        for method in methods {
+            let prepared = prepare_in("column.stow", &mut Files(vec![("column.stow".into(), column(n, method))]));
+            let jit = Jit::compile(&prepared.lowered.system).expect("the JIT compiles");
+            let mut workspace = Workspace::new();
+            group.bench_function(format!("n{n}_{method}"), |b| {
+                b.iter(|| black_box(solve(&prepared, &jit, &mut workspace)))
+            });
+        }
+    }
+    group.finish();
+}
+
+/// `particle_column(n = n)` settled on the paper's mount over the course, by `method`.
+fn column(n: usize, method: &str) -> String {
+    format!(
+        "use cargo.particle_column
+vehicle hull {{ motion = table(\"models/data/course_e_21mph.csv\") }}
+mount box on hull {{ at = (-2.0, -1.25, 1.25) m; normal = (0, 0, 1) }}
+cargo column = particle_column(n = {n}) in box {{ start = settled }}
+output contact = column.force
+simulate {{ until = end; sample = 1 kHz; rtol = 1e-6; method = {method} }}
+"
+    )
 }
 
 criterion_group! {
