@@ -150,8 +150,10 @@ pub enum Problem {
     NeedsThreeD { what: String, cargo: String },
     /// A 3-D cargo with a contact on walls or a lid but no `walls` or `lid` to bound it.
     MissingBoxPlane { cargo: String, contact: String, property: &'static str },
-    /// A settled 3-D cargo whose friction holds it at more than one floor particle.
+    /// A settled 3-D cargo with floor friction that stands on more than one floor particle.
     SettledFrictionParticles { cargo: String, count: usize },
+    /// A structure point given for a 3-D cargo's wall or lid contact, which is rigid.
+    RigidPlanePoint { cargo: String, contact: String, surface: &'static str },
     /// An output that is infinite or NaN at some samples of a run (warning).
     NonFiniteOutput { output: String, count: usize, total: usize, time: String, operation: String },
     /// `until = end` without a motion table to end with.
@@ -252,6 +254,7 @@ impl Problem {
             NeedsThreeD { .. } => "E0419",
             MissingBoxPlane { .. } => "E0420",
             SettledFrictionParticles { .. } => "E0421",
+            RigidPlanePoint { .. } => "E0422",
             EndWithoutTable => "E0410",
             MissingStartValue { .. } => "E0411",
             NotNegativeExponent { .. } => "E0412",
@@ -401,7 +404,10 @@ impl Problem {
                 "the contact `{contact}` of `{cargo}` needs the cargo's `{property}`, and its cargo block gives none"
             ),
             SettledFrictionParticles { cargo, count } => format!(
-                "the settled start of `{cargo}` cannot share its lateral load between {count} particles held by floor friction"
+                "the settled start of `{cargo}` cannot divide its lateral load between {count} particles on the floor: with floor friction, a settled cargo stands on one"
+            ),
+            RigidPlanePoint { cargo, contact, surface } => format!(
+                "the contact `{contact}` of `{cargo}` is on the box's {surface}, which the model takes as rigid: a structure point for it would have no effect"
             ),
             MissingItem { what } => format!("the scenario has no {what}"),
             MissingDataFile { path, reason } => format!("cannot read the data file `{path}`: {reason}"),
@@ -495,6 +501,7 @@ impl Problem {
             NeedsThreeD { .. } => "needs `space = 3d`".into(),
             MissingBoxPlane { property, .. } => format!("needs `{property}`"),
             SettledFrictionParticles { .. } => "starts `settled`".into(),
+            RigidPlanePoint { .. } => "a point for a rigid plane".into(),
             MissingItem { .. } => String::new(),
             MissingDataFile { .. } | DataFile { .. } | Motion { .. } | Spike { .. } => {
                 "referred to here".into()
@@ -598,6 +605,10 @@ impl Problem {
                 "give the travel of the particles' points: `walls = { x = -0.3 m .. 0.3 m, y = -0.2 m .. 0.2 m }`".into(),
             ),
             MissingBoxPlane { .. } => Some("give the lid's height above the floor: `lid = 0.25 m`".into()),
+            RigidPlanePoint { .. } => Some(
+                "only the floor stands on the modal structure (docs/physics.md §8): name points for the floor contacts only"
+                    .into(),
+            ),
             SettledFrictionParticles { .. } => Some(
                 "how friction shares a static lateral load between several floor particles is not determined by the model: \
                  start with `drop(h)` or give one particle the floor contact"

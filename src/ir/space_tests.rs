@@ -339,7 +339,7 @@ fn a_settled_cargo_that_friction_cannot_hold_is_refused_with_mu_and_the_slope() 
     let p = sys.default_params();
     let u0 = [[0.0, 0.0, 9.80665].as_slice(), &[0.0; 6]].concat();
     match initial_state(sys, &p, &u0) {
-        Err(StartError::Slides { cargo, mu, slope, holds }) => {
+        Err(StartError::Slides { cargo, mu, slope, holds, .. }) => {
             assert_eq!(cargo, "c");
             assert_eq!(mu, 0.2);
             assert!(close(slope, 15.0, 1e-12), "{slope}");
@@ -380,4 +380,42 @@ mount box on hull { at = (-2, -1.25, 1.25) m; normal = (0.1, 0, 1) }
         i3.rhs(0.0, &y3, &u, &p, &Mode::from_bits(bits), &mut d3);
         assert_eq!([d3[0], d3[1], d3[6], d3[7]], d1, "mode {bits}");
     }
+}
+
+/// Two 10 kg particles on a frictionless floor tilted by `roll` about e1, joined by a spring
+/// of lateral stiffness 10 kN/m.
+fn settled_floor_pair(roll_degrees: f64) -> crate::ir::System {
+    compile(&format!(
+        r#"
+vehicle hull {{ motion = stationary }}
+mount box on hull {{ at = (0, 0, 0) m; roll = {roll_degrees} deg }}
+model pair() {{
+    particle a {{ mass = 10 kg }}
+    particle b {{ mass = 10 kg }}
+    spring a -- b {{ stiffness = 100 kN/m; lateral = 10 kN/m }}
+    contact fa: a on shelf {{ stiffness = 1 MN/m; damping = 1000 N*s/m }}
+    contact fb: b on shelf {{ stiffness = 1 MN/m; damping = 1000 N*s/m }}
+}}
+cargo c = pair() in box {{ space = 3d; start = settled }}
+simulate {{ until = 1 s }}
+"#
+    ))
+}
+
+#[test]
+fn a_settled_cargo_without_friction_is_refused_on_a_slope_and_starts_in_place_on_the_level() {
+    let g = 9.80665;
+    let u0 = [[0.0, 0.0, g].as_slice(), &[0.0; 6]].concat();
+    let sys = &settled_floor_pair(10.0);
+    match initial_state(sys, &sys.default_params(), &u0) {
+        Err(e @ StartError::Slides { mu: 0.0, .. }) => {
+            assert!(e.to_string().contains("no floor friction holds it"), "{e}");
+            assert!(e.span().is_some());
+        }
+        other => panic!("{other:?}"),
+    }
+    // Level, with nothing across the normal: every particle at (x0, y0) is an equilibrium.
+    let sys = &settled_floor_pair(0.0);
+    let (y, _) = initial_state(sys, &sys.default_params(), &u0).unwrap();
+    assert!(y.iter().all(|v| v.is_finite()));
 }

@@ -17,6 +17,7 @@ use std::collections::HashMap;
 use std::fmt;
 
 use super::system::{StartBlock, StartHow, System};
+use crate::diag::Span;
 use crate::expr::{ExprId, Node};
 use crate::solve::Mode;
 
@@ -35,10 +36,13 @@ pub enum StartError {
         /// Why.
         reason: &'static str,
     },
-    /// A settled 3-D cargo's friction cannot hold it on its slope (docs/physics.md §8).
+    /// A settled 3-D cargo's friction cannot hold it on its slope (docs/physics.md §8); no
+    /// friction at all is `μ = 0`.
     Slides {
         /// The cargo.
         cargo: String,
+        /// Where it is declared.
+        span: Span,
         /// The friction coefficient.
         mu: f64,
         /// The slope at the start, degrees: the angle of the specific force to the normal.
@@ -46,8 +50,20 @@ pub enum StartError {
         /// The steepest slope the friction holds, degrees.
         holds: f64,
     },
+    /// A particle of a settled 3-D cargo on a slope that nothing holds across the normal: it has
+    /// no floor friction and no lateral spring joins it to the particle friction holds.
+    Adrift {
+        /// The cargo.
+        cargo: String,
+        /// Where it is declared.
+        span: Span,
+        /// The particle.
+        particle: String,
+    },
     /// A 3-D cargo's particle starts outside a wall or above the lid of its box.
     OutsideBox {
+        /// The cargo's declaration.
+        span: Span,
         /// The plane's contact: `crate.sides.x_hi`.
         plane: String,
         /// How far outside, m.
@@ -63,6 +79,18 @@ pub enum StartError {
     },
 }
 
+impl StartError {
+    /// The declaration the error is about, when it is one cargo's (the others are the mount's).
+    pub fn span(&self) -> Option<Span> {
+        match self {
+            StartError::Slides { span, .. }
+            | StartError::Adrift { span, .. }
+            | StartError::OutsideBox { span, .. } => Some(*span),
+            _ => None,
+        }
+    }
+}
+
 impl fmt::Display for StartError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -72,14 +100,29 @@ impl fmt::Display for StartError {
             StartError::NoEquilibrium { mount, reason } => {
                 write!(f, "the cargo on `{mount}` has no static equilibrium to settle in: {reason}")
             }
-            StartError::Slides { cargo, mu, slope, holds } => write!(
+            StartError::Slides { cargo, mu, slope, holds, .. } if *mu == 0.0 => write!(
                 f,
-                "the cargo `{cargo}` cannot start settled: its slope at t = 0 is {}°, and its floor friction μ = {} holds it up to {}° only; it would slide (start it with `drop(h)`, or raise `mu`)",
+                "the cargo `{cargo}` cannot start settled: its slope at t = 0 is {}°, and no floor friction holds it; it would slide (start it with `drop(h)`, or give its floor contact `friction`)",
                 crate::diag::approx(*slope),
-                crate::diag::approx(*mu),
-                crate::diag::approx(*holds)
             ),
-            StartError::OutsideBox { plane, by } => write!(
+            StartError::Slides { cargo, mu, slope, holds, .. } => {
+                // Two angles that round alike are told apart with more digits.
+                let (mut slope_text, mut holds_text) =
+                    (crate::diag::approx(*slope), crate::diag::approx(*holds));
+                if slope_text == holds_text {
+                    (slope_text, holds_text) = (format!("{slope:.4}"), format!("{holds:.4}"));
+                }
+                write!(
+                    f,
+                    "the cargo `{cargo}` cannot start settled: its slope at t = 0 is {slope_text}°, and its floor friction μ = {} holds it up to {holds_text}° only; it would slide (start it with `drop(h)`, or raise `mu`)",
+                    crate::diag::approx(*mu),
+                )
+            }
+            StartError::Adrift { cargo, particle, .. } => write!(
+                f,
+                "the cargo `{cargo}` cannot start settled on its slope: its particle `{particle}` has no floor friction and no lateral spring to the particle friction holds, so nothing holds it across the normal (give its spring a `lateral` stiffness, or start with `drop(h)`)"
+            ),
+            StartError::OutsideBox { plane, by, .. } => write!(
                 f,
                 "the contact `{plane}` starts {} m outside its plane: a 3-D cargo must start inside its walls and under its lid",
                 crate::diag::approx(*by)

@@ -414,6 +414,8 @@ pub struct StartBox {
     pub settled: bool,
     /// Its particles: index into the block's particles, and their states along e1 and e2.
     pub particles: Vec<(usize, [ParticleStates; 2])>,
+    /// The particles' names (`p[3]`), by index into the block's particles.
+    pub names: std::collections::HashMap<usize, String>,
     /// Where it is placed, `(x0, y0)`, m.
     pub at: [ExprId; 2],
     /// The specific force along e1 and e2 (over inputs), m/s².
@@ -425,6 +427,8 @@ pub struct StartBox {
     /// The planes that bound it: (state, bound, whether the bound is above the state), and the
     /// plane's name (`sides.x_hi`).
     pub planes: Vec<(u32, ExprId, bool, String)>,
+    /// The cargo's declaration, where its start errors point.
+    pub span: Span,
 }
 
 /// A floor contact's friction as a settled start needs it.

@@ -410,7 +410,15 @@ pub fn simulate_with_progress<B: Backend>(
         if matches!(e, start::StartError::NoWeight { .. }) {
             message.push_str(&weight_source(system, motions));
         }
-        RunError { message, span: system.starts.first().map(|b| b.span), limit: None }
+        // A cargo's own problem points at the cargo; the others at their mount's start block.
+        let mount = match &e {
+            start::StartError::NonFinite { mount }
+            | start::StartError::NoEquilibrium { mount, .. }
+            | start::StartError::NoWeight { mount, .. } => Some(mount),
+            _ => None,
+        };
+        let block = system.starts.iter().find(|b| Some(&b.mount) == mount).or(system.starts.first());
+        RunError { message, span: e.span().or(block.map(|b| b.span)), limit: None }
     })?;
     let breakpoints = breakpoints(motions);
     let reads_inputs = system

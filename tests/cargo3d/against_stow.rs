@@ -86,7 +86,12 @@ fn stow_slides_the_crate_down_a_side_slope_into_the_wall_as_the_reference() {
     run.sample_times = grid(1e-3, until);
     let outputs = crate_outputs(&run);
     run.outputs = outputs.iter().map(|o| o.1.clone()).collect();
-    let text = compare::crate_scenario(theta, mu, 5.0, "drop(5 mm)", until);
+    // stow at rtol = 1e-12: at the suite's 1e-10 its own event times move by 8.7e-9 s against
+    // its run at 1e-12 (measured), half of that at 1e-11: the friction's kinks at each
+    // lift-off (where F_n reaches 0 and friction with it) converge slowly, and at 1e-10 that
+    // alone is as large as this suite's bound.
+    let text = compare::crate_scenario(theta, mu, 5.0, "drop(5 mm)", until)
+        .replace("rtol   = 1e-10", "rtol   = 1e-12");
     compare("sliding crate", text, vec![], &run, &outputs);
 }
 
@@ -284,13 +289,17 @@ fn stow_moves_a_3d_sand_bag_in_a_driven_box_as_the_reference() {
 /// lateral specific force meets both at one instant. Each plane is its own guard: two
 /// touchdowns at the same time, in the guards' order (`x_hi` before `y_hi`), each jumping only
 /// its own normal velocity by the lumped-mass law `v⁺ = (m − e m_s)/(m + m_s) v⁻`; then two
-/// lift-offs together. The time is the free slide's, `√(2 d / a)`.
+/// lift-offs together. The push rises from 0 to `a` over `τ` (so that the settled start is at
+/// rest: a frictionless cargo on a slope has no settled start), and the time is the free
+/// slide's: `x = a τ²/6 + a τ (t − τ)/2 + a (t − τ)²/2 = d`, `t = τ/2 + √(2 d / a − τ²/12)`.
 #[test]
 fn a_corner_hit_is_two_touchdowns_at_one_instant_each_on_its_own_normal() {
     let folder = tempfile::tempdir().expect("a temporary folder");
+    let (a, tau, d) = (2.0f64, 1e-3, 0.1);
     let table = compare::motion_table(&[
-        (0.0, [-2.0, -2.0, GRAVITY, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
-        (1.0, [-2.0, -2.0, GRAVITY, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+        (0.0, [0.0, 0.0, GRAVITY, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+        (tau, [-a, -a, GRAVITY, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+        (1.0, [-a, -a, GRAVITY, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
     ]);
     let scenario = format!(
         r#"vehicle hull {{ motion = table("corner.csv") }}
@@ -312,7 +321,8 @@ output y = c.body.y
         assert!(events.len() >= 4, "{:?}", run.backend);
         assert_eq!((name(0), name(1)), ("c.sides.x_hi", "c.sides.y_hi"), "{:?}", run.backend);
         assert_eq!(events[0].time, events[1].time, "one instant");
-        assert!(relative(events[0].time, (2.0f64 * 0.1 / 2.0).sqrt()) < 1e-9, "{}", events[0].time);
+        let arrival = tau / 2.0 + (2.0 * d / a - tau * tau / 12.0).sqrt();
+        assert!(relative(events[0].time, arrival) < 1e-9, "{} against {arrival}", events[0].time);
         for e in &events[..2] {
             assert!(e.kind.is_impact());
             let want = (10.0 - 0.5 * 3.0) / 13.0 * e.velocity_before;

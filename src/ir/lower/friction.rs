@@ -15,7 +15,7 @@ use super::cx::LowerCx;
 use crate::diag::Span;
 use crate::expr::{ExprId, ExprPool, Func1, Func2, Node};
 use crate::ir::system::ParticleStates;
-use crate::sema::scenario::{ContactLaw, Friction};
+use crate::sema::scenario::Friction;
 
 /// One tangent direction of a plane: the particle's body along it and the name of the axis.
 #[derive(Clone, Copy)]
@@ -35,12 +35,11 @@ pub(super) struct Bristle {
 }
 
 /// Adds the friction of the contact `name` (lowered already: `contact`) on a rigid tangent
-/// plane spanned by `tangents`, with normal force law `law`.
+/// plane spanned by `tangents`.
 pub(super) fn lower(
     cx: &mut LowerCx,
     name: &str,
     contact: &ContactSignals,
-    law: ContactLaw,
     friction: &Friction,
     tangents: [Tangent; 2],
     span: Span,
@@ -109,10 +108,9 @@ pub(super) fn lower(
         pool.sub(v[k], plastic, span)
     });
     // F_t = −μ F_n sat((z_b + τ (1 − α) ż_b) / z_max).
-    let normal = match law {
-        ContactLaw::Linear => pool.binary(Func2::Max, zero, contact.force, span),
-        ContactLaw::CompressionOnly | ContactLaw::Clipped => contact.force,
-    };
+    // Every law's force is clipped: a compression-only or clipped contact's force is only
+    // negative by rounding, at the instant of a lift-off, and friction never pulls.
+    let normal = pool.binary(Func2::Max, zero, contact.force, span);
     let elastic_share = pool.sub(one, alpha, span);
     let tau_share = pool.mul(tau, elastic_share, span);
     let x = [0, 1].map(|k| {

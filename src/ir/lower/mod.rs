@@ -204,7 +204,7 @@ pub fn lower(scenario: Scenario) -> Lowered {
                 if let (Some(fr), Some(b)) = (&k.friction, bodies) {
                     let tangents =
                         plane.tangents.map(|a| friction::Tangent { body: b[a], axis: space::AXES[a] });
-                    let bristle = friction::lower(&mut cx, &name, &sig, k.law, fr, tangents, k.span);
+                    let bristle = friction::lower(&mut cx, &name, &sig, fr, tangents, k.span);
                     sig.friction = bristle.magnitude;
                     if let (None, Some(sb)) = (plane.bound, start_box.as_mut()) {
                         let contact = cx.starts[block].contacts.len() - 1;

@@ -71,11 +71,13 @@ pub(super) fn start_box(
         cargo: c.name.clone(),
         settled: matches!(c.start, Start::Settled),
         particles: lateral.iter().enumerate().filter_map(|(i, l)| Some((offset + i, (*l)?))).collect(),
+        names: c.particles.iter().enumerate().map(|(i, p)| (offset + i, p.name.clone())).collect(),
         at: interior.at,
         lateral_force: motion.map_or([zero; 2], |m| [m.f[0], m.f[1]]),
         springs: c.springs.iter().map(|l| (offset + l.a, offset + l.b, l.lateral)).collect(),
         holds: Vec::new(),
         planes: Vec::new(),
+        span: c.span,
     }
 }
 

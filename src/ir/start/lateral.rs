@@ -1,9 +1,9 @@
 //! A 3-D cargo's start across the normal (docs/physics.md §8), once its heights and contact
-//! forces are known: its particles at `(x0, y0)`, at rest; settled, the particles without a
-//! floor contact at their static offset through the lateral springs under the lateral
-//! specific force (rotation terms dropped, as along the normal), and the floor bristle at the
-//! deflection that holds the whole cargo's lateral load, refused when that needs more than
-//! the presliding displacement. Then every particle with a wall or lid contact must be
+//! forces are known: its particles at `(x0, y0)`, at rest; settled, the particles that floor
+//! friction does not hold at their static offset through the lateral springs under the
+//! lateral specific force (rotation terms dropped, as along the normal), and the floor bristle
+//! at the deflection that holds the whole cargo's lateral load, refused when that needs more
+//! than the presliding displacement, or on a slope with no friction. Then every particle with a wall or lid contact must be
 //! inside its plane.
 
 use super::{StartError, banded_solve};
@@ -42,14 +42,16 @@ pub(super) fn start(
             return Err(non_finite());
         }
         if gap < 0.0 {
-            return Err(StartError::OutsideBox { plane: name.clone(), by: -gap });
+            return Err(StartError::OutsideBox { span: b.span, plane: name.clone(), by: -gap });
         }
     }
     Ok(())
 }
 
-/// The static lateral offsets of the particles without a floor contact, per axis:
-/// `Σ k_t (x_j − x_n) = −m_j f` with the floor particles held at `(x0, y0)`.
+/// The static lateral offsets, per axis, of the particles that friction does not hold:
+/// `Σ k_t (x_j − x_n) = −m_j f` with the particle friction holds at `(x0, y0)`. On a level
+/// floor (`f = 0` along the axis) every particle stays at `(x0, y0)`, an equilibrium; on a
+/// slope with no friction nothing holds the cargo (refused as `μ = 0`).
 fn offsets(
     b: &StartBox,
     block: &StartBlock,
@@ -57,8 +59,21 @@ fn offsets(
     eval: &mut dyn FnMut(ExprId) -> f64,
     y: &mut [f64],
 ) -> Result<(), StartError> {
-    let on_floor = |i: usize| block.contacts.iter().any(|c| c.particle == i);
-    let unknown: Vec<usize> = b.particles.iter().map(|&(i, _)| i).filter(|&i| !on_floor(i)).collect();
+    let held: Vec<usize> = b.holds.iter().map(|h| block.contacts[h.contact].particle).collect();
+    if held.is_empty() {
+        let lateral = force[0].hypot(force[1]);
+        if lateral == 0.0 {
+            return Ok(());
+        }
+        return Err(StartError::Slides {
+            cargo: b.cargo.clone(),
+            span: b.span,
+            mu: 0.0,
+            slope: lateral.atan2(eval(block.specific_force)).to_degrees(),
+            holds: 0.0,
+        });
+    }
+    let unknown: Vec<usize> = b.particles.iter().map(|&(i, _)| i).filter(|i| !held.contains(i)).collect();
     if unknown.is_empty() {
         return Ok(());
     }
@@ -66,6 +81,9 @@ fn offsets(
     let springs: Vec<(usize, usize, f64)> = b.springs.iter().map(|&(a, c, k)| (a, c, eval(k))).collect();
     let states_of = |i: usize| b.particles.iter().find(|(p, _)| *p == i).map(|(_, s)| *s);
     for (axis, &f) in force.iter().enumerate() {
+        if f == 0.0 {
+            continue;
+        }
         let mut entries = Vec::new();
         let mut load: Vec<f64> = unknown.iter().map(|&i| -eval(block.particles[i].mass) * f).collect();
         for &(a, c, k) in &springs {
@@ -79,10 +97,17 @@ fn offsets(
                 }
             }
         }
-        banded_solve(unknown.len(), &entries, &mut load).ok_or_else(|| StartError::NoEquilibrium {
-            mount: block.mount.clone(),
-            reason: "a particle of a settled 3-D cargo without a floor contact is held across the normal by no lateral spring",
-        })?;
+        // A particle no spring path joins to the held one leaves the system singular.
+        let adrift = || {
+            let particle = unknown
+                .iter()
+                .copied()
+                .find(|&i| !springs.iter().any(|&(a, c, k)| k != 0.0 && (a == i || c == i)))
+                .unwrap_or(unknown[0]);
+            let particle = b.names.get(&particle).cloned().unwrap_or_default();
+            StartError::Adrift { cargo: b.cargo.clone(), span: b.span, particle }
+        };
+        banded_solve(unknown.len(), &entries, &mut load).ok_or_else(adrift)?;
         for (&i, x) in unknown.iter().zip(&load) {
             if !x.is_finite() {
                 return Err(StartError::NonFinite { mount: block.mount.clone() });
@@ -122,6 +147,7 @@ fn hold(
         let degrees = |tangent: f64| tangent.atan().to_degrees();
         return Err(StartError::Slides {
             cargo: b.cargo.clone(),
+            span: b.span,
             mu,
             slope: lateral.atan2(s).to_degrees(),
             holds: degrees(mu * normal / (total * s)),

@@ -225,18 +225,24 @@ impl Checker<'_> {
             (Start::Drop(h), Some(lid)) => Some((*h, lid)),
             _ => None,
         };
+        // A settled cargo held by friction stands on one floor particle (docs/physics.md §8):
+        // how a static lateral load divides between several is not determined by the model.
         if matches!(cargo.start, Start::Settled) {
-            let mut held: Vec<usize> = cargo
-                .contacts
-                .iter()
-                .filter(|k| k.surface == Surface::Floor && k.friction.is_some())
-                .map(|k| k.particle)
-                .collect();
-            held.sort_unstable();
-            held.dedup();
-            if held.len() > 1 {
+            let on_floor = |with_friction: bool| {
+                let mut particles: Vec<usize> = cargo
+                    .contacts
+                    .iter()
+                    .filter(|k| k.surface == Surface::Floor && (k.friction.is_some() || !with_friction))
+                    .map(|k| k.particle)
+                    .collect();
+                particles.sort_unstable();
+                particles.dedup();
+                particles.len()
+            };
+            let (held, standing) = (on_floor(true), on_floor(false));
+            if held > 0 && standing > 1 {
                 problems
-                    .push(Problem::SettledFrictionParticles { cargo: cargo.name.clone(), count: held.len() });
+                    .push(Problem::SettledFrictionParticles { cargo: cargo.name.clone(), count: standing });
             }
         }
         for problem in problems {
@@ -380,6 +386,16 @@ impl Checker<'_> {
                         );
                         continue;
                     };
+                    let surface = self.cargos[c].contacts[k].surface;
+                    if surface != Surface::Floor {
+                        let problem = Problem::RigidPlanePoint {
+                            cargo: self.cargos[c].name.clone(),
+                            contact,
+                            surface: if surface == Surface::Lid { "lid" } else { "walls" },
+                        };
+                        self.report(problem, es);
+                        continue;
+                    }
                     chosen[k] = Some(match value {
                         Value::Str(name) => find(self, &name, es),
                         Value::Error => None,
