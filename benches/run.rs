@@ -139,7 +139,8 @@ fn benches(c: &mut Criterion) {
         (200, &["implicit"]),
     ] {
         for method in methods {
-            let prepared = prepare_in("column.stow", &mut Files(vec![("column.stow".into(), column(n, method))]));
+            let prepared =
+                prepare_in("column.stow", &mut Files(vec![("column.stow".into(), column(n, method))]));
             let jit = Jit::compile(&prepared.lowered.system).expect("the JIT compiles");
             let mut workspace = Workspace::new();
             group.bench_function(format!("n{n}_{method}"), |b| {

@@ -140,6 +140,11 @@ impl RungeKutta {
         }
     }
 
+    /// Make Rodas4 ready for `system` (how its matrix is stored and factorised).
+    pub(super) fn prepare_implicit<S: HybridSystem>(&mut self, system: &S) {
+        self.implicit.prepare(system);
+    }
+
     /// Scratch access for callers between steps: `y`, `k[0]`, then two free
     /// vectors (the stage argument and `k[1]`, both unused outside
     /// [`attempt_step`](Self::attempt_step)), then the absolute and relative

@@ -55,6 +55,9 @@ pub fn integrate<S: HybridSystem, O: Observer>(
     validate(problem, options, n_states)?;
     workspace.rk.method = options.method;
     workspace.prepare(n_states, n_guards, options.max_events_in_window);
+    if options.method == Method::Implicit {
+        workspace.rk.prepare_implicit(system);
+    }
     workspace.rk.y.copy_from_slice(problem.y_start);
     options.relative_tolerance.expand_into(&mut workspace.rk.relative_tolerance);
     options.absolute_tolerance.expand_into(&mut workspace.rk.absolute_tolerance);

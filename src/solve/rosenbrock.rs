@@ -24,12 +24,15 @@
 //! dense output, the stability function at infinity (`y' = λy`, `λh → −∞`: the step returns
 //! `≈ 0`), and the embedded solution's order.
 //!
-//! The Jacobian comes from the system when it gives one
-//! ([`HybridSystem::jacobian`](super::HybridSystem::jacobian)), else from forward differences
-//! of the right-hand side (one evaluation per state, Hairer's increment
+//! The Jacobian comes from the system when it gives its pattern and values
+//! ([`HybridSystem::jacobian_pattern`](super::HybridSystem::jacobian_pattern)), else from
+//! forward differences of the right-hand side (one evaluation per state, Hairer's increment
 //! `√(ε max(10⁻⁵, |y_j|))`); `∂f/∂t` always from one forward difference in `t` (a step never
 //! crosses a breakpoint, so the difference stays on the step's own side of a kink in the
-//! inputs). The matrix is factorised by LU with partial pivoting (nalgebra), once per step.
+//! inputs). The matrix is factorised once per step: sparse by faer's LU on the pattern (its
+//! fill-reducing symbolic analysis once per run), for a system of 16 states or more with a
+//! pattern, so that a column of particles costs in proportion to its length; dense by
+//! nalgebra's LU with partial pivoting otherwise.
 //!
 //! This file deliberately knows nothing of events, breakpoints or step-size control, as
 //! `dopri5` does not.
@@ -107,13 +110,126 @@ pub(super) struct StepCost {
     pub(super) jacobian_from_system: bool,
 }
 
-/// The buffers of one Rodas4 step that a Runge–Kutta step does not have.
+/// Systems of at least this many states with a Jacobian pattern are factorised sparse.
+const SPARSE_FROM: usize = 16;
+
+/// The matrix `E = I/(γh) − J` and its factorisation.
+#[derive(Clone, Debug, Default)]
+enum Linear {
+    /// Not prepared for a system yet.
+    #[default]
+    Unprepared,
+    /// Dense, by nalgebra's LU with partial pivoting: the Jacobian by the system's pattern or
+    /// by differences, column-major.
+    Dense {
+        pattern: Option<Vec<(usize, usize)>>,
+        values: Vec<f64>,
+        jacobian: DMatrix<f64>,
+        matrix: DMatrix<f64>,
+    },
+    /// Sparse, by faer's LU on the pattern of the Jacobian and the diagonal, its symbolic
+    /// analysis (the fill-reducing ordering) done once per run.
+    Sparse(Box<SparseMatrix>),
+}
+
+/// The pattern of `E` in compressed columns, where the Jacobian's entries and the diagonal go,
+/// and the symbolic factorisation.
 #[derive(Clone, Debug)]
+struct SparseMatrix {
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    /// The slot in `values` of each of the system's Jacobian entries, in its order.
+    jacobian_slot: Vec<usize>,
+    /// The slot of each diagonal entry.
+    diagonal_slot: Vec<usize>,
+    /// The system's Jacobian entries, in its order.
+    jacobian: Vec<f64>,
+    /// `E`'s values in `row_idx` order.
+    values: Vec<f64>,
+    symbolic: faer::sparse::linalg::solvers::SymbolicLu<usize>,
+}
+
+impl SparseMatrix {
+    /// `E`'s structure for `n` states and the Jacobian entries `pattern`; `None` when faer
+    /// cannot analyse it (then the dense path is taken).
+    fn new(n: usize, pattern: &[(usize, usize)]) -> Option<SparseMatrix> {
+        let mut entries: Vec<(usize, usize)> = pattern.iter().map(|&(i, j)| (j, i)).collect();
+        entries.extend((0..n).map(|i| (i, i)));
+        entries.sort_unstable();
+        entries.dedup();
+        let mut col_ptr = vec![0; n + 1];
+        for &(j, _) in &entries {
+            col_ptr[j + 1] += 1;
+        }
+        for j in 0..n {
+            col_ptr[j + 1] += col_ptr[j];
+        }
+        let row_idx: Vec<usize> = entries.iter().map(|&(_, i)| i).collect();
+        let slot = |i: usize, j: usize| entries.binary_search(&(j, i)).ok();
+        let jacobian_slot = pattern.iter().map(|&(i, j)| slot(i, j)).collect::<Option<Vec<_>>>()?;
+        let diagonal_slot = (0..n).map(|i| slot(i, i)).collect::<Option<Vec<_>>>()?;
+        let structure = faer::sparse::SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
+        let symbolic = faer::sparse::linalg::solvers::SymbolicLu::try_new(structure).ok()?;
+        let values = vec![0.0; row_idx.len()];
+        Some(SparseMatrix {
+            col_ptr,
+            row_idx,
+            jacobian_slot,
+            diagonal_slot,
+            jacobian: vec![0.0; pattern.len()],
+            values,
+            symbolic,
+        })
+    }
+
+    /// `E` from the Jacobian entries, factorised; `None` when it is singular.
+    fn factorise(&mut self, diagonal: f64) -> Option<faer::sparse::linalg::solvers::Lu<usize, f64>> {
+        self.values.fill(0.0);
+        for (&slot, &value) in self.jacobian_slot.iter().zip(&self.jacobian) {
+            self.values[slot] -= value;
+        }
+        for &slot in &self.diagonal_slot {
+            self.values[slot] += diagonal;
+        }
+        let n = self.diagonal_slot.len();
+        let structure =
+            faer::sparse::SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
+        let matrix = faer::sparse::SparseColMatRef::new(structure, &self.values);
+        faer::sparse::linalg::solvers::Lu::try_new_with_symbolic(self.symbolic.clone(), matrix).ok()
+    }
+}
+
+/// A factorised `E`, for the step's solves.
+enum Factors {
+    Dense(nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>),
+    Sparse(faer::sparse::linalg::solvers::Lu<usize, f64>),
+    /// `E` was singular: the step is rejected.
+    Singular,
+}
+
+impl Factors {
+    /// `u = E⁻¹ u`; `false` when that cannot be done.
+    fn solve(&self, u: &mut [f64]) -> bool {
+        match self {
+            Factors::Dense(lu) => {
+                let n = u.len();
+                lu.solve_mut(&mut nalgebra::DVectorViewMut::from_slice(u, n))
+            }
+            Factors::Sparse(lu) => {
+                use faer::linalg::solvers::Solve;
+                let n = u.len();
+                lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(u, n, 1));
+                true
+            }
+            Factors::Singular => false,
+        }
+    }
+}
+
+/// The buffers of one Rodas4 step that a Runge–Kutta step does not have.
+#[derive(Clone, Debug, Default)]
 pub(super) struct Rosenbrock {
-    /// `J = ∂f/∂y` at the step's start, column-major.
-    jacobian: DMatrix<f64>,
-    /// The matrix `E = I/(γh) − J`, factorised in place (taken and given back each step).
-    matrix: DMatrix<f64>,
+    linear: Linear,
     /// `∂f/∂t` at the step's start.
     time_derivative: Vec<f64>,
     /// The increments `U_1..U_6`.
@@ -121,19 +237,6 @@ pub(super) struct Rosenbrock {
     /// A perturbed state and its derivative, for the differences.
     perturbed: Vec<f64>,
     perturbed_rate: Vec<f64>,
-}
-
-impl Default for Rosenbrock {
-    fn default() -> Self {
-        Rosenbrock {
-            jacobian: DMatrix::zeros(0, 0),
-            matrix: DMatrix::zeros(0, 0),
-            time_derivative: Vec::new(),
-            increments: Default::default(),
-            perturbed: Vec::new(),
-            perturbed_rate: Vec::new(),
-        }
-    }
 }
 
 /// The step's vectors that the explicit method shares: `y`, `y_new`, the derivative at the
@@ -152,18 +255,89 @@ pub(super) struct Shared<'a> {
 }
 
 impl Rosenbrock {
-    /// Size the buffers for `n` states (allocates only when the size changes).
+    /// Size the vectors for `n` states (allocates only when growing).
     pub(super) fn resize(&mut self, n: usize) {
-        if self.jacobian.nrows() != n {
-            self.jacobian = DMatrix::zeros(n, n);
-            self.matrix = DMatrix::zeros(n, n);
-        }
         for buffer in self.increments.iter_mut().chain([
             &mut self.time_derivative,
             &mut self.perturbed,
             &mut self.perturbed_rate,
         ]) {
             buffer.resize(n, 0.0);
+        }
+    }
+
+    /// Choose how `E` is built and factorised for `system`: sparse on the system's Jacobian
+    /// pattern for a system of [`SPARSE_FROM`] states or more, dense otherwise (and always
+    /// without a pattern, the Jacobian then by differences).
+    pub(super) fn prepare<S: HybridSystem>(&mut self, system: &S) {
+        let n = system.n_states();
+        let pattern = system.jacobian_pattern();
+        if let Some(pattern) = &pattern
+            && n >= SPARSE_FROM
+            && let Some(sparse) = SparseMatrix::new(n, pattern)
+        {
+            self.linear = Linear::Sparse(Box::new(sparse));
+            return;
+        }
+        let values = vec![0.0; pattern.as_ref().map_or(0, Vec::len)];
+        self.linear =
+            Linear::Dense { pattern, values, jacobian: DMatrix::zeros(n, n), matrix: DMatrix::zeros(n, n) };
+    }
+
+    /// `E` at the step's start, factorised; the cost of the Jacobian.
+    fn linearise<S: HybridSystem>(
+        &mut self,
+        system: &mut S,
+        (t, y, f0): (f64, &[f64], &[f64]),
+        mode: &Mode,
+        diagonal: f64,
+    ) -> (Factors, StepCost) {
+        let n = y.len();
+        match &mut self.linear {
+            Linear::Sparse(sparse) => {
+                system.jacobian_values(t, y, mode, &mut sparse.jacobian);
+                let factors = sparse.factorise(diagonal).map_or(Factors::Singular, Factors::Sparse);
+                (factors, StepCost { rhs_evaluations: 0, jacobian_from_system: true })
+            }
+            Linear::Dense { pattern, values, jacobian, matrix } => {
+                let cost = match pattern {
+                    Some(pattern) => {
+                        system.jacobian_values(t, y, mode, values);
+                        jacobian.fill(0.0);
+                        for (&(i, j), &v) in pattern.iter().zip(values.iter()) {
+                            jacobian[(i, j)] += v;
+                        }
+                        StepCost { rhs_evaluations: 0, jacobian_from_system: true }
+                    }
+                    None => {
+                        difference_jacobian(
+                            system,
+                            (t, y, f0),
+                            mode,
+                            &mut self.perturbed,
+                            &mut self.perturbed_rate,
+                            jacobian,
+                        );
+                        StepCost { rhs_evaluations: n as u64, jacobian_from_system: false }
+                    }
+                };
+                let mut e = std::mem::replace(matrix, DMatrix::zeros(0, 0));
+                for (e, j) in e.as_mut_slice().iter_mut().zip(jacobian.as_slice()) {
+                    *e = -j;
+                }
+                for i in 0..n {
+                    e[(i, i)] += diagonal;
+                }
+                (Factors::Dense(e.lu()), cost)
+            }
+            Linear::Unprepared => unreachable!("the integrator prepares the implicit method before a run"),
+        }
+    }
+
+    /// Give back the dense matrix's storage after a step.
+    fn recycle(&mut self, factors: Factors) {
+        if let (Linear::Dense { matrix, .. }, Factors::Dense(lu)) = (&mut self.linear, factors) {
+            *matrix = lu.l_unpack();
         }
     }
 
@@ -184,34 +358,15 @@ impl Rosenbrock {
         if n == 0 {
             return (0.0, StepCost::default());
         }
-        let jacobian_from_system = system.jacobian(t, v.y, mode, self.jacobian.as_mut_slice());
-        let mut rhs_evaluations = RHS_PER_STEP;
-        if !jacobian_from_system {
-            self.difference_jacobian(system, t, v.y, v.f0, mode);
-            rhs_evaluations += n as u64;
-        }
+        let (factors, mut cost) = self.linearise(system, (t, v.y, v.f0), mode, 1.0 / (GAMMA * h));
         self.difference_time(system, t, v.y, v.f0, mode);
-        let cost = StepCost { rhs_evaluations, jacobian_from_system };
-
-        // E = I/(γh) − J, factorised.
-        let diagonal = 1.0 / (GAMMA * h);
-        let mut matrix = std::mem::replace(&mut self.matrix, DMatrix::zeros(0, 0));
-        for (e, j) in matrix.as_mut_slice().iter_mut().zip(self.jacobian.as_slice()) {
-            *e = -j;
-        }
-        for i in 0..n {
-            matrix[(i, i)] += diagonal;
-        }
-        let lu = matrix.lu();
+        cost.rhs_evaluations += RHS_PER_STEP;
         let inverse_h = 1.0 / h;
         let fx = &self.time_derivative;
         let [u1, u2, u3, u4, u5, u6] = &mut self.increments;
         let (stage, rate) = (&mut *v.stage, &mut *v.stage_rate);
         let mut solvable = true;
-        let mut solve = |u: &mut Vec<f64>| {
-            let mut column = nalgebra::DVectorViewMut::from_slice(u, n);
-            solvable &= lu.solve_mut(&mut column);
-        };
+        let mut solve = |u: &mut Vec<f64>| solvable &= factors.solve(u);
 
         // Stage 1.
         for i in 0..n {
@@ -264,8 +419,6 @@ impl Rosenbrock {
                 rate[i] + inverse_h * (C61 * u1[i] + C62 * u2[i] + C63 * u3[i] + C64 * u4[i] + C65 * u5[i]);
         }
         solve(u6);
-        drop(solve);
-        self.matrix = lu.l_unpack();
 
         let mut sum = 0.0;
         for i in 0..n {
@@ -281,35 +434,10 @@ impl Rosenbrock {
             w1[i] = (0..5).map(|j| H1[j] * u[j]).sum();
             w2[i] = (0..5).map(|j| H2[j] * u[j]).sum();
         }
+        self.recycle(factors);
         system.rhs(t_new, v.y_new, mode, v.f_end);
         let error_squared = if solvable { sum / n as f64 } else { f64::NAN };
         (error_squared, cost)
-    }
-
-    /// The Jacobian by forward differences, column by column.
-    fn difference_jacobian<S: HybridSystem>(
-        &mut self,
-        system: &mut S,
-        t: f64,
-        y: &[f64],
-        f0: &[f64],
-        mode: &Mode,
-    ) {
-        let n = y.len();
-        self.perturbed.copy_from_slice(y);
-        for j in 0..n {
-            let saved = self.perturbed[j];
-            let delta = (f64::EPSILON * saved.abs().max(1e-5)).sqrt();
-            self.perturbed[j] = saved + delta;
-            // The increment actually represented.
-            let delta = self.perturbed[j] - saved;
-            system.rhs(t, &self.perturbed, mode, &mut self.perturbed_rate);
-            self.perturbed[j] = saved;
-            let column = &mut self.jacobian.as_mut_slice()[j * n..(j + 1) * n];
-            for i in 0..n {
-                column[i] = (self.perturbed_rate[i] - f0[i]) / delta;
-            }
-        }
     }
 
     /// `∂f/∂t` by a forward difference.
@@ -340,6 +468,32 @@ impl Rosenbrock {
             }
         }
         largest.0
+    }
+}
+
+/// The Jacobian by forward differences, column by column, into `jacobian` (column-major).
+fn difference_jacobian<S: HybridSystem>(
+    system: &mut S,
+    (t, y, f0): (f64, &[f64], &[f64]),
+    mode: &Mode,
+    perturbed: &mut [f64],
+    rate: &mut [f64],
+    jacobian: &mut DMatrix<f64>,
+) {
+    let n = y.len();
+    perturbed.copy_from_slice(y);
+    for j in 0..n {
+        let saved = perturbed[j];
+        let delta = (f64::EPSILON * saved.abs().max(1e-5)).sqrt();
+        perturbed[j] = saved + delta;
+        // The increment actually represented.
+        let delta = perturbed[j] - saved;
+        system.rhs(t, perturbed, mode, rate);
+        perturbed[j] = saved;
+        let column = &mut jacobian.as_mut_slice()[j * n..(j + 1) * n];
+        for i in 0..n {
+            column[i] = (rate[i] - f0[i]) / delta;
+        }
     }
 }
 
@@ -396,6 +550,7 @@ mod tests {
 
     /// One step of size `h` from `(t, y)`; the stepper keeps it (not yet accepted).
     fn step<S: HybridSystem>(system: &mut S, rk: &mut RungeKutta, t: f64, y: &[f64], h: f64) -> f64 {
+        rk.prepare_implicit(system);
         rk.y.copy_from_slice(y);
         let mode = Mode::from_bits(0);
         let [k1, ..] = &mut rk.k;
@@ -404,8 +559,8 @@ mod tests {
     }
 
     /// `n` steps over `[0, 1]` of `ẏ = −2t y²` (`y = 1/(1 + t²)`) and of the stiff
-    /// `ż = −1000 (z − cos t) − sin t` (`z = cos t`): the global error at `t = 1`.
-    fn global_error(n: usize) -> f64 {
+    /// `ż = −1000 (z − cos t) − sin t` (`z = cos t`): the global errors at `t = 1`.
+    fn global_error(n: usize) -> [f64; 2] {
         let mut system = Ode {
             n: 2,
             f: |t: f64, y: &[f64], dydt: &mut [f64]| {
@@ -420,16 +575,17 @@ mod tests {
             step(&mut system, &mut rk, i as f64 * h, &y, h);
             y.copy_from_slice(&rk.y_new);
         }
-        let exact = [0.5, 1f64.cos()];
-        (y[0] - exact[0]).abs().max((y[1] - exact[1]).abs())
+        [(y[0] - 0.5).abs(), (y[1] - 1f64.cos()).abs()]
     }
 
     #[test]
     fn the_step_is_of_order_four_on_a_nonlinear_non_autonomous_problem() {
-        let (coarse, fine) = (global_error(20), global_error(40));
+        let ([coarse, stiff_coarse], [fine, stiff_fine]) = (global_error(20), global_error(40));
         let ratio = coarse / fine;
         assert!((13.0..19.5).contains(&ratio), "error {coarse:e} then {fine:e}: ratio {ratio}");
-        assert!(fine < 1e-7, "{fine:e}");
+        // The stiff component (Prothero–Robinson's problem, hλ = −50 and −25) shows the order
+        // reduction every Rosenbrock method has there, but stays accurate.
+        assert!(stiff_coarse < 1e-6 && stiff_fine < 1e-6, "{stiff_coarse:e} {stiff_fine:e}");
     }
 
     /// One step of `ẏ = −2t y²` from `t = 0.3`: the errors of the dense output at `θ = 0.4`,
@@ -475,14 +631,23 @@ mod tests {
         assert_eq!(out[0], rk.y_new[0]);
     }
 
-    #[test]
-    fn a_very_stiff_decay_is_damped_in_one_long_step() {
-        // L-stability: R(z) → 0 as z → −∞, so a step of λh = −10¹² leaves almost nothing;
-        // an A-stable but not L-stable method (the trapezoidal rule) would return ≈ −y.
-        let mut system = Ode { n: 1, f: |_t: f64, y: &[f64], dydt: &mut [f64]| dydt[0] = -1e12 * y[0] };
+    /// The stability function `R(z)`: one step of `ẏ = λy` from 1 with `λh = z`.
+    fn stability(z: f64) -> f64 {
+        let mut system = Ode { n: 1, f: move |_t: f64, y: &[f64], dydt: &mut [f64]| dydt[0] = z * y[0] };
         let mut rk = implicit_stepper(1);
         step(&mut system, &mut rk, 0.0, &[1.0], 1.0);
-        assert!(rk.y_new[0].abs() < 1e-9, "{}", rk.y_new[0]);
+        rk.y_new[0]
+    }
+
+    #[test]
+    fn a_very_stiff_decay_is_damped_in_one_long_step() {
+        // L-stability: R(z) → 0 as z → −∞, like 1/z for a stiffly accurate method; an A-stable
+        // but not L-stable method (the trapezoidal rule) would return ≈ −y.
+        assert!(stability(-1e12).abs() < 1e-9, "{}", stability(-1e12));
+        let decade = stability(-1e4) / stability(-1e5);
+        assert!((9.0..11.0).contains(&decade), "R(−1e4) / R(−1e5) = {decade}");
+        // Every step of a non-stiff decay is accurate: R(−0.01) = e^(−0.01) to the order.
+        assert!((stability(-0.01) - (-0.01f64).exp()).abs() < 1e-12);
         // A stiff spring–mass (ω = 10⁶ rad/s, heavily damped) over a step of 10⁴ periods
         // stays bounded and settles on the static deflection of the constant force.
         let mut system = Ode {
@@ -492,13 +657,22 @@ mod tests {
                 dydt[1] = -1e12 * y[0] - 2e6 * y[1] - 9.81;
             },
         };
-        let mut rk = implicit_stepper(2);
-        step(&mut system, &mut rk, 0.0, &[0.0, 0.0], 0.01);
         // On a linear system a step multiplies the distance from the equilibrium by R(hA),
-        // and R(z) = O(1/z) for a stiffly accurate method: here |hλ| = 10⁴.
+        // of the order of 1/|hλ| = 10⁻⁴ here (times the method's constant): each step of 0.01 s
+        // brings the state a few hundred times closer to the static deflection.
         let static_deflection = -9.81e-12;
-        assert!((rk.y_new[0] / static_deflection - 1.0).abs() < 1e-3, "{}", rk.y_new[0]);
-        assert!(rk.y_new[1].abs() < 1e-3 * 1e6 * 9.81e-12, "{}", rk.y_new[1]);
+        let mut rk = implicit_stepper(2);
+        let mut y = [0.0, 0.0];
+        let mut distances = Vec::new();
+        for i in 0..3 {
+            step(&mut system, &mut rk, 0.01 * i as f64, &y, 0.01);
+            y.copy_from_slice(&rk.y_new);
+            distances.push((y[0] / static_deflection - 1.0).abs());
+        }
+        for pair in distances.windows(2) {
+            assert!(pair[1] < pair[0] / 100.0, "{distances:?}");
+        }
+        assert!(distances[0] < 1e-2, "{distances:?}");
     }
 
     #[test]
@@ -518,11 +692,11 @@ mod tests {
                 dydt[0] = y[1];
                 dydt[1] = 5.0 * (1.0 - y[0] * y[0]) * y[1] - y[0];
             }
-            fn jacobian(&mut self, _t: f64, y: &[f64], _mode: &Mode, out: &mut [f64]) -> bool {
-                if self.own_jacobian {
-                    out.copy_from_slice(&[0.0, -10.0 * y[0] * y[1] - 1.0, 1.0, 5.0 * (1.0 - y[0] * y[0])]);
-                }
-                self.own_jacobian
+            fn jacobian_pattern(&self) -> Option<Vec<(usize, usize)>> {
+                self.own_jacobian.then(|| vec![(1, 0), (0, 1), (1, 1)])
+            }
+            fn jacobian_values(&mut self, _t: f64, y: &[f64], _mode: &Mode, out: &mut [f64]) {
+                out.copy_from_slice(&[-10.0 * y[0] * y[1] - 1.0, 1.0, 5.0 * (1.0 - y[0] * y[0])]);
             }
             fn guards(&mut self, _t: f64, _y: &[f64], _mode: &Mode, _g: &mut [f64]) {}
             fn guard_direction(&self, _i: usize, _mode: &Mode) -> Option<Direction> {

@@ -212,13 +212,19 @@ pub trait HybridSystem {
         false
     }
 
-    /// The Jacobian `∂f/∂y` of the right-hand side at time `t`, state `y`, in `mode`, into
-    /// `out`, column-major (`out[j n + i] = ∂f_i/∂y_j`); `false` (the default) when the system
-    /// does not provide it, and the implicit method then takes it from differences of
-    /// [`rhs`](Self::rhs).
-    fn jacobian(&mut self, t: f64, y: &[f64], mode: &Mode, out: &mut [f64]) -> bool {
+    /// The sparsity of the Jacobian `∂f/∂y` of the right-hand side: the `(row, column)` of
+    /// every entry that can be non-zero in some mode, in the order
+    /// [`jacobian_values`](Self::jacobian_values) writes them; `None` (the default) when the
+    /// system does not provide its Jacobian, and the implicit method then takes it from
+    /// differences of [`rhs`](Self::rhs). Asked once per run.
+    fn jacobian_pattern(&self) -> Option<Vec<(usize, usize)>> {
+        None
+    }
+
+    /// The Jacobian's entries at time `t`, state `y`, in `mode`, into `out` in the order of
+    /// [`jacobian_pattern`](Self::jacobian_pattern).
+    fn jacobian_values(&mut self, t: f64, y: &[f64], mode: &Mode, out: &mut [f64]) {
         let _ = (t, y, mode, out);
-        false
     }
 
     /// Apply guard `guard_index`'s reset at time `t`: update `y` in place and return
