@@ -13,27 +13,87 @@
 
 use std::collections::HashMap;
 
+use crate::diag::Span;
 use crate::expr::{ExprId, ExprPool, Func1, Func2, Node};
 
-/// Builds time derivatives in a pool, sharing the derivatives of common subexpressions.
-pub struct TimeDerivative<'a> {
+/// What a forward-mode derivative makes of the leaves: the derivative of each leaf node
+/// (`zero` is the pool's constant 0, for the leaves that are constant).
+pub trait LeafRule {
+    /// The derivative of `leaf` (a node with no operands), built in `pool`.
+    fn leaf(&self, pool: &mut ExprPool, leaf: Node, span: Span, zero: ExprId) -> ExprId;
+}
+
+/// The leaves along the solution: `ẏ_i = rhs_i`, `u̇_j = Input(n_inputs + j)`, `ṫ = 1`.
+pub struct AlongSolution<'a> {
     rhs: &'a [ExprId],
     n_inputs: u32,
-    memo: HashMap<ExprId, ExprId>,
 }
+
+impl LeafRule for AlongSolution<'_> {
+    fn leaf(&self, pool: &mut ExprPool, leaf: Node, span: Span, zero: ExprId) -> ExprId {
+        match leaf {
+            Node::Time => pool.constant(1.0, span),
+            Node::Input(j) => pool.leaf(Node::Input(self.n_inputs + j), span),
+            Node::State(i) => self.rhs[i as usize],
+            // Constants, parameters and mode bits; a leftover signal (resolved before
+            // lowering ends) is a constant as far as the run can tell.
+            _ => zero,
+        }
+    }
+}
+
+/// Forward-mode differentiation over the DAG with the chain rules below and a [`LeafRule`],
+/// sharing the derivatives of common subexpressions (memoised until [`Forward::clear`]).
+pub struct Forward<L> {
+    leaves: L,
+    memo: HashMap<ExprId, ExprId>,
+    /// Whether a binary node whose operands both have the derivative 0 has the derivative 0
+    /// (`(a/b)' = (0 − (a/b)·0)/b` is then the constant 0, not `0/b`). The time derivative
+    /// keeps the plain rules, so its expressions stay as they are.
+    exact_zeros: bool,
+}
+
+/// Builds time derivatives in a pool, sharing the derivatives of common subexpressions.
+pub struct TimeDerivative<'a>(Forward<AlongSolution<'a>>);
 
 impl<'a> TimeDerivative<'a> {
     /// Derivatives with `ẏ = rhs` and the slopes of `n_inputs` inputs after them.
     pub fn new(rhs: &'a [ExprId], n_inputs: usize) -> TimeDerivative<'a> {
-        TimeDerivative { rhs, n_inputs: n_inputs as u32, memo: HashMap::new() }
+        TimeDerivative(Forward::new(AlongSolution { rhs, n_inputs: n_inputs as u32 }, false))
     }
 
     /// `d/dt` of `root`. Iterative (explicit stack), so deep expressions cannot overflow the
     /// native stack. Signals must have been resolved.
     pub fn of(&mut self, pool: &mut ExprPool, root: ExprId) -> ExprId {
+        self.0.of(pool, root, |_| false)
+    }
+}
+
+impl<L: LeafRule> Forward<L> {
+    /// A differentiation with the leaf rule `leaves`; `exact_zeros` as the field says.
+    pub fn new(leaves: L, exact_zeros: bool) -> Forward<L> {
+        Forward { leaves, memo: HashMap::new(), exact_zeros }
+    }
+
+    /// Forgets the derivatives built so far and takes a new leaf rule.
+    pub fn restart(&mut self, leaves: L) {
+        self.leaves = leaves;
+        self.memo.clear();
+    }
+
+    /// The derivative of `root`, where a node for which `constant` holds is taken to have
+    /// the derivative 0 without being looked into (the caller knows it does not depend on
+    /// what is differentiated for). Iterative (explicit stack), so deep expressions cannot
+    /// overflow the native stack.
+    pub fn of(&mut self, pool: &mut ExprPool, root: ExprId, constant: impl Fn(ExprId) -> bool) -> ExprId {
         let mut stack = vec![(root, false)];
         while let Some((e, expanded)) = stack.pop() {
             if self.memo.contains_key(&e) {
+                continue;
+            }
+            if constant(e) {
+                let zero = pool.constant(0.0, pool.span(e));
+                self.memo.insert(e, zero);
                 continue;
             }
             let node = pool.node(e);
@@ -60,13 +120,13 @@ impl<'a> TimeDerivative<'a> {
         let d = |x: ExprId| -> ExprId { *self.memo.get(&x).expect("operands first") };
         let zero = pool.constant(0.0, span);
         match node {
-            Node::Const(_) | Node::Param(_) | Node::Mode(_) => zero,
-            Node::Time => pool.constant(1.0, span),
-            Node::Input(j) => pool.leaf(Node::Input(self.n_inputs + j), span),
-            Node::State(i) => self.rhs[i as usize],
-            // Resolved before lowering ends; a leftover one is a constant as far as the run
-            // can tell.
-            Node::Signal(_) => zero,
+            Node::Const(_) => zero,
+            Node::Time
+            | Node::Param(_)
+            | Node::Input(_)
+            | Node::State(_)
+            | Node::Mode(_)
+            | Node::Signal(_) => self.leaves.leaf(pool, node, span, zero),
             Node::Unary(f, a) => {
                 let da = d(a);
                 if da == zero {
@@ -106,6 +166,9 @@ impl<'a> TimeDerivative<'a> {
             }
             Node::Binary(f, a, b) => {
                 let (da, db) = (d(a), d(b));
+                if self.exact_zeros && da == zero && db == zero {
+                    return zero;
+                }
                 match f {
                     Func2::Add => pool.add(da, db, span),
                     Func2::Sub => pool.sub(da, db, span),
