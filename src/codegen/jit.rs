@@ -12,7 +12,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 use cranelift_jit::JITModule;
 
 use super::error::JitError;
-use super::module::{RATE_FUNCTIONS, SystemModule, plan};
+use super::module::{SystemModule, plan};
 use crate::ir::backend::Backend;
 use crate::ir::system::System;
 use crate::solve::Mode;
@@ -35,6 +35,7 @@ struct NativeCode {
     output_rates: NativeFn,
     guard_rates: NativeFn,
     switch_rates: NativeFn,
+    jacobian: NativeFn,
     /// The least length of `u` for the rate functions: the inputs and their slopes.
     rates_u_len: usize,
     /// The system's number of states (and of derivatives `rhs` writes).
@@ -49,6 +50,7 @@ struct NativeCode {
     n_guards: usize,
     n_outputs: usize,
     n_switches: usize,
+    n_jacobian: usize,
 }
 
 impl Drop for NativeCode {
@@ -109,11 +111,17 @@ impl Jit {
         }
         // Finalize.
         let (module, _) = module.finalize()?;
-        // The functions before the rate functions read `u` up to the inputs; those read
+        // The functions other than the rate functions read `u` up to the inputs; those read
         // the inputs' slopes too.
-        let (others, rates) = extents.split_at(extents.len() - RATE_FUNCTIONS);
-        let extent = others.iter().fold(Default::default(), |a: super::translate::Extent, &b| a.max(b));
-        let rates_extent = rates.iter().fold(extent, |a, &b| a.max(b));
+        let extent_of = |slopes: bool, start: super::translate::Extent| {
+            plans
+                .iter()
+                .zip(&extents)
+                .filter(|(p, _)| p.reads_slopes == slopes)
+                .fold(start, |a, (_, &b)| a.max(b))
+        };
+        let extent = extent_of(false, Default::default());
+        let rates_extent = extent_of(true, extent);
 
         let function = |index: usize| -> NativeFn {
             let address = module.get_finalized_function(ids[index]);
@@ -142,6 +150,7 @@ impl Jit {
         let (outputs, switches) = (function(next), function(next + 1));
         let (output_rates, guard_rates, switch_rates) =
             (function(next + 2), function(next + 3), function(next + 4));
+        let jacobian = function(next + 5);
         let code = NativeCode {
             module: Mutex::new(Some(module)),
             rhs,
@@ -152,6 +161,7 @@ impl Jit {
             output_rates,
             guard_rates,
             switch_rates,
+            jacobian,
             rates_u_len: rates_extent.inputs.max(2 * system.inputs.len()),
             n_states: system.rhs.len(),
             y_len: extent.states.max(system.n_states()),
@@ -161,6 +171,7 @@ impl Jit {
             n_guards,
             n_outputs: system.outputs.len(),
             n_switches: system.switches.len(),
+            n_jacobian: system.jacobian.len(),
         };
         Ok(Jit { code: Arc::new(code), scratch: Vec::new() })
     }
@@ -305,6 +316,11 @@ impl Backend for Jit {
     fn switch_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]) {
         let c = &self.code;
         self.call(c.switch_rates, (c.n_switches, "switching rates"), c.rates_u_len, (t, y, u, p, mode), out);
+    }
+
+    fn jacobian(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]) {
+        let c = &self.code;
+        self.call(c.jacobian, (c.n_jacobian, "Jacobian entries"), c.u_len, (t, y, u, p, mode), out);
     }
 
     fn n_states(&self) -> usize {

@@ -2,8 +2,8 @@
 //! signatures, the imported runtime functions, and how each function's body is built.
 //!
 //! A system has, in this order: `rhs` (every `dy/dt`), `guards` (every guard function), one
-//! `reset_<g>_<a>` per arm of each guard, `outputs`, `switches` and the rate functions. They
-//! share one signature,
+//! `reset_<g>_<a>` per arm of each guard, `outputs`, `switches`, the rate functions and
+//! `jacobian` (the values of the Jacobian's entries). They share one signature,
 //!
 //! ```text
 //! extern "C" fn(t: f64, y: *mut f64, u: *const f64, p: *const f64, mode: u64, rest: *const u64, out: *mut f64)
@@ -51,37 +51,45 @@ pub(super) struct FunctionPlan {
     pub(super) name: String,
     /// What it computes.
     pub(super) body: Body,
+    /// Whether it reads the inputs' slopes after the inputs (`u` twice as long): the rate
+    /// functions do.
+    pub(super) reads_slopes: bool,
 }
 
-/// How many functions end the plan that read the inputs' slopes after the inputs (`u` twice
-/// as long): `output_rates`, `guard_rates` and `switch_rates`.
-pub(super) const RATE_FUNCTIONS: usize = 3;
+impl FunctionPlan {
+    fn values(name: &str, roots: Vec<ExprId>, reads_slopes: bool) -> FunctionPlan {
+        FunctionPlan { name: name.into(), body: Body::Values(roots), reads_slopes }
+    }
+}
 
 /// The functions of a system, in the order the module declares them: `rhs`, `guards`, one
-/// reset per arm of each guard (guard by guard), `outputs`, `switches`, then the
-/// [`RATE_FUNCTIONS`].
+/// reset per arm of each guard (guard by guard), `outputs`, `switches`, the rate functions
+/// (`output_rates`, `guard_rates`, `switch_rates`), then `jacobian`.
 pub(super) fn plan(system: &System) -> Vec<FunctionPlan> {
     let mut plans = Vec::with_capacity(system.guards.len() + 3);
-    plans.push(FunctionPlan { name: "rhs".into(), body: Body::Values(system.rhs.clone()) });
+    plans.push(FunctionPlan::values("rhs", system.rhs.clone(), false));
     let functions = system.guards.iter().map(|g| g.function).collect();
-    plans.push(FunctionPlan { name: "guards".into(), body: Body::Values(functions) });
+    plans.push(FunctionPlan::values("guards", functions, false));
     for (k, g) in system.guards.iter().enumerate() {
         for (a, arm) in g.arms.iter().enumerate() {
             let modes = arm.reset.modes.iter().map(|&(_, e)| e).collect();
             plans.push(FunctionPlan {
                 name: format!("reset_{k}_{a}"),
                 body: Body::Reset { jumps: arm.reset.jumps.clone(), modes },
+                reads_slopes: false,
             });
         }
     }
     let outputs = system.outputs.iter().map(|o| o.expr).collect();
-    plans.push(FunctionPlan { name: "outputs".into(), body: Body::Values(outputs) });
+    plans.push(FunctionPlan::values("outputs", outputs, false));
     let switches = system.switches.iter().map(|s| s.function).collect();
-    plans.push(FunctionPlan { name: "switches".into(), body: Body::Values(switches) });
-    // Last, those that read the inputs' slopes after the inputs (see `RATE_FUNCTIONS`).
-    plans.push(FunctionPlan { name: "output_rates".into(), body: Body::Values(system.output_rates.clone()) });
-    plans.push(FunctionPlan { name: "guard_rates".into(), body: Body::Values(system.guard_rates.clone()) });
-    plans.push(FunctionPlan { name: "switch_rates".into(), body: Body::Values(system.switch_rates.clone()) });
+    plans.push(FunctionPlan::values("switches", switches, false));
+    plans.push(FunctionPlan::values("output_rates", system.output_rates.clone(), true));
+    plans.push(FunctionPlan::values("guard_rates", system.guard_rates.clone(), true));
+    plans.push(FunctionPlan::values("switch_rates", system.switch_rates.clone(), true));
+    // Appended after the others, so their listings and ids stay as they were.
+    let jacobian = system.jacobian.iter().map(|e| e.value).collect();
+    plans.push(FunctionPlan::values("jacobian", jacobian, false));
     plans
 }
 

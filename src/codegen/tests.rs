@@ -102,7 +102,7 @@ fn random_case(sys: &System, rng: &mut Rng, special: bool) -> Case {
     Case { t: rng.uniform(0.0, 10.0), y, u, p, mode }
 }
 
-/// Runs every function of the system on both backends for `cases` random cases and panics,
+/// Runs every function of the system (the Jacobian's entries too) on both backends for `cases` random cases and panics,
 /// naming the function, the index and both values, at the first bit that differs.
 fn assert_backends_agree(sys: &System, what: &str, cases: usize, special: bool) {
     assert!(sys.signals_resolved(), "{what}: a checker placeholder reaches the backends");
@@ -110,7 +110,9 @@ fn assert_backends_agree(sys: &System, what: &str, cases: usize, special: bool) 
     let mut jit = Jit::compile(sys).unwrap_or_else(|e| panic!("{what}: {e}"));
     let mut rng = Rng(0x5705_u64 ^ sys.n_states() as u64);
     let (n, ng, no, ns) = (sys.n_states(), sys.guards.len(), sys.outputs.len(), sys.switches.len());
-    let len = n.max(ng).max(no).max(ns);
+    let nj = sys.jacobian.len();
+    assert!(nj > 0 || n == 0, "{what}: no Jacobian entries");
+    let len = n.max(ng).max(no).max(ns).max(nj);
     let (mut a, mut b) = (vec![0.0; len], vec![0.0; len]);
     for case in 0..cases {
         let Case { t, y, u, p, mode } = random_case(sys, &mut rng, special);
@@ -143,6 +145,11 @@ fn assert_backends_agree(sys: &System, what: &str, cases: usize, special: bool) 
         jit.switches(t, &y, &u, &p, &mode, &mut b[..ns]);
         if let Some(i) = first_difference(&a[..ns], &b[..ns]) {
             report("switches", i, &a, &b);
+        }
+        interp.jacobian(t, &y, &u, &p, &mode, &mut a[..nj]);
+        jit.jacobian(t, &y, &u, &p, &mode, &mut b[..nj]);
+        if let Some(i) = first_difference(&a[..nj], &b[..nj]) {
+            report("jacobian", i, &a, &b);
         }
         // The inputs and, after them, slopes (the inputs reversed: any values will do).
         let slopes: Vec<f64> = u.iter().copied().chain(u.iter().rev().copied()).collect();
@@ -601,7 +608,8 @@ fn each_leaf_is_loaded_once_per_function() {
             "switches",
             "output_rates",
             "guard_rates",
-            "switch_rates"
+            "switch_rates",
+            "jacobian"
         ]
     );
     // The distinct states, inputs and parameters the right-hand side reads.
@@ -777,11 +785,12 @@ fn the_clif_text_names_every_function_and_its_signature() {
             "; switches",
             "; output_rates",
             "; guard_rates",
-            "; switch_rates"
+            "; switch_rates",
+            "; jacobian"
         ]
     );
     let signatures: Vec<&str> = text.lines().filter(|l| l.starts_with("function ")).collect();
-    assert_eq!(signatures.len(), 11);
+    assert_eq!(signatures.len(), 12);
     // One signature for all: `(t, y, u, p, mode, mode words, out)`.
     for signature in &signatures {
         assert!(signature.ends_with("(f64, i64, i64, i64, i64, i64, i64) system_v {"), "{signature}");

@@ -60,6 +60,10 @@ pub trait Backend: Clone + Send {
     /// [`Backend::output_rates`].
     fn switch_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]);
 
+    /// The values of the Jacobian's entries (see [`System::jacobian`](super::System::jacobian)),
+    /// in the system's order.
+    fn jacobian(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]);
+
     /// The number of states.
     fn n_states(&self) -> usize;
 }

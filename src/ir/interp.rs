@@ -147,6 +147,7 @@ pub struct Tapes {
     guard_rates: Tape,
     switches: Tape,
     switch_rates: Tape,
+    jacobian: Tape,
     n_states: usize,
 }
 
@@ -191,6 +192,7 @@ impl Interpreter {
             .collect();
         let outputs: Vec<ExprId> = system.outputs.iter().map(|o| o.expr).collect();
         let switches: Vec<ExprId> = system.switches.iter().map(|s| s.function).collect();
+        let jacobian: Vec<ExprId> = system.jacobian.iter().map(|e| e.value).collect();
         let tapes = Tapes {
             rhs: Tape::new(pool, &system.rhs),
             guards: Tape::new(pool, &gaps),
@@ -200,6 +202,7 @@ impl Interpreter {
             guard_rates: Tape::new(pool, &system.guard_rates),
             switches: Tape::new(pool, &switches),
             switch_rates: Tape::new(pool, &system.switch_rates),
+            jacobian: Tape::new(pool, &jacobian),
             n_states: system.n_states(),
         };
         Interpreter { tapes: Arc::new(tapes), slots: Vec::new(), values: Vec::new() }
@@ -258,6 +261,10 @@ impl Backend for Interpreter {
 
     fn switch_rates(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]) {
         self.tapes.switch_rates.run(&mut self.slots, t, y, u, p, mode, out);
+    }
+
+    fn jacobian(&mut self, t: f64, y: &[f64], u: &[f64], p: &[f64], mode: &Mode, out: &mut [f64]) {
+        self.tapes.jacobian.run(&mut self.slots, t, y, u, p, mode, out);
     }
 
     fn n_states(&self) -> usize {

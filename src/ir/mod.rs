@@ -7,6 +7,7 @@ pub mod backend;
 pub mod derivative;
 pub mod display;
 pub mod interp;
+pub mod jacobian;
 pub mod lower;
 pub mod paths;
 pub mod start;

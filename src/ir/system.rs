@@ -14,6 +14,7 @@
 
 use crate::diag::{Problem, Span};
 use crate::expr::{ExprId, ExprPool};
+use crate::ir::jacobian::JacobianEntry;
 use crate::ir::switches::Switch;
 use crate::solve::Mode;
 use crate::spec::{Constraint, MotionSpec, ParamDef, Simulate};
@@ -42,6 +43,9 @@ pub struct System {
     pub modes: Vec<ModeInfo>,
     /// `dy/dt`, one expression per state.
     pub rhs: Vec<ExprId>,
+    /// The entries of the Jacobian `∂rhs_row/∂y_col` that are not the constant 0
+    /// (`ir::jacobian`), column by column: the implicit method's matrix.
+    pub jacobian: Vec<JacobianEntry>,
     /// One guard per contact.
     pub guards: Vec<Guard>,
     /// The outputs the author named, then the hidden ones fatigue needs.
@@ -560,7 +564,7 @@ impl System {
     }
 
     /// Every expression a backend compiles: the right-hand side, the guards and their resets,
-    /// the outputs, the switching functions and all their rates.
+    /// the outputs, the switching functions and all their rates, and the Jacobian.
     pub fn roots(&self) -> Vec<ExprId> {
         let mut roots = self.rhs.clone();
         for g in &self.guards {
@@ -572,6 +576,7 @@ impl System {
         roots.extend(self.outputs.iter().map(|o| o.expr));
         roots.extend(self.switches.iter().map(|s| s.function));
         roots.extend(self.output_rates.iter().chain(&self.guard_rates).chain(&self.switch_rates));
+        roots.extend(self.jacobian.iter().map(|e| e.value));
         roots
     }
 

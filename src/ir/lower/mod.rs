@@ -15,9 +15,10 @@
 //!
 //! This file strings them together in a fixed order (every particle's states, then each
 //! mount's shelf or modes; then cargo by cargo its particles, links and contacts), replaces the
-//! checker's signal placeholders by their equations, and adds the outputs, their rates and
-//! their switching functions. Start conditions that need solving are described, not solved:
-//! that needs the parameter and input values of a run (see `ir::start`).
+//! checker's signal placeholders by their equations, and adds the outputs, their rates, their
+//! switching functions and, last, the Jacobian of the right-hand side (`ir::jacobian`). Start
+//! conditions that need solving are described, not solved: that needs the parameter and input
+//! values of a run (see `ir::start`).
 
 mod contact;
 mod cx;
@@ -351,6 +352,8 @@ pub fn lower(scenario: Scenario) -> Lowered {
     let switch_rates = switches.iter().map(|s| rates.of(&mut pool, s.function)).collect();
     let mut degree = super::switches::Degree::default();
     let curved_outputs = output_exprs.iter().map(|&e| degree.curved(&pool, e)).collect();
+    // Last, so that every node before keeps its id.
+    let jacobian = super::jacobian::jacobian(&mut pool, &rhs);
 
     let mount_infos = mounts
         .iter()
@@ -403,6 +406,7 @@ pub fn lower(scenario: Scenario) -> Lowered {
         vehicles,
         modes,
         rhs,
+        jacobian,
         guards,
         outputs: system_outputs,
         output_rates,
