@@ -1,10 +1,18 @@
 //! The implicit method (Rodas4, docs/physics.md §10) against the explicit one and against
 //! closed forms: the same events, first touchdowns and peaks on stiff impacts and on a
 //! stiff particle column, in far fewer steps where the model is stiff; and what `auto` picks.
+//! The Jacobian compiled from the model against differences of the right-hand side: the same
+//! run.
 
+use stow::codegen::Jit;
+use stow::ir::start::initial_state;
+use stow::ir::{Backend, Interpreter};
 use stow::pipeline::{self, BackendKind, Prepared};
-use stow::run::{RunOptions, RunRecord};
-use stow::solve::Method;
+use stow::run::{Driven, Inputs, RunOptions, RunRecord, breakpoints};
+use stow::solve::{
+    Direction, EventRecord, Grid, HybridSystem, Method, Mode, Observer, Options, Problem, Stats, Workspace,
+    integrate,
+};
 
 use crate::loads::prepare_text;
 
@@ -113,4 +121,137 @@ fn the_interpreter_and_the_jit_give_the_same_implicit_run() {
     let (jit, interp) = (run(&prepared, BackendKind::Jit), run(&prepared, BackendKind::Interpreter));
     assert_eq!(jit.series, interp.series);
     assert_eq!(jit.stats, interp.stats);
+}
+
+/// A driven system with its Jacobian hidden: the implicit method takes differences instead.
+struct Differenced<S>(S);
+
+impl<S: HybridSystem> HybridSystem for Differenced<S> {
+    fn n_states(&self) -> usize {
+        self.0.n_states()
+    }
+    fn n_guards(&self) -> usize {
+        self.0.n_guards()
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], mode: &Mode, dydt: &mut [f64]) {
+        self.0.rhs(t, y, mode, dydt)
+    }
+    fn guards(&mut self, t: f64, y: &[f64], mode: &Mode, g: &mut [f64]) {
+        self.0.guards(t, y, mode, g)
+    }
+    fn guard_direction(&self, guard_index: usize, mode: &Mode) -> Option<Direction> {
+        self.0.guard_direction(guard_index, mode)
+    }
+    fn guard_rates(&mut self, t: f64, y: &[f64], mode: &Mode, out: &mut [f64]) -> bool {
+        self.0.guard_rates(t, y, mode, out)
+    }
+    fn reset(&mut self, guard_index: usize, t: f64, y: &mut [f64], mode: &Mode) -> Mode {
+        self.0.reset(guard_index, t, y, mode)
+    }
+}
+
+/// What a run through the solver saw: every event (guard, direction, time) and every
+/// sample (time, state, mode).
+#[derive(Default)]
+struct Seen {
+    events: Vec<(usize, Direction, f64)>,
+    samples: Vec<(f64, Vec<f64>, Mode)>,
+}
+
+impl Observer for Seen {
+    fn sample(&mut self, t: f64, y: &[f64], mode: &Mode) {
+        self.samples.push((t, y.to_vec(), mode.clone()));
+    }
+    fn event(&mut self, e: &EventRecord<'_>) {
+        self.events.push((e.guard_index, e.direction, e.time));
+    }
+}
+
+/// Rodas4 on the prepared scenario through `solve::integrate`, with the compiled Jacobian or
+/// (`differences`) with it hidden; the run's statistics and what it saw.
+fn rodas4(prepared: &Prepared, differences: bool) -> (Stats, Seen) {
+    let system = &prepared.lowered.system;
+    let motions = &prepared.motions;
+    let params = system.default_params();
+    let u0 = Inputs::new(motions).at(0.0).to_vec();
+    let (y0, mode0) = initial_state(system, &params, &u0).expect("a start");
+    let s = &system.simulate;
+    let mut options = Options::with_tolerances(s.rtol, s.atol);
+    options.max_step = s.max_step;
+    options.method = Method::Implicit;
+    let t_end = match s.until {
+        stow::spec::Until::Time(t) => t,
+        _ => panic!("these runs end at a time"),
+    };
+    let count = (t_end / s.sample_dt).floor() as usize + 1;
+    let breakpoints = breakpoints(motions);
+    let problem = Problem {
+        t_start: 0.0,
+        t_end,
+        y_start: &y0,
+        mode_start: mode0,
+        breakpoints: &breakpoints,
+        grid: Grid::Uniform { start: 0.0, step: s.sample_dt, count },
+    };
+    let jit = Jit::compile(system).expect("compiles");
+    let driven = Driven::new(system, jit, motions, &params);
+    let mut seen = Seen::default();
+    let mut workspace = Workspace::new();
+    let stats = if differences {
+        integrate(&mut Differenced(driven), &problem, &options, &mut workspace, &mut seen)
+    } else {
+        let mut driven = driven;
+        integrate(&mut driven, &problem, &options, &mut workspace, &mut seen)
+    }
+    .expect("a run");
+    (stats, seen)
+}
+
+#[test]
+fn the_compiled_jacobian_gives_the_run_of_the_differenced_one() {
+    for (what, body, simulate) in [
+        // Sampled finely enough to see the ball's contact of 0.1 ms.
+        ("ball", BALL.to_string(), "until = 0.08 s; rtol = 1e-8; sample = 1 MHz"),
+        ("column", column(12), "until = 0.3 s; rtol = 1e-8; sample = 100 kHz"),
+    ] {
+        let prepared = with_method(&body, simulate, "implicit");
+        let system = &prepared.lowered.system;
+        let (own_stats, own) = rodas4(&prepared, false);
+        let (fd_stats, fd) = rodas4(&prepared, true);
+        // The same events, at the same times.
+        assert_eq!(own.events.len(), fd.events.len(), "{what}: {:?} against {:?}", own.events, fd.events);
+        assert!(!own.events.is_empty(), "{what}");
+        for (a, b) in own.events.iter().zip(&fd.events) {
+            assert_eq!((a.0, a.1), (b.0, b.1), "{what}: the events differ");
+            assert!((a.2 - b.2).abs() < 1e-9, "{what}: event at {} against {}", a.2, b.2);
+        }
+        // Each output's peak, from the samples, within 1e-6.
+        let params = system.default_params();
+        let mut interp = Interpreter::new(system);
+        let n_out = system.outputs.len();
+        let peaks = |seen: &Seen, interp: &mut Interpreter| {
+            let mut inputs = Inputs::new(&prepared.motions);
+            let mut peak = vec![0.0f64; n_out];
+            let mut out = vec![0.0; n_out];
+            for (t, y, mode) in &seen.samples {
+                interp.outputs(*t, y, inputs.at(*t), &params, mode, &mut out);
+                for (p, o) in peak.iter_mut().zip(&out) {
+                    *p = p.max(o.abs());
+                }
+            }
+            peak
+        };
+        let (own_peaks, fd_peaks) = (peaks(&own, &mut interp), peaks(&fd, &mut interp));
+        for (k, (a, b)) in own_peaks.iter().zip(&fd_peaks).enumerate() {
+            assert!(*b > 0.0 && relative(*a, *b) < 1e-6, "{what}, output {k}: peak {a} against {b}");
+        }
+        // Without the differences a step costs its stages only.
+        assert!(own_stats.jacobians > 0 && fd_stats.jacobians > 0, "{what}");
+        assert!(
+            own_stats.rhs_evaluations < fd_stats.rhs_evaluations,
+            "{what}: {} right-hand sides against {}",
+            own_stats.rhs_evaluations,
+            fd_stats.rhs_evaluations
+        );
+    }
 }

@@ -114,6 +114,29 @@ pub struct Driven<'a, B: Backend> {
     /// call); else zeros in their place, since a gap is a state or a difference of states and
     /// its rate needs no hull motion.
     rates_without_inputs: Option<Vec<f64>>,
+    /// The Jacobian's entries (`ir::jacobian`), and a buffer for their values.
+    jacobian: &'a [crate::ir::jacobian::JacobianEntry],
+    jacobian_values: Vec<f64>,
+}
+
+impl<'a, B: Backend> Driven<'a, B> {
+    /// The system on `backend`, driven by `motions` (one per vehicle) with the parameters
+    /// `params`: what a run integrates.
+    pub fn new(system: &'a System, backend: B, motions: &'a [Motion], params: &'a [f64]) -> Driven<'a, B> {
+        let reads_inputs = system
+            .guard_rates
+            .iter()
+            .any(|&r| !system.pool.depends_only_on(r, |n| !matches!(n, crate::expr::Node::Input(_))));
+        Driven {
+            backend,
+            inputs: Inputs::new(motions),
+            params,
+            guards: &system.guards,
+            rates_without_inputs: (!reads_inputs).then(|| vec![0.0; 2 * system.inputs.len()]),
+            jacobian: &system.jacobian,
+            jacobian_values: vec![0.0; system.jacobian.len()],
+        }
+    }
 }
 
 impl<B: Backend> HybridSystem for Driven<'_, B> {
@@ -145,6 +168,24 @@ impl<B: Backend> HybridSystem for Driven<'_, B> {
                 let u = self.inputs.with_slopes_at(t);
                 self.backend.guard_rates(t, y, u, self.params, mode, out);
             }
+        }
+        true
+    }
+
+    /// The compiled Jacobian: its entries evaluated at the inputs at `t` and scattered into
+    /// `out`, every other element 0. `false` (differences instead) for a system with states
+    /// but no entries, which the lowering never gives (`dq/dt = v` has one).
+    fn jacobian(&mut self, t: f64, y: &[f64], mode: &Mode, out: &mut [f64]) -> bool {
+        let n = y.len();
+        if self.jacobian.is_empty() && n > 0 {
+            return false;
+        }
+        let u = self.inputs.at(t);
+        self.jacobian_values.resize(self.jacobian.len(), 0.0);
+        self.backend.jacobian(t, y, u, self.params, mode, &mut self.jacobian_values);
+        out.fill(0.0);
+        for (e, &v) in self.jacobian.iter().zip(&self.jacobian_values) {
+            out[e.col as usize * n + e.row as usize] = v;
         }
         true
     }
@@ -460,18 +501,7 @@ pub fn simulate_with_progress<B: Backend>(
         RunError { message, span: system.starts.first().map(|b| b.span), limit: None }
     })?;
     let breakpoints = breakpoints(motions);
-    let reads_inputs = system
-        .guard_rates
-        .iter()
-        .any(|&r| !system.pool.depends_only_on(r, |n| !matches!(n, crate::expr::Node::Input(_))));
-    let rates_without_inputs = (!reads_inputs).then(|| vec![0.0; 2 * system.inputs.len()]);
-    let mut driven = Driven {
-        backend: backend.clone(),
-        inputs: Inputs::new(motions),
-        params,
-        guards: &system.guards,
-        rates_without_inputs,
-    };
+    let mut driven = Driven::new(system, backend.clone(), motions, params);
     let (method, method_reason) = choose_method(system, &mut driven, (&y0, &mode0), t_end, &breakpoints)?;
     let kept = if options.keep_series { count } else { 0 };
     let record = RunRecord::new(system, &columns, kept).ok_or_else(|| RunError {
