@@ -264,7 +264,6 @@ impl Rosenbrock {
                 rate[i] + inverse_h * (C61 * u1[i] + C62 * u2[i] + C63 * u3[i] + C64 * u4[i] + C65 * u5[i]);
         }
         solve(u6);
-        drop(solve);
         self.matrix = lu.l_unpack();
 
         let mut sum = 0.0;
