@@ -384,13 +384,13 @@ simulate { until = 1 s }
 use cargo.particle_column
 vehicle ground { motion = stationary }
 mount box on ground { at = (0, 0, 0) m; normal = (0, 0, 1) }
-cargo column = particle_column(n = 200) in box { start = drop(10 mm) }
+cargo column = particle_column(n = 1000) in box { start = drop(10 mm) }
 output f = column.force
 simulate { until = 1 s }
 "#;
         let sys = compile(&[("scenario.stow", text)]);
         let n = sys.n_states();
-        assert_eq!(n, 400);
+        assert_eq!(n, 2000);
         let mut per_row = vec![0; n];
         for e in &sys.jacobian {
             per_row[e.row as usize] += 1;
@@ -401,8 +401,16 @@ simulate { until = 1 s }
         // dq/dt = v: one entry; dv/dt: its own and its neighbours' q and v.
         assert!(per_row.iter().all(|&k| (1..=6).contains(&k)), "{per_row:?}");
         assert!(sys.jacobian.len() <= 4 * n, "{}", sys.jacobian.len());
+        // Building it again (every node is there already, the walk is the same) costs
+        // little: a column costs the nodes that depend on its state, not the whole system.
+        let mut pool = sys.pool.clone();
+        let started = std::time::Instant::now();
+        assert_eq!(jacobian(&mut pool, &sys.rhs), sys.jacobian);
+        let elapsed = started.elapsed().as_secs_f64();
+        assert_eq!(pool.len(), sys.pool.len());
+        eprintln!("the Jacobian of {n} states: {} entries in {elapsed:.3} s", sys.jacobian.len());
         // And small enough that differences can check it.
-        let small = compile(&[("scenario.stow", &text.replace("n = 200", "n = 6"))]);
+        let small = compile(&[("scenario.stow", &text.replace("n = 1000", "n = 6"))]);
         let states = |rng: &mut Rng, _: usize| rng.uniform(-0.01, 0.01);
         check("column of 6", &small, &states, &[Mode::from_bits(0), Mode::from_bits(1)], 20);
     }
