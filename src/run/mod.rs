@@ -114,6 +114,27 @@ pub struct Driven<'a, B: Backend> {
     /// call); else zeros in their place, since a gap is a state or a difference of states and
     /// its rate needs no hull motion.
     rates_without_inputs: Option<Vec<f64>>,
+    /// The Jacobian's entries (`ir::jacobian`).
+    jacobian: &'a [crate::ir::jacobian::JacobianEntry],
+}
+
+impl<'a, B: Backend> Driven<'a, B> {
+    /// The system on `backend`, driven by `motions` (one per vehicle) with the parameters
+    /// `params`: what a run integrates.
+    pub fn new(system: &'a System, backend: B, motions: &'a [Motion], params: &'a [f64]) -> Driven<'a, B> {
+        let reads_inputs = system
+            .guard_rates
+            .iter()
+            .any(|&r| !system.pool.depends_only_on(r, |n| !matches!(n, crate::expr::Node::Input(_))));
+        Driven {
+            backend,
+            inputs: Inputs::new(motions),
+            params,
+            guards: &system.guards,
+            rates_without_inputs: (!reads_inputs).then(|| vec![0.0; 2 * system.inputs.len()]),
+            jacobian: &system.jacobian,
+        }
+    }
 }
 
 impl<B: Backend> HybridSystem for Driven<'_, B> {
@@ -147,6 +168,21 @@ impl<B: Backend> HybridSystem for Driven<'_, B> {
             }
         }
         true
+    }
+
+    /// The compiled Jacobian: its entries evaluated at the inputs at `t` and scattered into
+    /// `out`, every other element 0. `false` (differences instead) for a system with states
+    /// but no entries, which the lowering never gives (`dq/dt = v` has one).
+    fn jacobian_pattern(&self) -> Option<Vec<(usize, usize)>> {
+        // Lowering gives every system with states its Jacobian (`ir::jacobian`).
+        let n = self.backend.n_states();
+        (!self.jacobian.is_empty() || n == 0)
+            .then(|| self.jacobian.iter().map(|e| (e.row as usize, e.col as usize)).collect())
+    }
+
+    fn jacobian_values(&mut self, t: f64, y: &[f64], mode: &Mode, out: &mut [f64]) {
+        let u = self.inputs.at(t);
+        self.backend.jacobian(t, y, u, self.params, mode, out);
     }
 
     fn guard_direction(&self, i: usize, mode: &Mode) -> Option<Direction> {
@@ -253,7 +289,9 @@ fn choose_method<B: Backend>(
         crate::diag::approx(sample_step)
     );
     let n_states = y0.len();
-    let dense_fits = n_states <= MAX_IMPLICIT_STATES;
+    // The compiled Jacobian is factorised sparse; only a system without one (its right-hand
+    // side does not depend on its states) would be differenced into a dense matrix.
+    let dense_fits = !system.jacobian.is_empty() || n_states <= MAX_IMPLICIT_STATES;
     let (method, reason) = match system.simulate.method {
         MethodChoice::Explicit => (Method::Explicit, "`method = explicit`".to_string()),
         MethodChoice::Implicit if !dense_fits => {
@@ -298,8 +336,9 @@ fn choose_method<B: Backend>(
     Ok((method, reason))
 }
 
-/// The most states the implicit method takes: it factorises the dense Jacobian (n² values,
-/// n³/3 operations a step), 18 MB at this size.
+/// The most states the implicit method takes for a system without a compiled Jacobian: it
+/// then factorises a dense matrix of differences (n² values, n³/3 operations a step), 18 MB
+/// at this size.
 pub const MAX_IMPLICIT_STATES: usize = 1500;
 
 /// `auto` takes the implicit method when the explicit one's stable step is less than this
@@ -468,18 +507,7 @@ pub fn simulate_with_progress<B: Backend>(
         RunError { message, span: e.span().or(block.map(|b| b.span)), limit: None }
     })?;
     let breakpoints = breakpoints(motions);
-    let reads_inputs = system
-        .guard_rates
-        .iter()
-        .any(|&r| !system.pool.depends_only_on(r, |n| !matches!(n, crate::expr::Node::Input(_))));
-    let rates_without_inputs = (!reads_inputs).then(|| vec![0.0; 2 * system.inputs.len()]);
-    let mut driven = Driven {
-        backend: backend.clone(),
-        inputs: Inputs::new(motions),
-        params,
-        guards: &system.guards,
-        rates_without_inputs,
-    };
+    let mut driven = Driven::new(system, backend.clone(), motions, params);
     let (method, method_reason) = choose_method(system, &mut driven, (&y0, &mode0), t_end, &breakpoints)?;
     let kept = if options.keep_series { count } else { 0 };
     let record = RunRecord::new(system, &columns, kept).ok_or_else(|| RunError {
