@@ -107,13 +107,18 @@ fn a_stiff_column_has_the_same_events_and_peaks_by_both_methods_in_far_fewer_imp
 
 #[test]
 fn auto_takes_the_implicit_method_for_a_stiff_column_and_the_explicit_one_otherwise() {
-    let stiff =
-        run(&prepare_text(&format!("{}\nsimulate {{ until = 0.05 s }}", column(40))), BackendKind::Jit);
+    // A column whose explicit run would take more than 10⁵ steps (ρ ≈ 6e5 rad/s, 1 s).
+    let stiff = run(&prepare_text(&format!("{}\nsimulate {{ until = 1 s }}", column(200))), BackendKind::Jit);
     assert_eq!(stiff.method, Method::Implicit, "{}", stiff.method_reason);
     assert!(stiff.method_reason.starts_with("auto: stiff, the fastest motion"), "{}", stiff.method_reason);
     let soft = run(&prepare_text(&format!("{}\nsimulate {{ until = 0.05 s }}", column(2))), BackendKind::Jit);
     assert_eq!(soft.method, Method::Explicit, "{}", soft.method_reason);
     assert!(soft.method_reason.starts_with("auto: not stiff"), "{}", soft.method_reason);
+    // Stiff, but short: the explicit run is cheap, and stays as every earlier version ran it.
+    let short =
+        run(&prepare_text(&format!("{}\nsimulate {{ until = 0.05 s }}", column(200))), BackendKind::Jit);
+    assert_eq!(short.method, Method::Explicit, "{}", short.method_reason);
+    assert!(short.method_reason.starts_with("auto: stiff but short"), "{}", short.method_reason);
 }
 
 #[test]

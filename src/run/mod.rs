@@ -304,9 +304,21 @@ fn choose_method<B: Backend>(
             });
         }
         MethodChoice::Implicit => (Method::Implicit, "`method = implicit`".to_string()),
-        MethodChoice::Auto if rho.is_finite() && stable_step * STIFF_RATIO < sample_step && dense_fits => {
+        MethodChoice::Auto
+            if rho.is_finite()
+                && stable_step * STIFF_RATIO < sample_step
+                && t_end / stable_step > AUTO_IMPLICIT_STEPS
+                && dense_fits =>
+        {
             (Method::Implicit, format!("auto: stiff, {fastest}"))
         }
+        MethodChoice::Auto if dense_fits && rho.is_finite() && stable_step * STIFF_RATIO < sample_step => (
+            Method::Explicit,
+            format!(
+                "auto: stiff but short, about {} explicit steps, {fastest}",
+                crate::diag::approx(t_end / stable_step)
+            ),
+        ),
         MethodChoice::Auto if dense_fits => (Method::Explicit, format!("auto: not stiff, {fastest}")),
         MethodChoice::Auto => (
             Method::Explicit,
@@ -319,10 +331,19 @@ fn choose_method<B: Backend>(
     let steps = t_end * rho / EXPLICIT_STABILITY;
     // A right-hand side that is not finite at the start is the integrator's to report: it
     // names the state and the time.
-    if method == Method::Explicit && steps > limit && rho.is_finite() {
+    // A rate no cargo has (a damping of 1e12 N*s/m on a gram) is refused by either method:
+    // it is a mistake in the model, and the implicit method would only meet it at the first
+    // event, as a step too small to take.
+    let absurd = rho > ABSURD_RATE;
+    if (method == Method::Explicit || absurd) && steps > limit && rho.is_finite() {
+        let hint = if absurd {
+            "or shorten the run"
+        } else {
+            "shorten the run, or integrate with `simulate { method = implicit }`"
+        };
         return Err(RunError {
             message: format!(
-                "the fastest motion of this model (about {} rad/s at the start, from its stiffest or most damped element on its lightest mass) keeps the explicit integrator's step below {} s: {} s would take about {} steps, more than the limit of {}; check the stiffnesses, dampings and masses, shorten the run, or integrate with `simulate {{ method = implicit }}`",
+                "the fastest motion of this model (about {} rad/s at the start, from its stiffest or most damped element on its lightest mass) keeps the explicit integrator's step below {} s: {} s would take about {} steps, more than the limit of {}; check the stiffnesses, dampings and masses, {hint}",
                 crate::diag::approx(rho),
                 crate::diag::approx(stable_step),
                 crate::diag::number(t_end),
@@ -336,14 +357,24 @@ fn choose_method<B: Backend>(
     Ok((method, reason))
 }
 
+/// `auto` takes the implicit method only for a run the explicit one would need more steps
+/// than this for: below it the explicit run is short anyway, and its results stay those of
+/// every earlier version.
+pub const AUTO_IMPLICIT_STEPS: f64 = 1e5;
+
+/// A spectral radius no cargo has, rad/s (a 160 GHz motion): refused by either method.
+pub const ABSURD_RATE: f64 = 1e12;
+
 /// The most states the implicit method takes for a system without a compiled Jacobian: it
 /// then factorises a dense matrix of differences (n² values, n³/3 operations a step), 18 MB
 /// at this size.
 pub const MAX_IMPLICIT_STATES: usize = 1500;
 
 /// `auto` takes the implicit method when the explicit one's stable step is less than this
-/// fraction of the interval between the hull motion's samples.
-pub const STIFF_RATIO: f64 = 8.0;
+/// fraction of the interval between the hull motion's samples: where a step of the implicit
+/// method costs about as much as this many explicit ones (measured on the particle column,
+/// docs/performance.md; 14 at 50 particles, 41 at 200).
+pub const STIFF_RATIO: f64 = 32.0;
 
 /// What made a recorded output infinite or NaN: the problem (the output, how often, when
 /// first) at the operation that gave the non-finite value, or at the output.

@@ -1,12 +1,14 @@
 //! The variable-step hybrid integrator of `stow`: an adaptive Dormand–Prince 5(4)
-//! method with dense output, breakpoints, and located events with resets, driving any
-//! [`HybridSystem`].
+//! method with dense output, or for stiff systems the L-stable Rosenbrock method Rodas4
+//! ([`Options::method`], `rosenbrock.rs`), with breakpoints and located events with resets,
+//! driving any [`HybridSystem`]. The events, breakpoints, resets and Zeno guard below are the
+//! same for both methods: they read only the dense output.
 //!
 //! The solver knows nothing of the model language, the IR or the JIT: it drives the
-//! [`HybridSystem`] trait (generic, monomorphised; no `dyn`, no allocation per step)
-//! and reports to an [`Observer`]. It deliberately does not do stiff or implicit
-//! integration, backward integration (`t_end >= t_start`), stiffness detection,
-//! algebraic constraints, or any IO.
+//! [`HybridSystem`] trait (generic, monomorphised; no `dyn`; the explicit method allocates
+//! nothing per step, the implicit one its LU factors) and reports to an [`Observer`]. It
+//! deliberately does not do backward integration (`t_end >= t_start`), automatic method
+//! switching within a run, algebraic constraints, or any IO.
 //!
 //! # Use
 //!

@@ -202,7 +202,7 @@ impl SparseMatrix {
 /// A factorised `E`, for the step's solves.
 enum Factors {
     Dense(nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>),
-    Sparse(faer::sparse::linalg::solvers::Lu<usize, f64>),
+    Sparse(Box<faer::sparse::linalg::solvers::Lu<usize, f64>>),
     /// `E` was singular: the step is rejected.
     Singular,
 }
@@ -296,7 +296,8 @@ impl Rosenbrock {
         match &mut self.linear {
             Linear::Sparse(sparse) => {
                 system.jacobian_values(t, y, mode, &mut sparse.jacobian);
-                let factors = sparse.factorise(diagonal).map_or(Factors::Singular, Factors::Sparse);
+                let factors =
+                    sparse.factorise(diagonal).map_or(Factors::Singular, |lu| Factors::Sparse(Box::new(lu)));
                 (factors, StepCost { rhs_evaluations: 0, jacobian_from_system: true })
             }
             Linear::Dense { pattern, values, jacobian, matrix } => {
