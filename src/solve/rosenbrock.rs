@@ -97,9 +97,10 @@ const H2: [f64; 5] = [
     -6.594_389_125_716_872,
 ];
 
-/// Right-hand-side evaluations of one step besides the Jacobian's: five stages, the
-/// embedded stage, the time difference and the derivative at the step's end.
-pub(super) const RHS_PER_STEP: u64 = 8;
+/// Right-hand-side evaluations of one step besides the Jacobian's: stages 2 to 5 (the first
+/// is the derivative at the start, which the step is given), the embedded stage, the time
+/// difference and the derivative at the step's end.
+pub(super) const RHS_PER_STEP: u64 = 7;
 
 /// What a step cost beyond its right-hand sides, for the statistics.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -681,6 +682,7 @@ mod tests {
         /// The Van der Pol oscillator, with and without its own Jacobian.
         struct VanDerPol {
             own_jacobian: bool,
+            rhs_calls: u64,
         }
         impl HybridSystem for VanDerPol {
             fn n_states(&self) -> usize {
@@ -690,6 +692,7 @@ mod tests {
                 0
             }
             fn rhs(&mut self, _t: f64, y: &[f64], _mode: &Mode, dydt: &mut [f64]) {
+                self.rhs_calls += 1;
                 dydt[0] = y[1];
                 dydt[1] = 5.0 * (1.0 - y[0] * y[0]) * y[1] - y[0];
             }
@@ -710,8 +713,12 @@ mod tests {
         let mut results = Vec::new();
         for own_jacobian in [true, false] {
             let mut rk = implicit_stepper(2);
-            step(&mut VanDerPol { own_jacobian }, &mut rk, 0.0, &[2.0, 0.0], 0.05);
+            let mut system = VanDerPol { own_jacobian, rhs_calls: 0 };
+            step(&mut system, &mut rk, 0.0, &[2.0, 0.0], 0.05);
             assert_eq!(rk.last_jacobian_from_system, own_jacobian);
+            // The count the statistics take is the calls made (less the start's derivative,
+            // which `step` evaluated).
+            assert_eq!(rk.last_rhs_evaluations, system.rhs_calls - 1);
             assert_eq!(rk.last_rhs_evaluations, super::RHS_PER_STEP + if own_jacobian { 0 } else { 2 });
             results.push(rk.y_new.clone());
         }

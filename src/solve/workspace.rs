@@ -17,7 +17,7 @@ pub struct Stats {
     pub steps: u64,
     /// Rejected step attempts.
     pub rejected_steps: u64,
-    /// Right-hand-side evaluations (6 per attempted explicit step, 8 per implicit one and one
+    /// Right-hand-side evaluations (6 per attempted explicit step, 7 per implicit one and one
     /// per state for a Jacobian by differences, plus the initial one, one
     /// per initial-step estimate, one per breakpoint re-evaluation and one per
     /// restart after an event).
