@@ -135,8 +135,11 @@ fn benches(c: &mut Criterion) {
     for (n, methods) in [
         (2, &["explicit", "implicit"][..]),
         (10, &["explicit", "implicit"]),
+        (20, &["explicit", "implicit"]),
+        (30, &["explicit", "implicit"]),
         (50, &["explicit", "implicit"]),
         (200, &["implicit"]),
+        (1000, &["implicit"]),
     ] {
         for method in methods {
             let prepared =

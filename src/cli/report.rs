@@ -244,6 +244,17 @@ fn integrator_name(method: crate::solve::Method) -> &'static str {
     }
 }
 
+/// The report's line on the implicit method's linear algebra: Jacobians, factorisations and
+/// how the matrix was stored.
+fn jacobians_text(stats: &crate::solve::Stats) -> String {
+    match stats.matrix {
+        Some(matrix) => {
+            format!("{} Jacobians, {} factorisations ({matrix})", stats.jacobians, stats.factorisations)
+        }
+        None => "none (explicit method)".into(),
+    }
+}
+
 fn solver_rows(
     args: &RunArgs,
     system: &crate::ir::System,
@@ -266,7 +277,7 @@ fn solver_rows(
         ("absolute tolerance".into(), fmt_num(s.atol)),
         ("steps".into(), format!("{} ({} rejected)", st.steps, st.rejected_steps)),
         ("right-hand sides".into(), st.rhs_evaluations.to_string()),
-        ("Jacobians and factorisations".into(), st.jacobians.to_string()),
+        ("Jacobians and factorisations".into(), jacobians_text(st)),
         ("guard evaluations".into(), st.guard_evaluations.to_string()),
         ("events".into(), st.events.to_string()),
         ("samples".into(), st.samples.to_string()),

@@ -242,6 +242,8 @@ pub fn summary_json(system: &System, record: &RunRecord, compile_s: f64) -> Json
             "rejected": record.stats.rejected_steps,
             "rhs_evals": record.stats.rhs_evaluations,
             "jacobians": record.stats.jacobians,
+            "factorisations": record.stats.factorisations,
+            "matrix": record.stats.matrix,
             "events": record.stats.events,
             "samples": record.stats.samples,
             "compile_s": compile_s,

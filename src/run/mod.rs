@@ -374,7 +374,7 @@ pub const MAX_IMPLICIT_STATES: usize = 1500;
 /// fraction of the interval between the hull motion's samples: where a step of the implicit
 /// method costs about as much as this many explicit ones (measured on the particle column,
 /// docs/performance.md; 14 at 50 particles, 41 at 200).
-pub const STIFF_RATIO: f64 = 32.0;
+pub const STIFF_RATIO: f64 = 5.0;
 
 /// What made a recorded output infinite or NaN: the problem (the output, how often, when
 /// first) at the operation that gave the non-finite value, or at the output.

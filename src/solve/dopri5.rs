@@ -112,6 +112,8 @@ pub(super) struct RungeKutta {
     pub(super) last_rhs_evaluations: u64,
     /// Whether the last attempted step's Jacobian came from the system (Rodas4 only).
     pub(super) last_jacobian_from_system: bool,
+    /// Whether the last attempted step factorised its matrix (Rodas4 only).
+    pub(super) last_factorised: bool,
 }
 
 impl RungeKutta {
@@ -143,6 +145,11 @@ impl RungeKutta {
     /// Make Rodas4 ready for `system` (how its matrix is stored and factorised).
     pub(super) fn prepare_implicit<S: HybridSystem>(&mut self, system: &S) {
         self.implicit.prepare(system);
+    }
+
+    /// How Rodas4 stores its matrix: `"banded"`, `"sparse"` or `"dense"`.
+    pub(super) fn implicit_storage(&self) -> &'static str {
+        self.implicit.storage_name()
     }
 
     /// Scratch access for callers between steps: `y`, `k[0]`, then two free
@@ -240,6 +247,7 @@ impl RungeKutta {
         let (error_squared, cost) = self.implicit.attempt_step(system, t, h, t_new, mode, shared);
         self.last_rhs_evaluations = cost.rhs_evaluations;
         self.last_jacobian_from_system = cost.jacobian_from_system;
+        self.last_factorised = cost.factorised;
         error_squared
     }
 

@@ -58,6 +58,7 @@ pub fn integrate<S: HybridSystem, O: Observer>(
     if options.method == Method::Implicit {
         workspace.rk.prepare_implicit(system);
     }
+    let matrix = (options.method == Method::Implicit).then(|| workspace.rk.implicit_storage());
     workspace.rk.y.copy_from_slice(problem.y_start);
     options.relative_tolerance.expand_into(&mut workspace.rk.relative_tolerance);
     options.absolute_tolerance.expand_into(&mut workspace.rk.absolute_tolerance);
@@ -80,7 +81,7 @@ pub fn integrate<S: HybridSystem, O: Observer>(
         any_pending: false,
         dense_ready: false,
         rates_at_t: false,
-        stats: Stats::default(),
+        stats: Stats { matrix, ..Stats::default() },
     };
     run.run()
 }
@@ -274,6 +275,7 @@ impl<S: HybridSystem, O: Observer> Run<'_, S, O> {
             self.stats.rhs_evaluations += self.ws.rk.last_rhs_evaluations;
             if self.options.method == Method::Implicit {
                 self.stats.jacobians += 1;
+                self.stats.factorisations += u64::from(self.ws.rk.last_factorised);
             }
             if !error_squared.is_finite() {
                 self.diagnose_non_finite(h_step, t_new)?;

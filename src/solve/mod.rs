@@ -6,7 +6,7 @@
 //!
 //! The solver knows nothing of the model language, the IR or the JIT: it drives the
 //! [`HybridSystem`] trait (generic, monomorphised; no `dyn`; the explicit method allocates
-//! nothing per step, the implicit one its LU factors) and reports to an [`Observer`]. It
+//! nothing per step, the implicit one only inside the crates' sparse and dense LUs) and reports to an [`Observer`]. It
 //! deliberately does not do backward integration (`t_end >= t_start`), automatic method
 //! switching within a run, algebraic constraints, or any IO.
 //!
@@ -170,12 +170,14 @@
 //!
 //! No global state and no hashing: the same inputs give bit-identical outputs.
 
+mod banded;
 mod controller;
 mod dopri5;
 mod error;
 mod events;
 mod grid;
 mod integrator;
+mod linear;
 mod observer;
 mod options;
 mod rosenbrock;

@@ -29,16 +29,14 @@
 //! forward differences of the right-hand side (one evaluation per state, Hairer's increment
 //! `√(ε max(10⁻⁵, |y_j|))`); `∂f/∂t` always from one forward difference in `t` (a step never
 //! crosses a breakpoint, so the difference stays on the step's own side of a kink in the
-//! inputs). The matrix is factorised once per step: sparse by faer's LU on the pattern (its
-//! fill-reducing symbolic analysis once per run), for a system of 16 states or more with a
-//! pattern, so that a column of particles costs in proportion to its length; dense by
-//! nalgebra's LU with partial pivoting otherwise.
+//! inputs). The matrix is built, factorised and solved with by `linear.rs`: its kinematic
+//! rows eliminated, the rest banded, sparse or dense, and its factors kept while the matrix
+//! is the same.
 //!
 //! This file deliberately knows nothing of events, breakpoints or step-size control, as
 //! `dopri5` does not.
 
-use nalgebra::DMatrix;
-
+use super::linear::Linear;
 use super::system::{HybridSystem, Mode};
 
 /// The diagonal `γ` of the method.
@@ -109,122 +107,8 @@ pub(super) struct StepCost {
     pub(super) rhs_evaluations: u64,
     /// Whether the Jacobian came from the system (`false`: from differences).
     pub(super) jacobian_from_system: bool,
-}
-
-/// Systems of at least this many states with a Jacobian pattern are factorised sparse.
-const SPARSE_FROM: usize = 16;
-
-/// The matrix `E = I/(γh) − J` and its factorisation.
-#[derive(Clone, Debug, Default)]
-enum Linear {
-    /// Not prepared for a system yet.
-    #[default]
-    Unprepared,
-    /// Dense, by nalgebra's LU with partial pivoting: the Jacobian by the system's pattern or
-    /// by differences, column-major.
-    Dense {
-        pattern: Option<Vec<(usize, usize)>>,
-        values: Vec<f64>,
-        jacobian: DMatrix<f64>,
-        matrix: DMatrix<f64>,
-    },
-    /// Sparse, by faer's LU on the pattern of the Jacobian and the diagonal, its symbolic
-    /// analysis (the fill-reducing ordering) done once per run.
-    Sparse(Box<SparseMatrix>),
-}
-
-/// The pattern of `E` in compressed columns, where the Jacobian's entries and the diagonal go,
-/// and the symbolic factorisation.
-#[derive(Clone, Debug)]
-struct SparseMatrix {
-    col_ptr: Vec<usize>,
-    row_idx: Vec<usize>,
-    /// The slot in `values` of each of the system's Jacobian entries, in its order.
-    jacobian_slot: Vec<usize>,
-    /// The slot of each diagonal entry.
-    diagonal_slot: Vec<usize>,
-    /// The system's Jacobian entries, in its order.
-    jacobian: Vec<f64>,
-    /// `E`'s values in `row_idx` order.
-    values: Vec<f64>,
-    symbolic: faer::sparse::linalg::solvers::SymbolicLu<usize>,
-}
-
-impl SparseMatrix {
-    /// `E`'s structure for `n` states and the Jacobian entries `pattern`; `None` when faer
-    /// cannot analyse it (then the dense path is taken).
-    fn new(n: usize, pattern: &[(usize, usize)]) -> Option<SparseMatrix> {
-        let mut entries: Vec<(usize, usize)> = pattern.iter().map(|&(i, j)| (j, i)).collect();
-        entries.extend((0..n).map(|i| (i, i)));
-        entries.sort_unstable();
-        entries.dedup();
-        let mut col_ptr = vec![0; n + 1];
-        for &(j, _) in &entries {
-            col_ptr[j + 1] += 1;
-        }
-        for j in 0..n {
-            col_ptr[j + 1] += col_ptr[j];
-        }
-        let row_idx: Vec<usize> = entries.iter().map(|&(_, i)| i).collect();
-        let slot = |i: usize, j: usize| entries.binary_search(&(j, i)).ok();
-        let jacobian_slot = pattern.iter().map(|&(i, j)| slot(i, j)).collect::<Option<Vec<_>>>()?;
-        let diagonal_slot = (0..n).map(|i| slot(i, i)).collect::<Option<Vec<_>>>()?;
-        let structure = faer::sparse::SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
-        let symbolic = faer::sparse::linalg::solvers::SymbolicLu::try_new(structure).ok()?;
-        let values = vec![0.0; row_idx.len()];
-        Some(SparseMatrix {
-            col_ptr,
-            row_idx,
-            jacobian_slot,
-            diagonal_slot,
-            jacobian: vec![0.0; pattern.len()],
-            values,
-            symbolic,
-        })
-    }
-
-    /// `E` from the Jacobian entries, factorised; `None` when it is singular.
-    fn factorise(&mut self, diagonal: f64) -> Option<faer::sparse::linalg::solvers::Lu<usize, f64>> {
-        self.values.fill(0.0);
-        for (&slot, &value) in self.jacobian_slot.iter().zip(&self.jacobian) {
-            self.values[slot] -= value;
-        }
-        for &slot in &self.diagonal_slot {
-            self.values[slot] += diagonal;
-        }
-        let n = self.diagonal_slot.len();
-        let structure =
-            faer::sparse::SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
-        let matrix = faer::sparse::SparseColMatRef::new(structure, &self.values);
-        faer::sparse::linalg::solvers::Lu::try_new_with_symbolic(self.symbolic.clone(), matrix).ok()
-    }
-}
-
-/// A factorised `E`, for the step's solves.
-enum Factors {
-    Dense(nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>),
-    Sparse(Box<faer::sparse::linalg::solvers::Lu<usize, f64>>),
-    /// `E` was singular: the step is rejected.
-    Singular,
-}
-
-impl Factors {
-    /// `u = E⁻¹ u`; `false` when that cannot be done.
-    fn solve(&self, u: &mut [f64]) -> bool {
-        match self {
-            Factors::Dense(lu) => {
-                let n = u.len();
-                lu.solve_mut(&mut nalgebra::DVectorViewMut::from_slice(u, n))
-            }
-            Factors::Sparse(lu) => {
-                use faer::linalg::solvers::Solve;
-                let n = u.len();
-                lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(u, n, 1));
-                true
-            }
-            Factors::Singular => false,
-        }
-    }
+    /// Whether the step factorised its matrix (`false`: it reused the last factors).
+    pub(super) factorised: bool,
 }
 
 /// The buffers of one Rodas4 step that a Runge–Kutta step does not have.
@@ -235,9 +119,8 @@ pub(super) struct Rosenbrock {
     time_derivative: Vec<f64>,
     /// The increments `U_1..U_6`.
     increments: [Vec<f64>; 6],
-    /// A perturbed state and its derivative, for the differences.
-    perturbed: Vec<f64>,
-    perturbed_rate: Vec<f64>,
+    /// The derivative at a later time, for `∂f/∂t`.
+    later_rate: Vec<f64>,
 }
 
 /// The step's vectors that the explicit method shares: `y`, `y_new`, the derivative at the
@@ -258,89 +141,19 @@ pub(super) struct Shared<'a> {
 impl Rosenbrock {
     /// Size the vectors for `n` states (allocates only when growing).
     pub(super) fn resize(&mut self, n: usize) {
-        for buffer in self.increments.iter_mut().chain([
-            &mut self.time_derivative,
-            &mut self.perturbed,
-            &mut self.perturbed_rate,
-        ]) {
+        for buffer in self.increments.iter_mut().chain([&mut self.time_derivative, &mut self.later_rate]) {
             buffer.resize(n, 0.0);
         }
     }
 
-    /// Choose how `E` is built and factorised for `system`: sparse on the system's Jacobian
-    /// pattern for a system of [`SPARSE_FROM`] states or more, dense otherwise (and always
-    /// without a pattern, the Jacobian then by differences).
+    /// Choose how `E` is stored and factorised for `system` (`linear.rs`).
     pub(super) fn prepare<S: HybridSystem>(&mut self, system: &S) {
-        let n = system.n_states();
-        let pattern = system.jacobian_pattern();
-        if let Some(pattern) = &pattern
-            && n >= SPARSE_FROM
-            && let Some(sparse) = SparseMatrix::new(n, pattern)
-        {
-            self.linear = Linear::Sparse(Box::new(sparse));
-            return;
-        }
-        let values = vec![0.0; pattern.as_ref().map_or(0, Vec::len)];
-        self.linear =
-            Linear::Dense { pattern, values, jacobian: DMatrix::zeros(n, n), matrix: DMatrix::zeros(n, n) };
+        self.linear.prepare(system.n_states(), system.jacobian_pattern());
     }
 
-    /// `E` at the step's start, factorised; the cost of the Jacobian.
-    fn linearise<S: HybridSystem>(
-        &mut self,
-        system: &mut S,
-        (t, y, f0): (f64, &[f64], &[f64]),
-        mode: &Mode,
-        diagonal: f64,
-    ) -> (Factors, StepCost) {
-        let n = y.len();
-        match &mut self.linear {
-            Linear::Sparse(sparse) => {
-                system.jacobian_values(t, y, mode, &mut sparse.jacobian);
-                let factors =
-                    sparse.factorise(diagonal).map_or(Factors::Singular, |lu| Factors::Sparse(Box::new(lu)));
-                (factors, StepCost { rhs_evaluations: 0, jacobian_from_system: true })
-            }
-            Linear::Dense { pattern, values, jacobian, matrix } => {
-                let cost = match pattern {
-                    Some(pattern) => {
-                        system.jacobian_values(t, y, mode, values);
-                        jacobian.fill(0.0);
-                        for (&(i, j), &v) in pattern.iter().zip(values.iter()) {
-                            jacobian[(i, j)] += v;
-                        }
-                        StepCost { rhs_evaluations: 0, jacobian_from_system: true }
-                    }
-                    None => {
-                        difference_jacobian(
-                            system,
-                            (t, y, f0),
-                            mode,
-                            &mut self.perturbed,
-                            &mut self.perturbed_rate,
-                            jacobian,
-                        );
-                        StepCost { rhs_evaluations: n as u64, jacobian_from_system: false }
-                    }
-                };
-                let mut e = std::mem::replace(matrix, DMatrix::zeros(0, 0));
-                for (e, j) in e.as_mut_slice().iter_mut().zip(jacobian.as_slice()) {
-                    *e = -j;
-                }
-                for i in 0..n {
-                    e[(i, i)] += diagonal;
-                }
-                (Factors::Dense(e.lu()), cost)
-            }
-            Linear::Unprepared => unreachable!("the integrator prepares the implicit method before a run"),
-        }
-    }
-
-    /// Give back the dense matrix's storage after a step.
-    fn recycle(&mut self, factors: Factors) {
-        if let (Linear::Dense { matrix, .. }, Factors::Dense(lu)) = (&mut self.linear, factors) {
-            *matrix = lu.l_unpack();
-        }
+    /// How `E` is stored: `"banded"`, `"sparse"` or `"dense"`.
+    pub(super) fn storage_name(&self) -> &'static str {
+        self.linear.storage_name()
     }
 
     /// Take one step of size `h` from `(t, y)` to `t_new`, writing `y_new`, the derivative
@@ -360,57 +173,66 @@ impl Rosenbrock {
         if n == 0 {
             return (0.0, StepCost::default());
         }
-        let (factors, mut cost) = self.linearise(system, (t, v.y, v.f0), mode, 1.0 / (GAMMA * h));
+        let linearisation = self.linear.linearise(system, (t, v.y, v.f0), mode, 1.0 / (GAMMA * h));
+        let cost = StepCost {
+            rhs_evaluations: linearisation.rhs_evaluations + RHS_PER_STEP,
+            jacobian_from_system: linearisation.jacobian_from_system,
+            factorised: linearisation.factorised,
+        };
+        if linearisation.singular {
+            return (f64::NAN, cost);
+        }
         self.difference_time(system, t, v.y, v.f0, mode);
-        cost.rhs_evaluations += RHS_PER_STEP;
         let inverse_h = 1.0 / h;
-        let fx = &self.time_derivative;
+        let linear = &mut self.linear;
+        let fx = &self.time_derivative[..n];
         let [u1, u2, u3, u4, u5, u6] = &mut self.increments;
-        let (stage, rate) = (&mut *v.stage, &mut *v.stage_rate);
-        let mut solvable = true;
-        let mut solve = |u: &mut Vec<f64>| solvable &= factors.solve(u);
+        let (u1, u2, u3, u4, u5, u6) =
+            (&mut u1[..n], &mut u2[..n], &mut u3[..n], &mut u4[..n], &mut u5[..n], &mut u6[..n]);
+        let (y, f0) = (&v.y[..n], &v.f0[..n]);
+        let (stage, rate) = (&mut v.stage[..n], &mut v.stage_rate[..n]);
 
         // Stage 1.
         for i in 0..n {
-            u1[i] = v.f0[i] + h * D[0] * fx[i];
+            u1[i] = f0[i] + h * D[0] * fx[i];
         }
-        solve(u1);
+        linear.solve(u1);
         // Stage 2.
         for i in 0..n {
-            stage[i] = v.y[i] + A21 * u1[i];
+            stage[i] = y[i] + A21 * u1[i];
         }
         system.rhs(t + C2 * h, stage, mode, rate);
         for i in 0..n {
             u2[i] = rate[i] + inverse_h * (C21 * u1[i]) + h * D[1] * fx[i];
         }
-        solve(u2);
+        linear.solve(u2);
         // Stage 3.
         for i in 0..n {
-            stage[i] = v.y[i] + A31 * u1[i] + A32 * u2[i];
+            stage[i] = y[i] + A31 * u1[i] + A32 * u2[i];
         }
         system.rhs(t + C3 * h, stage, mode, rate);
         for i in 0..n {
             u3[i] = rate[i] + inverse_h * (C31 * u1[i] + C32 * u2[i]) + h * D[2] * fx[i];
         }
-        solve(u3);
+        linear.solve(u3);
         // Stage 4.
         for i in 0..n {
-            stage[i] = v.y[i] + A41 * u1[i] + A42 * u2[i] + A43 * u3[i];
+            stage[i] = y[i] + A41 * u1[i] + A42 * u2[i] + A43 * u3[i];
         }
         system.rhs(t + C4 * h, stage, mode, rate);
         for i in 0..n {
             u4[i] = rate[i] + inverse_h * (C41 * u1[i] + C42 * u2[i] + C43 * u3[i]) + h * D[3] * fx[i];
         }
-        solve(u4);
+        linear.solve(u4);
         // Stage 5, at the step's end.
         for i in 0..n {
-            stage[i] = v.y[i] + A51 * u1[i] + A52 * u2[i] + A53 * u3[i] + A54 * u4[i];
+            stage[i] = y[i] + A51 * u1[i] + A52 * u2[i] + A53 * u3[i] + A54 * u4[i];
         }
         system.rhs(t_new, stage, mode, rate);
         for i in 0..n {
             u5[i] = rate[i] + inverse_h * (C51 * u1[i] + C52 * u2[i] + C53 * u3[i] + C54 * u4[i]);
         }
-        solve(u5);
+        linear.solve(u5);
         // Stage 6, the embedded solution, at the step's end.
         for i in 0..n {
             stage[i] += u5[i];
@@ -420,26 +242,26 @@ impl Rosenbrock {
             u6[i] =
                 rate[i] + inverse_h * (C61 * u1[i] + C62 * u2[i] + C63 * u3[i] + C64 * u4[i] + C65 * u5[i]);
         }
-        solve(u6);
+        linear.solve(u6);
 
+        let y_new = &mut v.y_new[..n];
+        let (atol, rtol) = (&v.absolute_tolerance[..n], &v.relative_tolerance[..n]);
         let mut sum = 0.0;
         for i in 0..n {
-            v.y_new[i] = stage[i] + u6[i];
-            let scale =
-                v.absolute_tolerance[i] + v.relative_tolerance[i] * v.y[i].abs().max(v.y_new[i].abs());
+            y_new[i] = stage[i] + u6[i];
+            let scale = atol[i] + rtol[i] * y[i].abs().max(y_new[i].abs());
             let ratio = u6[i] / scale;
-            sum += ratio * ratio + v.y_new[i] * 0.0;
+            sum += ratio * ratio + y_new[i] * 0.0;
         }
         let [w1, w2] = v.dense;
+        let (w1, w2) = (&mut w1[..n], &mut w2[..n]);
         for i in 0..n {
             let u = [u1[i], u2[i], u3[i], u4[i], u5[i]];
             w1[i] = (0..5).map(|j| H1[j] * u[j]).sum();
             w2[i] = (0..5).map(|j| H2[j] * u[j]).sum();
         }
-        self.recycle(factors);
-        system.rhs(t_new, v.y_new, mode, v.f_end);
-        let error_squared = if solvable { sum / n as f64 } else { f64::NAN };
-        (error_squared, cost)
+        system.rhs(t_new, y_new, mode, v.f_end);
+        (sum / n as f64, cost)
     }
 
     /// `∂f/∂t` by a forward difference.
@@ -454,8 +276,8 @@ impl Rosenbrock {
         let delta = (f64::EPSILON * t.abs().max(1e-5)).sqrt();
         let later = t + delta;
         let delta = later - t;
-        system.rhs(later, y, mode, &mut self.perturbed_rate);
-        for (out, (late, now)) in self.time_derivative.iter_mut().zip(self.perturbed_rate.iter().zip(f0)) {
+        system.rhs(later, y, mode, &mut self.later_rate);
+        for (out, (late, now)) in self.time_derivative.iter_mut().zip(self.later_rate.iter().zip(f0)) {
             *out = (late - now) / delta;
         }
     }
@@ -470,32 +292,6 @@ impl Rosenbrock {
             }
         }
         largest.0
-    }
-}
-
-/// The Jacobian by forward differences, column by column, into `jacobian` (column-major).
-fn difference_jacobian<S: HybridSystem>(
-    system: &mut S,
-    (t, y, f0): (f64, &[f64], &[f64]),
-    mode: &Mode,
-    perturbed: &mut [f64],
-    rate: &mut [f64],
-    jacobian: &mut DMatrix<f64>,
-) {
-    let n = y.len();
-    perturbed.copy_from_slice(y);
-    for j in 0..n {
-        let saved = perturbed[j];
-        let delta = (f64::EPSILON * saved.abs().max(1e-5)).sqrt();
-        perturbed[j] = saved + delta;
-        // The increment actually represented.
-        let delta = perturbed[j] - saved;
-        system.rhs(t, perturbed, mode, rate);
-        perturbed[j] = saved;
-        let column = &mut jacobian.as_mut_slice()[j * n..(j + 1) * n];
-        for i in 0..n {
-            column[i] = (rate[i] - f0[i]) / delta;
-        }
     }
 }
 

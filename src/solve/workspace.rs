@@ -30,9 +30,15 @@ pub struct Stats {
     pub breakpoints: u64,
     /// Samples delivered to the observer.
     pub samples: u64,
-    /// Jacobians evaluated and matrices factorised by the implicit method (one of each per
-    /// attempted step; 0 for the explicit method).
+    /// Jacobians evaluated by the implicit method (one per attempted step; 0 for the explicit
+    /// method).
     pub jacobians: u64,
+    /// Matrices factorised by the implicit method: one per attempted step whose matrix is not
+    /// the last factorised one (a linear system at a steady step size reuses it).
+    pub factorisations: u64,
+    /// How the implicit method stored and factorised its matrix: `"banded"`, `"sparse"` or
+    /// `"dense"`; `None` for the explicit method.
+    pub matrix: Option<&'static str>,
 }
 
 /// Reusable buffers of the integrator. Create once with [`Workspace::new`] and pass
