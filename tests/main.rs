@@ -53,6 +53,8 @@
 //!   against the particle column on a flexible shelf.
 //! - `sweep`: `stow sweep` and `stow merge`: the same bytes on any number of jobs and
 //!   shards, on both backends.
+//! - `rpc3_output`: `run --rpc3` and `course -o FILE.rsp` read back against the CSV they
+//!   write beside: the same channels, names, units and interval, values to float32.
 //! - `trust`: no silent wrong answer: every class of bad input an adversarial pass found is
 //!   run right or refused, through the binary (constraints, overflow, ignored options,
 //!   bounds, files, messages, warnings).
@@ -81,6 +83,7 @@ mod mount_angles;
 mod plot;
 mod report;
 mod robustness;
+mod rpc3_output;
 mod run;
 mod scenarios;
 mod shipped;

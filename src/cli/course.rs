@@ -1,4 +1,5 @@
-//! `stow course`: writes a synthetic ISO 8608 durability course as a canonical motion table.
+//! `stow course`: writes a synthetic ISO 8608 durability course as a canonical motion table,
+//! or as an RPC III file when the output's name ends in `.rsp`, `.drv` or `.tim`.
 
 use std::path::Path;
 
@@ -37,7 +38,12 @@ pub fn course(
     }
     let table = spec.generate().map_err(|e| Error::Usage(e.to_string()))?;
     let mut bytes = Vec::new();
-    motion::write_canonical(&table, &mut bytes).map_err(|e| Error::Usage(e.to_string()))?;
+    if crate::data::rpc3::has_rpc3_extension(out) {
+        motion::write_rpc3(&table, &mut bytes)
+    } else {
+        motion::write_canonical(&table, &mut bytes)
+    }
+    .map_err(|e| Error::Usage(e.to_string()))?;
     write_file(&target, &bytes).map_err(Error::write_failed)?;
     if quiet {
         return Ok(());

@@ -115,6 +115,10 @@ enum Command {
         /// the history fatigue counts, for other fatigue tools.
         #[arg(long, requires = "out")]
         reversals: bool,
+        /// Also write timeseries.rsp into the --out folder: the samples as an MTS RPC III
+        /// file, one float32 channel per output, named and in units as the outputs are.
+        #[arg(long, requires = "out")]
+        rpc3: bool,
         /// Print the summary as JSON on stdout.
         #[arg(long)]
         json: bool,
@@ -251,8 +255,8 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Check { files, json } => check::check(&context, &files, json),
         Command::Emit { ast, ir, clif, file } => check::emit(&context, &file, ast, ir, clif),
-        Command::Run { args, out, reversals, json } => {
-            run::run(&context, &args, out.as_deref(), reversals, json)
+        Command::Run { args, out, reversals, rpc3, json } => {
+            run::run(&context, &args, out.as_deref(), run::Extras { reversals, rpc3 }, json)
         }
         Command::Fatigue { args, json } => fatigue::fatigue(&context, &args, json),
         Command::Fit { args } => fit::fit(&context, &args),

@@ -154,20 +154,40 @@ pub fn execute(
     }
 }
 
+/// The optional files of `run --out DIR`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Extras {
+    /// `reversals.csv`.
+    pub reversals: bool,
+    /// `timeseries.rsp`.
+    pub rpc3: bool,
+}
+
+impl Extras {
+    /// The files `run --out DIR` writes with these, in the order they are put in place.
+    pub fn files(self) -> Vec<&'static str> {
+        let mut files = RESULT_FILES.to_vec();
+        if self.reversals {
+            files.push(REVERSALS_FILE);
+        }
+        if self.rpc3 {
+            files.push(RPC3_FILE);
+        }
+        files
+    }
+}
+
 /// `stow run`.
 pub fn run(
     cx: &Context,
     args: &RunArgs,
     out: Option<&Path>,
-    reversals: bool,
+    extras: Extras,
     json: bool,
 ) -> Result<(), Error> {
     let prepared = prepare(cx, args)?;
     // Where the results go is checked before the run, not after it.
-    let mut files = RESULT_FILES.to_vec();
-    if reversals {
-        files.push(REVERSALS_FILE);
-    }
+    let files = extras.files();
     let targets = out
         .map(|dir| check_result_folder(dir, &files, &prepared.inputs))
         .transpose()
@@ -177,7 +197,7 @@ pub fn run(
     let record = execute(cx, &prepared, args, &params, false, true)?;
     let summary = summary_json(system, &record, prepared.inner.compile_s);
     if let (Some(dir), Some(targets)) = (out, &targets) {
-        write_results(dir, targets, system, &record, &summary).map_err(Error::write_failed)?;
+        write_results(dir, targets, system, (&record, extras), &summary).map_err(Error::write_failed)?;
     }
     if json {
         print_stdout(&(serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n"))?;
@@ -186,7 +206,7 @@ pub fn run(
     } else if let Some(dir) = out
         && !cx.quiet
     {
-        let extra = if reversals { ", reversals.csv" } else { "" };
+        let extra: String = files[RESULT_FILES.len()..].iter().map(|f| format!(", {f}")).collect();
         note!("wrote {}/timeseries.csv, events.csv{extra} and summary.json", dir.display());
     }
     Ok(())
@@ -197,6 +217,29 @@ pub const RESULT_FILES: [&str; 3] = ["timeseries.csv", "events.csv", "summary.js
 
 /// The file `run --out DIR --reversals` writes too.
 pub const REVERSALS_FILE: &str = "reversals.csv";
+
+/// The file `run --out DIR --rpc3` writes too.
+pub const RPC3_FILE: &str = "timeseries.rsp";
+
+/// The samples as an RPC III file: one float32 channel per output, named and in units as the
+/// outputs are, `DELTA_T` the sample interval.
+pub fn timeseries_rsp(record: &RunRecord) -> Result<Vec<u8>, String> {
+    let delta_t = crate::data::rpc3::uniform_interval(&record.times).ok_or_else(|| {
+        format!(
+            "cannot write {RPC3_FILE}: an RPC III file needs at least two samples at a uniform interval from t = 0, and this run has {}",
+            record.times.len()
+        )
+    })?;
+    let channels: Vec<(&str, &str, &[f64])> = record
+        .names
+        .iter()
+        .zip(&record.units)
+        .zip(&record.series)
+        .map(|((name, unit), values)| (name.as_str(), unit.as_str(), values.as_slice()))
+        .collect();
+    crate::data::rpc3::write(delta_t, &channels, crate::data::rpc3::Rpc3Encoding::Float32)
+        .map_err(|e| format!("cannot write {RPC3_FILE}: {e}"))
+}
 
 /// The reversals of every recorded output as CSV, in long form: one row per reversal,
 /// outputs in their order, each in time order.
@@ -384,18 +427,23 @@ fn write_results(
     dir: &Path,
     targets: &[OutputPath],
     system: &System,
-    record: &RunRecord,
+    (record, extras): (&RunRecord, Extras),
     summary: &Json,
 ) -> Result<(), String> {
-    create_result_folder(dir)?;
+    // Everything is made before the folder is, so a file that cannot be made leaves no folder.
     let text = serde_json::to_string_pretty(summary).map_err(|e| e.to_string())? + "\n";
-    let mut contents = vec![timeseries_csv(record), events_csv(system, record), text];
-    if targets.len() > RESULT_FILES.len() {
-        contents.push(reversals_csv(record));
+    let mut contents: Vec<Vec<u8>> =
+        vec![timeseries_csv(record).into_bytes(), events_csv(system, record).into_bytes(), text.into_bytes()];
+    if extras.reversals {
+        contents.push(reversals_csv(record).into_bytes());
     }
+    if extras.rpc3 {
+        contents.push(timeseries_rsp(record)?);
+    }
+    create_result_folder(dir)?;
     let mut set = FileSet::new();
     for (target, bytes) in targets.iter().zip(&contents) {
-        set.add(target, bytes.as_bytes())?;
+        set.add(target, bytes)?;
     }
     set.commit()
 }

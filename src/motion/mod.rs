@@ -66,4 +66,4 @@ pub use table::{
     Motion, MotionTable, SPECIFIC_FORCE, STANDARD_GRAVITY,
 };
 pub use vehicle::{TruckModel, TruckParameters, TruckState, WheelInputs};
-pub use writer::write_canonical;
+pub use writer::{write_canonical, write_rpc3};

@@ -47,7 +47,14 @@ mod tests;
 use std::fmt;
 
 pub use read::{looks_like_rpc3, read};
-pub use write::{write, write_to};
+pub use write::{uniform_interval, write, write_to};
+
+/// Whether `path` names an RPC III file by its extension: `.rsp`, `.drv` or `.tim` (any case).
+pub fn has_rpc3_extension(path: &std::path::Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| ["rsp", "drv", "tim"].iter().any(|x| e.eq_ignore_ascii_case(x)))
+}
 
 /// Most header blocks (512 bytes, four records each) the reader accepts. MTS names 256;
 /// `rpc3-file` accepts 1024; this leaves room for [`MAX_CHANNELS`] channels of six keywords.

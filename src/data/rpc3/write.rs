@@ -48,6 +48,19 @@ pub fn write_to<W: Write>(
     Plan::new(delta_t, channels, encoding)?.emit(sink)
 }
 
+/// The sampling interval of `times` for an RPC III file, which has no time channel: the
+/// times must start at 0 and be uniform, each within 10⁻⁹ of the interval from its place on
+/// the grid. `None` when they are not (or there are fewer than two).
+pub fn uniform_interval(times: &[f64]) -> Option<f64> {
+    let (&first, &last) = (times.first()?, times.last()?);
+    if times.len() < 2 || first != 0.0 {
+        return None;
+    }
+    let delta_t = last / (times.len() - 1) as f64;
+    let uniform = times.iter().enumerate().all(|(i, &t)| (t - i as f64 * delta_t).abs() <= 1e-9 * delta_t);
+    (delta_t > 0.0 && uniform).then_some(delta_t)
+}
+
 /// Records `records` writes before the per-channel ones.
 pub(super) const GENERAL_RECORDS: usize = 20;
 /// Records `records` writes for each channel.
