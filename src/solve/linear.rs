@@ -31,8 +31,12 @@ use super::system::{HybridSystem, Mode};
 const SPARSE_FROM: usize = 16;
 
 /// A pattern is factorised banded when its elimination costs at most this many
-/// multiply-adds per state, `kl · (kl + ku)` for `kl` sub- and `ku` super-diagonals.
+/// multiply-adds per state, `kl · (kl + ku)` for `kl` sub- and `ku` super-diagonals...
 const BANDED_WORK_PER_STATE: usize = 64;
+
+/// ...and a solve at most this many, `2 kl + ku` (a pattern with no sub-diagonals but one far
+/// super-diagonal entry costs nothing to factorise, and `n` times its reach to solve).
+const BANDED_SOLVE_PER_STATE: usize = 32;
 
 /// The relative change in `d = 1/(γh)` below which a factorisation is reused with the same
 /// Jacobian; see the module documentation.
@@ -108,7 +112,9 @@ impl Linear {
         self.stored_entries = vec![0.0; pattern.len()];
         self.reduction = Some(reduction);
         let (lower, upper) = BandedLu::bandwidths(&pattern);
-        self.storage = if m >= SPARSE_FROM && lower * (lower + upper) <= BANDED_WORK_PER_STATE {
+        let banded =
+            lower * (lower + upper) <= BANDED_WORK_PER_STATE && 2 * lower + upper <= BANDED_SOLVE_PER_STATE;
+        self.storage = if m >= SPARSE_FROM && banded {
             Storage::Banded { band: BandedLu::new(m, lower, upper), pattern }
         } else if m >= SPARSE_FROM
             && let Some(sparse) = SparseMatrix::new(m, &pattern)
@@ -564,6 +570,19 @@ mod tests {
         check(&mut particles(30, 3, false, &mut seed), "banded", &mut seed);
         check(&mut particles(40, 1, true, &mut seed), "sparse", &mut seed);
         check(&mut particles(5, 1, true, &mut seed), "dense", &mut seed);
+    }
+
+    #[test]
+    fn one_far_entry_above_the_diagonal_is_not_stored_as_a_band() {
+        // Nothing to factorise below the diagonal, but a solve would sweep 40 columns a row.
+        let mut seed = 17;
+        let mut pattern: Vec<(usize, usize)> = (0..40).map(|i| (i, i)).collect();
+        pattern.push((0, 39));
+        let values = pattern
+            .iter()
+            .map(|&(i, j)| 10.0 * noise(&mut seed) + if i == j { -100.0 } else { 0.0 })
+            .collect();
+        check(&mut Jacobian { n: 40, pattern, values }, "sparse", &mut seed);
     }
 
     #[test]
