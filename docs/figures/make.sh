@@ -21,8 +21,8 @@ stow plot material 'steel_uml(uts = 300 MPa)' -o $out/steel_uml_300.png
 # Fatigue (paper figure 23).
 stow plot fatigue models/stowage_box.stow -o $out/stowage_box_damage.png
 # Rainflow cycles of the particle load.
-stow run models/stowage_box.stow --out target/docs-run
-stow plot rainflow target/docs-run/timeseries.csv --column "contact [N]" -o $out/stowage_box_rainflow.png
+stow run models/stowage_box.stow --out results/docs-run
+stow plot rainflow results/docs-run/timeseries.csv --column "contact [N]" -o $out/stowage_box_rainflow.png
 # A 3-D cargo (issue 18): a crate slides down a 15° side slope into the wall; its time
 # histories beside the top view of its box.
 stow plot run tests/data/top_view/crate_on_slope.stow -o $out/crate_on_slope_top_view.png

@@ -202,7 +202,7 @@ enum Command {
         output: PathBuf,
     },
     /// Write a synthetic ISO 8608 durability course (a heavy truck's hull motion) as a
-    /// canonical motion table.
+    /// canonical motion table, or as an MTS RPC III file when FILE ends in .rsp, .drv or .tim.
     ///
     /// Example: stow course --class E --speed 21mph --length 300m --seed 1 -o models/data/course_e_21mph.csv
     Course {
@@ -221,7 +221,7 @@ enum Command {
         /// Output sample rate (default 1 kHz).
         #[arg(long, value_name = "RATE")]
         sample: Option<String>,
-        /// The CSV file to write.
+        /// The file to write: CSV, or RPC III by its extension.
         #[arg(short, long, value_name = "FILE")]
         output: PathBuf,
     },

@@ -237,7 +237,8 @@ const EXPLICIT_STABILITY: f64 = 3.3;
 /// The method of a run and why: `simulate { method }`, or for `auto` the explicit method
 /// unless the model's fastest motion (the spectral radius `ρ` of its Jacobian at the start,
 /// estimated in the start's mode and with every contact closed) holds the explicit step,
-/// about `3.3/ρ`, to less than a [`STIFF_RATIO`]th of the mean interval between the hull
+/// about `3.3/ρ`, to less than a [`STIFF_RATIO`]th (banded matrix) or
+/// [`STIFF_RATIO_UNBANDED`]th (other) of the mean interval between the hull
 /// motion's samples, which bounds every step anyway. Refuses, before the run, a model that
 /// the explicit method would need more steps than the limit for: an absurd damping or
 /// stiffness (`c = 1e300`), or days of simulated time on a stiff contact. Without this the
@@ -289,9 +290,14 @@ fn choose_method<B: Backend>(
         crate::diag::approx(sample_step)
     );
     let n_states = y0.len();
-    // The compiled Jacobian is factorised sparse; only a system without one (its right-hand
-    // side does not depend on its states) would be differenced into a dense matrix.
+    // The compiled Jacobian is stored banded, sparse or (small) dense; only a system without
+    // one (its right-hand side does not depend on its states) would be differenced into a
+    // dense matrix of every state.
     let dense_fits = !system.jacobian.is_empty() || n_states <= MAX_IMPLICIT_STATES;
+    let pattern: Vec<(usize, usize)> =
+        system.jacobian.iter().map(|e| (e.row as usize, e.col as usize)).collect();
+    let banded = solve::implicit_storage(n_states, (!pattern.is_empty()).then_some(&pattern[..])) == "banded";
+    let stiff_ratio = if banded { STIFF_RATIO } else { STIFF_RATIO_UNBANDED };
     let (method, reason) = match system.simulate.method {
         MethodChoice::Explicit => (Method::Explicit, "`method = explicit`".to_string()),
         MethodChoice::Implicit if !dense_fits => {
@@ -306,13 +312,13 @@ fn choose_method<B: Backend>(
         MethodChoice::Implicit => (Method::Implicit, "`method = implicit`".to_string()),
         MethodChoice::Auto
             if rho.is_finite()
-                && stable_step * STIFF_RATIO < sample_step
+                && stable_step * stiff_ratio < sample_step
                 && t_end / stable_step > AUTO_IMPLICIT_STEPS
                 && dense_fits =>
         {
             (Method::Implicit, format!("auto: stiff, {fastest}"))
         }
-        MethodChoice::Auto if dense_fits && rho.is_finite() && stable_step * STIFF_RATIO < sample_step => (
+        MethodChoice::Auto if dense_fits && rho.is_finite() && stable_step * stiff_ratio < sample_step => (
             Method::Explicit,
             format!(
                 "auto: stiff but short, about {} explicit steps, {fastest}",
@@ -371,10 +377,18 @@ pub const ABSURD_RATE: f64 = 1e12;
 pub const MAX_IMPLICIT_STATES: usize = 1500;
 
 /// `auto` takes the implicit method when the explicit one's stable step is less than this
-/// fraction of the interval between the hull motion's samples: where a step of the implicit
-/// method costs about as much as this many explicit ones (measured on the particle column,
-/// docs/performance.md; 14 at 50 particles, 41 at 200).
+/// fraction of the interval between the hull motion's samples and the implicit method's
+/// matrix is banded: where the two methods cost the same on the particle column over the
+/// course (criterion medians, docs/performance.md: the explicit run takes 0.69 times the
+/// implicit one's time at a ratio of 3.9, 30 particles, and 2.6 times at 11.1, 50 particles;
+/// the costs cross at about 5).
 pub const STIFF_RATIO: f64 = 5.0;
+
+/// The same fraction when the matrix is not banded (sparse or dense): not measured since the
+/// banded path, so the crossing measured before it. A column on a flexible shelf (sparse) at
+/// 40 particles runs twice as fast explicit as implicit, where [`STIFF_RATIO`] would take
+/// the implicit method.
+pub const STIFF_RATIO_UNBANDED: f64 = 32.0;
 
 /// What made a recorded output infinite or NaN: the problem (the output, how often, when
 /// first) at the operation that gave the non-finite value, or at the output.

@@ -111,10 +111,7 @@ impl Linear {
         self.reduced = vec![0.0; m];
         self.stored_entries = vec![0.0; pattern.len()];
         self.reduction = Some(reduction);
-        let (lower, upper) = BandedLu::bandwidths(&pattern);
-        let banded =
-            lower * (lower + upper) <= BANDED_WORK_PER_STATE && 2 * lower + upper <= BANDED_SOLVE_PER_STATE;
-        self.storage = if m >= SPARSE_FROM && banded {
+        self.storage = if let Some((lower, upper)) = band_of(m, &pattern) {
             Storage::Banded { band: BandedLu::new(m, lower, upper), pattern }
         } else if m >= SPARSE_FROM
             && let Some(sparse) = SparseMatrix::new(m, &pattern)
@@ -241,6 +238,34 @@ impl Linear {
                 unreachable!("a step solves only after factorising")
             }
         }
+    }
+}
+
+/// The bandwidths `(kl, ku)` when a reduced matrix of order `m` with this pattern is stored
+/// as a band: at least [`SPARSE_FROM`] states, and cheap to factorise and to solve.
+fn band_of(m: usize, pattern: &[(usize, usize)]) -> Option<(usize, usize)> {
+    let (lower, upper) = BandedLu::bandwidths(pattern);
+    let cheap =
+        lower * (lower + upper) <= BANDED_WORK_PER_STATE && 2 * lower + upper <= BANDED_SOLVE_PER_STATE;
+    (m >= SPARSE_FROM && cheap).then_some((lower, upper))
+}
+
+/// How the implicit method will store the matrix of a system of `n` states with this
+/// Jacobian `pattern` (`None`: the system gives none): `"banded"`, `"sparse"` or `"dense"`, as
+/// [`Stats::matrix`](super::Stats::matrix) will say (`"sparse"` unless faer's analysis then
+/// fails, which falls back to dense). For choosing a method before the run.
+pub fn implicit_storage(n: usize, pattern: Option<&[(usize, usize)]>) -> &'static str {
+    let Some(pattern) = pattern else {
+        return "dense";
+    };
+    let (reduction, reduced) = Reduction::new(n, pattern);
+    let m = reduction.kept.len();
+    if band_of(m, &reduced).is_some() {
+        "banded"
+    } else if m >= SPARSE_FROM {
+        "sparse"
+    } else {
+        "dense"
     }
 }
 
@@ -570,6 +595,22 @@ mod tests {
         check(&mut particles(30, 3, false, &mut seed), "banded", &mut seed);
         check(&mut particles(40, 1, true, &mut seed), "sparse", &mut seed);
         check(&mut particles(5, 1, true, &mut seed), "dense", &mut seed);
+    }
+
+    #[test]
+    fn the_storage_is_known_before_the_run() {
+        let mut seed = 23;
+        for (system, storage) in [
+            (particles(30, 1, false, &mut seed), "banded"),
+            (particles(40, 1, true, &mut seed), "sparse"),
+            (particles(5, 1, false, &mut seed), "dense"),
+        ] {
+            assert_eq!(super::implicit_storage(system.n, Some(&system.pattern)), storage);
+            let mut linear = Linear::default();
+            linear.prepare(system.n, Some(system.pattern.clone()));
+            assert_eq!(linear.storage_name(), storage);
+        }
+        assert_eq!(super::implicit_storage(100, None), "dense");
     }
 
     #[test]

@@ -189,6 +189,7 @@ pub use error::SolveError;
 pub use events::{sign_change_between, zero_between};
 pub use grid::Grid;
 pub use integrator::{Problem, integrate};
+pub use linear::implicit_storage;
 pub use observer::{EventRecord, IgnoreOutput, Observer, StepView};
 pub use options::{
     MAX_EVENT_INTERIOR_POINTS, MAX_EVENTS_IN_WINDOW_LIMIT, Method, Options, SolverOption, Tolerance,
